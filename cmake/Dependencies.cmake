@@ -1,0 +1,24 @@
+# Every dependency comes from a Debian 12 package (scripts/install-deps.sh installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# libsundials-dev pulls in the MPI build of HDF5 too: ask for the serial one.
+set(HDF5_PREFER_PARALLEL OFF)
+find_package(HDF5 REQUIRED COMPONENTS C)
+
+find_package(SUNDIALS 6.4 REQUIRED)
+
+find_package(PkgConfig REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+if(GRANFLOW_TESTS)
+  find_package(Catch2 2.13 REQUIRED)
+endif()
+
+# Debian's python3 (with python3-matplotlib) draws figures; a pyenv python on PATH usually
+# lacks matplotlib, so prefer /usr/bin/python3. GRANFLOW_PYTHON overrides at run time.
+find_program(GRANFLOW_PYTHON_EXECUTABLE NAMES python3 HINTS /usr/bin NO_DEFAULT_PATH)
+if(NOT GRANFLOW_PYTHON_EXECUTABLE)
+  find_program(GRANFLOW_PYTHON_EXECUTABLE NAMES python3)
+endif()
