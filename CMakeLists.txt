@@ -20,7 +20,7 @@ include(cmake/Dependencies.cmake)
 include(cmake/Version.cmake)
 
 add_subdirectory(flowrule)
-# add_subdirectory(apps)
+add_subdirectory(apps)
 
 if(GRANFLOW_TESTS)
   enable_testing()

@@ -2,10 +2,20 @@
 add_executable(granflow_tests
   test_beta_sigmoid.cpp
   test_calibration.cpp
+  test_calibration_io.cpp
+  test_cli.cpp
+  test_contract_tables.cpp
   test_friction_law.cpp
   test_froude_law.cpp
   test_hstop_curve.cpp
+  test_scene.cpp
   test_statistics.cpp)
-target_link_libraries(granflow_tests PRIVATE granflow::flowrule Catch2::Catch2WithMain granflow_warnings)
+target_link_libraries(granflow_tests PRIVATE granflow_app granflow::flowrule Catch2::Catch2WithMain granflow_warnings)
+target_include_directories(granflow_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(granflow_tests PRIVATE
+  GRANFLOW_BINARY="$<TARGET_FILE:granflow>"
+  GRANFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GRANFLOW_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+add_dependencies(granflow_tests granflow)
 include(Catch)
 catch_discover_tests(granflow_tests)

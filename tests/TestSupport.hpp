@@ -2,6 +2,8 @@
 // Helpers shared by the Catch2 tests: seeded noise and coverage counting.
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <sys/wait.h>
 
 #include "granflow/flowrule/Statistics.hpp"
 
@@ -10,6 +12,63 @@ namespace granflow::test {
 /// Is |estimate - truth| within the Student-t interval equivalent to +-2 sigma?
 inline bool withinTwoSigma(double estimate, double stdError, double truth, double dof) {
   return std::fabs(estimate - truth) <= flowrule::studentTSigmaMultiplier(2.0, dof) * stdError;
+}
+
+}  // namespace granflow::test
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+namespace granflow::test {
+
+/// A fresh temporary directory, removed with its contents at scope exit.
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "granflow-test-XXXXXX").string();
+    if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
+    path_ = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+  std::filesystem::path write(const std::string& name, const std::string& content) const {
+    std::ofstream(path_ / name) << content;
+    return path_ / name;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+struct CommandResult {
+  int status = -1;
+  std::string output;  ///< stdout and stderr together
+};
+
+/// Runs the granflow binary built with this test suite; `args` is shell-quoted by the caller.
+inline CommandResult runGranflow(const std::string& args) {
+  const TempDir tmp;
+  const std::string cmd = std::string(GRANFLOW_BINARY) + " " + args + " > " +
+                          (tmp / "out.txt").string() + " 2>&1";
+  const int raw = std::system(cmd.c_str());
+  CommandResult r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream in(tmp / "out.txt");
+  r.output.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return r;
+}
+
+inline bool isEmptyDir(const std::filesystem::path& p) {
+  return !std::filesystem::exists(p) || std::filesystem::is_empty(p);
 }
 
 }  // namespace granflow::test

@@ -1,0 +1,32 @@
+# apps/: the shell around the libraries. granflow_app is the one internal library for
+# scenes, file formats, progress and figures that every subcommand and test shares.
+add_library(granflow_app STATIC
+  lib/src/CalibrationIO.cpp
+  lib/src/ContractTables.cpp
+  lib/src/CsvTable.cpp
+  lib/src/Figures.cpp
+  lib/src/Hdf5File.cpp
+  lib/src/OutputStage.cpp
+  lib/src/Progress.cpp
+  lib/src/RunRecord.cpp
+  lib/src/Scene.cpp
+  lib/src/SceneSchema.cpp
+  "${GRANFLOW_VERSION_CPP}")
+add_dependencies(granflow_app granflow_version_stamp)
+target_include_directories(granflow_app PUBLIC lib/include)
+target_include_directories(granflow_app SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(granflow_app PRIVATE
+  GRANFLOW_PYTHON_DEFAULT="${GRANFLOW_PYTHON_EXECUTABLE}"
+  GRANFLOW_FIGURE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts/figures")
+target_link_libraries(granflow_app
+  PUBLIC granflow::flowrule tomlplusplus::tomlplusplus
+  PRIVATE ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX granflow_warnings)
+
+add_executable(granflow
+  granflow/main.cpp
+  granflow/CalibrationCommand.cpp
+  granflow/FitCommand.cpp
+  granflow/FrictionCommand.cpp
+  granflow/KeysCommand.cpp
+  granflow/SynthCommand.cpp)
+target_link_libraries(granflow PRIVATE granflow_app CLI11::CLI11 granflow_warnings)

@@ -1,0 +1,29 @@
+#pragma once
+// Each subcommand registers its options on the CLI11 app and sets `run` when chosen.
+// Commands throw (InputError, FlowruleError); main() turns that into a message and exit 2.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace granflow::cli {
+
+using Runner = std::function<int()>;
+
+/// The command line as one string, for the run record.
+std::string commandLine();
+
+void addCalibrationCommand(CLI::App& app, Runner& run);
+void addFitCommand(CLI::App& app, Runner& run);
+void addFrictionCommand(CLI::App& app, Runner& run);
+void addKeysCommand(CLI::App& app, Runner& run);
+void addSynthCommand(CLI::App& app, Runner& run);
+
+/// Options every scene-driven command takes: SCENE (optional) and repeated --set.
+struct SceneOptions {
+  std::string scene;
+  std::vector<std::string> overrides;
+  void add(CLI::App& cmd);
+};
+
+}  // namespace granflow::cli

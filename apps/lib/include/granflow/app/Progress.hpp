@@ -1,0 +1,28 @@
+#pragma once
+// A one-line progress display for long runs: fraction done, rate and ETA, redrawn at most a
+// few times a second, only when the stream is a terminal (logs stay clean).
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+namespace granflow::app {
+
+class Progress {
+ public:
+  /// `total` in the run's own unit (simulated seconds, steps, runs); `unit` names it.
+  Progress(std::string label, double total, std::string unit, std::FILE* stream = stderr);
+  /// Reports that `done` of total is finished; `extra` is appended (e.g. "dt=1e-4 s").
+  void update(double done, const std::string& extra = "");
+  /// Clears the line.
+  void finish();
+  bool interactive() const { return interactive_; }
+
+ private:
+  std::string label_, unit_;
+  double total_;
+  std::FILE* stream_;
+  bool interactive_;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+}  // namespace granflow::app

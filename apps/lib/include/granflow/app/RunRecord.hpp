@@ -1,0 +1,28 @@
+#pragma once
+// What every output file records about the run that made it: the command, the resolved
+// scene, the code version, the thread count, the wall time and the date.
+#include <chrono>
+#include <string>
+
+namespace granflow::app {
+
+class CsvWriter;
+class Hdf5Writer;
+
+class RunRecord {
+ public:
+  RunRecord(std::string command, std::string sceneToml);
+  double wallSeconds() const;
+  /// Attributes on `object` (e.g. "/"): command, scene, code_version, threads, wall_time_s, created.
+  void write(Hdf5Writer& h5, const std::string& object) const;
+  /// The same as '#' comment lines.
+  void write(CsvWriter& csv) const;
+  const std::string& command() const { return command_; }
+  const std::string& scene() const { return scene_; }
+
+ private:
+  std::string command_, scene_, created_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace granflow::app

@@ -1,0 +1,89 @@
+#pragma once
+// Scene files (TOML, read with toml++) checked against a schema.
+//
+// A scene is a set of sections ([calibration], [friction], ...); each section's keys, types,
+// ranges, units and defaults are declared once, in SceneSchema.cpp, which is the single place
+// defaults are documented (`granflow keys` prints it; docs/scene-keys.md is generated from it).
+// Loading checks every section present against its schema: an unknown section or key, a
+// wrong type or a value out of range is an InputError naming the file, the line and the
+// allowed range. `--set section.key=value` overrides any key after the file is read.
+// A subcommand asks only for the sections it needs; values of other sections are not built.
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+namespace granflow::app {
+
+enum class KeyKind { Real, Integer, Bool, String, Choice, RealList };
+
+struct KeySpec {
+  std::string name;
+  KeyKind kind = KeyKind::Real;
+  std::string unit;           ///< "" for dimensionless; shown by `granflow keys`
+  std::string doc;
+  /// Default as TOML text ("0.4", "\"embedded\"", "[1.0, 1.5]"); empty: optional, no default.
+  std::string defaultValue;
+  double min = -1e300, max = 1e300;  ///< for Real, Integer, RealList elements
+  bool minExclusive = false, maxExclusive = false;
+  std::vector<std::string> choices;  ///< for Choice
+};
+
+struct SectionSpec {
+  std::string name;
+  std::string doc;
+  std::vector<KeySpec> keys;
+  const KeySpec* find(std::string_view key) const;
+};
+
+/// Every section granflow knows (defined in SceneSchema.cpp).
+const std::vector<SectionSpec>& sceneSchema();
+const SectionSpec& sectionSpec(std::string_view name);
+
+using SceneValue = std::variant<double, long long, bool, std::string, std::vector<double>>;
+
+class Scene {
+ public:
+  /// Reads `file` (empty path: no file, every key at its default), applies `overrides`
+  /// ("section.key=value"), and keeps the values of `sections`. Throws InputError.
+  static Scene load(const std::filesystem::path& file, const std::vector<std::string>& sections,
+                    const std::vector<std::string>& overrides);
+
+  double real(std::string_view section, std::string_view key) const;
+  long long integer(std::string_view section, std::string_view key) const;
+  bool flag(std::string_view section, std::string_view key) const;
+  /// String and Choice keys.
+  const std::string& text(std::string_view section, std::string_view key) const;
+  const std::vector<double>& reals(std::string_view section, std::string_view key) const;
+  /// False for an optional key with no default that the scene does not set.
+  bool has(std::string_view section, std::string_view key) const;
+  std::optional<double> optionalReal(std::string_view section, std::string_view key) const;
+
+  /// Where a value came from: "scene.toml:12", "--set friction.mu=0.3" or "default".
+  std::string location(std::string_view section, std::string_view key) const;
+  /// An InputError about a value, prefixed with its location and name (for cross-key checks).
+  [[noreturn]] void fail(std::string_view section, std::string_view key,
+                         const std::string& message) const;
+
+  /// The resolved scene (every kept key with its value) as TOML, for recording in outputs.
+  std::string resolvedToml() const;
+  const std::filesystem::path& file() const { return file_; }
+
+ private:
+  struct Entry {
+    SceneValue value;
+    std::string location;
+  };
+  const Entry& entry(std::string_view section, std::string_view key) const;
+  std::filesystem::path file_;
+  std::vector<std::string> sections_;
+  std::map<std::string, Entry, std::less<>> values_;  // "section.key"
+};
+
+/// `granflow keys`: the schema as a plain-text or Markdown table.
+std::string describeSchema(bool markdown, const std::vector<std::string>& sections = {});
+
+}  // namespace granflow::app

@@ -1,0 +1,76 @@
+#include "granflow/app/OutputStage.hpp"
+
+#include <fstream>
+#include <system_error>
+#include <unistd.h>
+
+#include "granflow/app/InputError.hpp"
+
+namespace granflow::app {
+
+namespace {
+std::filesystem::path tempName(const std::filesystem::path& final) {
+  // Built by append: GCC 12 warns falsely (-Wrestrict) on "." + std::string temporaries.
+  std::string name(".");
+  name.append(final.filename().string()).append(".tmp.").append(std::to_string(::getpid()));
+  return final.parent_path() / name;
+}
+
+void writeAll(const std::filesystem::path& p, const std::string& content) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << content;
+  out.close();
+  if (!out) throw InputError(p.string() + ": cannot write");
+}
+}  // namespace
+
+OutputStage::OutputStage(std::filesystem::path dir) : dir_(std::move(dir)) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec || !std::filesystem::is_directory(dir_))
+    throw InputError(dir_.string() + ": cannot create output directory (" + ec.message() + ")");
+}
+
+OutputStage::~OutputStage() {
+  if (committed_) return;
+  for (const auto& [tmp, final] : staged_) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+  }
+}
+
+std::filesystem::path OutputStage::stage(const std::string& name) {
+  const auto final = dir_ / name;
+  const auto tmp = tempName(final);
+  staged_.emplace_back(tmp, final);
+  return tmp;
+}
+
+void OutputStage::writeText(const std::string& name, const std::string& content) {
+  writeAll(stage(name), content);
+}
+
+std::vector<std::filesystem::path> OutputStage::commit() {
+  std::vector<std::filesystem::path> out;
+  for (const auto& [tmp, final] : staged_) {
+    std::error_code ec;
+    std::filesystem::rename(tmp, final, ec);
+    if (ec) throw InputError(final.string() + ": cannot rename into place (" + ec.message() + ")");
+    out.push_back(final);
+  }
+  committed_ = true;
+  return out;
+}
+
+void writeFileAtomic(const std::filesystem::path& file, const std::string& content) {
+  const auto tmp = tempName(file);
+  writeAll(tmp, content);
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw InputError(file.string() + ": cannot rename into place");
+  }
+}
+
+}  // namespace granflow::app

@@ -1,0 +1,31 @@
+#include "granflow/app/Progress.hpp"
+
+#include <unistd.h>
+
+namespace granflow::app {
+
+Progress::Progress(std::string label, double total, std::string unit, std::FILE* stream)
+    : label_(std::move(label)), unit_(std::move(unit)), total_(total), stream_(stream),
+      interactive_(::isatty(::fileno(stream)) == 1),
+      start_(std::chrono::steady_clock::now()), last_(start_ - std::chrono::seconds(1)) {}
+
+void Progress::update(double done, const std::string& extra) {
+  if (!interactive_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_ < std::chrono::milliseconds(250)) return;
+  last_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double rate = elapsed > 0.0 ? done / elapsed : 0.0;
+  const double eta = rate > 0.0 ? (total_ - done) / rate : 0.0;
+  std::fprintf(stream_, "\r%s %5.1f%%  %.3g %s/s  ETA %.0f s  %s\033[K", label_.c_str(),
+               total_ > 0.0 ? 100.0 * done / total_ : 0.0, rate, unit_.c_str(), eta, extra.c_str());
+  std::fflush(stream_);
+}
+
+void Progress::finish() {
+  if (!interactive_) return;
+  std::fprintf(stream_, "\r\033[K");
+  std::fflush(stream_);
+}
+
+}  // namespace granflow::app

@@ -1,0 +1,54 @@
+#include "granflow/app/RunRecord.hpp"
+
+#include <ctime>
+#include <sstream>
+
+#include "granflow/app/CsvTable.hpp"
+#include "granflow/app/Hdf5File.hpp"
+#include "granflow/app/Version.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace granflow::app {
+namespace {
+int threadCount() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+}  // namespace
+
+RunRecord::RunRecord(std::string command, std::string sceneToml)
+    : command_(std::move(command)), scene_(std::move(sceneToml)), start_(std::chrono::steady_clock::now()) {
+  const std::time_t now = std::time(nullptr);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  created_ = buf;
+}
+
+double RunRecord::wallSeconds() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void RunRecord::write(Hdf5Writer& h5, const std::string& object) const {
+  h5.attribute(object, "command", command_);
+  h5.attribute(object, "scene", scene_);
+  h5.attribute(object, "code_version", std::string(codeVersion()));
+  h5.attribute(object, "threads", static_cast<double>(threadCount()));
+  h5.attribute(object, "wall_time_s", wallSeconds());
+  h5.attribute(object, "created", created_);
+}
+
+void RunRecord::write(CsvWriter& csv) const {
+  std::ostringstream s;
+  s << "granflow " << codeVersion() << ", " << created_ << ", threads " << threadCount()
+    << ", wall time " << wallSeconds() << " s";
+  csv.comment(s.str());
+  csv.comment("command: " + command_);
+}
+
+}  // namespace granflow::app

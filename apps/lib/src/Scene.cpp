@@ -1,0 +1,340 @@
+#include "granflow/app/Scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "granflow/app/InputError.hpp"
+
+namespace granflow::app {
+namespace {
+
+std::string kindName(const KeySpec& k) {
+  switch (k.kind) {
+    case KeyKind::Real: return "real";
+    case KeyKind::Integer: return "integer";
+    case KeyKind::Bool: return "boolean";
+    case KeyKind::String: return "string";
+    case KeyKind::Choice: return "string";
+    case KeyKind::RealList: return "list of reals";
+  }
+  return "?";
+}
+
+std::string formatNumber(double x) {
+  std::ostringstream s;
+  s << std::setprecision(12) << x;
+  return s.str();
+}
+
+std::string rangeText(const KeySpec& k) {
+  if (k.kind == KeyKind::Choice) {
+    std::string s = "one of ";
+    for (std::size_t i = 0; i < k.choices.size(); ++i) s += (i ? ", " : "") + ("\"" + k.choices[i] + "\"");
+    return s;
+  }
+  if (k.kind != KeyKind::Real && k.kind != KeyKind::Integer && k.kind != KeyKind::RealList) return "";
+  const bool hasMin = k.min > -1e299, hasMax = k.max < 1e299;
+  if (!hasMin && !hasMax) return "";
+  std::string s = k.kind == KeyKind::RealList ? "elements in " : "";
+  s += hasMin ? (k.minExclusive ? "(" : "[") + formatNumber(k.min) : "(-inf";
+  s += ", ";
+  s += hasMax ? formatNumber(k.max) + (k.maxExclusive ? ")" : "]") : "inf)";
+  if (!k.unit.empty()) s += " " + k.unit;
+  return s;
+}
+
+bool inRange(const KeySpec& k, double v) {
+  if (!std::isfinite(v)) return false;
+  if (k.minExclusive ? !(v > k.min) : !(v >= k.min)) return false;
+  if (k.maxExclusive ? !(v < k.max) : !(v <= k.max)) return false;
+  return true;
+}
+
+[[noreturn]] void badValue(const std::string& where, const std::string& qualified, const KeySpec& k,
+                           const std::string& what) {
+  std::string msg = where + ": " + qualified + ": " + what;
+  const std::string range = rangeText(k);
+  if (!range.empty()) msg += " (allowed: " + range + ")";
+  throw InputError(msg);
+}
+
+SceneValue convert(const toml::node& node, const KeySpec& k, const std::string& where,
+                   const std::string& qualified) {
+  auto typeError = [&]() -> SceneValue {
+    badValue(where, qualified, k, "expected a " + kindName(k));
+  };
+  switch (k.kind) {
+    case KeyKind::Real: {
+      if (!node.is_number()) return typeError();
+      const double v = node.value<double>().value();
+      if (!inRange(k, v)) badValue(where, qualified, k, formatNumber(v) + " is out of range");
+      return v;
+    }
+    case KeyKind::Integer: {
+      if (!node.is_integer()) return typeError();
+      const auto v = node.value<long long>().value();
+      if (!inRange(k, static_cast<double>(v)))
+        badValue(where, qualified, k, std::to_string(v) + " is out of range");
+      return v;
+    }
+    case KeyKind::Bool:
+      if (!node.is_boolean()) return typeError();
+      return node.value<bool>().value();
+    case KeyKind::String:
+      if (!node.is_string()) return typeError();
+      return node.value<std::string>().value();
+    case KeyKind::Choice: {
+      if (!node.is_string()) return typeError();
+      const std::string v = node.value<std::string>().value();
+      if (std::find(k.choices.begin(), k.choices.end(), v) == k.choices.end())
+        badValue(where, qualified, k, "\"" + v + "\" is not a known value");
+      return v;
+    }
+    case KeyKind::RealList: {
+      const toml::array* arr = node.as_array();
+      if (!arr || arr->empty()) badValue(where, qualified, k, "expected a non-empty list of reals");
+      std::vector<double> out;
+      for (const auto& el : *arr) {
+        if (!el.is_number()) badValue(where, qualified, k, "expected a list of reals");
+        const double v = el.value<double>().value();
+        if (!inRange(k, v)) badValue(where, qualified, k, formatNumber(v) + " is out of range");
+        out.push_back(v);
+      }
+      return out;
+    }
+  }
+  return typeError();
+}
+
+std::string valueToToml(const SceneValue& v) {
+  struct V {
+    std::string operator()(double x) const {
+      std::string s = formatNumber(x);
+      if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+      return s;
+    }
+    std::string operator()(long long x) const { return std::to_string(x); }
+    std::string operator()(bool x) const { return x ? "true" : "false"; }
+    std::string operator()(const std::string& x) const {
+      std::ostringstream s;
+      s << toml::value<std::string>(x);
+      return s.str();
+    }
+    std::string operator()(const std::vector<double>& x) const {
+      std::string s = "[";
+      for (std::size_t i = 0; i < x.size(); ++i) s += (i ? ", " : "") + (*this)(x[i]);
+      return s + "]";
+    }
+  };
+  return std::visit(V{}, v);
+}
+
+std::string lineOf(const std::filesystem::path& file, const toml::source_region& src) {
+  return file.string() + ":" + std::to_string(src.begin.line);
+}
+
+}  // namespace
+
+const KeySpec* SectionSpec::find(std::string_view key) const {
+  for (const auto& k : keys) if (k.name == key) return &k;
+  return nullptr;
+}
+
+const SectionSpec& sectionSpec(std::string_view name) {
+  for (const auto& s : sceneSchema()) if (s.name == name) return s;
+  throw InputError("internal: no scene section [" + std::string(name) + "]");
+}
+
+Scene Scene::load(const std::filesystem::path& file, const std::vector<std::string>& sections,
+                  const std::vector<std::string>& overrides) {
+  Scene scene;
+  scene.file_ = file;
+  scene.sections_ = sections;
+  std::map<std::string, Entry, std::less<>> all;
+
+  auto knownSections = [] {
+    std::string s;
+    for (const auto& sec : sceneSchema()) s += (s.empty() ? "" : ", ") + ("[" + sec.name + "]");
+    return s;
+  };
+
+  if (!file.empty()) {
+    if (!std::filesystem::exists(file)) throw InputError(file.string() + ": no such scene file");
+    toml::table root;
+    try {
+      root = toml::parse_file(file.string());
+    } catch (const toml::parse_error& e) {
+      throw InputError(file.string() + ":" + std::to_string(e.source().begin.line) +
+                       ": TOML syntax error: " + std::string(e.description()));
+    }
+    for (auto&& [secKey, secNode] : root) {
+      const std::string secName(secKey.str());
+      const SectionSpec* spec = nullptr;
+      for (const auto& s : sceneSchema()) if (s.name == secName) spec = &s;
+      if (!spec)
+        throw InputError(lineOf(file, secKey.source()) + ": unknown section [" + secName +
+                         "] (known: " + knownSections() + ")");
+      const toml::table* tbl = secNode.as_table();
+      if (!tbl)
+        throw InputError(lineOf(file, secKey.source()) + ": '" + secName + "' must be a section [" +
+                         secName + "]");
+      for (auto&& [key, node] : *tbl) {
+        const std::string keyName(key.str());
+        const std::string qualified = secName + "." + keyName;
+        const KeySpec* k = spec->find(keyName);
+        if (!k) {
+          std::string known;
+          for (const auto& kk : spec->keys) known += (known.empty() ? "" : ", ") + kk.name;
+          throw InputError(lineOf(file, key.source()) + ": unknown key '" + keyName + "' in [" +
+                           secName + "] (known: " + known + ")");
+        }
+        const std::string where = lineOf(file, node.source());
+        all[qualified] = Entry{convert(node, *k, where, qualified), where};
+      }
+    }
+  }
+
+  for (const auto& o : overrides) {
+    const auto eq = o.find('=');
+    const auto dot = o.find('.');
+    const std::string where = "--set " + o;
+    if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+      throw InputError(where + ": expected section.key=value");
+    const std::string secName = o.substr(0, dot);
+    const std::string keyName = o.substr(dot + 1, eq - dot - 1);
+    const std::string text = o.substr(eq + 1);
+    const SectionSpec* spec = nullptr;
+    for (const auto& s : sceneSchema()) if (s.name == secName) spec = &s;
+    if (!spec) throw InputError(where + ": unknown section [" + secName + "] (known: " + knownSections() + ")");
+    const KeySpec* k = spec->find(keyName);
+    if (!k) throw InputError(where + ": unknown key '" + keyName + "' in [" + secName + "]");
+    const std::string qualified = secName + "." + keyName;
+    SceneValue value;
+    toml::table parsed;
+    bool ok = true;
+    try {
+      parsed = toml::parse("v = " + text);
+    } catch (const toml::parse_error&) {
+      ok = false;
+    }
+    const bool wantsText = k->kind == KeyKind::String || k->kind == KeyKind::Choice;
+    if (ok && !(wantsText && !parsed["v"].is_string())) {
+      value = convert(*parsed.get("v"), *k, where, qualified);
+    } else if (wantsText) {
+      toml::table t;
+      t.insert("v", text);
+      value = convert(*t.get("v"), *k, where, qualified);
+    } else {
+      badValue(where, qualified, *k, "cannot read '" + text + "' as a " + kindName(*k));
+    }
+    all[qualified] = Entry{std::move(value), where};
+  }
+
+  for (const auto& secName : sections) {
+    const SectionSpec& spec = sectionSpec(secName);
+    for (const auto& k : spec.keys) {
+      const std::string qualified = secName + "." + k.name;
+      auto it = all.find(qualified);
+      if (it != all.end()) {
+        scene.values_[qualified] = it->second;
+      } else if (!k.defaultValue.empty()) {
+        const toml::table parsed = toml::parse("v = " + k.defaultValue);
+        scene.values_[qualified] =
+            Entry{convert(*parsed.get("v"), k, "default", qualified), "default"};
+      }
+    }
+  }
+  return scene;
+}
+
+const Scene::Entry& Scene::entry(std::string_view section, std::string_view key) const {
+  const std::string qualified = std::string(section) + "." + std::string(key);
+  auto it = values_.find(qualified);
+  if (it == values_.end()) {
+    if (std::find(sections_.begin(), sections_.end(), section) == sections_.end())
+      throw InputError("internal: section [" + std::string(section) + "] was not loaded");
+    throw InputError((file_.empty() ? std::string("scene") : file_.string()) + ": [" +
+                     std::string(section) + "] " + std::string(key) +
+                     " must be set (it has no default)");
+  }
+  return it->second;
+}
+
+bool Scene::has(std::string_view section, std::string_view key) const {
+  return values_.find(std::string(section) + "." + std::string(key)) != values_.end();
+}
+
+double Scene::real(std::string_view s, std::string_view k) const {
+  return std::get<double>(entry(s, k).value);
+}
+long long Scene::integer(std::string_view s, std::string_view k) const {
+  return std::get<long long>(entry(s, k).value);
+}
+bool Scene::flag(std::string_view s, std::string_view k) const { return std::get<bool>(entry(s, k).value); }
+const std::string& Scene::text(std::string_view s, std::string_view k) const {
+  return std::get<std::string>(entry(s, k).value);
+}
+const std::vector<double>& Scene::reals(std::string_view s, std::string_view k) const {
+  return std::get<std::vector<double>>(entry(s, k).value);
+}
+std::optional<double> Scene::optionalReal(std::string_view s, std::string_view k) const {
+  if (!has(s, k)) return std::nullopt;
+  return real(s, k);
+}
+
+std::string Scene::location(std::string_view s, std::string_view k) const {
+  const auto it = values_.find(std::string(s) + "." + std::string(k));
+  return it == values_.end() ? "unset" : it->second.location;
+}
+
+void Scene::fail(std::string_view s, std::string_view k, const std::string& message) const {
+  throw InputError(location(s, k) + ": " + std::string(s) + "." + std::string(k) + ": " + message);
+}
+
+std::string Scene::resolvedToml() const {
+  std::ostringstream out;
+  for (const auto& secName : sections_) {
+    out << "[" << secName << "]\n";
+    for (const auto& k : sectionSpec(secName).keys) {
+      const auto it = values_.find(secName + "." + k.name);
+      if (it != values_.end()) out << k.name << " = " << valueToToml(it->second.value) << "\n";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string describeSchema(bool markdown, const std::vector<std::string>& sections) {
+  std::ostringstream out;
+  for (const auto& sec : sceneSchema()) {
+    if (!sections.empty() && std::find(sections.begin(), sections.end(), sec.name) == sections.end())
+      continue;
+    if (markdown) {
+      out << "### [" << sec.name << "]\n\n" << sec.doc << "\n\n"
+          << "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
+      for (const auto& k : sec.keys)
+        out << "| `" << k.name << "` | " << kindName(k) << " | " << (k.unit.empty() ? "-" : k.unit)
+            << " | " << (k.defaultValue.empty() ? "(unset)" : "`" + k.defaultValue + "`") << " | "
+            << rangeText(k) << " | " << k.doc << " |\n";
+      out << "\n";
+    } else {
+      out << "[" << sec.name << "]  " << sec.doc << "\n";
+      for (const auto& k : sec.keys) {
+        out << "  " << std::left << std::setw(22) << k.name << " "
+            << std::setw(14) << (k.defaultValue.empty() ? "(unset)" : k.defaultValue) << " "
+            << k.doc;
+        if (!k.unit.empty()) out << " [" << k.unit << "]";
+        const std::string r = rangeText(k);
+        if (!r.empty()) out << "; " << r;
+        out << "\n";
+      }
+      out << "\n";
+    }
+  }
+  return out.str();
+}
+
+}  // namespace granflow::app

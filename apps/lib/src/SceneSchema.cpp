@@ -1,0 +1,112 @@
+// Every scene section and key granflow reads: type, unit, default, allowed range and meaning.
+// This is the one place defaults live; `granflow keys` prints it and docs/scene-keys.md is
+// generated from it (`granflow keys --markdown > docs/scene-keys.md`; a test checks they agree).
+#include "granflow/app/Scene.hpp"
+
+namespace granflow::app {
+namespace {
+
+KeySpec real(std::string name, std::string def, double lo, double hi, std::string unit,
+             std::string doc, bool loOpen = false, bool hiOpen = false) {
+  KeySpec k;
+  k.name = std::move(name);
+  k.kind = KeyKind::Real;
+  k.defaultValue = std::move(def);
+  k.min = lo;
+  k.max = hi;
+  k.minExclusive = loOpen;
+  k.maxExclusive = hiOpen;
+  k.unit = std::move(unit);
+  k.doc = std::move(doc);
+  return k;
+}
+
+KeySpec list(std::string name, std::string def, double lo, double hi, std::string unit, std::string doc) {
+  KeySpec k = real(std::move(name), std::move(def), lo, hi, std::move(unit), std::move(doc));
+  k.kind = KeyKind::RealList;
+  return k;
+}
+
+KeySpec choice(std::string name, std::string def, std::vector<std::string> choices, std::string doc) {
+  KeySpec k;
+  k.name = std::move(name);
+  k.kind = KeyKind::Choice;
+  k.defaultValue = "\"" + def + "\"";
+  k.choices = std::move(choices);
+  k.doc = std::move(doc);
+  return k;
+}
+
+KeySpec text(std::string name, std::string def, std::string doc) {
+  KeySpec k;
+  k.name = std::move(name);
+  k.kind = KeyKind::String;
+  k.defaultValue = "\"" + def + "\"";
+  k.doc = std::move(doc);
+  return k;
+}
+
+KeySpec flag(std::string name, bool def, std::string doc) {
+  KeySpec k;
+  k.name = std::move(name);
+  k.kind = KeyKind::Bool;
+  k.defaultValue = def ? "true" : "false";
+  k.doc = std::move(doc);
+  return k;
+}
+
+std::vector<SectionSpec> build() {
+  std::vector<SectionSpec> s;
+  s.push_back({"calibration",
+               "Where the flow rule comes from and how it is evaluated between AR rows.",
+               {text("source", "embedded",
+                     "\"embedded\" (paper Table 2 + refitted Eq. 4) or a calibration.csv / "
+                     "calibration.h5 written by `granflow fit` (path relative to the working "
+                     "directory)"),
+                choice("beta_source", "auto", {"auto", "sigmoid", "rows"},
+                       "beta(AR) from the Eq. 4 sigmoid (auto: where the calibration has >= 5 "
+                       "AR rows) or interpolated linearly between rows"),
+                flag("extrapolate", false,
+                     "allow AR outside the calibrated range (holds the end row's h_stop curve)"),
+                real("theta3_offset_deg", "1.2", 0.0, 20.0, "deg",
+                     "theta3 - theta1 of the Pouliquen-Forterre start law where the calibration "
+                     "has no theta3 (1.2 deg: P&F 2002 glass beads)", false, true),
+                real("gamma", "", -1.0, 1.0, "",
+                     "override the Fr intercept gamma of Eq. 2 / Eq. 7 for every AR "
+                     "(unset: the calibration's, 0 for Table 2)")}});
+  s.push_back({"friction",
+               "The basal friction law mu_b of the shallow equations.",
+               {choice("law", "pouliquen_forterre", {"coulomb", "voellmy", "eq7", "pouliquen_forterre"},
+                       "coulomb: constant mu; voellmy: mu + u^2/(xi h cos theta); eq7: paper Eq. 7; "
+                       "pouliquen_forterre: P&F 2002 with static and intermediate branches"),
+                real("ar", "1.0", 1.0, 10.0, "", "particle aspect ratio for eq7 and pouliquen_forterre"),
+                real("mu", "0.4", 0.0, 10.0, "", "friction coefficient of coulomb and voellmy"),
+                real("xi", "1000.0", 0.0, 1e6, "m/s^2", "Voellmy turbulence coefficient", true),
+                real("kappa", "0.001", 0.0, 1.0, "",
+                     "exponent of the P&F intermediate branch (Fr/(beta-gamma))^kappa", true)}});
+  s.push_back({"calibration_report",
+               "The main job before runout exists: what `granflow calibration` draws.",
+               {list("ar", "[1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 2.0, 2.5, 3.0]", 1.0, 10.0, "",
+                     "aspect ratios whose h_stop(theta) curves are drawn"),
+                real("map_h_max", "40.0", 0.0, 1e6, "d", "largest thickness of the mu_b(h, Fr) map (drawn for [friction] law and ar)", true),
+                real("map_froude_max", "1.5", 0.0, 100.0, "", "largest Froude number of the mu_b map", true),
+                real("theta_max_deg", "45.0", 0.0, 90.0, "deg",
+                     "largest slope angle of the h_stop figure", true, true)}});
+  s.push_back({"output",
+               "Where results go.",
+               {text("dir", "out", "output directory (created; files are written to temporary "
+                                   "names and renamed when complete)"),
+                flag("figures", true,
+                     "write PNG figures (needs Debian's python3-matplotlib; without it a "
+                     "warning is printed and the data are still written)")}});
+  return s;
+}
+
+}  // namespace
+
+const std::vector<SectionSpec>& sceneSchema() {
+  static const std::vector<SectionSpec> schema = build();
+  return schema;
+}
+
+}  // namespace granflow::app

@@ -1,0 +1,63 @@
+"""Figures of `granflow calibration DIR`: beta(AR) sigmoid, h_stop(theta) per AR, mu_b map."""
+import os
+import sys
+
+import numpy as np
+
+from figlib import ar_colors, plt, read_csv, save
+
+
+def main(d):
+    cal = read_csv(os.path.join(d, "calibration.csv"))
+    beta = read_csv(os.path.join(d, "beta_sigmoid.csv"))
+
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.plot(beta["AR"], beta["beta"], "k-", label="Eq. 4, refit to the rows")
+    ok = np.isfinite(beta["beta_err"])
+    if ok.any():
+        ax.fill_between(beta["AR"][ok], (beta["beta"] - 2 * beta["beta_err"])[ok],
+                        (beta["beta"] + 2 * beta["beta_err"])[ok], color="0.8", label="±2σ (parameter covariance)")
+    ax.plot(beta["AR"], beta["beta_published"], "--", color="tab:red", label="Eq. 4, published parameters")
+    ax.errorbar(cal["AR"], cal["beta"], yerr=cal["beta_err"], fmt="o", color="tab:blue", label="calibration rows")
+    ax.set_xlabel("aspect ratio AR")
+    ax.set_ylabel(r"$\beta$ (slope of $Fr$ vs $h/h_{stop}$)")
+    ax.legend(fontsize=8)
+    ax.set_title(r"$\beta$(AR) sigmoid (paper Fig. 7a, Eq. 4)")
+    save(fig, os.path.join(d, "beta_sigmoid.png"))
+
+    hs = read_csv(os.path.join(d, "hstop_curves.csv"))
+    ars = sorted(set(hs["AR"]))
+    col = ar_colors(ars)
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for a in ars:
+        m = hs["AR"] == a
+        ax.plot(hs["theta_deg"][m], hs["hstop"][m], color=col[a], label=f"AR {a:g}")
+        e = hs["hstop_err"][m]
+        if np.isfinite(e).any():
+            ax.fill_between(hs["theta_deg"][m], hs["hstop"][m] - e, hs["hstop"][m] + e, color=col[a], alpha=0.15)
+    ax.set_ylim(0, 40)
+    ax.set_xlabel(r"$\theta$ (deg)")
+    ax.set_ylabel(r"$h_{stop}/d$")
+    ax.set_title(r"$h_{stop}(\theta)$, Eq. 1 (bands: ±1σ at calibration rows)")
+    ax.legend(fontsize=7, ncol=2)
+    save(fig, os.path.join(d, "hstop_curves.png"))
+
+    mu = read_csv(os.path.join(d, "mu_map.csv"))
+    h = np.unique(mu["h"])
+    fr = np.unique(mu["Fr"])
+    z = mu["mu_b"].reshape(len(h), len(fr))
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    pc = ax.pcolormesh(fr, h, z, shading="auto", cmap="magma")
+    cs = ax.contour(fr, h, z, colors="w", linewidths=0.6, levels=10)
+    ax.clabel(cs, fontsize=6, fmt="%.3f")
+    fig.colorbar(pc, ax=ax, label=r"$\mu_b$")
+    ax.set_xlabel(r"$Fr = u/\sqrt{gh}$")
+    ax.set_ylabel(r"$h/d$")
+    with open(os.path.join(d, "mu_map.csv")) as f:
+        law = [l[len("# law:"):].split(";")[0].strip() for l in f if l.startswith("# law:")]
+    ax.set_title(r"$\mu_b(h, Fr)$" + (": " + law[0].split(" tan")[0] if law else ""), fontsize=9)
+    save(fig, os.path.join(d, "mu_map.png"))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])

@@ -1,0 +1,68 @@
+// End-to-end runs of the granflow binary: exit codes, messages, and that a failed run writes
+// nothing.
+#include <catch2/catch.hpp>
+
+#include "TestSupport.hpp"
+
+using namespace granflow::test;
+
+TEST_CASE("granflow friction prints mu_b and the branch", "[cli]") {
+  const auto r = runGranflow("friction --ar 1.5 --h 10 --fr 0.5 --beta-source rows");
+  REQUIRE(r.status == 0);
+  // Fr = 0.5 >= beta = 0.411: dynamic branch of Eq. 7 with Table 2's AR 1.5 row.
+  CHECK_THAT(r.output, Catch::Contains("branch    dynamic"));
+  const double t1 = std::tan(26.20 * M_PI / 180), t2 = std::tan(40.80 * M_PI / 180);
+  const double mu = t1 + (t2 - t1) / (0.411 * 10 / (2.71 * 0.5) + 1);
+  char expect[64];
+  std::snprintf(expect, sizeof expect, "mu_b      %.9f", mu);
+  CHECK_THAT(r.output, Catch::Contains(std::string(expect).substr(0, 19)));
+  const auto bad = runGranflow("friction --ar 3.5 --h 10 --fr 0.5");
+  CHECK(bad.status == 2);
+  CHECK_THAT(bad.output, Catch::Contains("outside the calibrated range [1, 3]"));
+}
+
+TEST_CASE("granflow --help lists options with units", "[cli]") {
+  const auto r = runGranflow("friction --help");
+  CHECK(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("[d]") && Catch::Contains("[m/s^2]"));
+}
+
+TEST_CASE("synth -> fit recovers the calibration it was drawn from", "[cli][fit]") {
+  TempDir d;
+  REQUIRE(runGranflow("synth --seed 3 --out " + (d / "campaign").string()).status == 0);
+  const auto r = runGranflow("fit --no-figures --steady " + (d / "campaign/steady.csv").string() +
+                             " --hstop " + (d / "campaign/hstop.csv").string() + " --out " + (d / "fit").string());
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("A0 = 1.4"));
+  for (const char* f : {"calibration.csv", "sigmoid.csv", "calibration.h5", "steady_points.csv"})
+    CHECK(std::filesystem::exists(d / "fit" / f));
+  // The fitted calibration is usable as a friction law source.
+  const auto fr = runGranflow("friction --ar 1.5 --h 10 --fr 0.5 --calibration " + (d / "fit/calibration.h5").string());
+  CHECK(fr.status == 0);
+}
+
+TEST_CASE("A malformed campaign is refused and nothing is written", "[cli][fit]") {
+  TempDir d;
+  const auto hstop = d.write("h.csv", "AR,H,theta_stop_deg\n1,2,30\n1,5,25\n1,10,22\n1,20,21\n1.5,5,30\n1.5,10,28\n");
+  const auto steady = d.write("s.csv", "AR,theta_deg,H,h,u\n1,25,20,20,3\n1,26,20,20,4\n1,24,20,20,2\n1.5,31,20,20,3\n1.5,32,20,20,4\n1.5,33,20,20,5\n");
+  const auto out = d / "fit";
+  const auto r = runGranflow("fit --steady " + steady.string() + " --hstop " + hstop.string() + " --out " + out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Catch::Contains("h.csv: AR 1.5 has 2 h_stop row(s) (6, 7), too few to fit (need at least 4)"));
+  CHECK(isEmptyDir(out));
+  const auto nan = d.write("n.csv", "AR,theta_deg,H,h,u\n1,25,20,nan,3\n");
+  const auto r2 = runGranflow("fit --steady " + nan.string() + " --hstop " + hstop.string() + " --out " + out.string());
+  CHECK(r2.status == 2);
+  CHECK_THAT(r2.output, Catch::Contains("n.csv:2"));
+  CHECK(isEmptyDir(out));
+}
+
+TEST_CASE("Scene errors from the command line exit 2 with the location", "[cli][scene]") {
+  TempDir d;
+  const auto s = d.write("s.toml", "[friction]\nar = 0.5\n");
+  const auto r = runGranflow("calibration " + s.string() + " --set output.dir=" + (d / "o").string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Catch::Contains(s.string() + ":2") && Catch::Contains("friction.ar"));
+  CHECK(isEmptyDir(d / "o"));
+}

@@ -1,0 +1,62 @@
+#include <catch2/catch.hpp>
+
+#include "TestSupport.hpp"
+#include "granflow/app/ContractTables.hpp"
+#include "granflow/app/Hdf5File.hpp"
+#include "granflow/app/InputError.hpp"
+
+using namespace granflow::app;
+using granflow::test::TempDir;
+
+TEST_CASE("Steady and h_stop tables round-trip through CSV and HDF5", "[contracts]") {
+  TempDir d;
+  std::vector<granflow::flowrule::SteadyPoint> s{{1.0, 25.0, 20.0, 21.3, 3.1, 0.05, 0.02},
+                                                {1.5, 30.0, 15.0, 16.1, 2.2, 0.04, 0.03}};
+  std::vector<granflow::flowrule::HstopPoint> h{{1.0, 10.0, 22.4, 0.25}, {1.5, 8.0, 28.0, 0.25}};
+  const auto sc = d.write("s.csv", steadyTableCsv(s, "test"));
+  const auto hc = d.write("h.csv", hstopTableCsv(h, "test"));
+  {
+    Hdf5Writer w(d / "c.h5");
+    writeSteadyTable(w, s);
+    writeHstopTable(w, h);
+  }
+  for (const auto& [sf, hf] : {std::pair{sc, hc}, std::pair{d / "c.h5", d / "c.h5"}}) {
+    const SteadyTable st = readSteadyTable(sf);
+    const HstopTable ht = readHstopTable(hf);
+    REQUIRE(st.points.size() == 2);
+    CHECK(st.points[1].u == 2.2);
+    CHECK(st.points[1].uErr == 0.03);
+    REQUIRE(ht.points.size() == 2);
+    CHECK(ht.points[0].thetaStopDeg == 22.4);
+  }
+}
+
+TEST_CASE("Malformed tables are errors naming file, line and reason", "[contracts]") {
+  TempDir d;
+  const std::string head = "AR,theta_deg,H,h,u\n";
+  auto steadyError = [&](const std::string& body) {
+    const auto f = d.write("s.csv", body);
+    try {
+      (void)readSteadyTable(f);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK_THAT(steadyError("AR,theta_deg,H,h\n1,25,20,21\n"), Catch::Contains("s.csv:1") && Catch::Contains("missing column 'u'"));
+  CHECK_THAT(steadyError(head + "1,25,20,21,3\n1,25,20,nan,3\n"), Catch::Contains("s.csv:3") && Catch::Contains("must be finite"));
+  CHECK_THAT(steadyError(head + "# c\n1,25,-20,21,3\n"), Catch::Contains("s.csv:3") && Catch::Contains("H = -20 must be > 0"));
+  CHECK_THAT(steadyError(head + "1,95,20,21,3\n"), Catch::Contains("s.csv:2") && Catch::Contains("theta_deg = 95 is out of range"));
+  CHECK_THAT(steadyError(head + "1,90,20,21,3\n"), Catch::Contains("out of range"));
+  CHECK_THAT(steadyError(head + "0.5,25,20,21,3\n"), Catch::Contains("AR = 0.5"));
+  CHECK_THAT(steadyError(head + "1,25,20,21\n"), Catch::Contains("s.csv:2") && Catch::Contains("4 fields"));
+  CHECK_THAT(steadyError(head + "1,25,20,abc,3\n"), Catch::Contains("'abc' is not a number"));
+  CHECK_THAT(steadyError("AR,theta_deg,H,h,u,w\n"), Catch::Contains("unknown column 'w'"));
+  CHECK_THAT(steadyError(head), Catch::Contains("no data rows"));
+  CHECK_THAT(steadyError(""), Catch::Contains("empty file"));
+
+  const auto hf = d.write("h.csv", "AR,H,theta_stop_deg\n1,10,91\n");
+  CHECK_THROWS_WITH(readHstopTable(hf), Catch::Contains("h.csv:2") && Catch::Contains("theta_stop_deg = 91"));
+  const auto bad = d.write("x.h5", "not hdf5");
+  CHECK_THROWS_WITH(readHstopTable(bad), Catch::Contains("not an HDF5 file"));
+}
