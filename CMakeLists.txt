@@ -20,6 +20,7 @@ include(cmake/Dependencies.cmake)
 include(cmake/Version.cmake)
 
 add_subdirectory(flowrule)
+add_subdirectory(shallow)
 add_subdirectory(apps)
 
 if(GRANFLOW_TESTS)

@@ -9,8 +9,10 @@ add_executable(granflow_tests
   test_froude_law.cpp
   test_hstop_curve.cpp
   test_scene.cpp
+  test_shallow_analytic.cpp
+  test_shallow_rest.cpp
   test_statistics.cpp)
-target_link_libraries(granflow_tests PRIVATE granflow_app granflow::flowrule Catch2::Catch2WithMain granflow_warnings)
+target_link_libraries(granflow_tests PRIVATE granflow_app granflow::shallow granflow::flowrule Catch2::Catch2WithMain granflow_warnings)
 target_include_directories(granflow_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(granflow_tests PRIVATE
   GRANFLOW_BINARY="$<TARGET_FILE:granflow>"

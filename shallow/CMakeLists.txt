@@ -1,0 +1,15 @@
+# shallow: finite-volume shallow granular flow (paper Eqs. 5-6) integrated with SUNDIALS.
+# Pure computation; basal friction only through flowrule::FrictionLaw.
+add_library(granflow_shallow
+  src/Diagnostics.cpp
+  src/ErkIntegrator.cpp
+  src/HllFlux.cpp
+  src/Release.cpp
+  src/RusanovFlux.cpp
+  src/ShallowModel.cpp
+  src/Topography.cpp)
+add_library(granflow::shallow ALIAS granflow_shallow)
+target_include_directories(granflow_shallow PUBLIC include)
+target_link_libraries(granflow_shallow
+  PUBLIC granflow::flowrule
+  PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared granflow_warnings)

@@ -1,0 +1,25 @@
+#pragma once
+// Integral quantities of a state: volume, kinetic energy, front, rear, centroid.
+#include "granflow/shallow/ShallowModel.hpp"
+
+namespace granflow::shallow {
+
+struct FlowDiagnostics {
+  double volume = 0.0;          ///< sum h ds, m^2 per unit width
+  double outflow = 0.0;         ///< volume that left through the boundaries, m^2
+  double kineticEnergy = 0.0;   ///< sum h u^2 / 2 ds (per unit density and width), m^4/s^2
+  double front = 0.0;           ///< s of the downslope edge of the deposit (h > threshold), m
+  double rear = 0.0;            ///< s of the upslope edge, m
+  double centroid = 0.0;        ///< sum s h / sum h, m
+  double maxDepth = 0.0, maxSpeed = 0.0;
+  bool allAtRest = false;       ///< q = 0 in every cell
+  /// At rest and every face held by friction: nothing will move again (only meaningful for
+  /// the integrator's current state, whose faces the model has classified).
+  bool staticEquilibrium = false;
+  bool empty = true;            ///< no cell above the threshold
+};
+
+/// `threshold` (m) decides which cells count as covered for front and rear.
+FlowDiagnostics diagnose(const ShallowModel& model, const double* U, double threshold);
+
+}  // namespace granflow::shallow

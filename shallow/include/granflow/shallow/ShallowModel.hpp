@@ -1,0 +1,109 @@
+#pragma once
+// The semi-discrete shallow granular equations (paper Eqs. 5-6) in slope-aligned coordinates:
+//   dh/dt + d(hu)/ds = 0
+//   d(hu)/dt + d(alpha h u^2)/ds = g h cos(theta) (tan(theta) - mu_b sgn(u) - K dh/ds)
+// on a topography theta(s), finite volumes with MUSCL reconstruction of (h, u) and an
+// approximate Riemann solver at faces. Pressure uses each cell's own g' = K g cos(theta).
+//
+// Friction is split off (Mangeney-Castelnau et al. 2003): rhs() is the frictionless operator
+// and applyFriction() the projection after each step,
+//   q = q* max(0, 1 - dt mu_b N h / |q*|),   N = g cos(theta) (+ curvature u^2),
+// which stops a cell exactly and never reverses it. mu_b is evaluated at the velocity of the
+// start of the step, so a steady uniform flow (mu_b = tan theta) is preserved exactly rather
+// than biased by the step's own acceleration. Cells at rest at the start of a step are held
+// up to the law's static friction (mu_start for Pouliquen-Forterre).
+//
+// Rest states held by friction (Bouchut, Mangeney-Castelnau, Perthame & Vilotte 2003):
+// friction at rest acts as an apparent topography that absorbs the free-surface jump it can
+// hold. A face between two resting cells whose surface slope friction can hold,
+//   |tan(theta_L,R) - K (h_R - h_L)/ds| <= mu_static   (for both neighbours' theta),
+// is reconstructed as a lake at rest: it carries no mass and only each cell's own hydrostatic
+// pressure. A plain HLL/Rusanov flux would diffuse h across such a pile; with this the pile
+// keeps its shape exactly, and the projection removes the (friction-bounded) net force.
+// The face classification is frozen over the stages of one step.
+//
+// The state vector is (h[0..n), q[0..n), V_out): V_out integrates the volume per unit width
+// that left through the boundaries, so the discrete volume balance closes to round-off.
+#include <functional>
+#include <vector>
+
+#include "granflow/flowrule/FrictionLaw.hpp"
+#include "granflow/shallow/Mesh.hpp"
+#include "granflow/shallow/Reconstruction.hpp"
+#include "granflow/shallow/RiemannSolver.hpp"
+#include "granflow/shallow/Topography.hpp"
+
+namespace granflow::shallow {
+
+enum class BoundaryKind { Outflow, Wall, Periodic, Inflow };
+
+struct Boundary {
+  BoundaryKind kind = BoundaryKind::Outflow;
+  /// Inflow only: the state (h, q) fed at time t.
+  std::function<void(double t, double& h, double& q)> inflow;
+};
+
+struct ModelParameters {
+  double gravity = 9.81;            ///< m/s^2
+  double alpha = 1.0;               ///< momentum shape factor
+  double K = 1.0;                   ///< earth-pressure coefficient
+  double particleDiameter = 1e-3;   ///< d in m: the friction law sees h/d
+  bool curvature = false;           ///< centripetal term in the basal normal stress
+  /// Velocities are desingularised below this depth, u = 2hq/(h^2 + max(h^2, eps^2)); it is
+  /// not a film: dry cells keep h = 0 exactly.
+  double velocityEpsilon = 1e-8;    ///< m
+};
+
+struct SpatialScheme {
+  RiemannSolver flux = hllFlux;
+  Limiter limiter = Limiter::Minmod;
+};
+
+class ShallowModel {
+ public:
+  ShallowModel(const Mesh& mesh, const Topography& topography, const flowrule::FrictionLaw& friction,
+               const ModelParameters& parameters, const SpatialScheme& scheme, Boundary left,
+               Boundary right);
+
+  /// 2 n + 1: h, q per cell and the boundary outflow volume.
+  int size() const { return 2 * mesh_.cells + 1; }
+  const Mesh& mesh() const { return mesh_; }
+  const ModelParameters& parameters() const { return params_; }
+  const flowrule::FrictionLaw& friction() const { return friction_; }
+  double cosTheta(int i) const { return cos_[static_cast<std::size_t>(i + kGhost)]; }
+  double sinTheta(int i) const { return sin_[static_cast<std::size_t>(i + kGhost)]; }
+
+  /// Classifies cells at rest and friction-held faces for the next step. Call on the
+  /// initial state; applyFriction() calls it after every step.
+  void prepare(double t, const double* U);
+  /// The frictionless operator dU/dt at time t (stage states included).
+  void rhs(double t, const double* U, double* dUdt);
+  /// Basal friction over a step dt by projection, then prepare() for the next step.
+  void applyFriction(double t, double dt, double* U);
+  /// Largest |alpha u| + c over the cells (m/s).
+  double maxWaveSpeed(const double* U) const;
+  double velocity(double h, double q) const;
+  /// Cells with q = 0 exactly at the start of the current step.
+  bool atRest(int i) const { return rest_[static_cast<std::size_t>(i + kGhost)] != 0; }
+  int heldFaces() const;
+
+ private:
+  static constexpr int kGhost = 2;
+  void fillGhosts(double t, const double* U);
+
+  Mesh mesh_;
+  const flowrule::FrictionLaw& friction_;
+  ModelParameters params_;
+  SpatialScheme scheme_;
+  Boundary left_, right_;
+  // Extended arrays (n + 4, ghosts included).
+  std::vector<double> cos_, sin_, tan_, gPrime_, curvature_;
+  std::vector<double> h_, q_, u_, hm_, hp_, um_, up_;
+  std::vector<char> rest_;
+  std::vector<double> uStart_;  // per cell, velocity at the start of the step
+  // Faces 0..n.
+  std::vector<char> held_;
+  std::vector<double> mass_, momL_, momR_;
+};
+
+}  // namespace granflow::shallow

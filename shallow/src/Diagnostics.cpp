@@ -1,0 +1,40 @@
+#include "granflow/shallow/Diagnostics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace granflow::shallow {
+
+FlowDiagnostics diagnose(const ShallowModel& model, const double* U, double threshold) {
+  const Mesh& m = model.mesh();
+  const ConstStateView s(U, m.cells);
+  FlowDiagnostics d;
+  d.allAtRest = true;
+  double moment = 0.0;
+  int first = -1, last = -1;
+  for (int i = 0; i < m.cells; ++i) {
+    const double h = s.h[i];
+    const double u = model.velocity(h, s.q[i]);
+    d.volume += h * m.ds;
+    moment += h * m.center(i) * m.ds;
+    d.kineticEnergy += 0.5 * h * u * u * m.ds;
+    d.maxDepth = std::max(d.maxDepth, h);
+    d.maxSpeed = std::max(d.maxSpeed, std::fabs(u));
+    if (s.q[i] != 0.0) d.allAtRest = false;
+    if (h > threshold) {
+      if (first < 0) first = i;
+      last = i;
+    }
+  }
+  d.outflow = U[2 * m.cells];
+  d.staticEquilibrium = d.allAtRest && model.heldFaces() == m.cells + 1;
+  d.centroid = d.volume > 0.0 ? moment / d.volume : 0.0;
+  d.empty = first < 0;
+  if (!d.empty) {
+    d.rear = m.face(first);
+    d.front = m.face(last + 1);
+  }
+  return d;
+}
+
+}  // namespace granflow::shallow

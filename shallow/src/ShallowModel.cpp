@@ -1,0 +1,192 @@
+#include "granflow/shallow/ShallowModel.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "granflow/shallow/ShallowError.hpp"
+
+namespace granflow::shallow {
+
+ShallowModel::ShallowModel(const Mesh& mesh, const Topography& topo, const flowrule::FrictionLaw& friction,
+                           const ModelParameters& p, const SpatialScheme& scheme, Boundary left, Boundary right)
+    : mesh_(mesh), friction_(friction), params_(p), scheme_(scheme), left_(std::move(left)), right_(std::move(right)) {
+  if (mesh.cells < 4) throw ShallowError("mesh: needs at least 4 cells");
+  if (!(mesh.ds > 0.0)) throw ShallowError("mesh: cell size must be > 0");
+  if (!(p.K > 0.0) || !(p.alpha >= 1.0) || !(p.gravity > 0.0) || !(p.particleDiameter > 0.0))
+    throw ShallowError("model: needs K > 0, alpha >= 1, g > 0, d > 0");
+  if ((left_.kind == BoundaryKind::Periodic) != (right_.kind == BoundaryKind::Periodic))
+    throw ShallowError("boundaries: periodic must be set on both sides");
+  if ((left_.kind == BoundaryKind::Inflow && !left_.inflow) || (right_.kind == BoundaryKind::Inflow && !right_.inflow))
+    throw ShallowError("boundaries: an inflow boundary needs its state function");
+  const std::size_t ne = static_cast<std::size_t>(mesh.cells + 2 * kGhost);
+  for (auto* v : {&cos_, &sin_, &tan_, &gPrime_, &curvature_, &h_, &q_, &u_, &hm_, &hp_, &um_, &up_})
+    v->assign(ne, 0.0);
+  rest_.assign(ne, 1);
+  uStart_.assign(static_cast<std::size_t>(mesh.cells), 0.0);
+  held_.assign(static_cast<std::size_t>(mesh.cells + 1), 0);
+  for (auto* v : {&mass_, &momL_, &momR_}) v->assign(static_cast<std::size_t>(mesh.cells + 1), 0.0);
+  for (std::size_t e = 0; e < ne; ++e) {
+    const int i = std::clamp(static_cast<int>(e) - kGhost, 0, mesh.cells - 1);
+    const double s = mesh.center(i);
+    const double th = topo.theta(s);
+    cos_[e] = std::cos(th);
+    sin_[e] = std::sin(th);
+    tan_[e] = std::tan(th);
+    gPrime_[e] = p.K * p.gravity * cos_[e];
+    curvature_[e] = topo.curvature(s);
+  }
+}
+
+double ShallowModel::velocity(double h, double q) const {
+  if (h <= 0.0) return 0.0;
+  const double eps = params_.velocityEpsilon;
+  return 2.0 * h * q / (h * h + std::max(h * h, eps * eps));
+}
+
+void ShallowModel::fillGhosts(double t, const double* U) {
+  const int n = mesh_.cells;
+  const ConstStateView s(U, n);
+  for (int i = 0; i < n; ++i) {
+    h_[static_cast<std::size_t>(i + kGhost)] = s.h[i];
+    q_[static_cast<std::size_t>(i + kGhost)] = s.q[i];
+  }
+  auto side = [&](const Boundary& b, bool isLeft) {
+    for (int g = 0; g < kGhost; ++g) {
+      const int ghost = isLeft ? kGhost - 1 - g : n + kGhost + g;
+      const int mirror = isLeft ? kGhost + g : n + kGhost - 1 - g;
+      const int periodic = isLeft ? n + kGhost - 1 - g : kGhost + g;
+      const std::size_t ge = static_cast<std::size_t>(ghost);
+      switch (b.kind) {
+        case BoundaryKind::Outflow:
+          h_[ge] = h_[static_cast<std::size_t>(isLeft ? kGhost : n + kGhost - 1)];
+          q_[ge] = q_[static_cast<std::size_t>(isLeft ? kGhost : n + kGhost - 1)];
+          break;
+        case BoundaryKind::Wall:
+          h_[ge] = h_[static_cast<std::size_t>(mirror)];
+          q_[ge] = -q_[static_cast<std::size_t>(mirror)];
+          break;
+        case BoundaryKind::Periodic:
+          h_[ge] = h_[static_cast<std::size_t>(periodic)];
+          q_[ge] = q_[static_cast<std::size_t>(periodic)];
+          break;
+        case BoundaryKind::Inflow:
+          b.inflow(t, h_[ge], q_[ge]);
+          break;
+      }
+    }
+  };
+  side(left_, true);
+  side(right_, false);
+  for (std::size_t e = 0; e < h_.size(); ++e) u_[e] = velocity(h_[e], q_[e]);
+}
+
+void ShallowModel::prepare(double t, const double* U) {
+  fillGhosts(t, U);
+  const int n = mesh_.cells;
+  for (std::size_t e = 0; e < h_.size(); ++e) rest_[e] = q_[e] == 0.0 ? 1 : 0;
+  for (int i = 0; i < n; ++i) uStart_[static_cast<std::size_t>(i)] = u_[static_cast<std::size_t>(i + kGhost)];
+  for (int j = 0; j <= n; ++j) {
+    const std::size_t l = static_cast<std::size_t>(j + kGhost - 1), r = l + 1;
+    held_[static_cast<std::size_t>(j)] = 0;
+    if (!rest_[l] || !rest_[r]) continue;
+    const double hl = h_[l], hr = h_[r];
+    if (hl <= 0.0 && hr <= 0.0) { held_[static_cast<std::size_t>(j)] = 1; continue; }
+    const double d = params_.particleDiameter;
+    double muStatic = 1e300;
+    if (hl > 0.0) muStatic = std::min(muStatic, friction_.muStatic(hl / d));
+    if (hr > 0.0) muStatic = std::min(muStatic, friction_.muStatic(hr / d));
+    // Tested with each neighbour's own slope: then the limited slope inside every cell that
+    // only has held faces also passes, so the projection removes the whole net force there.
+    const double gradient = params_.K * (hr - hl) / mesh_.ds;
+    const bool held = std::fabs(tan_[l] - gradient) <= muStatic && std::fabs(tan_[r] - gradient) <= muStatic;
+    held_[static_cast<std::size_t>(j)] = held ? 1 : 0;
+  }
+}
+
+int ShallowModel::heldFaces() const {
+  return static_cast<int>(std::count(held_.begin(), held_.end(), 1));
+}
+
+void ShallowModel::rhs(double t, const double* U, double* dUdt) {
+  const int n = mesh_.cells;
+  fillGhosts(t, U);
+  // MUSCL: limited slopes of h and u in cells next to every face.
+  for (int e = 1; e < n + 2 * kGhost - 1; ++e) {
+    const std::size_t c = static_cast<std::size_t>(e);
+    const double sh = limitedSlope(scheme_.limiter, h_[c] - h_[c - 1], h_[c + 1] - h_[c]);
+    const double su = limitedSlope(scheme_.limiter, u_[c] - u_[c - 1], u_[c + 1] - u_[c]);
+    hm_[c] = h_[c] - 0.5 * sh;
+    hp_[c] = h_[c] + 0.5 * sh;
+    // No velocity where there is no material.
+    um_[c] = hm_[c] > 0.0 ? u_[c] - 0.5 * su : 0.0;
+    up_[c] = hp_[c] > 0.0 ? u_[c] + 0.5 * su : 0.0;
+  }
+  for (int j = 0; j <= n; ++j) {
+    const std::size_t l = static_cast<std::size_t>(j + kGhost - 1), r = l + 1, f = static_cast<std::size_t>(j);
+    const FaceState L{hp_[l], up_[l]}, R{hm_[r], um_[r]};
+    if (held_[f]) {
+      // Lake at rest on the apparent topography: no mass, each side's own pressure.
+      mass_[f] = 0.0;
+      momL_[f] = 0.5 * gPrime_[l] * L.h * L.h;
+      momR_[f] = 0.5 * gPrime_[r] * R.h * R.h;
+      continue;
+    }
+    const FluxParameters fp{0.5 * (gPrime_[l] + gPrime_[r]), params_.alpha};
+    const FaceFlux F = scheme_.flux(L, R, fp);
+    mass_[f] = F.mass;
+    momL_[f] = F.momentum + 0.5 * (gPrime_[l] - fp.gPrime) * L.h * L.h;
+    momR_[f] = F.momentum + 0.5 * (gPrime_[r] - fp.gPrime) * R.h * R.h;
+  }
+  StateView d(dUdt, n);
+  const double inv = 1.0 / mesh_.ds;
+  const double g = params_.gravity;
+  for (int i = 0; i < n; ++i) {
+    const std::size_t e = static_cast<std::size_t>(i + kGhost), fl = static_cast<std::size_t>(i), fr = fl + 1;
+    d.h[i] = -(mass_[fr] - mass_[fl]) * inv;
+    d.q[i] = -(momL_[fr] - momR_[fl]) * inv + g * sin_[e] * h_[e];
+  }
+  dUdt[2 * n] = mass_[static_cast<std::size_t>(n)] - mass_[0];
+  if (left_.kind == BoundaryKind::Periodic) dUdt[2 * n] = 0.0;
+}
+
+void ShallowModel::applyFriction(double t, double dt, double* U) {
+  const int n = mesh_.cells;
+  StateView s(U, n);
+  const double g = params_.gravity, d = params_.particleDiameter;
+  for (int i = 0; i < n; ++i) {
+    const std::size_t e = static_cast<std::size_t>(i + kGhost);
+    if (!(s.h[i] > 0.0)) {  // dry (a negative round-off depth is removed)
+      s.h[i] = 0.0;
+      s.q[i] = 0.0;
+      continue;
+    }
+    const double q = s.q[i];
+    if (q == 0.0) continue;
+    const double h = s.h[i];
+    const double u = uStart_[static_cast<std::size_t>(i)];
+    double normal = g * cos_[e];
+    if (params_.curvature) normal += curvature_[e] * u * u;
+    normal = std::max(0.0, normal);
+    const double mu = rest_[e] ? friction_.muStatic(h / d)
+                               : friction_.mu({h / d, std::fabs(u) / std::sqrt(g * h), cos_[e]});
+    const double reduction = dt * mu * normal * h;
+    s.q[i] = std::fabs(q) <= reduction ? 0.0 : q - std::copysign(reduction, q);
+  }
+  prepare(t, U);
+}
+
+double ShallowModel::maxWaveSpeed(const double* U) const {
+  const int n = mesh_.cells;
+  const ConstStateView s(U, n);
+  double a = 0.0;
+  for (int i = 0; i < n; ++i) {
+    if (!(s.h[i] > 0.0)) continue;
+    const std::size_t e = static_cast<std::size_t>(i + kGhost);
+    const double u = velocity(s.h[i], s.q[i]);
+    const FluxParameters fp{gPrime_[e], params_.alpha};
+    a = std::max(a, std::fabs(params_.alpha * u) + soundSpeed({s.h[i], u}, fp));
+  }
+  return a;
+}
+
+}  // namespace granflow::shallow
