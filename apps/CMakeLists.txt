@@ -9,6 +9,7 @@ add_library(granflow_app STATIC
   lib/src/OutputStage.cpp
   lib/src/Progress.cpp
   lib/src/RunRecord.cpp
+  lib/src/RunoutScenario.cpp
   lib/src/Scene.cpp
   lib/src/SceneSchema.cpp
   "${GRANFLOW_VERSION_CPP}")
@@ -19,7 +20,7 @@ target_compile_definitions(granflow_app PRIVATE
   GRANFLOW_PYTHON_DEFAULT="${GRANFLOW_PYTHON_EXECUTABLE}"
   GRANFLOW_FIGURE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts/figures")
 target_link_libraries(granflow_app
-  PUBLIC granflow::flowrule tomlplusplus::tomlplusplus
+  PUBLIC granflow::flowrule granflow::shallow tomlplusplus::tomlplusplus
   PRIVATE ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX granflow_warnings)
 
 add_executable(granflow
@@ -28,5 +29,6 @@ add_executable(granflow
   granflow/FitCommand.cpp
   granflow/FrictionCommand.cpp
   granflow/KeysCommand.cpp
+  granflow/RunoutCommand.cpp
   granflow/SynthCommand.cpp)
 target_link_libraries(granflow PRIVATE granflow_app CLI11::CLI11 granflow_warnings)

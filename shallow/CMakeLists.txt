@@ -5,6 +5,7 @@ add_library(granflow_shallow
   src/ErkIntegrator.cpp
   src/HllFlux.cpp
   src/Release.cpp
+  src/RunoutSimulation.cpp
   src/RusanovFlux.cpp
   src/ShallowModel.cpp
   src/Topography.cpp)

@@ -60,9 +60,9 @@ TEST_CASE("A malformed campaign is refused and nothing is written", "[cli][fit]"
 
 TEST_CASE("Scene errors from the command line exit 2 with the location", "[cli][scene]") {
   TempDir d;
-  const auto s = d.write("s.toml", "[friction]\nar = 0.5\n");
+  const auto s = d.write("s.toml", "[material]\nar = 0.5\n");
   const auto r = runGranflow("calibration " + s.string() + " --set output.dir=" + (d / "o").string());
   CHECK(r.status == 2);
-  CHECK_THAT(r.output, Catch::Contains(s.string() + ":2") && Catch::Contains("friction.ar"));
+  CHECK_THAT(r.output, Catch::Contains(s.string() + ":2") && Catch::Contains("material.ar"));
   CHECK(isEmptyDir(d / "o"));
 }

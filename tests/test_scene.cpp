@@ -8,26 +8,26 @@ using namespace granflow::app;
 using granflow::test::TempDir;
 
 namespace {
-const std::vector<std::string> kSections{"calibration", "friction", "output"};
+const std::vector<std::string> kSections{"calibration", "material", "output"};
 }
 
 TEST_CASE("Scene defaults come from the schema", "[scene]") {
   const Scene s = Scene::load({}, kSections, {});
   CHECK(s.text("calibration", "source") == "embedded");
   CHECK(s.real("calibration", "theta3_offset_deg") == 1.2);
-  CHECK(s.text("friction", "law") == "pouliquen_forterre");
+  CHECK(s.text("material", "law") == "pouliquen_forterre");
   CHECK_FALSE(s.has("calibration", "gamma"));
-  CHECK(s.location("friction", "mu") == "default");
+  CHECK(s.location("material", "mu") == "default");
 }
 
 TEST_CASE("Scene values, integers as reals, and --set overrides", "[scene]") {
   TempDir d;
-  const auto f = d.write("s.toml", "[friction]\nlaw = \"coulomb\"\nmu = 1\n\n[output]\ndir = \"x\"\n");
-  const Scene s = Scene::load(f, kSections, {"friction.mu=0.35", "output.dir=results/run1", "calibration.gamma=0.1"});
-  CHECK(s.text("friction", "law") == "coulomb");
-  CHECK(s.real("friction", "mu") == 0.35);
-  CHECK(s.location("friction", "mu") == "--set friction.mu=0.35");
-  CHECK(s.location("friction", "law") == f.string() + ":2");
+  const auto f = d.write("s.toml", "[material]\nlaw = \"coulomb\"\nmu = 1\n\n[output]\ndir = \"x\"\n");
+  const Scene s = Scene::load(f, kSections, {"material.mu=0.35", "output.dir=results/run1", "calibration.gamma=0.1"});
+  CHECK(s.text("material", "law") == "coulomb");
+  CHECK(s.real("material", "mu") == 0.35);
+  CHECK(s.location("material", "mu") == "--set material.mu=0.35");
+  CHECK(s.location("material", "law") == f.string() + ":2");
   CHECK(s.text("output", "dir") == "results/run1");
   CHECK(s.optionalReal("calibration", "gamma") == Approx(0.1));
   const std::string toml = s.resolvedToml();
@@ -38,17 +38,17 @@ TEST_CASE("Scene values, integers as reals, and --set overrides", "[scene]") {
 TEST_CASE("Scene errors name the file, line and allowed range", "[scene]") {
   TempDir d;
   SECTION("unknown key") {
-    const auto f = d.write("a.toml", "[friction]\nlaw = \"eq7\"\nmuu = 0.3\n");
+    const auto f = d.write("a.toml", "[material]\nlaw = \"eq7\"\nmuu = 0.3\n");
     CHECK_THROWS_WITH(Scene::load(f, kSections, {}),
                       Catch::Contains(f.string() + ":3") && Catch::Contains("unknown key 'muu'") &&
-                          Catch::Contains("known: law, ar, mu"));
+                          Catch::Contains("known: law, ar, d_m, mu"));
   }
   SECTION("unknown section") {
     const auto f = d.write("b.toml", "\n[frictoin]\nmu = 0.3\n");
     CHECK_THROWS_WITH(Scene::load(f, kSections, {}), Catch::Contains(":2") && Catch::Contains("unknown section [frictoin]"));
   }
   SECTION("wrong type") {
-    const auto f = d.write("c.toml", "[friction]\nmu = \"high\"\n");
+    const auto f = d.write("c.toml", "[material]\nmu = \"high\"\n");
     CHECK_THROWS_WITH(Scene::load(f, kSections, {}),
                       Catch::Contains(f.string() + ":2") && Catch::Contains("expected a real"));
   }
@@ -59,19 +59,19 @@ TEST_CASE("Scene errors name the file, line and allowed range", "[scene]") {
                           Catch::Contains("[0, 20) deg"));
   }
   SECTION("bad choice") {
-    const auto f = d.write("e.toml", "[friction]\nlaw = \"mohr\"\n");
+    const auto f = d.write("e.toml", "[material]\nlaw = \"mohr\"\n");
     CHECK_THROWS_WITH(Scene::load(f, kSections, {}), Catch::Contains("one of \"coulomb\""));
   }
   SECTION("syntax error") {
-    const auto f = d.write("f.toml", "[friction]\nmu = = 3\n");
+    const auto f = d.write("f.toml", "[material]\nmu = = 3\n");
     CHECK_THROWS_WITH(Scene::load(f, kSections, {}), Catch::Contains(f.string() + ":2") && Catch::Contains("syntax"));
   }
   SECTION("bad override") {
-    CHECK_THROWS_WITH(Scene::load({}, kSections, {"friction.mu=-1"}),
-                      Catch::Contains("--set friction.mu=-1") && Catch::Contains("[0, 10]"));
-    CHECK_THROWS_WITH(Scene::load({}, kSections, {"friction.nope=1"}), Catch::Contains("unknown key 'nope'"));
+    CHECK_THROWS_WITH(Scene::load({}, kSections, {"material.mu=-1"}),
+                      Catch::Contains("--set material.mu=-1") && Catch::Contains("[0, 10]"));
+    CHECK_THROWS_WITH(Scene::load({}, kSections, {"material.nope=1"}), Catch::Contains("unknown key 'nope'"));
     CHECK_THROWS_WITH(Scene::load({}, kSections, {"frictionmu"}), Catch::Contains("section.key=value"));
-    CHECK_THROWS_WITH(Scene::load({}, kSections, {"friction.mu=abc"}), Catch::Contains("cannot read 'abc'"));
+    CHECK_THROWS_WITH(Scene::load({}, kSections, {"material.mu=abc"}), Catch::Contains("cannot read 'abc'"));
   }
   SECTION("missing file") {
     CHECK_THROWS_WITH(Scene::load(d / "none.toml", kSections, {}), Catch::Contains("no such scene file"));
@@ -81,7 +81,7 @@ TEST_CASE("Scene errors name the file, line and allowed range", "[scene]") {
 TEST_CASE("A subcommand builds only the sections it asks for", "[scene]") {
   const Scene s = Scene::load({}, {"output"}, {});
   CHECK(s.text("output", "dir") == "out");
-  CHECK_THROWS_WITH(s.real("friction", "mu"), Catch::Contains("was not loaded"));
+  CHECK_THROWS_WITH(s.real("material", "mu"), Catch::Contains("was not loaded"));
 }
 
 TEST_CASE("docs/scene-keys.md is the output of `granflow keys --markdown`", "[scene][docs]") {

@@ -24,7 +24,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 int runCalibration(const SceneOptions& o) {
   const app::Scene scene =
-      app::Scene::load(o.scene, {"calibration", "friction", "calibration_report", "output"}, o.overrides);
+      app::Scene::load(o.scene, {"calibration", "material", "calibration_report", "output"}, o.overrides);
   const app::RunRecord record(commandLine(), scene.resolvedToml());
   const auto cal = app::calibrationFromScene(scene);
   const auto law = app::frictionLawFromScene(scene, cal);
@@ -147,7 +147,7 @@ int runCalibration(const SceneOptions& o) {
 void addCalibrationCommand(CLI::App& app, Runner& run) {
   auto* cmd = app.add_subcommand(
       "calibration", "draw a calibration: beta(AR) sigmoid, h_stop(theta) per AR, mu_b(h, Fr) map "
-                     "(sections [calibration] [friction] [calibration_report] [output])");
+                     "(sections [calibration] [material] [calibration_report] [output])");
   auto o = std::make_shared<SceneOptions>();
   o->add(*cmd);
   cmd->callback([&run, o] { run = [o] { return runCalibration(*o); }; });

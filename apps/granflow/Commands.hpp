@@ -17,6 +17,7 @@ void addCalibrationCommand(CLI::App& app, Runner& run);
 void addFitCommand(CLI::App& app, Runner& run);
 void addFrictionCommand(CLI::App& app, Runner& run);
 void addKeysCommand(CLI::App& app, Runner& run);
+void addRunoutCommand(CLI::App& app, Runner& run);
 void addSynthCommand(CLI::App& app, Runner& run);
 
 /// Options every scene-driven command takes: SCENE (optional) and repeated --set.

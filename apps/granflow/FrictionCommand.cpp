@@ -1,5 +1,5 @@
 // granflow friction: evaluate mu_b for one (AR, h, Fr) and say which branch of the law is used.
-// The options are scene keys ([friction], [calibration]) in command-line form, checked by the
+// The options are scene keys ([material], [calibration]) in command-line form, checked by the
 // same schema as a scene file.
 #include <iomanip>
 #include <iostream>
@@ -31,17 +31,17 @@ int runFriction(const FrictionOptions& o) {
   if (!(o.froude >= 0.0)) throw app::InputError("--fr: Froude number must be >= 0");
   if (!(o.cosTheta > 0.0 && o.cosTheta <= 1.0)) throw app::InputError("--cos-theta: must be in (0, 1]");
   std::vector<std::string> set;
-  if (o.law) set.push_back("friction.law=" + *o.law);
-  if (o.ar) set.push_back("friction.ar=" + number(*o.ar));
-  if (o.mu) set.push_back("friction.mu=" + number(*o.mu));
-  if (o.xi) set.push_back("friction.xi=" + number(*o.xi));
-  if (o.kappa) set.push_back("friction.kappa=" + number(*o.kappa));
+  if (o.law) set.push_back("material.law=" + *o.law);
+  if (o.ar) set.push_back("material.ar=" + number(*o.ar));
+  if (o.mu) set.push_back("material.mu=" + number(*o.mu));
+  if (o.xi) set.push_back("material.xi=" + number(*o.xi));
+  if (o.kappa) set.push_back("material.kappa=" + number(*o.kappa));
   if (o.calibration) set.push_back("calibration.source=" + *o.calibration);
   if (o.betaSource) set.push_back("calibration.beta_source=" + *o.betaSource);
   if (o.theta3Offset) set.push_back("calibration.theta3_offset_deg=" + number(*o.theta3Offset));
   if (o.gamma) set.push_back("calibration.gamma=" + number(*o.gamma));
   if (o.extrapolate) set.push_back("calibration.extrapolate=true");
-  const app::Scene scene = app::Scene::load({}, {"calibration", "friction"}, set);
+  const app::Scene scene = app::Scene::load({}, {"calibration", "material"}, set);
   const auto cal = app::calibrationFromScene(scene);
   const auto law = app::frictionLawFromScene(scene, cal, o.gravity);
   const flowrule::BasalState s{o.h, o.froude, o.cosTheta};

@@ -17,7 +17,7 @@ void SceneOptions::add(CLI::App& cmd) {
   cmd.add_option("scene", scene, "scene file (TOML); omitted: every key at its default")
       ->check(CLI::ExistingFile);
   cmd.add_option("--set", overrides,
-                 "override a scene key, e.g. --set friction.mu=0.35 (repeatable; units as in "
+                 "override a scene key, e.g. --set material.mu=0.35 (repeatable; units as in "
                  "`granflow keys`)")
       ->type_name("SECTION.KEY=VALUE");
 }
@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   cli::addFitCommand(app, run);
   cli::addFrictionCommand(app, run);
   cli::addKeysCommand(app, run);
+  cli::addRunoutCommand(app, run);
   cli::addSynthCommand(app, run);
   try {
     app.parse(argc, argv);

@@ -226,17 +226,17 @@ SceneCalibration calibrationFromScene(const Scene& scene) {
 std::unique_ptr<flowrule::FrictionLaw> frictionLawFromScene(const Scene& scene, const SceneCalibration& cal,
                                                             double gravity) {
   flowrule::FrictionLawSpec spec;
-  spec.kind = flowrule::parseFrictionLawKind(scene.text("friction", "law"));
-  spec.mu = scene.real("friction", "mu");
-  spec.xi = scene.real("friction", "xi");
-  spec.AR = scene.real("friction", "ar");
-  spec.kappa = scene.real("friction", "kappa");
+  spec.kind = flowrule::parseFrictionLawKind(scene.text("material", "law"));
+  spec.mu = scene.real("material", "mu");
+  spec.xi = scene.real("material", "xi");
+  spec.AR = scene.real("material", "ar");
+  spec.kappa = scene.real("material", "kappa");
   spec.gravity = gravity;
   spec.flowRule = cal.options;
   try {
     return flowrule::makeFrictionLaw(spec, *cal.calibration);
   } catch (const flowrule::FlowruleError& e) {
-    scene.fail("friction", spec.kind == flowrule::FrictionLawKind::Coulomb ||
+    scene.fail("material", spec.kind == flowrule::FrictionLawKind::Coulomb ||
                                    spec.kind == flowrule::FrictionLawKind::Voellmy
                                ? "mu" : "ar",
                e.what());

@@ -95,7 +95,7 @@ SceneValue convert(const toml::node& node, const KeySpec& k, const std::string& 
     }
     case KeyKind::RealList: {
       const toml::array* arr = node.as_array();
-      if (!arr || arr->empty()) badValue(where, qualified, k, "expected a non-empty list of reals");
+      if (!arr) badValue(where, qualified, k, "expected a list of reals");
       std::vector<double> out;
       for (const auto& el : *arr) {
         if (!el.is_number()) badValue(where, qualified, k, "expected a list of reals");

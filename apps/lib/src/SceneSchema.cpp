@@ -21,6 +21,12 @@ KeySpec real(std::string name, std::string def, double lo, double hi, std::strin
   return k;
 }
 
+KeySpec integer(std::string name, std::string def, double lo, double hi, std::string doc) {
+  KeySpec k = real(std::move(name), std::move(def), lo, hi, "", std::move(doc));
+  k.kind = KeyKind::Integer;
+  return k;
+}
+
 KeySpec list(std::string name, std::string def, double lo, double hi, std::string unit, std::string doc) {
   KeySpec k = real(std::move(name), std::move(def), lo, hi, std::move(unit), std::move(doc));
   k.kind = KeyKind::RealList;
@@ -74,12 +80,14 @@ std::vector<SectionSpec> build() {
                 real("gamma", "", -1.0, 1.0, "",
                      "override the Fr intercept gamma of Eq. 2 / Eq. 7 for every AR "
                      "(unset: the calibration's, 0 for Table 2)")}});
-  s.push_back({"friction",
-               "The basal friction law mu_b of the shallow equations.",
+  s.push_back({"material",
+               "The flowing material: its basal friction law mu_b and particle size.",
                {choice("law", "pouliquen_forterre", {"coulomb", "voellmy", "eq7", "pouliquen_forterre"},
                        "coulomb: constant mu; voellmy: mu + u^2/(xi h cos theta); eq7: paper Eq. 7; "
                        "pouliquen_forterre: P&F 2002 with static and intermediate branches"),
                 real("ar", "1.0", 1.0, 10.0, "", "particle aspect ratio for eq7 and pouliquen_forterre"),
+                real("d_m", "0.0005", 1e-5, 1.0, "m",
+                     "volume-equivalent particle diameter d (the flow rule sees h/d)"),
                 real("mu", "0.4", 0.0, 10.0, "", "friction coefficient of coulomb and voellmy"),
                 real("xi", "1000.0", 0.0, 1e6, "m/s^2", "Voellmy turbulence coefficient", true),
                 real("kappa", "0.001", 0.0, 1.0, "",
@@ -88,10 +96,58 @@ std::vector<SectionSpec> build() {
                "The main job before runout exists: what `granflow calibration` draws.",
                {list("ar", "[1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 2.0, 2.5, 3.0]", 1.0, 10.0, "",
                      "aspect ratios whose h_stop(theta) curves are drawn"),
-                real("map_h_max", "40.0", 0.0, 1e6, "d", "largest thickness of the mu_b(h, Fr) map (drawn for [friction] law and ar)", true),
+                real("map_h_max", "40.0", 0.0, 1e6, "d", "largest thickness of the mu_b(h, Fr) map (drawn for [material] law and ar)", true),
                 real("map_froude_max", "1.5", 0.0, 100.0, "", "largest Froude number of the mu_b map", true),
                 real("theta_max_deg", "45.0", 0.0, 90.0, "deg",
                      "largest slope angle of the h_stop figure", true, true)}});
+  s.push_back({"topography",
+               "The bed along the slope-aligned coordinate s (m from the top of the domain).",
+               {choice("kind", "slope_to_plane", {"slope_to_plane", "profile"},
+                       "slope_to_plane: a plane slope, a circular transition, a horizontal "
+                       "runout plane; profile: a terrain profile from profile_file"),
+                real("slope_angle_deg", "32.0", 0.0, 89.0, "deg", "slope angle theta_s", true, false),
+                real("slope_length_m", "1.5", 0.0, 1e6, "m", "length of the plane slope along s", true),
+                real("transition_radius_m", "0.2", 0.0, 1e6, "m",
+                     "radius of the circular transition (0: a kink)"),
+                real("runout_length_m", "2.0", 0.0, 1e6, "m", "length of the horizontal runout plane"),
+                text("profile_file", "",
+                     "CSV with columns x,z (m): horizontal distance (increasing) and elevation, "
+                     "for kind = \"profile\"")}});
+  s.push_back({"release",
+               "The released mass (per unit width).",
+               {choice("shape", "cap", {"cap", "box"},
+                       "cap: Savage-Hutter parabolic cap h = (3V/4l)(1 - xi^2); box: uniform depth V/length"),
+                real("volume_m2", "0.00133", 0.0, 1e9, "m^2", "released volume per unit width V", true),
+                real("center_m", "0.2", 0.0, 1e7, "m", "position of the release centre along s"),
+                real("length_m", "0.2", 0.0, 1e6, "m", "release length along s (cap: 2 l)", true)}});
+  s.push_back({"model",
+               "Depth-averaged model parameters (paper Eq. 6).",
+               {real("alpha", "1.0", 1.0, 2.0, "", "momentum shape factor (1: plug flow, 1.25: Bagnold profile)"),
+                real("K", "1.0", 0.0, 10.0, "", "earth-pressure coefficient", true),
+                real("gravity", "9.81", 0.0, 100.0, "m/s^2", "gravitational acceleration", true),
+                flag("curvature", false, "add the centripetal term u^2 * curvature to the basal normal stress")}});
+  s.push_back({"numerics",
+               "Finite volumes and time integration.",
+               {integer("cells", "1000", 4, 1e7, "number of finite-volume cells over the topography"),
+                choice("flux", "hll", {"hll", "rusanov"}, "approximate Riemann solver"),
+                choice("limiter", "minmod", {"minmod", "vanleer", "none"},
+                       "MUSCL slope limiter (none: first order)"),
+                choice("method", "ssprk3", {"ssprk3", "ssprk2", "euler"},
+                       "time integrator (SUNDIALS ARKODE ERKStep with these Butcher tables, CFL step)"),
+                real("cfl", "0.45", 0.0, 1.0, "", "CFL number (<= 0.5 keeps h >= 0 with MUSCL)", true),
+                real("max_step_s", "0.05", 0.0, 1e4, "s", "largest time step", true)}});
+  s.push_back({"run",
+               "How long to run, when to stop, what to record.",
+               {real("t_end_s", "60.0", 0.0, 1e8, "s", "never run past this time", true),
+                real("stop_ke_fraction", "1e-6", 0.0, 1.0, "",
+                     "stop when the kinetic energy after its peak falls below this fraction of "
+                     "the peak (the run also stops at static equilibrium: every cell at rest, "
+                     "every face held by friction)", false, true),
+                real("output_interval_s", "0.1", 0.0, 1e6, "s", "time between snapshots", true),
+                real("front_threshold_fraction", "0.01", 0.0, 1.0,
+                     "", "depth, as a fraction of the release's maximum depth, that counts as "
+                     "covered (front, rear, arrival)", true, true),
+                list("stations_m", "[]", 0.0, 1e7, "m", "positions along s where arrival times are recorded")}});
   s.push_back({"output",
                "Where results go.",
                {text("dir", "out", "output directory (created; files are written to temporary "

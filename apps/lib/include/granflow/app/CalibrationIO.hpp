@@ -31,7 +31,7 @@ struct SceneCalibration {
 };
 SceneCalibration calibrationFromScene(const Scene& scene);
 
-/// The friction law of a scene's [friction] section (needs [calibration] loaded too).
+/// The friction law of a scene's [material] section (needs [calibration] loaded too).
 /// FlowruleErrors (e.g. AR outside the calibrated range) become InputErrors at the key.
 std::unique_ptr<flowrule::FrictionLaw> frictionLawFromScene(const Scene& scene,
                                                             const SceneCalibration& calibration,

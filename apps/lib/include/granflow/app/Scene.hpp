@@ -1,7 +1,7 @@
 #pragma once
 // Scene files (TOML, read with toml++) checked against a schema.
 //
-// A scene is a set of sections ([calibration], [friction], ...); each section's keys, types,
+// A scene is a set of sections ([calibration], [material], ...); each section's keys, types,
 // ranges, units and defaults are declared once, in SceneSchema.cpp, which is the single place
 // defaults are documented (`granflow keys` prints it; docs/scene-keys.md is generated from it).
 // Loading checks every section present against its schema: an unknown section or key, a
@@ -62,7 +62,7 @@ class Scene {
   bool has(std::string_view section, std::string_view key) const;
   std::optional<double> optionalReal(std::string_view section, std::string_view key) const;
 
-  /// Where a value came from: "scene.toml:12", "--set friction.mu=0.3" or "default".
+  /// Where a value came from: "scene.toml:12", "--set material.mu=0.3" or "default".
   std::string location(std::string_view section, std::string_view key) const;
   /// An InputError about a value, prefixed with its location and name (for cross-key checks).
   [[noreturn]] void fail(std::string_view section, std::string_view key,

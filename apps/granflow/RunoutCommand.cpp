@@ -1,0 +1,56 @@
+// granflow runout: one release down a topography to rest, with the shallow solver and a basal
+// friction law from the calibration.
+#include <iomanip>
+#include <iostream>
+
+#include "Commands.hpp"
+#include "granflow/app/Figures.hpp"
+#include "granflow/app/OutputStage.hpp"
+#include "granflow/app/RunRecord.hpp"
+#include "granflow/app/RunoutScenario.hpp"
+#include "granflow/app/Scene.hpp"
+
+namespace granflow::cli {
+namespace {
+
+int runRunout(const SceneOptions& o) {
+  const app::Scene scene = app::Scene::load(o.scene, app::RunoutScenario::sections(), o.overrides);
+  const app::RunRecord record(commandLine(), scene.resolvedToml());
+  const app::RunoutScenario sc = app::buildRunoutScenario(scene);
+  std::cout << "runout: " << sc.friction->describe() << ", d = " << sc.model.particleDiameter << " m\n"
+            << "        " << sc.mesh.cells << " cells of " << sc.mesh.ds << " m, "
+            << shallow::timeMethodName(sc.method) << " at CFL " << sc.cfl << "\n";
+  const app::RunoutResult res = app::runScenario(sc, true);
+  const auto& s = res.summary;
+  const auto& st = res.record.statistics;
+  std::cout << std::setprecision(4) << "stopped: " << res.record.stopReason << " at t = " << s.stopTime << " s\n"
+            << "  runout distance (front, horizontal) " << s.runoutDistance << " m\n"
+            << "  deposit length                      " << s.depositLength << " m\n"
+            << "  maximum thickness                   " << s.maxThickness * 1e3 << " mm ("
+            << s.maxThickness / sc.model.particleDiameter << " d)\n"
+            << "  centre-of-mass travel (horizontal)  " << s.comTravel << " m\n"
+            << "  angle of reach                      " << s.angleOfReachDeg << " deg\n"
+            << "  volume balance error                " << s.volumeError << "\n"
+            << "SUNDIALS ERKStep: " << st.steps << " steps, " << st.rhsEvaluations << " RHS evaluations, step "
+            << st.minStep << " .. " << st.maxStep << " s; wall time " << res.wallSeconds << " s\n";
+  const std::string dir = scene.text("output", "dir");
+  app::OutputStage stage(dir);
+  app::writeRunout(stage, sc, res, record);
+  for (const auto& p : stage.commit()) std::cout << "wrote " << p.string() << "\n";
+  if (scene.flag("output", "figures") && app::drawFigure("runout_figures.py", {dir}, std::cerr))
+    std::cout << "figures: " << dir << "/snapshots.png, deposit.png, envelopes.png\n";
+  return 0;
+}
+
+}  // namespace
+
+void addRunoutCommand(CLI::App& app, Runner& run) {
+  auto* cmd = app.add_subcommand(
+      "runout", "run a release down a topography to rest with the shallow solver (sections [topography] "
+                "[release] [material] [calibration] [model] [numerics] [run] [output]; SI units)");
+  auto o = std::make_shared<SceneOptions>();
+  o->add(*cmd);
+  cmd->callback([&run, o] { run = [o] { return runRunout(*o); }; });
+}
+
+}  // namespace granflow::cli

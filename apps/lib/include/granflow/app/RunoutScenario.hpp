@@ -1,0 +1,53 @@
+#pragma once
+// A runout scene ([topography] [release] [material] [calibration] [model] [numerics] [run])
+// turned into the shallow solver's objects, checked against each other; and its outputs.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "granflow/app/CalibrationIO.hpp"
+#include "granflow/shallow/Integrator.hpp"
+#include "granflow/shallow/Release.hpp"
+#include "granflow/shallow/RunoutSimulation.hpp"
+#include "granflow/shallow/Topography.hpp"
+
+namespace granflow::app {
+
+class OutputStage;
+class RunRecord;
+class Scene;
+
+struct RunoutScenario {
+  std::shared_ptr<const shallow::Topography> topography;
+  SceneCalibration calibration;
+  std::shared_ptr<const flowrule::FrictionLaw> friction;
+  shallow::Mesh mesh;
+  shallow::Release release;
+  shallow::ModelParameters model;
+  shallow::SpatialScheme scheme;
+  shallow::TimeMethod method = shallow::TimeMethod::SspRk3;
+  double cfl = 0.45, maxStep = 0.05;
+  shallow::RunoutOptions run;
+  /// The sections a runout reads (output included).
+  static const std::vector<std::string>& sections();
+};
+
+/// Throws InputError naming the scene key for inconsistent values (a release outside the
+/// topography, a station off the mesh, a missing profile file, AR outside the calibration).
+RunoutScenario buildRunoutScenario(const Scene& scene);
+
+struct RunoutResult {
+  shallow::RunoutRecord record;
+  shallow::RunoutSummary summary;
+  std::vector<double> initialDepth, finalDepth;
+  double wallSeconds = 0.0;
+};
+
+/// Runs the scenario (with a progress line on a terminal when `showProgress`).
+RunoutResult runScenario(const RunoutScenario& scenario, bool showProgress);
+
+/// runout.h5, summary.csv, timeseries.csv, deposit.csv, stations.csv into the stage.
+void writeRunout(OutputStage& stage, const RunoutScenario& scenario, const RunoutResult& result,
+                 const RunRecord& record);
+
+}  // namespace granflow::app

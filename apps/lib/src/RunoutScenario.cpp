@@ -1,0 +1,208 @@
+#include "granflow/app/RunoutScenario.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "granflow/app/CsvTable.hpp"
+#include "granflow/app/Hdf5File.hpp"
+#include "granflow/app/InputError.hpp"
+#include "granflow/app/OutputStage.hpp"
+#include "granflow/app/Progress.hpp"
+#include "granflow/app/RunRecord.hpp"
+#include "granflow/app/Scene.hpp"
+#include "granflow/shallow/ShallowError.hpp"
+
+namespace granflow::app {
+
+const std::vector<std::string>& RunoutScenario::sections() {
+  static const std::vector<std::string> s{"calibration", "material", "topography", "release",
+                                          "model", "numerics", "run", "output"};
+  return s;
+}
+
+RunoutScenario buildRunoutScenario(const Scene& scene) {
+  RunoutScenario sc;
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  const std::string& kind = scene.text("topography", "kind");
+  try {
+    if (kind == "slope_to_plane") {
+      sc.topography = std::make_shared<shallow::SlopeToPlane>(
+          scene.real("topography", "slope_angle_deg") * kDeg, scene.real("topography", "slope_length_m"),
+          scene.real("topography", "transition_radius_m"), scene.real("topography", "runout_length_m"));
+    } else {
+      const std::string& file = scene.text("topography", "profile_file");
+      if (file.empty()) scene.fail("topography", "profile_file", "kind = \"profile\" needs a CSV file with columns x,z");
+      CsvTable t;
+      try {
+        t = readCsv(file, {"x", "z"});
+      } catch (const InputError& e) {
+        scene.fail("topography", "profile_file", e.what());
+      }
+      std::vector<double> x, z;
+      for (const auto& r : t.rows) {
+        x.push_back(r[static_cast<std::size_t>(t.column("x"))]);
+        z.push_back(r[static_cast<std::size_t>(t.column("z"))]);
+      }
+      sc.topography = std::make_shared<shallow::PolylineProfile>(x, z);
+    }
+  } catch (const shallow::ShallowError& e) {
+    scene.fail("topography", "kind", e.what());
+  }
+
+  sc.calibration = calibrationFromScene(scene);
+  sc.model.gravity = scene.real("model", "gravity");
+  sc.friction = frictionLawFromScene(scene, sc.calibration, sc.model.gravity);
+  sc.model.alpha = scene.real("model", "alpha");
+  sc.model.K = scene.real("model", "K");
+  sc.model.curvature = scene.flag("model", "curvature");
+  sc.model.particleDiameter = scene.real("material", "d_m");
+
+  const int cells = static_cast<int>(scene.integer("numerics", "cells"));
+  sc.mesh = shallow::Mesh{0.0, sc.topography->length() / cells, cells};
+  const std::string& flux = scene.text("numerics", "flux");
+  sc.scheme.flux = flux == "rusanov" ? shallow::rusanovFlux : shallow::hllFlux;
+  const std::string& lim = scene.text("numerics", "limiter");
+  sc.scheme.limiter = lim == "none" ? shallow::Limiter::None
+                      : lim == "vanleer" ? shallow::Limiter::VanLeer : shallow::Limiter::Minmod;
+  sc.method = shallow::parseTimeMethod(scene.text("numerics", "method"));
+  sc.cfl = scene.real("numerics", "cfl");
+  sc.maxStep = scene.real("numerics", "max_step_s");
+
+  sc.release.shape = scene.text("release", "shape") == "box" ? shallow::Release::Shape::Box : shallow::Release::Shape::Cap;
+  sc.release.volume = scene.real("release", "volume_m2");
+  sc.release.center = scene.real("release", "center_m");
+  sc.release.length = scene.real("release", "length_m");
+  const double half = 0.5 * sc.release.length;
+  if (sc.release.center - half < 0.0 || sc.release.center + half > sc.topography->length()) {
+    std::ostringstream s;
+    s << "the release [" << sc.release.center - half << ", " << sc.release.center + half
+      << "] m must lie on the topography [0, " << sc.topography->length() << "] m";
+    scene.fail("release", "center_m", s.str());
+  }
+  if (sc.release.length < 4.0 * sc.mesh.ds)
+    scene.fail("release", "length_m", "the release must span at least 4 cells (cell size " +
+                                          std::to_string(sc.mesh.ds) + " m): raise numerics.cells");
+  sc.model.velocityEpsilon = 1e-8 * sc.release.maxDepth();
+
+  sc.run.endTime = scene.real("run", "t_end_s");
+  sc.run.stopKineticFraction = scene.real("run", "stop_ke_fraction");
+  sc.run.outputInterval = scene.real("run", "output_interval_s");
+  sc.run.frontThreshold = scene.real("run", "front_threshold_fraction") * sc.release.maxDepth();
+  sc.run.stations = scene.reals("run", "stations_m");
+  for (double s : sc.run.stations)
+    if (s >= sc.topography->length())
+      scene.fail("run", "stations_m", "a station at " + std::to_string(s) + " m lies beyond the topography (" +
+                                          std::to_string(sc.topography->length()) + " m)");
+  return sc;
+}
+
+RunoutResult runScenario(const RunoutScenario& sc, bool showProgress) {
+  const auto start = std::chrono::steady_clock::now();
+  shallow::ShallowModel model(sc.mesh, *sc.topography, *sc.friction, sc.model, sc.scheme, shallow::Boundary{},
+                              shallow::Boundary{});
+  const std::vector<double> U0 = shallow::releaseState(sc.mesh, sc.release);
+  shallow::ErkIntegrator integ(model, U0, 0.0, sc.method, sc.cfl, sc.maxStep);
+  Progress progress("runout", sc.run.endTime, "sim s");
+  RunoutResult r;
+  r.record = shallow::runRunout(integ, sc.run, [&](double t) {
+    if (showProgress) progress.update(t);
+  });
+  progress.finish();
+  r.initialDepth.assign(U0.begin(), U0.begin() + sc.mesh.cells);
+  r.finalDepth.assign(integ.state(), integ.state() + sc.mesh.cells);
+  r.summary = shallow::summarize(*sc.topography, sc.mesh, r.record, r.initialDepth, r.finalDepth);
+  r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+void writeRunout(OutputStage& stage, const RunoutScenario& sc, const RunoutResult& res, const RunRecord& record) {
+  const auto& r = res.record;
+  const auto& s = res.summary;
+  const int n = sc.mesh.cells;
+  std::vector<double> sPos, xPos, zPos, theta;
+  for (int i = 0; i < n; ++i) {
+    const double c = sc.mesh.center(i);
+    sPos.push_back(c);
+    xPos.push_back(sc.topography->horizontal(c));
+    zPos.push_back(sc.topography->elevation(c));
+    theta.push_back(sc.topography->theta(c) * 180.0 / std::numbers::pi);
+  }
+  const std::vector<std::pair<std::string, double>> summary{
+      {"runout_distance_m", s.runoutDistance}, {"front_initial_s_m", s.frontInitial},
+      {"front_final_s_m", s.frontFinal}, {"deposit_length_m", s.depositLength},
+      {"max_thickness_m", s.maxThickness}, {"com_travel_m", s.comTravel},
+      {"angle_of_reach_deg", s.angleOfReachDeg}, {"stop_time_s", s.stopTime},
+      {"volume_balance_error", s.volumeError}, {"steps", static_cast<double>(r.statistics.steps)},
+      {"rhs_evaluations", static_cast<double>(r.statistics.rhsEvaluations)}, {"wall_time_s", res.wallSeconds}};
+  {
+    std::ostringstream csv;
+    csv << "# granflow runout summary; stop reason: " << r.stopReason << "; law: " << sc.friction->describe() << "\n"
+        << "key,value\n" << std::setprecision(10);
+    for (const auto& [k, v] : summary) csv << k << "," << v << "\n";
+    stage.writeText("summary.csv", csv.str());
+  }
+  CsvWriter ts({"t", "front", "rear", "volume", "outflow", "kinetic_energy", "max_speed"});
+  record.write(ts);
+  ts.comment("lengths in m along s; volume per unit width m^2; kinetic energy per unit density and width m^4/s^2");
+  for (std::size_t k = 0; k < r.time.size(); ++k)
+    ts.row({r.time[k], r.front[k], r.rear[k], r.volume[k], r.outflow[k], r.kineticEnergy[k], r.maxSpeed[k]});
+  stage.writeText("timeseries.csv", ts.str());
+  CsvWriter dep({"s", "x", "z", "theta_deg", "h_initial", "h_final", "max_depth", "max_speed"});
+  record.write(dep);
+  for (int i = 0; i < n; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    dep.row({sPos[k], xPos[k], zPos[k], theta[k], res.initialDepth[k], res.finalDepth[k], r.maxDepthEnvelope[k],
+             r.maxSpeedEnvelope[k]});
+  }
+  stage.writeText("deposit.csv", dep.str());
+  CsvWriter st({"s", "x", "arrival_time"});
+  for (std::size_t k = 0; k < sc.run.stations.size(); ++k)
+    st.row({sc.run.stations[k], sc.topography->horizontal(sc.run.stations[k]), r.arrivalTime[k]});
+  stage.writeText("stations.csv", st.str());
+
+  Hdf5Writer h5(stage.stage("runout.h5"));
+  record.write(h5, "/");
+  h5.attribute("/", "friction_law", sc.friction->describe());
+  h5.attribute("/", "stop_reason", r.stopReason);
+  h5.dataset("/mesh/s", sPos);
+  h5.dataset("/mesh/x", xPos);
+  h5.dataset("/mesh/z", zPos);
+  h5.dataset("/mesh/theta_deg", theta);
+  h5.dataset("/snapshots/t", r.snapshotTimes);
+  std::vector<double> hs, us;
+  for (std::size_t k = 0; k < r.snapshotTimes.size(); ++k) {
+    hs.insert(hs.end(), r.snapshotDepth[k].begin(), r.snapshotDepth[k].end());
+    us.insert(us.end(), r.snapshotVelocity[k].begin(), r.snapshotVelocity[k].end());
+  }
+  const unsigned long long nt = r.snapshotTimes.size(), nc = static_cast<unsigned long long>(n);
+  h5.dataset("/snapshots/h", hs, {nt, nc});
+  h5.dataset("/snapshots/u", us, {nt, nc});
+  h5.dataset("/time_series/t", r.time);
+  h5.dataset("/time_series/front", r.front);
+  h5.dataset("/time_series/rear", r.rear);
+  h5.dataset("/time_series/volume", r.volume);
+  h5.dataset("/time_series/outflow", r.outflow);
+  h5.dataset("/time_series/kinetic_energy", r.kineticEnergy);
+  h5.dataset("/time_series/max_speed", r.maxSpeed);
+  h5.dataset("/envelopes/max_depth", r.maxDepthEnvelope);
+  h5.dataset("/envelopes/max_speed", r.maxSpeedEnvelope);
+  h5.dataset("/deposit/h", res.finalDepth);
+  h5.dataset("/stations/s", sc.run.stations);
+  h5.dataset("/stations/arrival_time", r.arrivalTime);
+  h5.group("/summary");
+  for (const auto& [k, v] : summary) h5.attribute("/summary", k, v);
+  h5.attribute("/summary", "stop_reason", r.stopReason);
+  h5.group("/solver");
+  h5.attribute("/solver", "method", std::string(shallow::timeMethodName(sc.method)));
+  h5.attribute("/solver", "steps", static_cast<double>(r.statistics.steps));
+  h5.attribute("/solver", "rhs_evaluations", static_cast<double>(r.statistics.rhsEvaluations));
+  h5.attribute("/solver", "min_step_s", r.statistics.minStep);
+  h5.attribute("/solver", "max_step_s", r.statistics.maxStep);
+  h5.close();
+}
+
+}  // namespace granflow::app

@@ -1,0 +1,61 @@
+#pragma once
+// A release run to rest, with what hazard users read from it: front and rear against time,
+// snapshots, maximum depth and speed envelopes, arrival times at stations, the deposit.
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "granflow/shallow/Diagnostics.hpp"
+#include "granflow/shallow/Integrator.hpp"
+
+namespace granflow::shallow {
+
+struct RunoutOptions {
+  double endTime = 120.0;                ///< s: never run past this
+  /// Stop once the kinetic energy, after its peak, falls below this fraction of the peak
+  /// (0: only static equilibrium or endTime stop the run).
+  double stopKineticFraction = 1e-6;
+  double outputInterval = 1.0;           ///< s between snapshots
+  double frontThreshold = 1e-4;          ///< m: depth that counts as covered
+  std::vector<double> stations;          ///< s positions (m) for arrival times
+};
+
+struct RunoutRecord {
+  std::vector<double> snapshotTimes;
+  std::vector<std::vector<double>> snapshotDepth, snapshotVelocity;
+  // Time series, sampled at outputInterval / 20 and at the end.
+  std::vector<double> time, front, rear, volume, outflow, kineticEnergy, maxSpeed;
+  std::vector<double> maxDepthEnvelope, maxSpeedEnvelope;  ///< per cell
+  std::vector<double> arrivalTime;  ///< per station; NaN if never reached
+  FlowDiagnostics initial, final;
+  double stopTime = 0.0;
+  std::string stopReason;  ///< "static equilibrium", "kinetic energy", "end time"
+  IntegratorStatistics statistics;
+};
+
+/// Runs the integrator from its current state. `progress(t)` is called after every step.
+RunoutRecord runRunout(ErkIntegrator& integrator, const RunoutOptions& options,
+                       const std::function<void(double t)>& progress = {});
+
+}  // namespace granflow::shallow
+
+namespace granflow::shallow {
+
+/// The numbers a runout study reports. Horizontal distances and drops come from the
+/// topography's x(s) and z(s).
+struct RunoutSummary {
+  double frontInitial = 0.0, frontFinal = 0.0;   ///< s, m
+  double runoutDistance = 0.0;   ///< horizontal travel of the front, m
+  double depositLength = 0.0;    ///< front - rear of the final deposit along s, m
+  double maxThickness = 0.0;     ///< m
+  double comTravel = 0.0;        ///< horizontal travel of the centre of mass, m
+  double angleOfReachDeg = 0.0;  ///< atan(drop of the front / its horizontal travel)
+  double stopTime = 0.0;         ///< s
+  double volumeError = 0.0;      ///< (V_final + V_out - V_0) / V_0
+};
+
+RunoutSummary summarize(const Topography& topography, const Mesh& mesh, const RunoutRecord& record,
+                        const std::vector<double>& initialDepth, const std::vector<double>& finalDepth);
+
+}  // namespace granflow::shallow

@@ -1,0 +1,126 @@
+#include "granflow/shallow/RunoutSimulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "granflow/shallow/ShallowError.hpp"
+
+namespace granflow::shallow {
+
+RunoutRecord runRunout(ErkIntegrator& integ, const RunoutOptions& o, const std::function<void(double)>& progress) {
+  if (!(o.endTime > integ.time())) throw ShallowError("runout: end time must lie after the start");
+  if (!(o.outputInterval > 0.0)) throw ShallowError("runout: output interval must be > 0");
+  const ShallowModel& model = integ.model();
+  const Mesh& mesh = model.mesh();
+  const int n = mesh.cells;
+  RunoutRecord r;
+  r.maxDepthEnvelope.assign(static_cast<std::size_t>(n), 0.0);
+  r.maxSpeedEnvelope.assign(static_cast<std::size_t>(n), 0.0);
+  r.arrivalTime.assign(o.stations.size(), std::numeric_limits<double>::quiet_NaN());
+  std::vector<int> stationCell;
+  for (double s : o.stations) {
+    const int c = static_cast<int>(std::floor((s - mesh.s0) / mesh.ds));
+    if (c < 0 || c >= n) throw ShallowError("runout: station at s = " + std::to_string(s) + " m lies outside the mesh");
+    stationCell.push_back(c);
+  }
+
+  auto observe = [&](const double* U, const FlowDiagnostics& d, bool sample) {
+    const ConstStateView s(U, n);
+    for (int i = 0; i < n; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      r.maxDepthEnvelope[k] = std::max(r.maxDepthEnvelope[k], s.h[i]);
+      r.maxSpeedEnvelope[k] = std::max(r.maxSpeedEnvelope[k], std::fabs(model.velocity(s.h[i], s.q[i])));
+    }
+    for (std::size_t k = 0; k < stationCell.size(); ++k)
+      if (std::isnan(r.arrivalTime[k]) && s.h[stationCell[k]] > o.frontThreshold) r.arrivalTime[k] = integ.time();
+    if (sample) {
+      r.time.push_back(integ.time());
+      r.front.push_back(d.front);
+      r.rear.push_back(d.rear);
+      r.volume.push_back(d.volume);
+      r.outflow.push_back(d.outflow);
+      r.kineticEnergy.push_back(d.kineticEnergy);
+      r.maxSpeed.push_back(d.maxSpeed);
+    }
+  };
+  auto snapshot = [&](const double* U) {
+    const ConstStateView s(U, n);
+    r.snapshotTimes.push_back(integ.time());
+    r.snapshotDepth.emplace_back(s.h, s.h + n);
+    std::vector<double> u(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) u[static_cast<std::size_t>(i)] = model.velocity(s.h[i], s.q[i]);
+    r.snapshotVelocity.push_back(std::move(u));
+  };
+
+  r.initial = diagnose(model, integ.state(), o.frontThreshold);
+  observe(integ.state(), r.initial, true);
+  snapshot(integ.state());
+  const double sampleInterval = o.outputInterval / 20.0;
+  double nextSample = integ.time() + sampleInterval, nextSnapshot = integ.time() + o.outputInterval;
+  double peakKE = r.initial.kineticEnergy;
+  r.stopReason = "end time";
+  FlowDiagnostics d = r.initial;
+  while (integ.time() < o.endTime) {
+    integ.step(std::min(o.endTime, nextSnapshot));
+    d = diagnose(model, integ.state(), o.frontThreshold);
+    const bool sample = integ.time() >= nextSample - 1e-12;
+    if (sample) nextSample = integ.time() + sampleInterval;
+    observe(integ.state(), d, sample);
+    if (integ.time() >= nextSnapshot - 1e-12) {
+      snapshot(integ.state());
+      nextSnapshot += o.outputInterval;
+    }
+    if (progress) progress(integ.time());
+    peakKE = std::max(peakKE, d.kineticEnergy);
+    if (d.staticEquilibrium) { r.stopReason = "static equilibrium"; break; }
+    if (o.stopKineticFraction > 0.0 && peakKE > 0.0 && d.kineticEnergy < o.stopKineticFraction * peakKE &&
+        d.kineticEnergy < peakKE) {
+      r.stopReason = "kinetic energy";
+      break;
+    }
+  }
+  if (r.time.empty() || r.time.back() != integ.time()) {
+    r.time.push_back(integ.time());
+    r.front.push_back(d.front);
+    r.rear.push_back(d.rear);
+    r.volume.push_back(d.volume);
+    r.outflow.push_back(d.outflow);
+    r.kineticEnergy.push_back(d.kineticEnergy);
+    r.maxSpeed.push_back(d.maxSpeed);
+  }
+  if (r.snapshotTimes.back() != integ.time()) snapshot(integ.state());
+  r.final = d;
+  r.stopTime = integ.time();
+  r.statistics = integ.statistics();
+  return r;
+}
+
+}  // namespace granflow::shallow
+
+namespace granflow::shallow {
+
+RunoutSummary summarize(const Topography& topo, const Mesh& mesh, const RunoutRecord& r,
+                        const std::vector<double>& h0, const std::vector<double>& h1) {
+  RunoutSummary s;
+  s.frontInitial = r.initial.front;
+  s.frontFinal = r.final.front;
+  s.runoutDistance = topo.horizontal(s.frontFinal) - topo.horizontal(s.frontInitial);
+  s.depositLength = r.final.front - r.final.rear;
+  s.maxThickness = r.final.maxDepth;
+  auto comX = [&](const std::vector<double>& h) {
+    double m = 0.0, v = 0.0;
+    for (int i = 0; i < mesh.cells; ++i) {
+      m += h[static_cast<std::size_t>(i)] * topo.horizontal(mesh.center(i));
+      v += h[static_cast<std::size_t>(i)];
+    }
+    return v > 0.0 ? m / v : 0.0;
+  };
+  s.comTravel = comX(h1) - comX(h0);
+  const double drop = topo.elevation(s.frontInitial) - topo.elevation(s.frontFinal);
+  s.angleOfReachDeg = s.runoutDistance > 0.0 ? std::atan2(drop, s.runoutDistance) * 180.0 / M_PI : 0.0;
+  s.stopTime = r.stopTime;
+  s.volumeError = (r.final.volume + r.final.outflow - r.initial.volume) / r.initial.volume;
+  return s;
+}
+
+}  // namespace granflow::shallow

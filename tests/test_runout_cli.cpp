@@ -1,0 +1,68 @@
+// granflow runout end to end: outputs, their consistency, and refused scenes.
+#include <catch2/catch.hpp>
+
+#include "TestSupport.hpp"
+#include "granflow/app/Hdf5File.hpp"
+
+using namespace granflow::test;
+
+TEST_CASE("granflow runout writes a consistent runout record", "[cli][runout]") {
+  TempDir d;
+  const auto out = d / "run";
+  const auto r = runGranflow("runout --set output.dir=" + out.string() +
+                             " --set output.figures=false --set run.stations_m=[0.5,1.0]");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("SUNDIALS ERKStep:") && Catch::Contains("wall time"));
+  granflow::app::Hdf5Reader h5(out / "runout.h5");
+  std::vector<unsigned long long> dims;
+  const auto h = h5.dataset("/snapshots/h", &dims);
+  REQUIRE(dims.size() == 2);
+  CHECK(dims[1] == 1000);
+  const auto deposit = h5.dataset("/deposit/h");
+  double v0 = 0.0, v1 = 0.0;
+  const auto sMesh = h5.dataset("/mesh/s");
+  const double ds = sMesh[1] - sMesh[0];
+  for (std::size_t i = 0; i < 1000; ++i) { v0 += h[i] * ds; v1 += deposit[i] * ds; }
+  CHECK(v0 == Approx(0.00133).epsilon(1e-3));
+  CHECK(v1 == Approx(v0).epsilon(1e-12));  // closed domain: nothing leaves
+  for (double x : deposit) CHECK(x >= 0.0);
+  std::ifstream summary(out / "summary.csv");
+  const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+  CHECK_THAT(text, Catch::Contains("runout_distance_m,") && Catch::Contains("angle_of_reach_deg,"));
+  CHECK_THAT(h5.stringAttribute("/", "code_version"), Catch::Contains("v0.1.0"));
+  CHECK_THAT(h5.stringAttribute("/", "scene"), Catch::Contains("[release]"));
+  const auto arrivals = h5.dataset("/stations/arrival_time");
+  REQUIRE(arrivals.size() == 2);
+  CHECK(arrivals[0] > 0.0);
+}
+
+TEST_CASE("granflow runout refuses inconsistent scenes and writes nothing", "[cli][runout]") {
+  TempDir d;
+  const auto scene = d.write("bad.toml", "[release]\ncenter_m = 10.0\n");
+  const auto out = d / "o";
+  auto r = runGranflow("runout " + scene.string() + " --set output.dir=" + out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Catch::Contains(scene.string() + ":2") && Catch::Contains("must lie on the topography"));
+  CHECK(isEmptyDir(out));
+  r = runGranflow("runout --set material.ar=4 --set output.dir=" + out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Catch::Contains("material.ar") && Catch::Contains("outside the calibrated range"));
+  r = runGranflow("runout --set topography.kind=profile --set output.dir=" + out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Catch::Contains("profile_file"));
+  r = runGranflow("runout --set numerics.cfl=1.5");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Catch::Contains("numerics.cfl") && Catch::Contains("(0, 1]"));
+  CHECK(isEmptyDir(out));
+}
+
+TEST_CASE("A terrain profile from CSV runs", "[cli][runout]") {
+  TempDir d;
+  const auto prof = d.write("p.csv", "x,z\n0,1.0\n1.0,0.4\n1.5,0.15\n2.0,0.05\n3.5,0.0\n");
+  const auto r = runGranflow("runout --set topography.kind=profile --set topography.profile_file=" + prof.string() +
+                             " --set output.figures=false --set output.dir=" + (d / "o").string());
+  INFO(r.output);
+  CHECK(r.status == 0);
+  CHECK(std::filesystem::exists(d / "o" / "deposit.csv"));
+}
