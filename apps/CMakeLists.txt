@@ -2,6 +2,7 @@
 # scenes, file formats, progress and figures that every subcommand and test shares.
 add_library(granflow_app STATIC
   lib/src/CalibrationIO.cpp
+  lib/src/CompareStudy.cpp
   lib/src/ContractTables.cpp
   lib/src/CsvTable.cpp
   lib/src/Figures.cpp
@@ -26,6 +27,7 @@ target_link_libraries(granflow_app
 add_executable(granflow
   granflow/main.cpp
   granflow/CalibrationCommand.cpp
+  granflow/CompareCommand.cpp
   granflow/FitCommand.cpp
   granflow/FrictionCommand.cpp
   granflow/KeysCommand.cpp

@@ -3,6 +3,7 @@
 add_library(granflow_flowrule
   src/BetaSigmoid.cpp
   src/Calibration.cpp
+  src/CalibrationSampler.cpp
   src/CampaignFit.cpp
   src/FrictionLaw.cpp
   src/FroudeLaw.cpp

@@ -5,4 +5,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh build
-./build/apps/granflow calibration examples/calibration.toml
+./build/apps/granflow compare examples/compare_ar.toml

@@ -3,7 +3,9 @@ add_executable(granflow_tests
   test_beta_sigmoid.cpp
   test_calibration.cpp
   test_calibration_io.cpp
+  test_calibration_sampler.cpp
   test_cli.cpp
+  test_compare_cli.cpp
   test_contract_tables.cpp
   test_friction_law.cpp
   test_froude_law.cpp

@@ -14,6 +14,7 @@ using Runner = std::function<int()>;
 std::string commandLine();
 
 void addCalibrationCommand(CLI::App& app, Runner& run);
+void addCompareCommand(CLI::App& app, Runner& run);
 void addFitCommand(CLI::App& app, Runner& run);
 void addFrictionCommand(CLI::App& app, Runner& run);
 void addKeysCommand(CLI::App& app, Runner& run);

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   cli::Runner run;
   cli::addCalibrationCommand(app, run);
+  cli::addCompareCommand(app, run);
   cli::addFitCommand(app, run);
   cli::addFrictionCommand(app, run);
   cli::addKeysCommand(app, run);

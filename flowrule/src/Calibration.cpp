@@ -158,6 +158,10 @@ LocalFlowRule Calibration::at(double AR, const FlowRuleOptions& options) const {
     beta = (1.0 - w) * a.beta + w * b.beta;
   else
     beta = this->beta(AR, BetaSource::Sigmoid);
+  if (options.betaOverride) {
+    if (!(*options.betaOverride > 0.0)) throw FlowruleError("beta override must be > 0");
+    beta = *options.betaOverride;
+  }
   const double gamma = options.gammaOverride ? *options.gammaOverride
                                              : (1.0 - w) * a.gamma + w * b.gamma;
   return LocalFlowRule(AR, w, a.curve(), b.curve(), startOffset(a), startOffset(b), beta, gamma);

@@ -5,7 +5,7 @@
 
 namespace granflow::shallow {
 
-FlowDiagnostics diagnose(const ShallowModel& model, const double* U, double threshold) {
+FlowDiagnostics diagnose(const ShallowModel& model, const double* U, double threshold, double edgeFraction) {
   const Mesh& m = model.mesh();
   const ConstStateView s(U, m.cells);
   FlowDiagnostics d;
@@ -33,6 +33,25 @@ FlowDiagnostics diagnose(const ShallowModel& model, const double* U, double thre
   if (!d.empty) {
     d.rear = m.face(first);
     d.front = m.face(last + 1);
+  }
+  if (edgeFraction > 0.0 && d.volume > 0.0) {
+    const double target = edgeFraction * d.volume;
+    auto edge = [&](bool fromRight) {
+      double acc = 0.0;
+      for (int k = 0; k < m.cells; ++k) {
+        const int i = fromRight ? m.cells - 1 - k : k;
+        const double v = s.h[i] * m.ds;
+        if (acc + v >= target) {
+          const double w = v > 0.0 ? (target - acc) / v : 0.0;  // fraction of this cell beyond the edge
+          return fromRight ? m.face(i + 1) - w * m.ds : m.face(i) + w * m.ds;
+        }
+        acc += v;
+      }
+      return fromRight ? m.face(0) : m.face(m.cells);
+    };
+    d.front = edge(true);
+    d.rear = edge(false);
+    d.empty = false;
   }
   return d;
 }

@@ -32,7 +32,7 @@ RunoutRecord runRunout(ErkIntegrator& integ, const RunoutOptions& o, const std::
       r.maxSpeedEnvelope[k] = std::max(r.maxSpeedEnvelope[k], std::fabs(model.velocity(s.h[i], s.q[i])));
     }
     for (std::size_t k = 0; k < stationCell.size(); ++k)
-      if (std::isnan(r.arrivalTime[k]) && s.h[stationCell[k]] > o.frontThreshold) r.arrivalTime[k] = integ.time();
+      if (std::isnan(r.arrivalTime[k]) && s.h[stationCell[k]] > o.coveredDepth) r.arrivalTime[k] = integ.time();
     if (sample) {
       r.time.push_back(integ.time());
       r.front.push_back(d.front);
@@ -52,7 +52,7 @@ RunoutRecord runRunout(ErkIntegrator& integ, const RunoutOptions& o, const std::
     r.snapshotVelocity.push_back(std::move(u));
   };
 
-  r.initial = diagnose(model, integ.state(), o.frontThreshold);
+  r.initial = diagnose(model, integ.state(), o.coveredDepth, o.edgeVolumeFraction);
   observe(integ.state(), r.initial, true);
   snapshot(integ.state());
   const double sampleInterval = o.outputInterval / 20.0;
@@ -62,7 +62,7 @@ RunoutRecord runRunout(ErkIntegrator& integ, const RunoutOptions& o, const std::
   FlowDiagnostics d = r.initial;
   while (integ.time() < o.endTime) {
     integ.step(std::min(o.endTime, nextSnapshot));
-    d = diagnose(model, integ.state(), o.frontThreshold);
+    d = diagnose(model, integ.state(), o.coveredDepth, o.edgeVolumeFraction);
     const bool sample = integ.time() >= nextSample - 1e-12;
     if (sample) nextSample = integ.time() + sampleInterval;
     observe(integ.state(), d, sample);

@@ -223,8 +223,7 @@ SceneCalibration calibrationFromScene(const Scene& scene) {
   return out;
 }
 
-std::unique_ptr<flowrule::FrictionLaw> frictionLawFromScene(const Scene& scene, const SceneCalibration& cal,
-                                                            double gravity) {
+flowrule::FrictionLawSpec frictionSpecFromScene(const Scene& scene, const SceneCalibration& cal, double gravity) {
   flowrule::FrictionLawSpec spec;
   spec.kind = flowrule::parseFrictionLawKind(scene.text("material", "law"));
   spec.mu = scene.real("material", "mu");
@@ -233,6 +232,12 @@ std::unique_ptr<flowrule::FrictionLaw> frictionLawFromScene(const Scene& scene, 
   spec.kappa = scene.real("material", "kappa");
   spec.gravity = gravity;
   spec.flowRule = cal.options;
+  return spec;
+}
+
+std::unique_ptr<flowrule::FrictionLaw> frictionLawFromScene(const Scene& scene, const SceneCalibration& cal,
+                                                            double gravity) {
+  const flowrule::FrictionLawSpec spec = frictionSpecFromScene(scene, cal, gravity);
   try {
     return flowrule::makeFrictionLaw(spec, *cal.calibration);
   } catch (const flowrule::FlowruleError& e) {

@@ -55,6 +55,7 @@ RunoutScenario buildRunoutScenario(const Scene& scene) {
 
   sc.calibration = calibrationFromScene(scene);
   sc.model.gravity = scene.real("model", "gravity");
+  sc.frictionSpec = frictionSpecFromScene(scene, sc.calibration, sc.model.gravity);
   sc.friction = frictionLawFromScene(scene, sc.calibration, sc.model.gravity);
   sc.model.alpha = scene.real("model", "alpha");
   sc.model.K = scene.real("model", "K");
@@ -91,7 +92,8 @@ RunoutScenario buildRunoutScenario(const Scene& scene) {
   sc.run.endTime = scene.real("run", "t_end_s");
   sc.run.stopKineticFraction = scene.real("run", "stop_ke_fraction");
   sc.run.outputInterval = scene.real("run", "output_interval_s");
-  sc.run.frontThreshold = scene.real("run", "front_threshold_fraction") * sc.release.maxDepth();
+  sc.run.coveredDepth = scene.real("run", "arrival_depth_fraction") * sc.release.maxDepth();
+  sc.run.edgeVolumeFraction = scene.real("run", "edge_volume_fraction");
   sc.run.stations = scene.reals("run", "stations_m");
   for (double s : sc.run.stations)
     if (s >= sc.topography->length())

@@ -144,10 +144,25 @@ std::vector<SectionSpec> build() {
                      "the peak (the run also stops at static equilibrium: every cell at rest, "
                      "every face held by friction)", false, true),
                 real("output_interval_s", "0.1", 0.0, 1e6, "s", "time between snapshots", true),
-                real("front_threshold_fraction", "0.01", 0.0, 1.0,
-                     "", "depth, as a fraction of the release's maximum depth, that counts as "
-                     "covered (front, rear, arrival)", true, true),
+                real("edge_volume_fraction", "0.01", 0.0, 0.5, "",
+                     "front (rear): the position with this fraction of the volume downslope "
+                     "(upslope) of it; robust to the thin h_stop layer a flow leaves behind", true),
+                real("arrival_depth_fraction", "0.01", 0.0, 1.0, "",
+                     "a station is reached when h exceeds this fraction of the release's "
+                     "maximum depth", true, true),
                 list("stations_m", "[]", 0.0, 1e7, "m", "positions along s where arrival times are recorded")}});
+  s.push_back({"compare",
+               "`granflow compare`: one release for several aspect ratios, with Monte Carlo error bars "
+               "(material.ar is replaced by each value of ar_list).",
+               {list("ar_list", "[1.0, 1.2, 1.3, 1.4, 1.5, 2.0, 3.0]", 1.0, 10.0, "", "aspect ratios to compare"),
+                integer("samples", "32", 0, 100000,
+                        "Monte Carlo samples per AR for the error bars (0: nominal runs only)"),
+                integer("seed", "1", 0, 1e18, "random seed of the Monte Carlo draws"),
+                flag("calibration_uncertainty", true,
+                     "sample the calibration (theta1, theta2, A with full or reconstructed covariance; "
+                     "the beta sigmoid with its covariance)"),
+                real("volume_rel_err", "0.05", 0.0, 0.5, "", "relative standard deviation of the release volume"),
+                real("d_rel_err", "0.1", 0.0, 0.5, "", "relative standard deviation of the particle diameter d")}});
   s.push_back({"output",
                "Where results go.",
                {text("dir", "out", "output directory (created; files are written to temporary "

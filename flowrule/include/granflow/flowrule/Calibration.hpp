@@ -47,6 +47,9 @@ struct FlowRuleOptions {
   /// theta3 - theta1 where a row has no theta3 (P&F 2002 glass beads: 22.2 - 21.0 deg).
   double theta3OffsetDeg = 1.2;
   std::optional<double> gammaOverride;  ///< replace every row's gamma
+  /// Replace beta (e.g. hold it at another AR's value to separate the effect of beta from
+  /// that of theta1, theta2, A).
+  std::optional<double> betaOverride;
 };
 
 /// The flow rule at one AR: a blend of at most two calibration rows. Cheap to evaluate; the

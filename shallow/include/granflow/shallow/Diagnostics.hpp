@@ -8,7 +8,7 @@ struct FlowDiagnostics {
   double volume = 0.0;          ///< sum h ds, m^2 per unit width
   double outflow = 0.0;         ///< volume that left through the boundaries, m^2
   double kineticEnergy = 0.0;   ///< sum h u^2 / 2 ds (per unit density and width), m^4/s^2
-  double front = 0.0;           ///< s of the downslope edge of the deposit (h > threshold), m
+  double front = 0.0;           ///< s of the downslope edge of the mass, m
   double rear = 0.0;            ///< s of the upslope edge, m
   double centroid = 0.0;        ///< sum s h / sum h, m
   double maxDepth = 0.0, maxSpeed = 0.0;
@@ -19,7 +19,11 @@ struct FlowDiagnostics {
   bool empty = true;            ///< no cell above the threshold
 };
 
-/// `threshold` (m) decides which cells count as covered for front and rear.
-FlowDiagnostics diagnose(const ShallowModel& model, const double* U, double threshold);
+/// Front and rear: with edgeVolumeFraction f > 0, the positions with a fraction f of the
+/// volume beyond them (downslope, resp. upslope), interpolated within the cell; robust to the
+/// thin h_stop layer a flow leaves behind. With f = 0, the outer faces of the cells deeper
+/// than `threshold` (m).
+FlowDiagnostics diagnose(const ShallowModel& model, const double* U, double threshold,
+                         double edgeVolumeFraction = 0.0);
 
 }  // namespace granflow::shallow

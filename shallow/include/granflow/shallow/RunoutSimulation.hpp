@@ -17,7 +17,8 @@ struct RunoutOptions {
   /// (0: only static equilibrium or endTime stop the run).
   double stopKineticFraction = 1e-6;
   double outputInterval = 1.0;           ///< s between snapshots
-  double frontThreshold = 1e-4;          ///< m: depth that counts as covered
+  double coveredDepth = 1e-4;            ///< m: a station is reached when h exceeds this
+  double edgeVolumeFraction = 0.01;      ///< volume beyond the front (behind the rear)
   std::vector<double> stations;          ///< s positions (m) for arrival times
 };
 

@@ -31,6 +31,10 @@ struct SceneCalibration {
 };
 SceneCalibration calibrationFromScene(const Scene& scene);
 
+/// The friction-law parameters of a scene's [material] section (AR included).
+flowrule::FrictionLawSpec frictionSpecFromScene(const Scene& scene, const SceneCalibration& calibration,
+                                                double gravity = 9.81);
+
 /// The friction law of a scene's [material] section (needs [calibration] loaded too).
 /// FlowruleErrors (e.g. AR outside the calibrated range) become InputErrors at the key.
 std::unique_ptr<flowrule::FrictionLaw> frictionLawFromScene(const Scene& scene,

@@ -20,6 +20,7 @@ class Scene;
 struct RunoutScenario {
   std::shared_ptr<const shallow::Topography> topography;
   SceneCalibration calibration;
+  flowrule::FrictionLawSpec frictionSpec;
   std::shared_ptr<const flowrule::FrictionLaw> friction;
   shallow::Mesh mesh;
   shallow::Release release;

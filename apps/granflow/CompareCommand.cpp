@@ -1,0 +1,84 @@
+// granflow compare: what particle shape does to a runout. One release scenario for a list of
+// aspect ratios, each with Monte Carlo error bars.
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "Commands.hpp"
+#include "granflow/app/CompareStudy.hpp"
+#include "granflow/app/Figures.hpp"
+#include "granflow/app/OutputStage.hpp"
+#include "granflow/app/RunRecord.hpp"
+#include "granflow/app/Scene.hpp"
+
+namespace granflow::cli {
+namespace {
+
+std::string pm(double v, double e, int prec) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(prec) << v << " ± " << e;
+  return s.str();
+}
+
+int runCompareCommand(const SceneOptions& o) {
+  std::vector<std::string> sections = app::RunoutScenario::sections();
+  sections.push_back("compare");
+  const app::Scene scene = app::Scene::load(o.scene, sections, o.overrides);
+  const app::RunRecord record(commandLine(), scene.resolvedToml());
+  const app::RunoutScenario base = app::buildRunoutScenario(scene);
+  const app::CompareOptions options = app::CompareOptions::fromScene(scene);
+  std::cout << "compare: law " << flowrule::frictionLawNames()[static_cast<std::size_t>(base.frictionSpec.kind)]
+            << ", calibration " << base.calibration.calibration->source() << "\n"
+            << "         d = " << base.model.particleDiameter * 1e3 << " mm, release " << base.release.volume
+            << " m^2 per m (max " << base.release.maxDepth() / base.model.particleDiameter << " d), "
+            << options.samples << " Monte Carlo samples per AR\n";
+  const app::CompareResult res = app::runCompare(scene, base, options, true);
+
+  const double d = base.model.particleDiameter;
+  // Lengths in m with a precision that suits the scene's scale.
+  const int prec = base.topography->length() > 100.0 ? 1 : 3;
+  std::cout << "\n" << std::left << std::setw(6) << "AR" << std::setw(20) << "runout (m)" << std::setw(20)
+            << "deposit length (m)" << std::setw(18) << "max thick (d)" << std::setw(20) << "CoM travel (m)"
+            << std::setw(18) << "reach angle (deg)" << std::setw(18) << "time to rest (s)"
+            << "beta   runout at beta(AR0) (m)\n";
+  for (const auto& ar : res.perAR) {
+    const auto v = ar.nominalMetrics.values();
+    const auto& st = ar.statistics;
+    std::ostringstream a;
+    a << std::fixed << std::setprecision(2) << ar.AR;
+    std::ostringstream b;
+    b << std::fixed << std::setprecision(3) << ar.beta;
+    std::cout << std::setw(6) << a.str() << std::setw(20) << pm(v[0], st[0].sd, prec) << std::setw(20)
+              << pm(v[1], st[1].sd, prec) << std::setw(18) << pm(v[2] / d, st[2].sd / d, 1) << std::setw(20)
+              << pm(v[3], st[3].sd, prec) << std::setw(18) << pm(v[4], st[4].sd, 1) << std::setw(18)
+              << pm(v[5], st[5].sd, 2) << std::setw(7) << b.str() << std::fixed << std::setprecision(prec)
+              << ar.fixedBetaMetrics.runout << std::defaultfloat
+              << (ar.stoppedByEndTime ? "  (" + std::to_string(ar.stoppedByEndTime) + " runs hit t_end)" : "")
+              << "\n";
+  }
+  std::cout << "values: nominal calibration; ± one standard deviation over the Monte Carlo samples;\n"
+            << "runout@beta(AR0): the same run with beta held at the first AR's value (the rest of the AR\n"
+            << "effect comes through theta1, theta2, A)\n"
+            << res.runs << " runs on " << res.threads << " threads in " << std::setprecision(3) << res.wallSeconds
+            << " s\n";
+  const std::string dir = scene.text("output", "dir");
+  app::OutputStage stage(dir);
+  app::writeCompare(stage, base, options, res, record);
+  for (const auto& p : stage.commit()) std::cout << "wrote " << p.string() << "\n";
+  if (scene.flag("output", "figures") && app::drawFigure("compare_figures.py", {dir}, std::cerr))
+    std::cout << "figures: " << dir << "/compare_deposits.png, compare_fronts.png, compare_runout.png\n";
+  return 0;
+}
+
+}  // namespace
+
+void addCompareCommand(CLI::App& app, Runner& run) {
+  auto* cmd = app.add_subcommand(
+      "compare", "one release for several aspect ratios: runout, deposit, travel, angle of reach and time "
+                 "to rest, with Monte Carlo error bars (the runout sections plus [compare])");
+  auto o = std::make_shared<SceneOptions>();
+  o->add(*cmd);
+  cmd->callback([&run, o] { run = [o] { return runCompareCommand(*o); }; });
+}
+
+}  // namespace granflow::cli

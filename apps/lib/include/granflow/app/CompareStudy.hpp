@@ -1,0 +1,64 @@
+#pragma once
+// `granflow compare`: one release scenario for a list of aspect ratios, each with seeded
+// Monte Carlo error bars over the calibration's uncertainty and the user's uncertainty in
+// release volume and particle diameter. Draw k uses the same random numbers for every AR
+// (common random numbers), so differences between ARs are not blurred by sampling noise.
+#include <string>
+#include <vector>
+
+#include "granflow/app/RunoutScenario.hpp"
+
+namespace granflow::app {
+
+class Scene;
+
+struct CompareOptions {
+  std::vector<double> ars;
+  int samples = 32;
+  unsigned long long seed = 1;
+  bool calibrationUncertainty = true;
+  double volumeRelErr = 0.05, dRelErr = 0.1;
+  static CompareOptions fromScene(const Scene& scene);
+};
+
+/// The numbers compared across AR.
+struct CompareMetrics {
+  double runout = 0.0, depositLength = 0.0, maxThickness = 0.0, comTravel = 0.0, angleOfReach = 0.0,
+         stopTime = 0.0;
+  static const std::vector<std::string>& names();  ///< in the order of values()
+  std::vector<double> values() const;
+};
+
+struct MetricStatistics {
+  double mean = 0.0, sd = 0.0, p05 = 0.0, p95 = 0.0;
+};
+
+struct CompareArResult {
+  double AR = 1.0;
+  RunoutResult nominal;
+  CompareMetrics nominalMetrics;
+  /// Nominal run with beta held at the first AR's value: the difference to nominalMetrics is
+  /// what beta(AR) does; the rest of the change from the first AR is theta1, theta2, A.
+  CompareMetrics fixedBetaMetrics;
+  double beta = 0.0, betaFixed = 0.0;
+  std::vector<CompareMetrics> samples;
+  std::vector<MetricStatistics> statistics;  ///< per metric, over the samples
+  int stoppedByEndTime = 0;                  ///< runs (nominal + samples) that hit t_end
+};
+
+struct CompareResult {
+  std::vector<CompareArResult> perAR;
+  long runs = 0;
+  double wallSeconds = 0.0;
+  int threads = 1;
+};
+
+/// Runs every (AR, sample) in parallel (OpenMP). Throws InputError for an AR the calibration
+/// does not cover (unless calibration.extrapolate).
+CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const CompareOptions& options,
+                         bool showProgress);
+
+void writeCompare(OutputStage& stage, const RunoutScenario& base, const CompareOptions& options,
+                  const CompareResult& result, const RunRecord& record);
+
+}  // namespace granflow::app

@@ -1,0 +1,269 @@
+#include "granflow/app/CompareStudy.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <random>
+#include <sstream>
+
+#include "granflow/app/CsvTable.hpp"
+#include "granflow/app/Hdf5File.hpp"
+#include "granflow/app/InputError.hpp"
+#include "granflow/app/OutputStage.hpp"
+#include "granflow/app/Progress.hpp"
+#include "granflow/app/RunRecord.hpp"
+#include "granflow/app/Scene.hpp"
+#include "granflow/flowrule/CalibrationSampler.hpp"
+#include "granflow/flowrule/Error.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace granflow::app {
+
+CompareOptions CompareOptions::fromScene(const Scene& scene) {
+  CompareOptions o;
+  o.ars = scene.reals("compare", "ar_list");
+  if (o.ars.empty()) scene.fail("compare", "ar_list", "needs at least one aspect ratio");
+  o.samples = static_cast<int>(scene.integer("compare", "samples"));
+  o.seed = static_cast<unsigned long long>(scene.integer("compare", "seed"));
+  o.calibrationUncertainty = scene.flag("compare", "calibration_uncertainty");
+  o.volumeRelErr = scene.real("compare", "volume_rel_err");
+  o.dRelErr = scene.real("compare", "d_rel_err");
+  return o;
+}
+
+const std::vector<std::string>& CompareMetrics::names() {
+  static const std::vector<std::string> n{"runout_m", "deposit_length_m", "max_thickness_m",
+                                          "com_travel_m", "angle_of_reach_deg", "stop_time_s"};
+  return n;
+}
+
+std::vector<double> CompareMetrics::values() const {
+  return {runout, depositLength, maxThickness, comTravel, angleOfReach, stopTime};
+}
+
+namespace {
+
+CompareMetrics metricsOf(const shallow::RunoutSummary& s) {
+  return {s.runoutDistance, s.depositLength, s.maxThickness, s.comTravel, s.angleOfReachDeg, s.stopTime};
+}
+
+MetricStatistics statisticsOf(std::vector<double> v) {
+  MetricStatistics st;
+  if (v.empty()) return st;
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  st.mean = sum / static_cast<double>(v.size());
+  double ss = 0.0;
+  for (double x : v) ss += (x - st.mean) * (x - st.mean);
+  st.sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
+  std::sort(v.begin(), v.end());
+  auto pct = [&](double p) {
+    const double pos = p * static_cast<double>(v.size() - 1);
+    const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+    const std::size_t hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+  };
+  st.p05 = pct(0.05);
+  st.p95 = pct(0.95);
+  return st;
+}
+
+int maxThreads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
+}  // namespace
+
+CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const CompareOptions& o, bool showProgress) {
+  const auto start = std::chrono::steady_clock::now();
+  const flowrule::Calibration& nominalCal = *base.calibration.calibration;
+  for (double ar : o.ars) {
+    try {
+      (void)nominalCal.at(ar, base.calibration.options);
+    } catch (const flowrule::FlowruleError& e) {
+      scene.fail("compare", "ar_list", e.what());
+    }
+  }
+  // Draw k: a calibration and the release/particle factors, shared by every AR.
+  struct Draw {
+    std::shared_ptr<const flowrule::Calibration> calibration;
+    double volumeFactor = 1.0, dFactor = 1.0;
+  };
+  std::vector<Draw> draws(static_cast<std::size_t>(o.samples));
+  const flowrule::CalibrationSampler sampler(nominalCal);
+  for (int k = 0; k < o.samples; ++k) {
+    std::seed_seq seq{o.seed, static_cast<unsigned long long>(k)};
+    std::mt19937_64 rng(seq);
+    std::normal_distribution<double> unit(0.0, 1.0);
+    Draw& d = draws[static_cast<std::size_t>(k)];
+    d.calibration = o.calibrationUncertainty ? std::make_shared<flowrule::Calibration>(sampler.draw(rng))
+                                             : base.calibration.calibration;
+    // Lognormal factors with mean 1 and the given relative spread (log-sd = rel err).
+    const double zv = unit(rng), zd = unit(rng);
+    d.volumeFactor = std::exp(o.volumeRelErr * zv - 0.5 * o.volumeRelErr * o.volumeRelErr);
+    d.dFactor = std::exp(o.dRelErr * zd - 0.5 * o.dRelErr * o.dRelErr);
+  }
+
+  CompareResult result;
+  result.threads = maxThreads();
+  const int nar = static_cast<int>(o.ars.size());
+  result.perAR.resize(static_cast<std::size_t>(nar));
+  for (int a = 0; a < nar; ++a) {
+    result.perAR[static_cast<std::size_t>(a)].AR = o.ars[static_cast<std::size_t>(a)];
+    result.perAR[static_cast<std::size_t>(a)].samples.resize(static_cast<std::size_t>(o.samples));
+  }
+  // Tasks: k = -2 fixed-beta nominal, k = -1 nominal, k >= 0 Monte Carlo draws.
+  const long tasks = static_cast<long>(nar) * (o.samples + 2);
+  const bool shapeLaw = base.frictionSpec.kind == flowrule::FrictionLawKind::Eq7 ||
+                        base.frictionSpec.kind == flowrule::FrictionLawKind::PouliquenForterre;
+  const double firstBeta = nominalCal.at(o.ars.front(), base.calibration.options).beta();
+  std::vector<char> hitEnd(static_cast<std::size_t>(tasks), 0);
+  std::atomic<long> done{0};
+  std::string error;
+  Progress progress("compare", static_cast<double>(tasks), "runs");
+
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long task = 0; task < tasks; ++task) {
+    const int a = static_cast<int>(task % nar);
+    const int k = static_cast<int>(task / nar) - 2;
+    try {
+      RunoutScenario sc = base;
+      flowrule::FrictionLawSpec spec = base.frictionSpec;
+      spec.AR = o.ars[static_cast<std::size_t>(a)];
+      const flowrule::Calibration* cal = &nominalCal;
+      if (k >= 0) {
+        const Draw& d = draws[static_cast<std::size_t>(k)];
+        cal = d.calibration.get();
+        sc.release.volume *= d.volumeFactor;
+        sc.model.particleDiameter *= d.dFactor;
+        sc.model.velocityEpsilon *= d.volumeFactor;
+        sc.run.coveredDepth *= d.volumeFactor;
+      }
+      if (k == -2 && shapeLaw) spec.flowRule.betaOverride = firstBeta;
+      sc.friction = flowrule::makeFrictionLaw(spec, *cal);
+      RunoutResult r = runScenario(sc, false);
+      CompareArResult& out = result.perAR[static_cast<std::size_t>(a)];
+      hitEnd[static_cast<std::size_t>(task)] = r.record.stopReason == "end time" ? 1 : 0;
+      if (k == -2) {
+        out.fixedBetaMetrics = metricsOf(r.summary);
+        out.betaFixed = firstBeta;
+      } else if (k == -1) {
+        out.nominalMetrics = metricsOf(r.summary);
+        out.nominal = std::move(r);
+        if (shapeLaw) out.beta = nominalCal.at(spec.AR, base.calibration.options).beta();
+      } else {
+        out.samples[static_cast<std::size_t>(k)] = metricsOf(r.summary);
+      }
+    } catch (const std::exception& e) {
+#pragma omp critical
+      if (error.empty()) error = e.what();
+    }
+    const long finished = ++done;
+#ifdef _OPENMP
+    if (showProgress && omp_get_thread_num() == 0) progress.update(static_cast<double>(finished));
+#else
+    if (showProgress) progress.update(static_cast<double>(finished));
+#endif
+  }
+  progress.finish();
+  if (!error.empty()) throw InputError("compare: a run failed: " + error);
+  for (long task = 0; task < tasks; ++task)
+    result.perAR[static_cast<std::size_t>(task % nar)].stoppedByEndTime += hitEnd[static_cast<std::size_t>(task)];
+  for (auto& ar : result.perAR) {
+    for (std::size_t m = 0; m < CompareMetrics::names().size(); ++m) {
+      std::vector<double> v;
+      for (const auto& s : ar.samples) v.push_back(s.values()[m]);
+      ar.statistics.push_back(statisticsOf(v));
+    }
+  }
+  result.runs = tasks;
+  result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+void writeCompare(OutputStage& stage, const RunoutScenario& base, const CompareOptions& o, const CompareResult& res,
+                  const RunRecord& record) {
+  const auto& names = CompareMetrics::names();
+  std::vector<std::string> cols{"AR", "beta", "runout_m_beta_fixed"};
+  for (const auto& n : names) {
+    cols.push_back(n);
+    cols.push_back(n + "_sd");
+    cols.push_back(n + "_p05");
+    cols.push_back(n + "_p95");
+  }
+  CsvWriter csv(cols);
+  record.write(csv);
+  std::ostringstream how;
+  how << "value: nominal calibration; _sd, _p05, _p95: over " << o.samples << " Monte Carlo samples (seed " << o.seed
+      << "; calibration " << (o.calibrationUncertainty ? "sampled" : "fixed") << ", release volume +-"
+      << o.volumeRelErr * 100 << " %, d +-" << o.dRelErr * 100 << " %)";
+  csv.comment(how.str());
+  csv.comment("runout_m_beta_fixed: nominal run with beta held at the first AR's value (the beta effect is runout_m - runout_m_beta_fixed)");
+  for (const auto& ar : res.perAR) {
+    std::vector<double> row{ar.AR, ar.beta, ar.fixedBetaMetrics.runout};
+    const auto v = ar.nominalMetrics.values();
+    for (std::size_t m = 0; m < names.size(); ++m) {
+      row.push_back(v[m]);
+      const auto& st = ar.statistics[m];
+      row.push_back(st.sd);
+      row.push_back(st.p05);
+      row.push_back(st.p95);
+    }
+    csv.row(row);
+  }
+  stage.writeText("compare.csv", csv.str());
+
+  // Deposits and fronts of the nominal runs, for the figures.
+  CsvWriter dep({"AR", "x", "z", "h_initial", "h_final"});
+  CsvWriter fronts({"AR", "t", "front_x"});
+  for (const auto& ar : res.perAR) {
+    for (int i = 0; i < base.mesh.cells; ++i) {
+      const double s = base.mesh.center(i);
+      dep.row({ar.AR, base.topography->horizontal(s), base.topography->elevation(s),
+               ar.nominal.initialDepth[static_cast<std::size_t>(i)], ar.nominal.finalDepth[static_cast<std::size_t>(i)]});
+    }
+    const auto& r = ar.nominal.record;
+    for (std::size_t k = 0; k < r.time.size(); ++k) fronts.row({ar.AR, r.time[k], base.topography->horizontal(r.front[k])});
+  }
+  stage.writeText("compare_deposits.csv", dep.str());
+  stage.writeText("compare_fronts.csv", fronts.str());
+
+  Hdf5Writer h5(stage.stage("compare.h5"));
+  record.write(h5, "/");
+  h5.attribute("/", "uncertainty", how.str());
+  h5.attribute("/", "runs", static_cast<double>(res.runs));
+  h5.dataset("/AR", o.ars);
+  std::vector<double> x;
+  for (int i = 0; i < base.mesh.cells; ++i) x.push_back(base.topography->horizontal(base.mesh.center(i)));
+  h5.dataset("/mesh/x", x);
+  const unsigned long long nar = res.perAR.size(), ns = static_cast<unsigned long long>(o.samples);
+  for (std::size_t m = 0; m < names.size(); ++m) {
+    std::vector<double> nominal, samples;
+    for (const auto& ar : res.perAR) {
+      nominal.push_back(ar.nominalMetrics.values()[m]);
+      for (const auto& s : ar.samples) samples.push_back(s.values()[m]);
+    }
+    h5.dataset("/nominal/" + names[m], nominal);
+    h5.dataset("/samples/" + names[m], samples, {nar, ns});
+  }
+  for (const auto& ar : res.perAR) {
+    std::ostringstream g;
+    g << "/runs/AR_" << std::fixed << std::setprecision(2) << ar.AR;
+    h5.dataset(g.str() + "/deposit_h", ar.nominal.finalDepth);
+    h5.dataset(g.str() + "/time", ar.nominal.record.time);
+    h5.dataset(g.str() + "/front_s", ar.nominal.record.front);
+    h5.attribute(g.str() + "/deposit_h", "stop_reason", ar.nominal.record.stopReason);
+  }
+  h5.close();
+}
+
+}  // namespace granflow::app
