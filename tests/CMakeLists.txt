@@ -13,6 +13,7 @@ add_executable(granflow_tests
   test_runout_cli.cpp
   test_scene.cpp
   test_shallow_analytic.cpp
+  test_shallow_extreme.cpp
   test_shallow_rest.cpp
   test_statistics.cpp)
 target_link_libraries(granflow_tests PRIVATE granflow_app granflow::shallow granflow::flowrule Catch2::Catch2WithMain granflow_warnings)

@@ -13,7 +13,7 @@ TEST_CASE("granflow runout writes a consistent runout record", "[cli][runout]") 
                              " --set output.figures=false --set run.stations_m=[0.5,1.0]");
   INFO(r.output);
   REQUIRE(r.status == 0);
-  CHECK_THAT(r.output, Catch::Contains("SUNDIALS ERKStep:") && Catch::Contains("wall time"));
+  CHECK_THAT(r.output, Catch::Contains("SUNDIALS (ssprk3):") && Catch::Contains("wall time"));
   granflow::app::Hdf5Reader h5(out / "runout.h5");
   std::vector<unsigned long long> dims;
   const auto h = h5.dataset("/snapshots/h", &dims);

@@ -89,6 +89,6 @@ TEST_CASE("docs/scene-keys.md is the output of `granflow keys --markdown`", "[sc
   REQUIRE(in);
   const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string generated = describeSchema(true);
-  INFO("regenerate with: granflow keys --markdown > docs/scene-keys.md (after the header)");
+  INFO("regenerate with: scripts/update-docs.sh");
   CHECK(doc.find(generated) != std::string::npos);
 }

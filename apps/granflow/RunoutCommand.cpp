@@ -19,7 +19,7 @@ int runRunout(const SceneOptions& o) {
   const app::RunoutScenario sc = app::buildRunoutScenario(scene);
   std::cout << "runout: " << sc.friction->describe() << ", d = " << sc.model.particleDiameter << " m\n"
             << "        " << sc.mesh.cells << " cells of " << sc.mesh.ds << " m, "
-            << shallow::timeMethodName(sc.method) << " at CFL " << sc.cfl << "\n";
+            << shallow::timeMethodName(sc.time.method) << " at CFL " << sc.time.cfl << "\n";
   const app::RunoutResult res = app::runScenario(sc, true);
   const auto& s = res.summary;
   const auto& st = res.record.statistics;
@@ -31,8 +31,12 @@ int runRunout(const SceneOptions& o) {
             << "  centre-of-mass travel (horizontal)  " << s.comTravel << " m\n"
             << "  angle of reach                      " << s.angleOfReachDeg << " deg\n"
             << "  volume balance error                " << s.volumeError << "\n"
-            << "SUNDIALS ERKStep: " << st.steps << " steps, " << st.rhsEvaluations << " RHS evaluations, step "
-            << st.minStep << " .. " << st.maxStep << " s; wall time " << res.wallSeconds << " s\n";
+            << "SUNDIALS (" << shallow::timeMethodName(sc.time.method) << "): " << st.steps << " steps, "
+            << st.rhsEvaluations << " RHS evaluations";
+  if (st.implicitRhsEvaluations) std::cout << " (+" << st.implicitRhsEvaluations << " implicit)";
+  if (st.nonlinearIterations) std::cout << ", " << st.nonlinearIterations << " Newton, " << st.linearIterations << " GMRES iterations";
+  if (st.errorTestFailures) std::cout << ", " << st.errorTestFailures << " error-test failures";
+  std::cout << ", step " << st.minStep << " .. " << st.maxStep << " s; wall time " << res.wallSeconds << " s\n";
   const std::string dir = scene.text("output", "dir");
   app::OutputStage stage(dir);
   app::writeRunout(stage, sc, res, record);

@@ -1,6 +1,5 @@
 #include <arkode/arkode_erkstep.h>
 #include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,51 +15,33 @@ void check(int flag, const char* call) {
   if (flag < 0) throw ShallowError(std::string("SUNDIALS ") + call + " failed with flag " + std::to_string(flag));
 }
 
-// Shu-Osher SSPRK(3,3), Heun SSPRK(2,2) and forward Euler as Butcher tables.
+// Shu-Osher SSPRK(3,3), Heun SSPRK(2,2) and forward Euler as Butcher tables: ARKODE 6.4.1
+// has no SSP tables of its own.
 ARKodeButcherTable makeTable(TimeMethod m) {
   switch (m) {
     case TimeMethod::SspRk3: {
-      const realtype c[] = {0.0, 1.0, 0.5};
-      const realtype A[] = {0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.25, 0.25, 0.0};
-      const realtype b[] = {1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0};
-      return ARKodeButcherTable_Create(3, 3, 0, const_cast<realtype*>(c), const_cast<realtype*>(A),
-                                       const_cast<realtype*>(b), nullptr);
+      realtype c[] = {0.0, 1.0, 0.5};
+      realtype A[] = {0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.25, 0.25, 0.0};
+      realtype b[] = {1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0};
+      return ARKodeButcherTable_Create(3, 3, 0, c, A, b, nullptr);
     }
     case TimeMethod::SspRk2: {
-      const realtype c[] = {0.0, 1.0};
-      const realtype A[] = {0.0, 0.0, 1.0, 0.0};
-      const realtype b[] = {0.5, 0.5};
-      return ARKodeButcherTable_Create(2, 2, 0, const_cast<realtype*>(c), const_cast<realtype*>(A),
-                                       const_cast<realtype*>(b), nullptr);
+      realtype c[] = {0.0, 1.0};
+      realtype A[] = {0.0, 0.0, 1.0, 0.0};
+      realtype b[] = {0.5, 0.5};
+      return ARKodeButcherTable_Create(2, 2, 0, c, A, b, nullptr);
     }
     case TimeMethod::ForwardEuler: {
-      const realtype c[] = {0.0};
-      const realtype A[] = {0.0};
-      const realtype b[] = {1.0};
-      return ARKodeButcherTable_Create(1, 1, 0, const_cast<realtype*>(c), const_cast<realtype*>(A),
-                                       const_cast<realtype*>(b), nullptr);
+      realtype c[] = {0.0};
+      realtype A[] = {0.0};
+      realtype b[] = {1.0};
+      return ARKodeButcherTable_Create(1, 1, 0, c, A, b, nullptr);
     }
+    default: return nullptr;
   }
-  return nullptr;
 }
 
 }  // namespace
-
-TimeMethod parseTimeMethod(const std::string& name) {
-  if (name == "ssprk3") return TimeMethod::SspRk3;
-  if (name == "ssprk2") return TimeMethod::SspRk2;
-  if (name == "euler") return TimeMethod::ForwardEuler;
-  throw ShallowError("unknown time method '" + name + "' (allowed: ssprk3, ssprk2, euler)");
-}
-
-const char* timeMethodName(TimeMethod m) {
-  switch (m) {
-    case TimeMethod::SspRk3: return "ssprk3";
-    case TimeMethod::SspRk2: return "ssprk2";
-    case TimeMethod::ForwardEuler: return "euler";
-  }
-  return "?";
-}
 
 // SUNDIALS callbacks: user_data is the integrator.
 struct ErkCallbacks {
@@ -69,86 +50,107 @@ struct ErkCallbacks {
     me->model_.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
     return 0;
   }
+  // The step just accepted ran from lastPost_ to t: friction over that interval.
   static int post(realtype t, N_Vector y, void* self) {
     auto* me = static_cast<ErkIntegrator*>(self);
-    me->model_.applyFriction(t, me->currentStep_, N_VGetArrayPointer(y));
+    me->model_.applyFriction(t, t - me->lastPost_, N_VGetArrayPointer(y));
+    me->lastPost_ = t;
+    return 0;
+  }
+  // Stage values carry the friction impulse of the time since the step began, so the mass
+  // fluxes of later stages see frictional, not free-fall, velocities (otherwise flows near
+  // the friction threshold drift by g sin(theta) dt^2 / 2 per step).
+  static int stage(realtype t, N_Vector y, void* self) {
+    auto* me = static_cast<ErkIntegrator*>(self);
+    const double dt = t - me->lastPost_;
+    if (dt > 0.0) me->model_.applyFrictionImpulse(dt, N_VGetArrayPointer(y));
+    return 0;
+  }
+  static int stability(N_Vector y, realtype, realtype* hstab, void* self) {
+    auto* me = static_cast<ErkIntegrator*>(self);
+    const double speed = me->model_.maxWaveSpeed(N_VGetArrayPointer(y));
+    const double accel = me->model_.maxAcceleration(N_VGetArrayPointer(y));
+    const double reach = me->options_.cfl * me->model_.mesh().ds;
+    *hstab = accel > 0.0 ? 2.0 * reach / (speed + std::sqrt(speed * speed + 4.0 * accel * reach))
+             : speed > 0.0 ? reach / speed : me->options_.maxStep;
     return 0;
   }
 };
 
+namespace {
+TimeOptions fixedOptions(TimeMethod method, double cfl, double maxStep) {
+  TimeOptions o;
+  o.method = method;
+  o.cfl = cfl;
+  o.maxStep = maxStep;
+  return o;
+}
+}  // namespace
+
 ErkIntegrator::ErkIntegrator(ShallowModel& model, const std::vector<double>& initial, double t0, TimeMethod method,
                              double cfl, double maxStep)
-    : model_(model), t_(t0), cfl_(cfl), maxStep_(maxStep) {
-  if (!(cfl > 0.0 && cfl <= 1.0)) throw ShallowError("time stepping: CFL number must be in (0, 1]");
-  if (!(maxStep > 0.0)) throw ShallowError("time stepping: maximum step must be > 0");
-  if (static_cast<int>(initial.size()) != model.size()) throw ShallowError("time stepping: initial state has the wrong size");
-  SUNContext ctx = nullptr;
-  check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
-  sunctx_ = ctx;
-  N_Vector y = N_VNew_Serial(static_cast<sunindextype>(initial.size()), ctx);
-  if (!y) throw ShallowError("SUNDIALS N_VNew_Serial failed");
-  y_ = y;
-  std::copy(initial.begin(), initial.end(), N_VGetArrayPointer(y));
-  model_.prepare(t0, N_VGetArrayPointer(y));
-  arkode_ = ERKStepCreate(ErkCallbacks::rhs, t0, y, ctx);
+    : ErkIntegrator(model, initial, t0, fixedOptions(method, cfl, maxStep)) {}
+
+ErkIntegrator::ErkIntegrator(ShallowModel& model, const std::vector<double>& initial, double t0,
+                             const TimeOptions& options)
+    : TimeIntegrator(model, initial, t0, options), lastPost_(t0) {
+  if (!isProjectionMethod(options.method)) throw ShallowError("ERKStep: not an explicit projection method");
+  N_Vector y = static_cast<N_Vector>(y_);
+  arkode_ = ERKStepCreate(ErkCallbacks::rhs, t0, y, static_cast<SUNContext>(sunctx_));
   if (!arkode_) throw ShallowError("SUNDIALS ERKStepCreate failed");
   check(ERKStepSetUserData(arkode_, this), "ERKStepSetUserData");
-  ARKodeButcherTable table = makeTable(method);
-  if (!table) throw ShallowError("SUNDIALS ARKodeButcherTable_Create failed");
-  table_ = table;
-  check(ERKStepSetTable(arkode_, table), "ERKStepSetTable");
   check(ERKStepSetPostprocessStepFn(arkode_, ErkCallbacks::post), "ERKStepSetPostprocessStepFn");
+  check(ERKStepSetPostprocessStageFn(arkode_, ErkCallbacks::stage), "ERKStepSetPostprocessStageFn");
   check(ERKStepSetMaxNumSteps(arkode_, -1), "ERKStepSetMaxNumSteps");
-  stats_.minStep = std::numeric_limits<double>::infinity();
+  if (options.method == TimeMethod::ErkAdaptive) {
+    check(ERKStepSetTableNum(arkode_, ARKODE_BOGACKI_SHAMPINE_4_2_3), "ERKStepSetTableNum");
+    check(ERKStepSStolerances(arkode_, options.relativeTolerance, options.absoluteTolerance), "ERKStepSStolerances");
+    check(ERKStepSetStabilityFn(arkode_, ErkCallbacks::stability, this), "ERKStepSetStabilityFn");
+    check(ERKStepSetMaxStep(arkode_, options.maxStep), "ERKStepSetMaxStep");
+  } else {
+    ARKodeButcherTable table = makeTable(options.method);
+    if (!table) throw ShallowError("SUNDIALS ARKodeButcherTable_Create failed");
+    table_ = table;
+    check(ERKStepSetTable(arkode_, table), "ERKStepSetTable");
+  }
 }
 
 ErkIntegrator::~ErkIntegrator() {
   if (arkode_) ERKStepFree(&arkode_);
   if (table_) ARKodeButcherTable_Free(static_cast<ARKodeButcherTable>(table_));
-  if (y_) N_VDestroy(static_cast<N_Vector>(y_));
-  if (sunctx_) {
-    SUNContext ctx = static_cast<SUNContext>(sunctx_);
-    SUNContext_Free(&ctx);
-  }
-}
-
-const double* ErkIntegrator::state() const { return N_VGetArrayPointer(static_cast<N_Vector>(y_)); }
-
-std::vector<double> ErkIntegrator::stateCopy() const {
-  const double* p = state();
-  return std::vector<double>(p, p + model_.size());
 }
 
 double ErkIntegrator::step(double tLimit) {
-  const double speed = model_.maxWaveSpeed(state());
-  double dt = speed > 0.0 ? cfl_ * model_.mesh().ds / speed : maxStep_;
-  dt = std::min(dt, maxStep_);
-  if (t_ + dt > tLimit) dt = tLimit - t_;
-  if (!(dt > 0.0)) throw ShallowError("time stepping: no time left to step");
-  currentStep_ = dt;
-  check(ERKStepSetFixedStep(arkode_, dt), "ERKStepSetFixedStep");
-  check(ERKStepSetStopTime(arkode_, t_ + dt), "ERKStepSetStopTime");
+  if (!(tLimit > t_)) throw ShallowError("time stepping: no time left to step");
+  const double t0 = t_;
+  if (options_.method != TimeMethod::ErkAdaptive) {
+    // CFL: (speed + a dt) dt <= cfl ds, with a the acceleration bound within the step.
+    const double speed = model_.maxWaveSpeed(state());
+    const double accel = model_.maxAcceleration(state());
+    const double reach = options_.cfl * model_.mesh().ds;
+    double dt = accel > 0.0 ? 2.0 * reach / (speed + std::sqrt(speed * speed + 4.0 * accel * reach))
+                : speed > 0.0 ? reach / speed : options_.maxStep;
+    dt = std::min({dt, options_.maxStep, tLimit - t_});
+    check(ERKStepSetFixedStep(arkode_, dt), "ERKStepSetFixedStep");
+  }
+  check(ERKStepSetStopTime(arkode_, tLimit), "ERKStepSetStopTime");
   realtype tret = t_;
-  check(ERKStepEvolve(arkode_, t_ + dt, static_cast<N_Vector>(y_), &tret, ARK_ONE_STEP), "ERKStepEvolve");
+  check(ERKStepEvolve(arkode_, tLimit, static_cast<N_Vector>(y_), &tret, ARK_ONE_STEP), "ERKStepEvolve");
   t_ = tret;
-  const double* u = state();
-  for (int k = 0; k < model_.size(); ++k)
-    if (!std::isfinite(u[k]))
-      throw ShallowError("time stepping: the state is not finite at t = " + std::to_string(t_) + " s (cell " +
-                         std::to_string(k % model_.mesh().cells) + ")");
-  stats_.lastStep = dt;
-  stats_.minStep = std::min(stats_.minStep, dt);
-  stats_.maxStep = std::max(stats_.maxStep, dt);
-  return dt;
+  checkFinite();
+  recordStep(t_ - t0);
+  return t_ - t0;
 }
 
 IntegratorStatistics ErkIntegrator::statistics() const {
   IntegratorStatistics s = stats_;
-  long nst = 0, nfe = 0;
+  long nst = 0, nfe = 0, netf = 0;
   ERKStepGetNumSteps(arkode_, &nst);
   ERKStepGetNumRhsEvals(arkode_, &nfe);
+  ERKStepGetNumErrTestFails(arkode_, &netf);
   s.steps = nst;
   s.rhsEvaluations = nfe;
+  s.errorTestFailures = netf;
   if (nst == 0) s.minStep = 0.0;
   return s;
 }

@@ -7,7 +7,7 @@
 
 namespace granflow::shallow {
 
-RunoutRecord runRunout(ErkIntegrator& integ, const RunoutOptions& o, const std::function<void(double)>& progress) {
+RunoutRecord runRunout(TimeIntegrator& integ, const RunoutOptions& o, const std::function<void(double)>& progress) {
   if (!(o.endTime > integ.time())) throw ShallowError("runout: end time must lie after the start");
   if (!(o.outputInterval > 0.0)) throw ShallowError("runout: output interval must be > 0");
   const ShallowModel& model = integ.model();

@@ -23,6 +23,7 @@ ShallowModel::ShallowModel(const Mesh& mesh, const Topography& topo, const flowr
     v->assign(ne, 0.0);
   rest_.assign(ne, 1);
   uStart_.assign(static_cast<std::size_t>(mesh.cells), 0.0);
+  qStart_.assign(static_cast<std::size_t>(mesh.cells), 0.0);
   held_.assign(static_cast<std::size_t>(mesh.cells + 1), 0);
   for (auto* v : {&mass_, &momL_, &momR_}) v->assign(static_cast<std::size_t>(mesh.cells + 1), 0.0);
   for (std::size_t e = 0; e < ne; ++e) {
@@ -57,10 +58,14 @@ void ShallowModel::fillGhosts(double t, const double* U) {
       const int periodic = isLeft ? n + kGhost - 1 - g : kGhost + g;
       const std::size_t ge = static_cast<std::size_t>(ghost);
       switch (b.kind) {
-        case BoundaryKind::Outflow:
-          h_[ge] = h_[static_cast<std::size_t>(isLeft ? kGhost : n + kGhost - 1)];
-          q_[ge] = q_[static_cast<std::size_t>(isLeft ? kGhost : n + kGhost - 1)];
+        case BoundaryKind::Outflow: {
+          // Zero gradient, but never inflow: a copied velocity pointing into the domain would
+          // feed it from outside (the top of a slope would become a source).
+          const std::size_t edge = static_cast<std::size_t>(isLeft ? kGhost : n + kGhost - 1);
+          h_[ge] = h_[edge];
+          q_[ge] = isLeft ? std::min(q_[edge], 0.0) : std::max(q_[edge], 0.0);
           break;
+        }
         case BoundaryKind::Wall:
           h_[ge] = h_[static_cast<std::size_t>(mirror)];
           q_[ge] = -q_[static_cast<std::size_t>(mirror)];
@@ -83,12 +88,15 @@ void ShallowModel::fillGhosts(double t, const double* U) {
 void ShallowModel::prepare(double t, const double* U) {
   fillGhosts(t, U);
   const int n = mesh_.cells;
-  for (std::size_t e = 0; e < h_.size(); ++e) rest_[e] = q_[e] == 0.0 ? 1 : 0;
-  for (int i = 0; i < n; ++i) uStart_[static_cast<std::size_t>(i)] = u_[static_cast<std::size_t>(i + kGhost)];
+  for (std::size_t e = 0; e < h_.size(); ++e) rest_[e] = classify_ && q_[e] == 0.0 ? 1 : 0;
+  for (int i = 0; i < n; ++i) {
+    uStart_[static_cast<std::size_t>(i)] = u_[static_cast<std::size_t>(i + kGhost)];
+    qStart_[static_cast<std::size_t>(i)] = q_[static_cast<std::size_t>(i + kGhost)];
+  }
   for (int j = 0; j <= n; ++j) {
     const std::size_t l = static_cast<std::size_t>(j + kGhost - 1), r = l + 1;
     held_[static_cast<std::size_t>(j)] = 0;
-    if (!rest_[l] || !rest_[r]) continue;
+    if (!classify_ || !rest_[l] || !rest_[r]) continue;
     const double hl = h_[l], hr = h_[r];
     if (hl <= 0.0 && hr <= 0.0) { held_[static_cast<std::size_t>(j)] = 1; continue; }
     const double d = params_.particleDiameter;
@@ -150,6 +158,11 @@ void ShallowModel::rhs(double t, const double* U, double* dUdt) {
 }
 
 void ShallowModel::applyFriction(double t, double dt, double* U) {
+  applyFrictionImpulse(dt, U);
+  prepare(t, U);
+}
+
+void ShallowModel::applyFrictionImpulse(double dt, double* U) const {
   const int n = mesh_.cells;
   StateView s(U, n);
   const double g = params_.gravity, d = params_.particleDiameter;
@@ -167,12 +180,50 @@ void ShallowModel::applyFriction(double t, double dt, double* U) {
     double normal = g * cos_[e];
     if (params_.curvature) normal += curvature_[e] * u * u;
     normal = std::max(0.0, normal);
-    const double mu = rest_[e] ? friction_.muStatic(h / d)
-                               : friction_.mu({h / d, std::fabs(u) / std::sqrt(g * h), cos_[e]});
+    const double froude = std::fabs(u) / std::sqrt(g * h);
+    if (!rest_[e] && froude < params_.stickFroude &&
+        std::fabs(q - qStart_[static_cast<std::size_t>(i)]) <= dt * friction_.muStatic(h / d) * normal * h) {
+      s.q[i] = 0.0;  // stick
+      continue;
+    }
+    const double mu = rest_[e] ? friction_.muStatic(h / d) : friction_.mu({h / d, froude, cos_[e]});
     const double reduction = dt * mu * normal * h;
     s.q[i] = std::fabs(q) <= reduction ? 0.0 : q - std::copysign(reduction, q);
   }
-  prepare(t, U);
+}
+
+void ShallowModel::regularisedFriction(const double* U, double* dUdt, double eps) const {
+  const int n = mesh_.cells;
+  const ConstStateView s(U, n);
+  StateView d(dUdt, n);
+  const double g = params_.gravity, dp = params_.particleDiameter;
+  for (int i = 0; i < n; ++i) {
+    d.h[i] = 0.0;
+    const double h = s.h[i];
+    if (!(h > 0.0)) { d.q[i] = 0.0; continue; }
+    const std::size_t e = static_cast<std::size_t>(i + kGhost);
+    const double u = velocity(h, s.q[i]);
+    double normal = g * cos_[e];
+    if (params_.curvature) normal += curvature_[e] * u * u;
+    normal = std::max(0.0, normal);
+    const double mu = friction_.mu({h / dp, std::fabs(u) / std::sqrt(g * h), cos_[e]});
+    d.q[i] = -mu * normal * h * u / std::sqrt(u * u + eps * eps);
+  }
+  dUdt[2 * n] = 0.0;
+}
+
+double ShallowModel::maxAcceleration(const double* U) const {
+  const int n = mesh_.cells;
+  const ConstStateView s(U, n);
+  double a = 0.0;
+  for (int i = 0; i < n; ++i) {
+    if (!(s.h[i] > 0.0)) continue;
+    const std::size_t e = static_cast<std::size_t>(i + kGhost);
+    const double hl = i > 0 ? s.h[i - 1] : s.h[i], hr = i < n - 1 ? s.h[i + 1] : s.h[i];
+    const double grad = std::max(std::fabs(s.h[i] - hl), std::fabs(hr - s.h[i])) / mesh_.ds;
+    a = std::max(a, params_.gravity * std::fabs(sin_[e]) + gPrime_[e] * grad);
+  }
+  return a;
 }
 
 double ShallowModel::maxWaveSpeed(const double* U) const {
@@ -184,7 +235,10 @@ double ShallowModel::maxWaveSpeed(const double* U) const {
     const std::size_t e = static_cast<std::size_t>(i + kGhost);
     const double u = velocity(s.h[i], s.q[i]);
     const FluxParameters fp{gPrime_[e], params_.alpha};
-    a = std::max(a, std::fabs(params_.alpha * u) + soundSpeed({s.h[i], u}, fp));
+    // Next to a dry cell the HLL front speed is u + 2c: the CFL bound (and with it h >= 0)
+    // must hold for that speed too.
+    const bool front = (i == 0 || !(s.h[i - 1] > 0.0)) || (i == n - 1 || !(s.h[i + 1] > 0.0));
+    a = std::max(a, std::fabs(params_.alpha * u) + (front ? 2.0 : 1.0) * soundSpeed({s.h[i], u}, fp));
   }
   return a;
 }

@@ -69,9 +69,13 @@ RunoutScenario buildRunoutScenario(const Scene& scene) {
   const std::string& lim = scene.text("numerics", "limiter");
   sc.scheme.limiter = lim == "none" ? shallow::Limiter::None
                       : lim == "vanleer" ? shallow::Limiter::VanLeer : shallow::Limiter::Minmod;
-  sc.method = shallow::parseTimeMethod(scene.text("numerics", "method"));
-  sc.cfl = scene.real("numerics", "cfl");
-  sc.maxStep = scene.real("numerics", "max_step_s");
+  sc.time.method = shallow::parseTimeMethod(scene.text("numerics", "method"));
+  sc.time.cfl = scene.real("numerics", "cfl");
+  sc.time.maxStep = scene.real("numerics", "max_step_s");
+  sc.time.relativeTolerance = scene.real("numerics", "rtol");
+  sc.time.absoluteTolerance = scene.real("numerics", "atol_fraction") * scene.real("release", "volume_m2") /
+                              scene.real("release", "length_m");
+  sc.time.regularisationVelocity = scene.real("numerics", "regularisation_velocity_m_s");
 
   sc.release.shape = scene.text("release", "shape") == "box" ? shallow::Release::Shape::Box : shallow::Release::Shape::Cap;
   sc.release.volume = scene.real("release", "volume_m2");
@@ -107,7 +111,8 @@ RunoutResult runScenario(const RunoutScenario& sc, bool showProgress) {
   shallow::ShallowModel model(sc.mesh, *sc.topography, *sc.friction, sc.model, sc.scheme, shallow::Boundary{},
                               shallow::Boundary{});
   const std::vector<double> U0 = shallow::releaseState(sc.mesh, sc.release);
-  shallow::ErkIntegrator integ(model, U0, 0.0, sc.method, sc.cfl, sc.maxStep);
+  const auto integrator = shallow::makeIntegrator(model, U0, 0.0, sc.time);
+  shallow::TimeIntegrator& integ = *integrator;
   Progress progress("runout", sc.run.endTime, "sim s");
   RunoutResult r;
   r.record = shallow::runRunout(integ, sc.run, [&](double t) {
@@ -199,7 +204,14 @@ void writeRunout(OutputStage& stage, const RunoutScenario& sc, const RunoutResul
   for (const auto& [k, v] : summary) h5.attribute("/summary", k, v);
   h5.attribute("/summary", "stop_reason", r.stopReason);
   h5.group("/solver");
-  h5.attribute("/solver", "method", std::string(shallow::timeMethodName(sc.method)));
+  h5.attribute("/solver", "method", std::string(shallow::timeMethodName(sc.time.method)));
+  h5.attribute("/solver", "cfl", sc.time.cfl);
+  h5.attribute("/solver", "rtol", sc.time.relativeTolerance);
+  h5.attribute("/solver", "atol", sc.time.absoluteTolerance);
+  h5.attribute("/solver", "implicit_rhs_evaluations", static_cast<double>(r.statistics.implicitRhsEvaluations));
+  h5.attribute("/solver", "nonlinear_iterations", static_cast<double>(r.statistics.nonlinearIterations));
+  h5.attribute("/solver", "linear_iterations", static_cast<double>(r.statistics.linearIterations));
+  h5.attribute("/solver", "error_test_failures", static_cast<double>(r.statistics.errorTestFailures));
   h5.attribute("/solver", "steps", static_cast<double>(r.statistics.steps));
   h5.attribute("/solver", "rhs_evaluations", static_cast<double>(r.statistics.rhsEvaluations));
   h5.attribute("/solver", "min_step_s", r.statistics.minStep);

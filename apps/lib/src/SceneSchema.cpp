@@ -132,10 +132,18 @@ std::vector<SectionSpec> build() {
                 choice("flux", "hll", {"hll", "rusanov"}, "approximate Riemann solver"),
                 choice("limiter", "minmod", {"minmod", "vanleer", "none"},
                        "MUSCL slope limiter (none: first order)"),
-                choice("method", "ssprk3", {"ssprk3", "ssprk2", "euler"},
-                       "time integrator (SUNDIALS ARKODE ERKStep with these Butcher tables, CFL step)"),
+                choice("method", "ssprk3", {"ssprk3", "ssprk2", "euler", "erk_adaptive", "imex", "cvode"},
+                       "time integrator (SUNDIALS): ssprk3/ssprk2/euler: ERKStep, fixed CFL step, "
+                       "friction projection; erk_adaptive: ERKStep Bogacki-Shampine 3(2) with CFL "
+                       "stability limit; imex: ARKStep with implicit regularised friction; cvode: "
+                       "CVODE BDF with regularised friction"),
                 real("cfl", "0.45", 0.0, 1.0, "", "CFL number (<= 0.5 keeps h >= 0 with MUSCL)", true),
-                real("max_step_s", "0.05", 0.0, 1e4, "s", "largest time step", true)}});
+                real("max_step_s", "0.05", 0.0, 1e4, "s", "largest time step", true),
+                real("rtol", "1e-4", 0.0, 1.0, "", "relative tolerance (erk_adaptive, imex, cvode)", true),
+                real("atol_fraction", "1e-6", 0.0, 1.0, "",
+                     "absolute tolerance as a fraction of the release's mean depth (adaptive methods)", true),
+                real("regularisation_velocity_m_s", "0.001", 0.0, 100.0, "m/s",
+                     "velocity scale eps of the regularised friction u/sqrt(u^2 + eps^2) (imex, cvode)", true)}});
   s.push_back({"run",
                "How long to run, when to stop, what to record.",
                {real("t_end_s", "60.0", 0.0, 1e8, "s", "never run past this time", true),

@@ -36,7 +36,7 @@ struct RunoutRecord {
 };
 
 /// Runs the integrator from its current state. `progress(t)` is called after every step.
-RunoutRecord runRunout(ErkIntegrator& integrator, const RunoutOptions& options,
+RunoutRecord runRunout(TimeIntegrator& integrator, const RunoutOptions& options,
                        const std::function<void(double t)>& progress = {});
 
 }  // namespace granflow::shallow

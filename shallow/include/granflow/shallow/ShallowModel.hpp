@@ -8,7 +8,8 @@
 // Friction is split off (Mangeney-Castelnau et al. 2003): rhs() is the frictionless operator
 // and applyFriction() the projection after each step,
 //   q = q* max(0, 1 - dt mu_b N h / |q*|),   N = g cos(theta) (+ curvature u^2),
-// which stops a cell exactly and never reverses it. mu_b is evaluated at the velocity of the
+// which stops a cell exactly and never reverses it; Runge-Kutta stage values get the same
+// projection over their stage time, so mass moves with frictional velocities within a step. mu_b is evaluated at the velocity of the
 // start of the step, so a steady uniform flow (mu_b = tan theta) is preserved exactly rather
 // than biased by the step's own acceleration. Cells at rest at the start of a step are held
 // up to the law's static friction (mu_start for Pouliquen-Forterre).
@@ -35,6 +36,8 @@
 
 namespace granflow::shallow {
 
+/// Outflow: zero gradient with the velocity clipped so nothing enters; Wall: reflecting;
+/// Periodic; Inflow: a given state (h, q) in the ghost cells.
 enum class BoundaryKind { Outflow, Wall, Periodic, Inflow };
 
 struct Boundary {
@@ -52,6 +55,10 @@ struct ModelParameters {
   /// Velocities are desingularised below this depth, u = 2hq/(h^2 + max(h^2, eps^2)); it is
   /// not a film: dry cells keep h = 0 exactly.
   double velocityEpsilon = 1e-8;    ///< m
+  /// Stick condition: a cell slower than Fr = stickFroude whose driving impulse over the step
+  /// static friction can hold is stopped. Without it a slow cell can slide for ever on the
+  /// intermediate branch of Pouliquen-Forterre while the HLL diffusion cancels its advection.
+  double stickFroude = 1e-2;
 };
 
 struct SpatialScheme {
@@ -80,8 +87,22 @@ class ShallowModel {
   void rhs(double t, const double* U, double* dUdt);
   /// Basal friction over a step dt by projection, then prepare() for the next step.
   void applyFriction(double t, double dt, double* U);
+  /// The projection alone, for Runge-Kutta stage values (the rest classification of the
+  /// step is kept).
+  void applyFrictionImpulse(double dt, double* U) const;
+  /// Friction as a smooth right-hand side, for the regularised methods: writes dq/dt =
+  /// -mu_b(h, |u|) N h u / sqrt(u^2 + eps^2) and dh/dt = 0 (eps in m/s).
+  void regularisedFriction(const double* U, double* dUdt, double eps) const;
+  /// Regularised methods never have q = 0 exactly: switch the rest/held-face classification
+  /// off for them (on by default).
+  void setRestClassification(bool on) { classify_ = on; }
   /// Largest |alpha u| + c over the cells (m/s).
   double maxWaveSpeed(const double* U) const;
+  /// Bound on the acceleration of material within a step (m/s^2): gravity along the bed plus
+  /// the pressure gradient, g |sin theta| + K g cos theta |dh/ds|, over wet cells. A CFL step
+  /// taken from the speeds at its start must allow for it, or material starting from rest
+  /// (speed ~ 0) gets a step that it outruns.
+  double maxAcceleration(const double* U) const;
   double velocity(double h, double q) const;
   /// Cells with q = 0 exactly at the start of the current step.
   bool atRest(int i) const { return rest_[static_cast<std::size_t>(i + kGhost)] != 0; }
@@ -99,8 +120,9 @@ class ShallowModel {
   // Extended arrays (n + 4, ghosts included).
   std::vector<double> cos_, sin_, tan_, gPrime_, curvature_;
   std::vector<double> h_, q_, u_, hm_, hp_, um_, up_;
+  bool classify_ = true;
   std::vector<char> rest_;
-  std::vector<double> uStart_;  // per cell, velocity at the start of the step
+  std::vector<double> uStart_, qStart_;  // per cell, at the start of the step
   // Faces 0..n.
   std::vector<char> held_;
   std::vector<double> mass_, momL_, momR_;

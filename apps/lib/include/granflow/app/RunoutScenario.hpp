@@ -26,8 +26,7 @@ struct RunoutScenario {
   shallow::Release release;
   shallow::ModelParameters model;
   shallow::SpatialScheme scheme;
-  shallow::TimeMethod method = shallow::TimeMethod::SspRk3;
-  double cfl = 0.45, maxStep = 0.05;
+  shallow::TimeOptions time;
   shallow::RunoutOptions run;
   /// The sections a runout reads (output included).
   static const std::vector<std::string>& sections();
