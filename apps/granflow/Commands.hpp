@@ -13,6 +13,7 @@ using Runner = std::function<int()>;
 /// The command line as one string, for the run record.
 std::string commandLine();
 
+void addBenchCommand(CLI::App& app, Runner& run);
 void addCalibrationCommand(CLI::App& app, Runner& run);
 void addCompareCommand(CLI::App& app, Runner& run);
 void addFitCommand(CLI::App& app, Runner& run);

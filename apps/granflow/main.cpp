@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("granflow ") + app::codeVersion());
   app.require_subcommand(1);
   cli::Runner run;
+  cli::addBenchCommand(app, run);
   cli::addCalibrationCommand(app, run);
   cli::addCompareCommand(app, run);
   cli::addFitCommand(app, run);
