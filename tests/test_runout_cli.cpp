@@ -66,3 +66,13 @@ TEST_CASE("A terrain profile from CSV runs", "[cli][runout]") {
   CHECK(r.status == 0);
   CHECK(std::filesystem::exists(d / "o" / "deposit.csv"));
 }
+
+TEST_CASE("granflow bench shallow --quick writes its work-precision table", "[cli][bench]") {
+  TempDir d;
+  const auto r = runGranflow("bench shallow --quick --out " + (d / "b").string());
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("Mangeney dam break") && Catch::Contains("SUNDIALS / bare"));
+  CHECK(std::filesystem::exists(d / "b" / "bench_shallow.csv"));
+  CHECK(std::filesystem::exists(d / "b" / "bench_shallow_cost.csv"));
+}
