@@ -145,9 +145,9 @@ double ErkIntegrator::step(double tLimit) {
 IntegratorStatistics ErkIntegrator::statistics() const {
   IntegratorStatistics s = stats_;
   long nst = 0, nfe = 0, netf = 0;
-  ERKStepGetNumSteps(arkode_, &nst);
-  ERKStepGetNumRhsEvals(arkode_, &nfe);
-  ERKStepGetNumErrTestFails(arkode_, &netf);
+  check(ERKStepGetNumSteps(arkode_, &nst), "ERKStepGetNumSteps");
+  check(ERKStepGetNumRhsEvals(arkode_, &nfe), "ERKStepGetNumRhsEvals");
+  check(ERKStepGetNumErrTestFails(arkode_, &netf), "ERKStepGetNumErrTestFails");
   s.steps = nst;
   s.rhsEvaluations = nfe;
   s.errorTestFailures = netf;

@@ -74,10 +74,7 @@ double ImexIntegrator::step(double tLimit) {
   realtype tret = t_;
   check(ARKStepEvolve(arkode_, tLimit, static_cast<N_Vector>(y_), &tret, ARK_ONE_STEP), "ARKStepEvolve");
   t_ = tret;
-  // Round-off can leave a depth a hair below zero; the explicit flux keeps it positive otherwise.
-  double* u = N_VGetArrayPointer(static_cast<N_Vector>(y_));
-  for (int i = 0; i < model_.mesh().cells; ++i)
-    if (u[i] < 0.0) { u[i] = 0.0; u[model_.mesh().cells + i] = 0.0; }
+  clampNegativeDepths();
   checkFinite();
   recordStep(t_ - t0);
   return t_ - t0;
@@ -86,11 +83,11 @@ double ImexIntegrator::step(double tLimit) {
 IntegratorStatistics ImexIntegrator::statistics() const {
   IntegratorStatistics s = stats_;
   long nst = 0, nfe = 0, nfi = 0, nni = 0, nli = 0, netf = 0;
-  ARKStepGetNumSteps(arkode_, &nst);
-  ARKStepGetNumRhsEvals(arkode_, &nfe, &nfi);
-  ARKStepGetNumNonlinSolvIters(arkode_, &nni);
-  ARKStepGetNumLinIters(arkode_, &nli);
-  ARKStepGetNumErrTestFails(arkode_, &netf);
+  check(ARKStepGetNumSteps(arkode_, &nst), "ARKStepGetNumSteps");
+  check(ARKStepGetNumRhsEvals(arkode_, &nfe, &nfi), "ARKStepGetNumRhsEvals");
+  check(ARKStepGetNumNonlinSolvIters(arkode_, &nni), "ARKStepGetNumNonlinSolvIters");
+  check(ARKStepGetNumLinIters(arkode_, &nli), "ARKStepGetNumLinIters");
+  check(ARKStepGetNumErrTestFails(arkode_, &netf), "ARKStepGetNumErrTestFails");
   s.steps = nst;
   s.rhsEvaluations = nfe;
   s.implicitRhsEvaluations = nfi;
@@ -131,9 +128,7 @@ double CvodeIntegrator::step(double tLimit) {
   realtype tret = t_;
   check(CVode(cvode_, tLimit, static_cast<N_Vector>(y_), &tret, CV_ONE_STEP), "CVode");
   t_ = tret;
-  double* u = N_VGetArrayPointer(static_cast<N_Vector>(y_));
-  for (int i = 0; i < model_.mesh().cells; ++i)
-    if (u[i] < 0.0) { u[i] = 0.0; u[model_.mesh().cells + i] = 0.0; }
+  clampNegativeDepths();
   checkFinite();
   recordStep(t_ - t0);
   return t_ - t0;
@@ -142,12 +137,12 @@ double CvodeIntegrator::step(double tLimit) {
 IntegratorStatistics CvodeIntegrator::statistics() const {
   IntegratorStatistics s = stats_;
   long nst = 0, nfe = 0, nfeLS = 0, nni = 0, nli = 0, netf = 0;
-  CVodeGetNumSteps(cvode_, &nst);
-  CVodeGetNumRhsEvals(cvode_, &nfe);
-  CVodeGetNumLinRhsEvals(cvode_, &nfeLS);
-  CVodeGetNumNonlinSolvIters(cvode_, &nni);
-  CVodeGetNumLinIters(cvode_, &nli);
-  CVodeGetNumErrTestFails(cvode_, &netf);
+  check(CVodeGetNumSteps(cvode_, &nst), "CVodeGetNumSteps");
+  check(CVodeGetNumRhsEvals(cvode_, &nfe), "CVodeGetNumRhsEvals");
+  check(CVodeGetNumLinRhsEvals(cvode_, &nfeLS), "CVodeGetNumLinRhsEvals");
+  check(CVodeGetNumNonlinSolvIters(cvode_, &nni), "CVodeGetNumNonlinSolvIters");
+  check(CVodeGetNumLinIters(cvode_, &nli), "CVodeGetNumLinIters");
+  check(CVodeGetNumErrTestFails(cvode_, &netf), "CVodeGetNumErrTestFails");
   s.steps = nst;
   s.rhsEvaluations = nfe + nfeLS;
   s.nonlinearIterations = nni;

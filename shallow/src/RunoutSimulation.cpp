@@ -24,6 +24,15 @@ RunoutRecord runRunout(TimeIntegrator& integ, const RunoutOptions& o, const std:
     stationCell.push_back(c);
   }
 
+  auto sampleSeries = [&](const FlowDiagnostics& d) {
+    r.time.push_back(integ.time());
+    r.front.push_back(d.front);
+    r.rear.push_back(d.rear);
+    r.volume.push_back(d.volume);
+    r.outflow.push_back(d.outflow);
+    r.kineticEnergy.push_back(d.kineticEnergy);
+    r.maxSpeed.push_back(d.maxSpeed);
+  };
   auto observe = [&](const double* U, const FlowDiagnostics& d, bool sample) {
     const ConstStateView s(U, n);
     for (int i = 0; i < n; ++i) {
@@ -33,15 +42,7 @@ RunoutRecord runRunout(TimeIntegrator& integ, const RunoutOptions& o, const std:
     }
     for (std::size_t k = 0; k < stationCell.size(); ++k)
       if (std::isnan(r.arrivalTime[k]) && s.h[stationCell[k]] > o.coveredDepth) r.arrivalTime[k] = integ.time();
-    if (sample) {
-      r.time.push_back(integ.time());
-      r.front.push_back(d.front);
-      r.rear.push_back(d.rear);
-      r.volume.push_back(d.volume);
-      r.outflow.push_back(d.outflow);
-      r.kineticEnergy.push_back(d.kineticEnergy);
-      r.maxSpeed.push_back(d.maxSpeed);
-    }
+    if (sample) sampleSeries(d);
   };
   auto snapshot = [&](const double* U) {
     const ConstStateView s(U, n);
@@ -79,15 +80,7 @@ RunoutRecord runRunout(TimeIntegrator& integ, const RunoutOptions& o, const std:
       break;
     }
   }
-  if (r.time.empty() || r.time.back() != integ.time()) {
-    r.time.push_back(integ.time());
-    r.front.push_back(d.front);
-    r.rear.push_back(d.rear);
-    r.volume.push_back(d.volume);
-    r.outflow.push_back(d.outflow);
-    r.kineticEnergy.push_back(d.kineticEnergy);
-    r.maxSpeed.push_back(d.maxSpeed);
-  }
+  if (r.time.empty() || r.time.back() != integ.time()) sampleSeries(d);
   if (r.snapshotTimes.back() != integ.time()) snapshot(integ.state());
   r.final = d;
   r.stopTime = integ.time();

@@ -177,9 +177,7 @@ void ShallowModel::applyFrictionImpulse(double dt, double* U) const {
     if (q == 0.0) continue;
     const double h = s.h[i];
     const double u = uStart_[static_cast<std::size_t>(i)];
-    double normal = g * cos_[e];
-    if (params_.curvature) normal += curvature_[e] * u * u;
-    normal = std::max(0.0, normal);
+    const double normal = basalNormal(e, u);
     const double froude = std::fabs(u) / std::sqrt(g * h);
     if (!rest_[e] && froude < params_.stickFroude &&
         std::fabs(q - qStart_[static_cast<std::size_t>(i)]) <= dt * friction_.muStatic(h / d) * normal * h) {
@@ -203,9 +201,7 @@ void ShallowModel::regularisedFriction(const double* U, double* dUdt, double eps
     if (!(h > 0.0)) { d.q[i] = 0.0; continue; }
     const std::size_t e = static_cast<std::size_t>(i + kGhost);
     const double u = velocity(h, s.q[i]);
-    double normal = g * cos_[e];
-    if (params_.curvature) normal += curvature_[e] * u * u;
-    normal = std::max(0.0, normal);
+    const double normal = basalNormal(e, u);
     const double mu = friction_.mu({h / dp, std::fabs(u) / std::sqrt(g * h), cos_[e]});
     d.q[i] = -mu * normal * h * u / std::sqrt(u * u + eps * eps);
   }

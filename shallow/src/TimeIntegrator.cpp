@@ -70,6 +70,16 @@ void TimeIntegrator::checkFinite() const {
                          std::to_string(k % model_.mesh().cells) + ")");
 }
 
+void TimeIntegrator::clampNegativeDepths() {
+  double* u = N_VGetArrayPointer(static_cast<N_Vector>(y_));
+  const int n = model_.mesh().cells;
+  for (int i = 0; i < n; ++i)
+    if (u[i] < 0.0) {
+      u[i] = 0.0;
+      u[n + i] = 0.0;
+    }
+}
+
 void TimeIntegrator::recordStep(double dt) {
   stats_.lastStep = dt;
   stats_.minStep = std::min(stats_.minStep, dt);

@@ -67,6 +67,9 @@ class TimeIntegrator {
   TimeIntegrator(ShallowModel& model, const std::vector<double>& initial, double t0, const TimeOptions& options);
   void checkFinite() const;
   void recordStep(double dt);
+  /// Regularised methods: a depth driven a hair below zero by round-off is set to zero (with
+  /// its discharge); the volume balance in the output shows what that cost.
+  void clampNegativeDepths();
   ShallowModel& model_;
   TimeOptions options_;
   double t_;

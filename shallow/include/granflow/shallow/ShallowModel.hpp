@@ -111,6 +111,11 @@ class ShallowModel {
  private:
   static constexpr int kGhost = 2;
   void fillGhosts(double t, const double* U);
+  /// Basal normal stress per unit density and depth: g cos(theta) (+ curvature u^2), >= 0.
+  double basalNormal(std::size_t e, double u) const {
+    const double n = params_.gravity * cos_[e] + (params_.curvature ? curvature_[e] * u * u : 0.0);
+    return n > 0.0 ? n : 0.0;
+  }
 
   Mesh mesh_;
   const flowrule::FrictionLaw& friction_;
