@@ -66,3 +66,18 @@ TEST_CASE("Scene errors from the command line exit 2 with the location", "[cli][
   CHECK_THAT(r.output, Catch::Contains(s.string() + ":2") && Catch::Contains("material.ar"));
   CHECK(isEmptyDir(d / "o"));
 }
+
+TEST_CASE("Without matplotlib granflow warns and still writes the data", "[cli][figures]") {
+  TempDir d;
+  // Point the figure interpreter at a python that cannot exist.
+  const std::string cmd = "GRANFLOW_PYTHON=/nonexistent/python3 " + std::string(GRANFLOW_BINARY) +
+                          " calibration --set output.dir=" + (d / "p").string() + " > " + (d / "log").string() + " 2>&1";
+  const int raw = std::system(cmd.c_str());
+  CHECK(WIFEXITED(raw));
+  CHECK(WEXITSTATUS(raw) == 0);
+  std::ifstream in(d / "log");
+  const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_THAT(log, Catch::Contains("warning: no figures") && Catch::Contains("data files are written"));
+  CHECK(std::filesystem::exists(d / "p" / "mu_map.csv"));
+  CHECK_FALSE(std::filesystem::exists(d / "p" / "mu_map.png"));
+}
