@@ -19,6 +19,7 @@ include(cmake/Sanitizers.cmake)
 include(cmake/Dependencies.cmake)
 include(cmake/Version.cmake)
 
+add_subdirectory(dem)
 add_subdirectory(flowrule)
 add_subdirectory(shallow)
 add_subdirectory(apps)

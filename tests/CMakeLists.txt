@@ -7,6 +7,7 @@ add_executable(granflow_tests
   test_cli.cpp
   test_compare_cli.cpp
   test_contract_tables.cpp
+  test_dem_contact.cpp
   test_friction_law.cpp
   test_froude_law.cpp
   test_hstop_curve.cpp
@@ -16,7 +17,7 @@ add_executable(granflow_tests
   test_shallow_extreme.cpp
   test_shallow_rest.cpp
   test_statistics.cpp)
-target_link_libraries(granflow_tests PRIVATE granflow_app granflow::shallow granflow::flowrule Catch2::Catch2WithMain granflow_warnings)
+target_link_libraries(granflow_tests PRIVATE granflow_app granflow::dem granflow::shallow granflow::flowrule Catch2::Catch2WithMain granflow_warnings)
 target_include_directories(granflow_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(granflow_tests PRIVATE
   GRANFLOW_BINARY="$<TARGET_FILE:granflow>"

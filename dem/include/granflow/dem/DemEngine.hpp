@@ -1,0 +1,76 @@
+#pragma once
+// Sphere DEM: velocity Verlet for translation and rotation, the contact law of ContactLaw.hpp
+// between spheres and against an optional flat frictional wall z = z0, gravity g (|g| = 1 in
+// units of g), periodic box directions. Pure computation; checks throw DemError naming the
+// particle, the step and the time.
+#include <array>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "granflow/dem/ContactLaw.hpp"
+#include "granflow/dem/NeighborList.hpp"
+#include "granflow/dem/Particles.hpp"
+
+namespace granflow::dem {
+
+class DemError : public std::runtime_error {
+ public:
+  explicit DemError(const std::string& what) : std::runtime_error(what) {}
+};
+
+struct FlatWall {
+  double z0 = 0.0;  ///< the plane z = z0, normal +z
+};
+
+struct DemSettings {
+  ContactLaw contact;
+  Box box;
+  std::array<double, 3> gravity{0.0, 0.0, -1.0};  ///< g (sin theta, 0, -cos theta) on a slope
+  double dt = 6.26e-5;                              ///< tau
+  double skin = 0.1;                                ///< d
+  std::optional<FlatWall> wall;
+  double maxOverlap = 0.05;  ///< of the smaller diameter: beyond it the run stops
+};
+
+class DemEngine {
+ public:
+  /// Throws DemError if dt > t_c/20 of the lightest pair (with the largest safe dt).
+  DemEngine(Particles particles, const DemSettings& settings);
+
+  void step();
+  void run(long steps) { for (long k = 0; k < steps; ++k) step(); }
+
+  const Particles& particles() const { return p_; }
+  Particles& particles() { return p_; }
+  double time() const { return time_; }
+  long steps() const { return steps_; }
+  const NeighborList& neighbors() const { return list_; }
+  /// Translational + rotational kinetic energy of the moving particles (m g d).
+  double kineticEnergy() const;
+  /// Elastic energy stored in the normal and tangential springs (m g d).
+  double elasticEnergy() const;
+  /// Sphere-sphere contacts that began since the start.
+  long collisions() const { return collisions_; }
+  /// Largest overlap seen in the last force evaluation, relative to the smaller diameter.
+  double maxOverlapSeen() const { return maxOverlapSeen_; }
+  /// The contact time of the lightest pair (base and wall contacts included), tau.
+  double lightestContactTime() const { return tcMin_; }
+  /// dt exceeds t_c / 35 (allowed, but coarse).
+  bool coarseStep() const { return settings_.dt > tcMin_ / 35.0; }
+  /// Locks rotation of particle i (tests, and users who want frictional sliders).
+  void lockRotation(std::size_t i) { p_.invInertia[i] = 0.0; }
+
+ private:
+  void computeForces();
+  void check() const;
+  Particles p_;
+  DemSettings settings_;
+  NeighborList list_;
+  std::vector<std::array<double, 3>> wallXi_;
+  double time_ = 0.0, tcMin_ = 0.0, maxOverlapSeen_ = 0.0;
+  long steps_ = 0, collisions_ = 0;
+};
+
+}  // namespace granflow::dem

@@ -1,0 +1,51 @@
+#pragma once
+// Verlet list with a skin, built from a cell list, periodic in the box directions whose
+// length is > 0. Each pair carries its tangential-spring history, which survives rebuilds
+// (looked up in the previous, sorted list) and periodic wrapping (pairs are identified by
+// particle indices, separations by minimum image).
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "granflow/dem/Particles.hpp"
+
+namespace granflow::dem {
+
+struct Box {
+  double Lx = 0.0, Ly = 0.0, Lz = 0.0;  ///< periodic lengths (d); 0: not periodic
+  /// Minimum-image separation component.
+  static double wrap(double d, double L) { return L > 0.0 ? d - L * std::nearbyint(d / L) : d; }
+};
+
+struct Pair {
+  std::uint32_t i, j;          ///< i < j
+  std::array<double, 3> xi{};  ///< tangential spring (d)
+  bool touching = false;       ///< in contact at the last force evaluation
+};
+
+class NeighborList {
+ public:
+  NeighborList(const Box& box, double skin);
+  /// Rebuilds if any particle moved more than skin/2 since the last build (or never built).
+  /// Returns true when it rebuilt.
+  bool update(const Particles& p);
+  void build(const Particles& p);
+  std::vector<Pair>& pairs() { return pairs_; }
+  const std::vector<Pair>& pairs() const { return pairs_; }
+  long rebuilds() const { return rebuilds_; }
+  double skin() const { return skin_; }
+
+ private:
+  Box box_;
+  double skin_;
+  std::vector<Pair> pairs_;
+  std::vector<double> x0_, y0_, z0_;
+  long rebuilds_ = 0;
+};
+
+/// All pairs closer than r_i + r_j + skin by brute force (for tests).
+std::vector<std::pair<std::uint32_t, std::uint32_t>> bruteForcePairs(const Particles& p, const Box& box, double skin);
+
+}  // namespace granflow::dem

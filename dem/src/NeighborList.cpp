@@ -1,0 +1,132 @@
+#include "granflow/dem/NeighborList.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace granflow::dem {
+
+NeighborList::NeighborList(const Box& box, double skin) : box_(box), skin_(skin) {}
+
+bool NeighborList::update(const Particles& p) {
+  if (x0_.size() != p.size()) {
+    build(p);
+    return true;
+  }
+  const double limit = 0.25 * skin_ * skin_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dx = Box::wrap(p.x[i] - x0_[i], box_.Lx), dy = Box::wrap(p.y[i] - y0_[i], box_.Ly),
+                 dz = Box::wrap(p.z[i] - z0_[i], box_.Lz);
+    if (dx * dx + dy * dy + dz * dz > limit) {
+      build(p);
+      return true;
+    }
+  }
+  return false;
+}
+
+void NeighborList::build(const Particles& p) {
+  const std::size_t n = p.size();
+  double rmax = 0.0;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (std::size_t i = 0; i < n; ++i) {
+    rmax = std::max(rmax, p.radius[i]);
+    const double c[3] = {p.x[i], p.y[i], p.z[i]};
+    for (int k = 0; k < 3; ++k) { lo[k] = std::min(lo[k], c[k]); hi[k] = std::max(hi[k], c[k]); }
+  }
+  const double cut = 2.0 * rmax + skin_;
+  const double L[3] = {box_.Lx, box_.Ly, box_.Lz};
+  int nc[3];
+  double origin[3], size[3];
+  for (int k = 0; k < 3; ++k) {
+    if (L[k] > 0.0) {
+      origin[k] = 0.0;
+      nc[k] = std::max(1, static_cast<int>(std::floor(L[k] / cut)));
+      size[k] = L[k] / nc[k];
+    } else {
+      origin[k] = lo[k] - 1e-9;
+      const double extent = std::max(hi[k] - lo[k] + 2e-9, cut);
+      nc[k] = std::max(1, static_cast<int>(std::floor(extent / cut)));
+      size[k] = extent / nc[k];
+    }
+  }
+  auto cellOf = [&](std::size_t i, int* c) {
+    const double pos[3] = {p.x[i], p.y[i], p.z[i]};
+    for (int k = 0; k < 3; ++k) {
+      double u = pos[k] - origin[k];
+      if (L[k] > 0.0) u -= L[k] * std::floor(u / L[k]);
+      c[k] = std::clamp(static_cast<int>(u / size[k]), 0, nc[k] - 1);
+    }
+  };
+  const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
+  std::vector<std::int64_t> head(ncell, -1), next(n, -1);
+  std::vector<int> cells(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cellOf(i, &cells[3 * i]);
+    const std::size_t id = (static_cast<std::size_t>(cells[3 * i + 2]) * nc[1] + cells[3 * i + 1]) * nc[0] + cells[3 * i];
+    next[i] = head[id];
+    head[id] = static_cast<std::int64_t>(i);
+  }
+  std::vector<Pair> fresh;
+  std::vector<std::uint32_t> mine;
+  for (std::size_t i = 0; i < n; ++i) {
+    mine.clear();
+    const int* c = &cells[3 * i];
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          int cc[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
+          bool skip = false;
+          for (int k = 0; k < 3; ++k) {
+            if (cc[k] < 0 || cc[k] >= nc[k]) {
+              if (L[k] > 0.0) cc[k] = (cc[k] + nc[k]) % nc[k];
+              else skip = true;
+            }
+          }
+          if (skip) continue;
+          const std::size_t id = (static_cast<std::size_t>(cc[2]) * nc[1] + cc[1]) * nc[0] + cc[0];
+          for (std::int64_t j = head[id]; j >= 0; j = next[static_cast<std::size_t>(j)]) {
+            const std::size_t jj = static_cast<std::size_t>(j);
+            if (jj <= i) continue;
+            if (p.fixed(i) && p.fixed(jj)) continue;
+            const double ddx = Box::wrap(p.x[jj] - p.x[i], L[0]), ddy = Box::wrap(p.y[jj] - p.y[i], L[1]),
+                         ddz = Box::wrap(p.z[jj] - p.z[i], L[2]);
+            const double rc = p.radius[i] + p.radius[jj] + skin_;
+            if (ddx * ddx + ddy * ddy + ddz * ddz < rc * rc) mine.push_back(static_cast<std::uint32_t>(jj));
+          }
+        }
+    // Small periodic boxes can reach the same neighbour through two images: keep one.
+    std::sort(mine.begin(), mine.end());
+    mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
+    for (auto j : mine) fresh.push_back({static_cast<std::uint32_t>(i), j, {}});
+  }
+  // Carry the tangential history over from the previous list (both sorted by (i, j)).
+  std::size_t k = 0;
+  for (auto& pr : fresh) {
+    while (k < pairs_.size() && (pairs_[k].i < pr.i || (pairs_[k].i == pr.i && pairs_[k].j < pr.j))) ++k;
+    if (k < pairs_.size() && pairs_[k].i == pr.i && pairs_[k].j == pr.j) {
+      pr.xi = pairs_[k].xi;
+      pr.touching = pairs_[k].touching;
+    }
+  }
+  pairs_ = std::move(fresh);
+  x0_ = p.x;
+  y0_ = p.y;
+  z0_ = p.z;
+  ++rebuilds_;
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> bruteForcePairs(const Particles& p, const Box& box, double skin) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      if (p.fixed(i) && p.fixed(j)) continue;
+      const double dx = Box::wrap(p.x[j] - p.x[i], box.Lx), dy = Box::wrap(p.y[j] - p.y[i], box.Ly),
+                   dz = Box::wrap(p.z[j] - p.z[i], box.Lz);
+      const double rc = p.radius[i] + p.radius[j] + skin;
+      if (dx * dx + dy * dy + dz * dz < rc * rc)
+        out.emplace_back(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
+    }
+  return out;
+}
+
+}  // namespace granflow::dem
