@@ -1,5 +1,6 @@
 # dem: discrete-element engine (spheres so far). Pure computation.
 add_library(granflow_dem
+  src/Chute.cpp
   src/DemEngine.cpp
   src/NeighborList.cpp
   src/Particles.cpp)

@@ -148,3 +148,53 @@ TEST_CASE("An overlap beyond the limit stops the run with the step and time", "[
   DemEngine e(p, s);
   CHECK_THROWS_WITH(e.run(1000), Catch::Contains("overlap of") && Catch::Contains("at step"));
 }
+
+#include "granflow/dem/Chute.hpp"
+
+TEST_CASE("The base lattice follows the no-hole rule without a seam", "[dem][chute]") {
+  ChuteSpec s;
+  s.H = 2.0;
+  const Chute c = buildChute(s);
+  CHECK(c.nx == 12);  // DESIGN: AR 1 keeps 12 x 3 at 20 d x 5 d
+  CHECK(c.ny == 3);
+  CHECK(c.nx * c.ax == Approx(20.0));
+  CHECK(c.ny * c.ay == Approx(5.0));
+  // Across the periodic edge the spacing is the same as inside: no seam.
+  const auto& p = c.particles;
+  CHECK(p.x[0] + c.box.Lx - p.x[static_cast<std::size_t>(c.nx - 1)] == Approx(c.ax));
+  // A sphere of the smallest diameter cannot pass between four base spheres.
+  CHECK(0.5 * std::sqrt(c.ax * c.ax + c.ay * c.ay) < 0.8 + 0.45);
+  // Base tops at z = 0.
+  CHECK(p.z[0] + p.radius[0] == Approx(0.0));
+  const double count = 0.58 * 20.0 * 5.0 * 2.0 / (3.14159265 / 6.0 * (1.1 * 1.1 * 1.1 * 1.1 - 0.9 * 0.9 * 0.9 * 0.9) / (4 * 0.2));
+  CHECK(static_cast<double>(c.flowing()) == Approx(count).epsilon(0.01));
+}
+
+TEST_CASE("A rained pile settles at theta = 0 and comes to rest on the base", "[dem][chute]") {
+  ChuteSpec s;
+  s.L = 8.0;
+  s.W = 5.0;
+  s.H = 4.0;
+  Chute c = buildChute(s);
+  DemSettings ds;
+  ds.box = c.box;
+  ds.contact.kn = ds.contact.kt = 2e5;  // the common soft choice (Silbert et al. 2001) for speed
+  ds.dt = 1.2e-4;
+  ds.lossBelowZ = -1.6;
+  DemEngine e(c.particles, ds);
+  const std::size_t flowing = c.flowing();
+  double ke = 1e9;
+  int settledChecks = 0;
+  while (e.time() < 60.0 && settledChecks < 3) {
+    e.run(2000);
+    ke = e.kineticEnergy() / static_cast<double>(flowing);
+    settledChecks = ke < 1e-6 ? settledChecks + 1 : 0;
+  }
+  INFO("kinetic energy per particle " << ke << " at t = " << e.time());
+  CHECK(ke < 1e-6);
+  const double h = layerThickness(c, e.particles());
+  CHECK(h == Approx(4.0).epsilon(0.15));  // the packing fraction 0.58 is a preset estimate
+  // Spheres nestle in the pockets between base spheres (centre down to -0.38 d for d = 0.9)
+  // but none passes through.
+  for (std::size_t i = c.baseCount; i < e.particles().size(); ++i) REQUIRE(e.particles().z[i] > -0.39);
+}

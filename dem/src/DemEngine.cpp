@@ -197,6 +197,12 @@ void DemEngine::check() const {
     throw DemError(s.str());
   }
   for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (!p_.fixed(i) && p_.z[i] < settings_.lossBelowZ) {
+      std::ostringstream s;
+      s << "particle " << i << " fell through the base (z = " << p_.z[i] << " d) at step " << steps_
+        << ", t = " << time_ << " tau";
+      throw DemError(s.str());
+    }
     if (!std::isfinite(p_.x[i]) || !std::isfinite(p_.vx[i]) || !std::isfinite(p_.vz[i]) || !std::isfinite(p_.z[i])) {
       std::ostringstream s;
       s << "particle " << i << " has a non-finite position or velocity at step " << steps_ << ", t = " << time_ << " tau";

@@ -32,6 +32,8 @@ struct DemSettings {
   double skin = 0.1;                                ///< d
   std::optional<FlatWall> wall;
   double maxOverlap = 0.05;  ///< of the smaller diameter: beyond it the run stops
+  /// A moving particle below this z has fallen through the base: the run stops.
+  double lossBelowZ = -1e300;
 };
 
 class DemEngine {
@@ -59,6 +61,8 @@ class DemEngine {
   double lightestContactTime() const { return tcMin_; }
   /// dt exceeds t_c / 35 (allowed, but coarse).
   bool coarseStep() const { return settings_.dt > tcMin_ / 35.0; }
+  /// Tilts gravity (e.g. the 60 deg acceleration phase, then the slope angle).
+  void setGravity(const std::array<double, 3>& g) { settings_.gravity = g; computeForces(); }
   /// Locks rotation of particle i (tests, and users who want frictional sliders).
   void lockRotation(std::size_t i) { p_.invInertia[i] = 0.0; }
 

@@ -1,0 +1,44 @@
+#pragma once
+// The periodic rough incline of DESIGN section 2: L x W periodic in x and y, open top, a base
+// of fixed spheres of diameter 1.6 d on a square lattice with spacings a_x = L/n_x,
+// a_y = W/n_y (no seam at the periodic edges), centres at z = -0.8 d so that z = 0 is the
+// plane through their tops (the datum of h = 2 sum z_i / n). Counts start from
+// floor(L/1.6), floor(W/1.6) and grow along the wider spacing while a flowing sphere could
+// pass between four base spheres: 0.5 sqrt(a_x^2 + a_y^2) >= 0.8 + r_min.
+#include <array>
+#include <random>
+
+#include "granflow/dem/NeighborList.hpp"
+#include "granflow/dem/Particles.hpp"
+
+namespace granflow::dem {
+
+struct ChuteSpec {
+  double L = 20.0, W = 5.0;    ///< d
+  double H = 20.0;             ///< target settled thickness, d
+  double dMin = 0.9, dMax = 1.1;
+  double packingFraction = 0.58;  ///< of the settled layer, to pick the particle count
+  unsigned long long seed = 1;
+};
+
+struct Chute {
+  Particles particles;
+  Box box;
+  int nx = 0, ny = 0;        ///< base lattice
+  double ax = 0.0, ay = 0.0;
+  std::size_t baseCount = 0;  ///< particles [0, baseCount) are the fixed base
+  std::size_t flowing() const { return particles.size() - baseCount; }
+};
+
+/// The base lattice alone and, above it, the flowing spheres at random non-overlapping
+/// positions in a loose column (to be rained onto the base by gravity: pluviation).
+Chute buildChute(const ChuteSpec& spec);
+
+/// h = 2 sum z_i / n over the flowing spheres (d).
+double layerThickness(const Chute& chute, const Particles& p);
+/// Mean velocity along x of the flowing spheres (sqrt(g d)).
+double meanVelocity(const Chute& chute, const Particles& p);
+/// g (sin theta, 0, -cos theta).
+std::array<double, 3> tiltedGravity(double thetaDeg);
+
+}  // namespace granflow::dem

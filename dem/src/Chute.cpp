@@ -1,0 +1,91 @@
+#include "granflow/dem/Chute.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace granflow::dem {
+
+Chute buildChute(const ChuteSpec& s) {
+  if (!(s.L > 2.0 && s.W > 2.0 && s.H > 0.0 && s.dMin > 0.0 && s.dMax >= s.dMin))
+    throw std::invalid_argument("chute: needs L, W > 2 d, H > 0 and 0 < dMin <= dMax");
+  Chute c;
+  c.box = Box{s.L, s.W, 0.0};
+  c.nx = std::max(1, static_cast<int>(std::floor(s.L / 1.6)));
+  c.ny = std::max(1, static_cast<int>(std::floor(s.W / 1.6)));
+  const double rMin = 0.5 * s.dMin;
+  for (;;) {
+    c.ax = s.L / c.nx;
+    c.ay = s.W / c.ny;
+    if (0.5 * std::sqrt(c.ax * c.ax + c.ay * c.ay) < 0.8 + rMin) break;
+    if (c.ax >= c.ay) ++c.nx; else ++c.ny;
+  }
+  for (int j = 0; j < c.ny; ++j)
+    for (int i = 0; i < c.nx; ++i) c.particles.add((i + 0.5) * c.ax, (j + 0.5) * c.ay, -0.8, 1.6, true);
+  c.baseCount = c.particles.size();
+
+  // Particle count from the target thickness: N <d^3> pi/6 = phi L W H.
+  const double a = s.dMin, b = s.dMax;
+  const double meanCube = (b * b * b * b - a * a * a * a) / (4.0 * (b - a > 0.0 ? b - a : 1.0));
+  const double meanVolume = std::numbers::pi / 6.0 * (b > a ? meanCube : a * a * a);
+  const std::size_t n = static_cast<std::size_t>(std::llround(s.packingFraction * s.L * s.W * s.H / meanVolume));
+  // A loose column (volume fraction ~0.25) from z = 1.2 d up.
+  const double columnHeight = s.packingFraction * s.H / 0.25 + 2.0;
+  std::mt19937_64 rng(s.seed);
+  std::uniform_real_distribution<double> ux(0.0, s.L), uy(0.0, s.W), uz(1.2, 1.2 + columnHeight), ud(a, b);
+  // Rejection on a coarse grid of buckets keeps this O(N).
+  const double cell = b + 0.05;
+  const int gx = std::max(1, static_cast<int>(s.L / cell)), gy = std::max(1, static_cast<int>(s.W / cell)),
+            gz = std::max(1, static_cast<int>(columnHeight / cell) + 1);
+  std::vector<std::vector<std::size_t>> buckets(static_cast<std::size_t>(gx * gy * gz));
+  auto bucket = [&](double x, double y, double z, int* k) {
+    k[0] = std::min(gx - 1, static_cast<int>(x / s.L * gx));
+    k[1] = std::min(gy - 1, static_cast<int>(y / s.W * gy));
+    k[2] = std::clamp(static_cast<int>((z - 1.2) / columnHeight * gz), 0, gz - 1);
+  };
+  std::size_t placed = 0, attempts = 0;
+  while (placed < n) {
+    if (++attempts > 1000 * n + 100000) throw std::runtime_error("chute: cannot place the particles in the column");
+    const double x = ux(rng), y = uy(rng), z = uz(rng), d = ud(rng);
+    int k[3];
+    bucket(x, y, z, k);
+    bool ok = true;
+    for (int dz = -1; dz <= 1 && ok; ++dz)
+      for (int dy = -1; dy <= 1 && ok; ++dy)
+        for (int dx = -1; dx <= 1 && ok; ++dx) {
+          const int bx = (k[0] + dx + gx) % gx, by = (k[1] + dy + gy) % gy, bz = k[2] + dz;
+          if (bz < 0 || bz >= gz) continue;
+          for (std::size_t q : buckets[static_cast<std::size_t>((bz * gy + by) * gx + bx)]) {
+            const auto& P = c.particles;
+            const double ddx = Box::wrap(x - P.x[q], s.L), ddy = Box::wrap(y - P.y[q], s.W), ddz = z - P.z[q];
+            const double rr = 0.5 * d + P.radius[q] + 0.02;
+            if (ddx * ddx + ddy * ddy + ddz * ddz < rr * rr) { ok = false; break; }
+          }
+        }
+    if (!ok) continue;
+    const std::size_t id = c.particles.add(x, y, z, d, false);
+    buckets[static_cast<std::size_t>((k[2] * gy + k[1]) * gx + k[0])].push_back(id);
+    ++placed;
+  }
+  return c;
+}
+
+double layerThickness(const Chute& c, const Particles& p) {
+  double sum = 0.0;
+  for (std::size_t i = c.baseCount; i < p.size(); ++i) sum += p.z[i];
+  return c.flowing() ? 2.0 * sum / static_cast<double>(c.flowing()) : 0.0;
+}
+
+double meanVelocity(const Chute& c, const Particles& p) {
+  double sum = 0.0;
+  for (std::size_t i = c.baseCount; i < p.size(); ++i) sum += p.vx[i];
+  return c.flowing() ? sum / static_cast<double>(c.flowing()) : 0.0;
+}
+
+std::array<double, 3> tiltedGravity(double thetaDeg) {
+  const double t = thetaDeg * std::numbers::pi / 180.0;
+  return {std::sin(t), 0.0, -std::cos(t)};
+}
+
+}  // namespace granflow::dem
