@@ -21,7 +21,7 @@ target_compile_definitions(granflow_app PRIVATE
   GRANFLOW_PYTHON_DEFAULT="${GRANFLOW_PYTHON_EXECUTABLE}"
   GRANFLOW_FIGURE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts/figures")
 target_link_libraries(granflow_app
-  PUBLIC granflow::flowrule granflow::shallow tomlplusplus::tomlplusplus
+  PUBLIC granflow::flowrule granflow::shallow granflow::dem tomlplusplus::tomlplusplus
   PRIVATE ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX granflow_warnings)
 
 add_executable(granflow
@@ -29,6 +29,7 @@ add_executable(granflow
   granflow/BenchShallow.cpp
   granflow/CalibrationCommand.cpp
   granflow/CompareCommand.cpp
+  granflow/DemCommand.cpp
   granflow/FitCommand.cpp
   granflow/FrictionCommand.cpp
   granflow/KeysCommand.cpp

@@ -81,3 +81,19 @@ TEST_CASE("Without matplotlib granflow warns and still writes the data", "[cli][
   CHECK(std::filesystem::exists(d / "p" / "mu_map.csv"));
   CHECK_FALSE(std::filesystem::exists(d / "p" / "mu_map.png"));
 }
+
+TEST_CASE("granflow dem runs a smoke-size chute end to end", "[cli][dem]") {
+  TempDir d;
+  const auto r = runGranflow("dem --set chute.length_d=6 --set chute.width_d=4 --set chute.thickness_d=3"
+                             " --set contact.preset=fast --set chute.settle_max_tau=15 --set chute.accelerate_time_tau=1"
+                             " --set chute.t_end_tau=2 --set chute.theta_deg=28 --set output.dir=" + (d / "o").string());
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("settled: H =") && Catch::Contains("atom-steps/s"));
+  CHECK(std::filesystem::exists(d / "o" / "timeseries.csv"));
+  CHECK(std::filesystem::exists(d / "o" / "dem.h5"));
+  const auto bad = runGranflow("dem --set contact.dt_tau=0.01 --set output.dir=" + (d / "p").string());
+  CHECK(bad.status == 2);
+  CHECK_THAT(bad.output, Catch::Contains("contact.dt_tau") && Catch::Contains("use dt <="));
+  CHECK(isEmptyDir(d / "p"));
+}

@@ -198,3 +198,32 @@ TEST_CASE("A rained pile settles at theta = 0 and comes to rest on the base", "[
   // but none passes through.
   for (std::size_t i = c.baseCount; i < e.particles().size(); ++i) REQUIRE(e.particles().z[i] > -0.39);
 }
+
+TEST_CASE("Stiff and thin: k_n = 1e7 at its safe dt and an H = 2 d layer through the 60 deg phase", "[dem][chute]") {
+  for (const double kn : {7.5e5, 1e7}) {
+    ChuteSpec s;
+    s.L = 6.0;
+    s.W = 4.0;
+    s.H = 2.0;
+    Chute c = buildChute(s);
+    DemSettings ds;
+    ds.box = c.box;
+    ds.contact.kn = ds.contact.kt = kn;
+    ds.dt = 6.26e-5 * std::sqrt(7.5e5 / kn);  // the paper's t_c/dt
+    ds.lossBelowZ = -1.6;
+    DemEngine e(c.particles, ds);
+    CHECK_FALSE(e.coarseStep());
+    e.run(static_cast<long>(8.0 / ds.dt));  // rain onto the base
+    e.setGravity(tiltedGravity(60.0));
+    double maxKE = 0.0;
+    for (int k = 0; k < 20; ++k) {
+      e.run(static_cast<long>(0.1 / ds.dt));  // 2 tau at 60 deg
+      maxKE = std::max(maxKE, e.kineticEnergy() / static_cast<double>(c.flowing()));
+      REQUIRE(e.maxOverlapSeen() < 0.05);
+    }
+    INFO("k_n " << kn << ": kinetic energy per particle " << maxKE);
+    // Bounded: below free fall along the slope for 2 tau, (g sin 60 * 2)^2 / 2 = 6 m g d.
+    CHECK(maxKE < 6.0);
+    CHECK(maxKE > 0.01);  // and it does flow
+  }
+}

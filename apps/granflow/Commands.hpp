@@ -16,6 +16,7 @@ std::string commandLine();
 void addBenchCommand(CLI::App& app, Runner& run);
 void addCalibrationCommand(CLI::App& app, Runner& run);
 void addCompareCommand(CLI::App& app, Runner& run);
+void addDemCommand(CLI::App& app, Runner& run);
 void addFitCommand(CLI::App& app, Runner& run);
 void addFrictionCommand(CLI::App& app, Runner& run);
 void addKeysCommand(CLI::App& app, Runner& run);

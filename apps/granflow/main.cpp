@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   cli::addBenchCommand(app, run);
   cli::addCalibrationCommand(app, run);
   cli::addCompareCommand(app, run);
+  cli::addDemCommand(app, run);
   cli::addFitCommand(app, run);
   cli::addFrictionCommand(app, run);
   cli::addKeysCommand(app, run);

@@ -171,6 +171,36 @@ std::vector<SectionSpec> build() {
                      "the beta sigmoid with its covariance)"),
                 real("volume_rel_err", "0.05", 0.0, 0.5, "", "relative standard deviation of the release volume"),
                 real("d_rel_err", "0.1", 0.0, 0.5, "", "relative standard deviation of the particle diameter d")}});
+  s.push_back({"chute",
+               "`granflow dem`: the periodic rough incline of spheres (units of d, m, g; tau = sqrt(d/g)).",
+               {real("length_d", "20.0", 2.0, 1e4, "d", "periodic length L along the flow", true),
+                real("width_d", "5.0", 2.0, 1e4, "d", "periodic width W", true),
+                real("thickness_d", "20.0", 0.0, 1e3, "d", "settled thickness H = 2<z> at theta = 0 (target)", true),
+                real("diameter_min", "0.9", 0.1, 10.0, "d", "smallest sphere diameter (uniform in [min, max])"),
+                real("diameter_max", "1.1", 0.1, 10.0, "d", "largest sphere diameter"),
+                real("packing_fraction", "0.58", 0.3, 0.74, "", "settled packing fraction used to pick the particle count"),
+                integer("seed", "1", 0, 1e18, "random seed of the initial column"),
+                real("theta_deg", "25.0", 0.0, 89.0, "deg", "slope angle of the run"),
+                flag("accelerate", true, "accelerate at accelerate_angle_deg for accelerate_time_tau before theta"),
+                real("accelerate_angle_deg", "60.0", 0.0, 89.0, "deg", "angle of the acceleration phase"),
+                real("accelerate_time_tau", "16.0", 0.0, 1e6, "tau", "duration of the acceleration phase"),
+                real("settle_max_tau", "200.0", 0.0, 1e7, "tau", "longest pluviation/settling at theta = 0", true),
+                real("t_end_tau", "100.0", 0.0, 1e8, "tau", "duration of the run at theta", true),
+                real("sample_interval_tau", "0.5", 0.0, 1e6, "tau", "time between time-series samples", true)}});
+  s.push_back({"contact",
+               "Linear spring-dashpot contact law (units of m, d, g). preset \"paper\": k_n = k_t = 7.5e5, "
+               "e = 0.56, mu = 0.5, dt = 6.26e-5 tau; \"fast\": k_n = k_t = 2e5 (Silbert et al. 2001) with "
+               "dt scaled by sqrt(7.5e5/2e5) to 1.21e-4 tau. Keys set here override the preset.",
+               {choice("preset", "paper", {"paper", "fast"}, "parameter set"),
+                real("kn", "", 0.0, 1e9, "m g/d", "normal stiffness (unset: the preset's)", true),
+                real("kt_over_kn", "1.0", 0.0, 10.0, "", "tangential stiffness k_t / k_n"),
+                real("restitution", "0.56", 0.0, 1.0, "", "normal restitution e (restitution damping form)", true),
+                real("mu", "0.5", 0.0, 10.0, "", "sliding friction coefficient"),
+                real("ct", "0.0", 0.0, 1e6, "m/tau", "tangential damping"),
+                choice("damping", "restitution", {"restitution", "gamma"},
+                       "restitution: c_n = 2 zeta sqrt(m_eff k_n) from e; gamma: c_n = m_eff gamma_n (LAMMPS gran/hooke/history)"),
+                real("gamma_n", "0.0", 0.0, 1e9, "1/tau", "normal damping rate for damping = \"gamma\""),
+                real("dt_tau", "", 0.0, 1.0, "tau", "time step (unset: the preset's); refused above t_c/20", true)}});
   s.push_back({"output",
                "Where results go.",
                {text("dir", "out", "output directory (created; files are written to temporary "
