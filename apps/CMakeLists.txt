@@ -26,6 +26,7 @@ target_link_libraries(granflow_app
 
 add_executable(granflow
   granflow/main.cpp
+  granflow/BenchDem.cpp
   granflow/BenchShallow.cpp
   granflow/CalibrationCommand.cpp
   granflow/CompareCommand.cpp

@@ -264,6 +264,7 @@ void addBenchCommand(CLI::App& app, Runner& run) {
   auto* bench = app.add_subcommand("bench", "benchmarks (speed and accuracy; results for the README)");
   bench->require_subcommand(1);
   addBenchShallow(*bench, run);
+  addBenchDem(*bench, run);
 }
 
 }  // namespace granflow::cli

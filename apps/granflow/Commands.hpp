@@ -14,6 +14,7 @@ using Runner = std::function<int()>;
 std::string commandLine();
 
 void addBenchCommand(CLI::App& app, Runner& run);
+void addBenchDem(CLI::App& bench, Runner& run);
 void addCalibrationCommand(CLI::App& app, Runner& run);
 void addCompareCommand(CLI::App& app, Runner& run);
 void addDemCommand(CLI::App& app, Runner& run);
