@@ -6,4 +6,4 @@ add_library(granflow_dem
   src/Particles.cpp)
 add_library(granflow::dem ALIAS granflow_dem)
 target_include_directories(granflow_dem PUBLIC include)
-target_link_libraries(granflow_dem PRIVATE granflow_warnings)
+target_link_libraries(granflow_dem PUBLIC OpenMP::OpenMP_CXX PRIVATE granflow_warnings)

@@ -227,3 +227,29 @@ TEST_CASE("Stiff and thin: k_n = 1e7 at its safe dt and an H = 2 d layer through
     CHECK(maxKE > 0.01);  // and it does flow
   }
 }
+
+#include <omp.h>
+
+TEST_CASE("The force loop is bit-for-bit reproducible and independent of the thread count", "[dem][threads]") {
+  auto runWith = [](int threads) {
+    omp_set_num_threads(threads);
+    ChuteSpec s;
+    s.L = 8.0;
+    s.W = 4.0;
+    s.H = 3.0;
+    const Chute c = buildChute(s);
+    DemSettings ds;
+    ds.box = c.box;
+    ds.lossBelowZ = -1.6;
+    DemEngine e(c.particles, ds);
+    e.run(20000);
+    return e.particles();
+  };
+  const int saved = omp_get_max_threads();
+  const Particles a = runWith(1), b = runWith(2), c = runWith(1);
+  omp_set_num_threads(saved);
+  CHECK(a.x == b.x);
+  CHECK(a.z == b.z);
+  CHECK(a.wy == b.wy);
+  CHECK(a.vx == c.vx);
+}

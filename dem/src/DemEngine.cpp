@@ -105,8 +105,17 @@ void DemEngine::computeForces() {
   const ContactLaw& law = settings_.contact;
   const Box& box = settings_.box;
   const double dt = settings_.dt;
-  maxOverlapSeen_ = 0.0;
-  for (auto& pr : list_.pairs()) {
+  // Pair forces in parallel into per-pair slots, then gathered in pair order: the result is
+  // bit-identical for any thread count (no floating-point reduction depends on scheduling).
+  auto& pairs = list_.pairs();
+  const long np = static_cast<long>(pairs.size());
+  pairForce_.resize(static_cast<std::size_t>(9 * np));
+  double overlap = 0.0;
+  long started = 0;
+#pragma omp parallel for schedule(static) reduction(max : overlap) reduction(+ : started)
+  for (long k = 0; k < np; ++k) {
+    Pair& pr = pairs[static_cast<std::size_t>(k)];
+    double* out = &pairForce_[static_cast<std::size_t>(9 * k)];
     const std::size_t i = pr.i, j = pr.j;
     const Vec d{Box::wrap(p_.x[j] - p_.x[i], box.Lx), Box::wrap(p_.y[j] - p_.y[i], box.Ly),
                 Box::wrap(p_.z[j] - p_.z[i], box.Lz)};
@@ -115,13 +124,14 @@ void DemEngine::computeForces() {
     if (dist2 >= rsum * rsum) {
       pr.xi = {0.0, 0.0, 0.0};  // not in contact: the spring is released
       pr.touching = false;
+      for (int c = 0; c < 9; ++c) out[c] = 0.0;
       continue;
     }
-    if (!pr.touching) ++collisions_;
+    if (!pr.touching) ++started;
     pr.touching = true;
     const double dist = std::sqrt(dist2);
     const double delta = rsum - dist;
-    maxOverlapSeen_ = std::max(maxOverlapSeen_, delta / (2.0 * std::min(p_.radius[i], p_.radius[j])));
+    overlap = std::max(overlap, delta / (2.0 * std::min(p_.radius[i], p_.radius[j])));
     const Vec nrm = (1.0 / dist) * d;  // from i to j
     const Vec wi{p_.wx[i], p_.wy[i], p_.wz[i]}, wj{p_.wx[j], p_.wy[j], p_.wz[j]};
     const Vec vc = Vec{p_.vx[j] - p_.vx[i], p_.vy[j] - p_.vy[i], p_.vz[j] - p_.vz[i]} +
@@ -132,11 +142,21 @@ void DemEngine::computeForces() {
     const Vec vt = vc - vn * nrm;
     const Vec ft = tangential(pr.xi, nrm, vt, fn, law, dt);
     const Vec f = fn * nrm + ft;  // on j
-    p_.fx[j] += f.x; p_.fy[j] += f.y; p_.fz[j] += f.z;
-    p_.fx[i] -= f.x; p_.fy[i] -= f.y; p_.fz[i] -= f.z;
     const Vec tj = cross((-p_.radius[j]) * nrm, ft), ti = cross(p_.radius[i] * nrm, (-1.0) * ft);
-    p_.tx[j] += tj.x; p_.ty[j] += tj.y; p_.tz[j] += tj.z;
-    p_.tx[i] += ti.x; p_.ty[i] += ti.y; p_.tz[i] += ti.z;
+    out[0] = f.x; out[1] = f.y; out[2] = f.z;
+    out[3] = ti.x; out[4] = ti.y; out[5] = ti.z;
+    out[6] = tj.x; out[7] = tj.y; out[8] = tj.z;
+  }
+  maxOverlapSeen_ = overlap;
+  collisions_ += started;
+  for (long k = 0; k < np; ++k) {
+    const Pair& pr = pairs[static_cast<std::size_t>(k)];
+    const double* f = &pairForce_[static_cast<std::size_t>(9 * k)];
+    const std::size_t i = pr.i, j = pr.j;
+    p_.fx[j] += f[0]; p_.fy[j] += f[1]; p_.fz[j] += f[2];
+    p_.fx[i] -= f[0]; p_.fy[i] -= f[1]; p_.fz[i] -= f[2];
+    p_.tx[i] += f[3]; p_.ty[i] += f[4]; p_.tz[i] += f[5];
+    p_.tx[j] += f[6]; p_.ty[j] += f[7]; p_.tz[j] += f[8];
   }
   if (settings_.wall) {
     const double z0 = settings_.wall->z0;

@@ -73,6 +73,7 @@ class DemEngine {
   DemSettings settings_;
   NeighborList list_;
   std::vector<std::array<double, 3>> wallXi_;
+  std::vector<double> pairForce_;  // 9 per pair: force on j, torque on i, torque on j
   double time_ = 0.0, tcMin_ = 0.0, maxOverlapSeen_ = 0.0;
   long steps_ = 0, collisions_ = 0;
 };
