@@ -108,6 +108,8 @@ void DemEngine::computeForces() {
   // Pair forces in parallel into per-pair slots, then gathered in pair order: the result is
   // bit-identical for any thread count (no floating-point reduction depends on scheduling).
   auto& pairs = list_.pairs();
+  const bool restitutionDamping = law.damping == DampingForm::Restitution;
+  const double twoZetaSqrtKn = 2.0 * law.zeta() * std::sqrt(law.kn);  // c_n = 2 zeta sqrt(m_eff k_n)
   const long np = static_cast<long>(pairs.size());
   pairForce_.resize(static_cast<std::size_t>(9 * np));
   double overlap = 0.0;
@@ -138,7 +140,8 @@ void DemEngine::computeForces() {
                    cross(wj, (-p_.radius[j]) * nrm) - cross(wi, p_.radius[i] * nrm);
     const double vn = dot(vc, nrm);
     const double mEff = 1.0 / (p_.invMass[i] + p_.invMass[j]);
-    const double fn = law.kn * delta - law.normalDamping(mEff) * vn;  // not clamped (as LAMMPS)
+    const double cn = restitutionDamping ? twoZetaSqrtKn * std::sqrt(mEff) : mEff * law.gammaN;
+    const double fn = law.kn * delta - cn * vn;  // not clamped (as LAMMPS)
     const Vec vt = vc - vn * nrm;
     const Vec ft = tangential(pr.xi, nrm, vt, fn, law, dt);
     const Vec f = fn * nrm + ft;  // on j
@@ -192,11 +195,18 @@ void DemEngine::step() {
     p_.x[i] += dt * p_.vx[i]; p_.y[i] += dt * p_.vy[i]; p_.z[i] += dt * p_.vz[i];
   }
   const Box& box = settings_.box;
-  for (std::size_t i = 0; i < n; ++i) {  // keep positions inside the periodic box
-    if (box.Lx > 0.0) p_.x[i] -= box.Lx * std::floor(p_.x[i] / box.Lx);
-    if (box.Ly > 0.0) p_.y[i] -= box.Ly * std::floor(p_.y[i] / box.Ly);
-    if (box.Lz > 0.0) p_.z[i] -= box.Lz * std::floor(p_.z[i] / box.Lz);
-  }
+  // Keep positions inside the periodic box. A particle moves far less than L in one step, so
+  // one conditional shift suffices (std::floor is a library call on baseline x86-64).
+  auto into = [](std::vector<double>& c, double L) {
+    if (L <= 0.0) return;
+    for (double& v : c) {
+      if (v >= L) v -= L;
+      else if (v < 0.0) v += L;
+    }
+  };
+  into(p_.x, box.Lx);
+  into(p_.y, box.Ly);
+  into(p_.z, box.Lz);
   list_.update(p_);
   computeForces();
   for (std::size_t i = 0; i < n; ++i) {

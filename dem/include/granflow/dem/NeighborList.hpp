@@ -15,8 +15,14 @@ namespace granflow::dem {
 
 struct Box {
   double Lx = 0.0, Ly = 0.0, Lz = 0.0;  ///< periodic lengths (d); 0: not periodic
-  /// Minimum-image separation component.
-  static double wrap(double d, double L) { return L > 0.0 ? d - L * std::nearbyint(d / L) : d; }
+  /// Minimum-image separation component, for |d| < 1.5 L (always true for list pairs and
+  /// positions kept inside the box); branches instead of a rounding call in the hot loop.
+  static double wrap(double d, double L) {
+    if (L <= 0.0) return d;
+    if (d > 0.5 * L) return d - L;
+    if (d < -0.5 * L) return d + L;
+    return d;
+  }
 };
 
 struct Pair {
