@@ -15,16 +15,19 @@
 #include "granflow/dem/Chute.hpp"
 #include "granflow/dem/DemEngine.hpp"
 
+#include <omp.h>
+
 namespace granflow::cli {
 namespace {
 
 struct DemBenchRow {
   double H = 0.0;
+  int threads = 1;
   std::size_t atoms = 0;
   double rate = 0.0, wallPerTau = 0.0, u = 0.0;
 };
 
-DemBenchRow benchChute(double H, double flowTau, long timedSteps) {
+std::vector<DemBenchRow> benchChute(double H, double flowTau, long timedSteps) {
   dem::ChuteSpec spec;
   spec.H = H;
   const dem::Chute chute = dem::buildChute(spec);
@@ -44,35 +47,44 @@ DemBenchRow benchChute(double H, double flowTau, long timedSteps) {
   paper.gravity = dem::tiltedGravity(25.0);
   dem::DemEngine e(settle.particles(), paper);
   e.run(static_cast<long>(flowTau / paper.dt));
-  const auto start = std::chrono::steady_clock::now();
-  e.run(timedSteps);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  DemBenchRow r;
-  r.H = H;
-  r.atoms = e.particles().size();
-  r.rate = static_cast<double>(r.atoms) * static_cast<double>(timedSteps) / wall;
-  r.wallPerTau = wall / (static_cast<double>(timedSteps) * paper.dt);
-  r.u = dem::meanVelocity(chute, e.particles());
-  return r;
+  std::vector<DemBenchRow> rows;
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    const auto start = std::chrono::steady_clock::now();
+    e.run(timedSteps);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    DemBenchRow r;
+    r.H = H;
+    r.threads = threads;
+    r.atoms = e.particles().size();
+    r.rate = static_cast<double>(r.atoms) * static_cast<double>(timedSteps) / wall;
+    r.wallPerTau = wall / (static_cast<double>(timedSteps) * paper.dt);
+    r.u = dem::meanVelocity(chute, e.particles());
+    rows.push_back(r);
+  }
+  omp_set_num_threads(saved);
+  return rows;
 }
 
 int runBenchDem(const std::string& out, bool quick) {
   const app::RunRecord record(commandLine(), "");
   std::cout << "sphere chute, paper contact parameters (k_n = 7.5e5 m g/d, dt = 6.26e-5 tau), theta = 25 deg, "
-               "1 thread (the force loop is serial so far)\n"
-            << std::left << std::setw(8) << "H (d)" << std::setw(10) << "atoms" << std::setw(18) << "atom-steps/s"
+               "1 and 2 threads (OpenMP pair loop; the integration and neighbour updates are serial)\n"
+            << std::left << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(10) << "atoms" << std::setw(18) << "atom-steps/s"
             << std::setw(18) << "wall s per tau" << "mean u (sqrt(gd))\n";
   std::vector<DemBenchRow> rows;
   for (double H : quick ? std::vector<double>{4.0} : std::vector<double>{20.0, 40.0}) {
-    rows.push_back(benchChute(H, quick ? 0.2 : 10.0, quick ? 500 : 20000));
-    const auto& r = rows.back();
-    std::cout << std::setw(8) << r.H << std::setw(10) << r.atoms << std::setw(18) << std::setprecision(3) << r.rate
+    for (const auto& r : benchChute(H, quick ? 0.2 : 10.0, quick ? 500 : 20000)) {
+      rows.push_back(r);
+      std::cout << std::setw(8) << r.H << std::setw(9) << r.threads << std::setw(10) << r.atoms << std::setw(18) << std::setprecision(3) << r.rate
               << std::setw(18) << r.wallPerTau << r.u << "\n";
+    }
   }
   app::OutputStage stage(out);
-  app::CsvWriter csv({"H", "atoms", "atom_steps_per_s", "wall_s_per_tau", "u"});
+  app::CsvWriter csv({"H", "threads", "atoms", "atom_steps_per_s", "wall_s_per_tau", "u"});
   record.write(csv);
-  for (const auto& r : rows) csv.row({r.H, static_cast<double>(r.atoms), r.rate, r.wallPerTau, r.u});
+  for (const auto& r : rows) csv.row({r.H, static_cast<double>(r.threads), static_cast<double>(r.atoms), r.rate, r.wallPerTau, r.u});
   stage.writeText("bench_dem.csv", csv.str());
   for (const auto& p : stage.commit()) std::cout << "wrote " << p.string() << "\n";
   return 0;
