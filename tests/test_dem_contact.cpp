@@ -241,6 +241,7 @@ TEST_CASE("The force loop is bit-for-bit reproducible and independent of the thr
     DemSettings ds;
     ds.box = c.box;
     ds.lossBelowZ = -1.6;
+    ds.parallelPairThreshold = 0;  // force the threaded path
     DemEngine e(c.particles, ds);
     e.run(20000);
     return e.particles();

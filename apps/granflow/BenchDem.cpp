@@ -45,6 +45,7 @@ std::vector<DemBenchRow> benchChute(double H, double flowTau, long timedSteps) {
   paper.contact = dem::ContactLaw{};
   paper.dt = 6.26e-5;
   paper.gravity = dem::tiltedGravity(25.0);
+  paper.parallelPairThreshold = 0;  // measure the threaded pair loop as it is
   dem::DemEngine e(settle.particles(), paper);
   e.run(static_cast<long>(flowTau / paper.dt));
   std::vector<DemBenchRow> rows;

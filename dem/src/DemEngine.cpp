@@ -114,7 +114,7 @@ void DemEngine::computeForces() {
   pairForce_.resize(static_cast<std::size_t>(9 * np));
   double overlap = 0.0;
   long started = 0;
-#pragma omp parallel for schedule(static) reduction(max : overlap) reduction(+ : started)
+#pragma omp parallel for schedule(static) reduction(max : overlap) reduction(+ : started) if (np > settings_.parallelPairThreshold)
   for (long k = 0; k < np; ++k) {
     Pair& pr = pairs[static_cast<std::size_t>(k)];
     double* out = &pairForce_[static_cast<std::size_t>(9 * k)];

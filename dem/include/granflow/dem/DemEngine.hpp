@@ -32,6 +32,9 @@ struct DemSettings {
   double skin = 0.1;                                ///< d
   std::optional<FlatWall> wall;
   double maxOverlap = 0.05;  ///< of the smaller diameter: beyond it the run stops
+  /// The pair loop runs on OpenMP threads only above this many pairs: on the 2-vCPU machine
+  /// measured here a second thread slowed 30k-pair chutes down (fork/join per step).
+  long parallelPairThreshold = 200000;
   /// A moving particle below this z has fallen through the base: the run stops.
   double lossBelowZ = -1e300;
 };
