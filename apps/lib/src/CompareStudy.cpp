@@ -73,14 +73,6 @@ MetricStatistics statisticsOf(std::vector<double> v) {
   return st;
 }
 
-int maxThreads() {
-#ifdef _OPENMP
-  return omp_get_max_threads();
-#else
-  return 1;
-#endif
-}
-
 }  // namespace
 
 CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const CompareOptions& o, bool showProgress) {
@@ -114,7 +106,7 @@ CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const C
   }
 
   CompareResult result;
-  result.threads = maxThreads();
+  result.threads = threadCount();
   const int nar = static_cast<int>(o.ars.size());
   result.perAR.resize(static_cast<std::size_t>(nar));
   for (int a = 0; a < nar; ++a) {

@@ -12,7 +12,7 @@
 #endif
 
 namespace granflow::app {
-namespace {
+
 int threadCount() {
 #ifdef _OPENMP
   return omp_get_max_threads();
@@ -20,7 +20,6 @@ int threadCount() {
   return 1;
 #endif
 }
-}  // namespace
 
 RunRecord::RunRecord(std::string command, std::string sceneToml)
     : command_(std::move(command)), scene_(std::move(sceneToml)), start_(std::chrono::steady_clock::now()) {

@@ -6,6 +6,9 @@
 
 namespace granflow::app {
 
+/// OpenMP threads a parallel region would use now (1 without OpenMP).
+int threadCount();
+
 class CsvWriter;
 class Hdf5Writer;
 
