@@ -129,8 +129,7 @@ double bareLoop(shallow::ShallowModel& model, std::vector<double> U, int steps, 
     for (std::size_t i = 0; i < n; ++i) u1[i] = U[i] + dt * k[i];
     model.applyFrictionImpulse(dt, u1.data());
     model.rhs(t + dt, u1.data(), k.data());
-    std::vector<double>& k2 = k;
-    for (std::size_t i = 0; i < n; ++i) u2[i] = 0.75 * U[i] + 0.25 * (u1[i] + dt * k2[i]);
+    for (std::size_t i = 0; i < n; ++i) u2[i] = 0.75 * U[i] + 0.25 * (u1[i] + dt * k[i]);
     model.applyFrictionImpulse(0.5 * dt, u2.data());
     model.rhs(t + 0.5 * dt, u2.data(), k.data());
     for (std::size_t i = 0; i < n; ++i) U[i] = U[i] / 3.0 + 2.0 / 3.0 * (u2[i] + dt * k[i]);

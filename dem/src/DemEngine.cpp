@@ -43,14 +43,12 @@ DemEngine::DemEngine(Particles particles, const DemSettings& settings)
     : p_(std::move(particles)), settings_(settings), list_(settings.box, settings.skin) {
   const std::size_t n = p_.size();
   wallXi_.assign(n, {0.0, 0.0, 0.0});
-  // The lightest pair: two of the smallest moving spheres, or one against a fixed body.
+  // The lightest pair is two of the smallest moving spheres (m_eff = m/2); a contact with a
+  // fixed body or the wall (m_eff = m) lasts longer, so it never sets the limit.
   double mMin = 1e300;
   for (std::size_t i = 0; i < n; ++i)
     if (!p_.fixed(i)) mMin = std::min(mMin, p_.mass[i]);
-  bool hasFixed = settings.wall.has_value();
-  for (std::size_t i = 0; i < n; ++i) hasFixed = hasFixed || p_.fixed(i);
-  const double mEff = hasFixed ? mMin : 0.5 * mMin;
-  tcMin_ = mMin < 1e300 ? settings.contact.contactTime(std::min(mEff, 0.5 * mMin)) : 1e300;
+  tcMin_ = mMin < 1e300 ? settings.contact.contactTime(0.5 * mMin) : 1e300;
   if (settings.dt > tcMin_ / 20.0) {
     std::ostringstream s;
     s << "time step dt = " << settings.dt << " tau exceeds t_c/20 = " << tcMin_ / 20.0

@@ -143,8 +143,15 @@ const KeySpec* SectionSpec::find(std::string_view key) const {
   return nullptr;
 }
 
+namespace {
+const SectionSpec* findSection(std::string_view name) {
+  for (const auto& s : sceneSchema()) if (s.name == name) return &s;
+  return nullptr;
+}
+}  // namespace
+
 const SectionSpec& sectionSpec(std::string_view name) {
-  for (const auto& s : sceneSchema()) if (s.name == name) return s;
+  if (const SectionSpec* s = findSection(name)) return *s;
   throw InputError("internal: no scene section [" + std::string(name) + "]");
 }
 
@@ -172,8 +179,7 @@ Scene Scene::load(const std::filesystem::path& file, const std::vector<std::stri
     }
     for (auto&& [secKey, secNode] : root) {
       const std::string secName(secKey.str());
-      const SectionSpec* spec = nullptr;
-      for (const auto& s : sceneSchema()) if (s.name == secName) spec = &s;
+      const SectionSpec* spec = findSection(secName);
       if (!spec)
         throw InputError(lineOf(file, secKey.source()) + ": unknown section [" + secName +
                          "] (known: " + knownSections() + ")");
@@ -206,8 +212,7 @@ Scene Scene::load(const std::filesystem::path& file, const std::vector<std::stri
     const std::string secName = o.substr(0, dot);
     const std::string keyName = o.substr(dot + 1, eq - dot - 1);
     const std::string text = o.substr(eq + 1);
-    const SectionSpec* spec = nullptr;
-    for (const auto& s : sceneSchema()) if (s.name == secName) spec = &s;
+    const SectionSpec* spec = findSection(secName);
     if (!spec) throw InputError(where + ": unknown section [" + secName + "] (known: " + knownSections() + ")");
     const KeySpec* k = spec->find(keyName);
     if (!k) throw InputError(where + ": unknown key '" + keyName + "' in [" + secName + "]");
