@@ -3,7 +3,9 @@
 // rained and settled with the fast preset, then switched to the paper's parameters, tilted to
 // 25 deg and flowed before timing. Compare: LAMMPS gran/hooke/history on one core (DESIGN 2),
 // ~1.3e7 atom-steps/s at H = 20 d, ~8e6 on a close variant at H = 40 d.
+#include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -24,69 +26,148 @@ struct DemBenchRow {
   double H = 0.0;
   int threads = 1;
   std::size_t atoms = 0;
-  double rate = 0.0, wallPerTau = 0.0, u = 0.0;
+  double rate = 0.0, bestRate = 0.0, wallPerTau = 0.0, u = 0.0;
 };
 
-std::vector<DemBenchRow> benchChute(double H, double flowTau, long timedSteps) {
-  dem::ChuteSpec spec;
-  spec.H = H;
-  const dem::Chute chute = dem::buildChute(spec);
+/// Extreme case at full size: the 60 deg acceleration phase, paper parameters.
+struct DemExtremeRow {
+  double H = 0.0;
+  std::size_t atoms = 0;
+  double tau = 0.0, maxOverlap = 0.0, maxKePerParticle = 0.0, finalKePerParticle = 0.0, wall = 0.0;
+};
+
+dem::DemSettings fastSettings(const dem::Chute& chute) {
   dem::DemSettings fast;
   fast.box = chute.box;
   fast.contact.kn = fast.contact.kt = 2e5;
   fast.dt = 1.2e-4;
   fast.lossBelowZ = -1.6;
-  dem::DemEngine settle(chute.particles, fast);
-  for (int k = 0; k < 400; ++k) {  // at most 96 tau
+  return fast;
+}
+
+/// Rained and settled with the fast preset (at most 96 tau).
+dem::Particles settledChute(const dem::Chute& chute) {
+  dem::DemEngine settle(chute.particles, fastSettings(chute));
+  for (int k = 0; k < 400; ++k) {
     settle.run(2000);
     if (settle.kineticEnergy() / static_cast<double>(chute.flowing()) < 1e-5) break;
   }
-  dem::DemSettings paper = fast;
+  return settle.particles();
+}
+
+dem::DemSettings paperSettings(const dem::Chute& chute, double thetaDeg) {
+  dem::DemSettings paper = fastSettings(chute);
   paper.contact = dem::ContactLaw{};
   paper.dt = 6.26e-5;
-  paper.gravity = dem::tiltedGravity(25.0);
+  paper.gravity = dem::tiltedGravity(thetaDeg);
+  return paper;
+}
+
+double seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::vector<DemBenchRow> benchChute(double H, double flowTau, long timedSteps, int repeats) {
+  dem::ChuteSpec spec;
+  spec.H = H;
+  const dem::Chute chute = dem::buildChute(spec);
+  dem::DemSettings paper = paperSettings(chute, 25.0);
   paper.parallelPairThreshold = 0;  // measure the threaded pair loop as it is
-  dem::DemEngine e(settle.particles(), paper);
+  dem::DemEngine e(settledChute(chute), paper);
   e.run(static_cast<long>(flowTau / paper.dt));
   std::vector<DemBenchRow> rows;
   const int saved = omp_get_max_threads();
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
-    const auto start = std::chrono::steady_clock::now();
-    e.run(timedSteps);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    DemBenchRow r;
-    r.H = H;
-    r.threads = threads;
-    r.atoms = e.particles().size();
-    r.rate = static_cast<double>(r.atoms) * static_cast<double>(timedSteps) / wall;
-    r.wallPerTau = wall / (static_cast<double>(timedSteps) * paper.dt);
-    r.u = dem::meanVelocity(chute, e.particles());
-    rows.push_back(r);
+    e.setParallelPairThreshold(threads == 1 ? std::numeric_limits<long>::max() : 0);
+    // This machine's timings vary by up to 30 % run to run (shared host): the median of the
+    // repeats is the number to quote, the best one the machine's capability.
+    std::vector<double> walls;
+    for (int r = 0; r < repeats; ++r) {
+      const auto start = std::chrono::steady_clock::now();
+      e.run(timedSteps);
+      walls.push_back(seconds(start));
+    }
+    std::sort(walls.begin(), walls.end());
+    DemBenchRow row;
+    row.H = H;
+    row.threads = threads;
+    row.atoms = e.particles().size();
+    const double work = static_cast<double>(row.atoms) * static_cast<double>(timedSteps);
+    row.rate = work / walls[walls.size() / 2];
+    row.bestRate = work / walls.front();
+    row.wallPerTau = walls[walls.size() / 2] / (static_cast<double>(timedSteps) * paper.dt);
+    row.u = dem::meanVelocity(chute, e.particles());
+    rows.push_back(row);
   }
   omp_set_num_threads(saved);
   return rows;
 }
 
+/// From a settled bed, 16 tau at 60 deg (the hstop protocol's acceleration phase) with the
+/// paper's parameters: no particle lost, overlaps within the limit, energy bounded (the
+/// layer accelerates, so KE grows; bounded means finite and below free fall's g t^2 / 2).
+DemExtremeRow extremeChute(double H, double tau) {
+  dem::ChuteSpec spec;
+  spec.H = H;
+  const dem::Chute chute = dem::buildChute(spec);
+  const dem::DemSettings paper = paperSettings(chute, 60.0);
+  const auto start = std::chrono::steady_clock::now();
+  dem::DemEngine e(settledChute(chute), paper);
+  DemExtremeRow row;
+  row.H = H;
+  row.atoms = e.particles().size();
+  row.tau = tau;
+  const double n = static_cast<double>(chute.flowing());
+  const long chunk = 1000, chunks = static_cast<long>(tau / paper.dt) / chunk;
+  for (long k = 0; k < chunks; ++k) {
+    e.run(chunk);  // throws on a lost particle, a NaN or an overlap beyond the limit
+    row.maxOverlap = std::max(row.maxOverlap, e.maxOverlapSeen());
+    row.maxKePerParticle = std::max(row.maxKePerParticle, e.kineticEnergy() / n);
+  }
+  row.finalKePerParticle = e.kineticEnergy() / n;
+  row.wall = seconds(start);
+  return row;
+}
+
 int runBenchDem(const std::string& out, bool quick) {
   const app::RunRecord record(commandLine(), "");
   std::cout << "sphere chute, paper contact parameters (k_n = 7.5e5 m g/d, dt = 6.26e-5 tau), theta = 25 deg, "
-               "1 and 2 threads (OpenMP pair loop; the integration and neighbour updates are serial)\n"
-            << std::left << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(10) << "atoms" << std::setw(18) << "atom-steps/s"
-            << std::setw(18) << "wall s per tau" << "mean u (sqrt(gd))\n";
+               "1 and 2 threads (OpenMP pair loop; the integration and neighbour updates are serial); "
+               "median and best of the repeats\n"
+            << std::left << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(10) << "atoms" << std::setw(16)
+            << "atom-steps/s" << std::setw(16) << "best" << std::setw(16) << "wall s per tau" << "mean u (sqrt(gd))\n";
   std::vector<DemBenchRow> rows;
   for (double H : quick ? std::vector<double>{4.0} : std::vector<double>{20.0, 40.0}) {
-    for (const auto& r : benchChute(H, quick ? 0.2 : 10.0, quick ? 500 : 20000)) {
+    for (const auto& r : benchChute(H, quick ? 0.2 : 10.0, quick ? 200 : 4000, quick ? 3 : 7)) {
       rows.push_back(r);
-      std::cout << std::setw(8) << r.H << std::setw(9) << r.threads << std::setw(10) << r.atoms << std::setw(18) << std::setprecision(3) << r.rate
-              << std::setw(18) << r.wallPerTau << r.u << "\n";
+      std::cout << std::setw(8) << r.H << std::setw(9) << r.threads << std::setw(10) << r.atoms << std::setw(16) << std::setprecision(3)
+                << r.rate << std::setw(16) << r.bestRate << std::setw(16) << r.wallPerTau << r.u << "\n";
     }
   }
+  std::cout << (quick ? "\nextreme case, quick size (H = 2 d, 0.5 tau)" : "\nextreme cases at full size (H = 2 d and 40 d, 16 tau)")
+            << ": a settled bed, then the 60 deg acceleration phase with the paper's parameters "
+               "(a lost particle, a NaN or an overlap beyond 5 % of d would stop the bench with an error)\n"
+            << std::setw(8) << "H (d)" << std::setw(10) << "atoms" << std::setw(10) << "tau" << std::setw(14) << "max overlap"
+            << std::setw(18) << "max KE/n (mgd)" << std::setw(18) << "final KE/n" << "wall s\n";
+  std::vector<DemExtremeRow> extremes;
+  for (double H : quick ? std::vector<double>{2.0} : std::vector<double>{2.0, 40.0}) {
+    const auto r = extremeChute(H, quick ? 0.5 : 16.0);
+    extremes.push_back(r);
+    std::cout << std::setw(8) << r.H << std::setw(10) << r.atoms << std::setw(10) << r.tau << std::setw(14) << r.maxOverlap << std::setw(18)
+              << r.maxKePerParticle << std::setw(18) << r.finalKePerParticle << r.wall << "\n";
+  }
   app::OutputStage stage(out);
-  app::CsvWriter csv({"H", "threads", "atoms", "atom_steps_per_s", "wall_s_per_tau", "u"});
+  app::CsvWriter csv({"H", "threads", "atoms", "atom_steps_per_s", "best_atom_steps_per_s", "wall_s_per_tau", "u"});
   record.write(csv);
-  for (const auto& r : rows) csv.row({r.H, static_cast<double>(r.threads), static_cast<double>(r.atoms), r.rate, r.wallPerTau, r.u});
+  for (const auto& r : rows)
+    csv.row({r.H, static_cast<double>(r.threads), static_cast<double>(r.atoms), r.rate, r.bestRate, r.wallPerTau, r.u});
   stage.writeText("bench_dem.csv", csv.str());
+  app::CsvWriter ext({"H", "atoms", "tau", "max_overlap", "max_ke_per_particle", "final_ke_per_particle", "wall_s"});
+  record.write(ext);
+  for (const auto& r : extremes)
+    ext.row({r.H, static_cast<double>(r.atoms), r.tau, r.maxOverlap, r.maxKePerParticle, r.finalKePerParticle, r.wall});
+  stage.writeText("bench_dem_extremes.csv", ext.str());
   for (const auto& p : stage.commit()) std::cout << "wrote " << p.string() << "\n";
   return 0;
 }

@@ -18,19 +18,23 @@ inline Vec cross(Vec a, Vec b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x 
 
 // Tangential spring update (Cundall-Strack): rotate the stored spring into the current
 // tangent plane keeping its length, add v_t dt, cap by Coulomb. Returns the tangential force
-// on the body the normal points to.
-Vec tangential(std::array<double, 3>& store, Vec n, Vec vt, double fnMag, const ContactLaw& law, double dt) {
+// on the body the normal points to. Inlined into the pair loop; one square root unless the
+// contact slides.
+[[gnu::always_inline]] inline Vec tangential(std::array<double, 3>& store, Vec n, Vec vt, double fnMag,
+                                             const ContactLaw& law, double dt) {
   Vec xi{store[0], store[1], store[2]};
-  const double len = std::sqrt(dot(xi, xi));
-  xi = xi - dot(xi, n) * n;
-  const double len2 = std::sqrt(dot(xi, xi));
-  if (len2 > 0.0) xi = (len / len2) * xi;
+  const double len2 = dot(xi, xi);
+  if (len2 > 0.0) {
+    xi = xi - dot(xi, n) * n;
+    const double rotated2 = dot(xi, xi);
+    if (rotated2 > 0.0) xi = std::sqrt(len2 / rotated2) * xi;
+  }
   xi = xi + dt * vt;
   Vec ft = (-law.kt) * xi - law.ct * vt;
-  const double ftMag = std::sqrt(dot(ft, ft));
+  const double ft2 = dot(ft, ft);
   const double limit = law.mu * std::fabs(fnMag);
-  if (ftMag > limit) {
-    ft = (limit / ftMag) * ft;
+  if (ft2 > limit * limit) {
+    ft = (limit / std::sqrt(ft2)) * ft;
     xi = (-1.0 / law.kt) * (ft + law.ct * vt);
   }
   store = {xi.x, xi.y, xi.z};
@@ -103,62 +107,87 @@ void DemEngine::computeForces() {
   const ContactLaw& law = settings_.contact;
   const Box& box = settings_.box;
   const double dt = settings_.dt;
-  // Pair forces in parallel into per-pair slots, then gathered in pair order: the result is
-  // bit-identical for any thread count (no floating-point reduction depends on scheduling).
   auto& pairs = list_.pairs();
   const bool restitutionDamping = law.damping == DampingForm::Restitution;
   const double twoZetaSqrtKn = 2.0 * law.zeta() * std::sqrt(law.kn);  // c_n = 2 zeta sqrt(m_eff k_n)
-  const long np = static_cast<long>(pairs.size());
-  pairForce_.resize(static_cast<std::size_t>(9 * np));
-  double overlap = 0.0;
-  long started = 0;
-#pragma omp parallel for schedule(static) reduction(max : overlap) reduction(+ : started) if (np > settings_.parallelPairThreshold)
-  for (long k = 0; k < np; ++k) {
-    Pair& pr = pairs[static_cast<std::size_t>(k)];
-    double* out = &pairForce_[static_cast<std::size_t>(9 * k)];
+  const Particles& P = p_;
+  // One pair: fills out[9] = force on j, torque on i, torque on j and returns whether the
+  // spheres touch; relOverlap gets delta / smaller diameter.
+  auto evaluate = [&](Pair& pr, double* out, double& relOverlap) __attribute__((always_inline)) -> bool {
     const std::size_t i = pr.i, j = pr.j;
-    const Vec d{Box::wrap(p_.x[j] - p_.x[i], box.Lx), Box::wrap(p_.y[j] - p_.y[i], box.Ly),
-                Box::wrap(p_.z[j] - p_.z[i], box.Lz)};
+    const Vec d{Box::wrap(P.x[j] - P.x[i], box.Lx), Box::wrap(P.y[j] - P.y[i], box.Ly),
+                Box::wrap(P.z[j] - P.z[i], box.Lz)};
     const double dist2 = dot(d, d);
-    const double rsum = p_.radius[i] + p_.radius[j];
+    const double ri = P.radius[i], rj = P.radius[j], rsum = ri + rj;
     if (dist2 >= rsum * rsum) {
       pr.xi = {0.0, 0.0, 0.0};  // not in contact: the spring is released
       pr.touching = false;
-      for (int c = 0; c < 9; ++c) out[c] = 0.0;
-      continue;
+      return false;
     }
-    if (!pr.touching) ++started;
-    pr.touching = true;
     const double dist = std::sqrt(dist2);
     const double delta = rsum - dist;
-    overlap = std::max(overlap, delta / (2.0 * std::min(p_.radius[i], p_.radius[j])));
+    relOverlap = delta / (2.0 * std::min(ri, rj));
     const Vec nrm = (1.0 / dist) * d;  // from i to j
-    const Vec wi{p_.wx[i], p_.wy[i], p_.wz[i]}, wj{p_.wx[j], p_.wy[j], p_.wz[j]};
-    const Vec vc = Vec{p_.vx[j] - p_.vx[i], p_.vy[j] - p_.vy[i], p_.vz[j] - p_.vz[i]} +
-                   cross(wj, (-p_.radius[j]) * nrm) - cross(wi, p_.radius[i] * nrm);
+    // Contact-point velocity of j relative to i: v_j - v_i - (r_j w_j + r_i w_i) x n.
+    const Vec wsum{rj * P.wx[j] + ri * P.wx[i], rj * P.wy[j] + ri * P.wy[i], rj * P.wz[j] + ri * P.wz[i]};
+    const Vec vc = Vec{P.vx[j] - P.vx[i], P.vy[j] - P.vy[i], P.vz[j] - P.vz[i]} - cross(wsum, nrm);
     const double vn = dot(vc, nrm);
-    const double mEff = 1.0 / (p_.invMass[i] + p_.invMass[j]);
-    const double cn = restitutionDamping ? twoZetaSqrtKn * std::sqrt(mEff) : mEff * law.gammaN;
+    const double cn = restitutionDamping ? twoZetaSqrtKn * pr.sqrtMEff : pr.mEff * law.gammaN;
     const double fn = law.kn * delta - cn * vn;  // not clamped (as LAMMPS)
     const Vec vt = vc - vn * nrm;
     const Vec ft = tangential(pr.xi, nrm, vt, fn, law, dt);
     const Vec f = fn * nrm + ft;  // on j
-    const Vec tj = cross((-p_.radius[j]) * nrm, ft), ti = cross(p_.radius[i] * nrm, (-1.0) * ft);
+    // Torques r_i n x (-F_t) on i and (-r_j n) x F_t on j.
+    const Vec nxf = cross(nrm, ft);
     out[0] = f.x; out[1] = f.y; out[2] = f.z;
-    out[3] = ti.x; out[4] = ti.y; out[5] = ti.z;
-    out[6] = tj.x; out[7] = tj.y; out[8] = tj.z;
-  }
-  maxOverlapSeen_ = overlap;
-  collisions_ += started;
-  for (long k = 0; k < np; ++k) {
-    const Pair& pr = pairs[static_cast<std::size_t>(k)];
-    const double* f = &pairForce_[static_cast<std::size_t>(9 * k)];
+    out[3] = -ri * nxf.x; out[4] = -ri * nxf.y; out[5] = -ri * nxf.z;
+    out[6] = -rj * nxf.x; out[7] = -rj * nxf.y; out[8] = -rj * nxf.z;
+    return true;
+  };
+  auto accumulate = [this](const Pair& pr, const double* f) {
     const std::size_t i = pr.i, j = pr.j;
     p_.fx[j] += f[0]; p_.fy[j] += f[1]; p_.fz[j] += f[2];
     p_.fx[i] -= f[0]; p_.fy[i] -= f[1]; p_.fz[i] -= f[2];
     p_.tx[i] += f[3]; p_.ty[i] += f[4]; p_.tz[i] += f[5];
     p_.tx[j] += f[6]; p_.ty[j] += f[7]; p_.tz[j] += f[8];
+  };
+  const long np = static_cast<long>(pairs.size());
+  double overlap = 0.0;
+  long started = 0;
+  if (np <= settings_.parallelPairThreshold) {
+    // Serial: accumulate as we go, in pair order.
+    for (long k = 0; k < np; ++k) {
+      Pair& pr = pairs[static_cast<std::size_t>(k)];
+      const bool was = pr.touching;
+      double f[9], rel = 0.0;
+      if (!evaluate(pr, f, rel)) continue;
+      started += was ? 0 : 1;
+      pr.touching = true;
+      overlap = std::max(overlap, rel);
+      accumulate(pr, f);
+    }
+  } else {
+    // Parallel: per-pair slots, then gathered in pair order. The sums are formed in the
+    // same order as the serial path, so results are bit-identical for any thread count.
+    pairForce_.resize(static_cast<std::size_t>(9 * np));
+#pragma omp parallel for schedule(static) reduction(max : overlap) reduction(+ : started)
+    for (long k = 0; k < np; ++k) {
+      Pair& pr = pairs[static_cast<std::size_t>(k)];
+      const bool was = pr.touching;
+      double* out = &pairForce_[static_cast<std::size_t>(9 * k)];
+      double rel = 0.0;
+      if (!evaluate(pr, out, rel)) continue;
+      started += was ? 0 : 1;
+      pr.touching = true;
+      overlap = std::max(overlap, rel);
+    }
+    for (long k = 0; k < np; ++k) {
+      const Pair& pr = pairs[static_cast<std::size_t>(k)];
+      if (pr.touching) accumulate(pr, &pairForce_[static_cast<std::size_t>(9 * k)]);
+    }
   }
+  maxOverlapSeen_ = overlap;
+  collisions_ += started;
   if (settings_.wall) {
     const double z0 = settings_.wall->z0;
     const Vec nrm{0.0, 0.0, 1.0};
@@ -186,35 +215,39 @@ void DemEngine::computeForces() {
 void DemEngine::step() {
   const double dt = settings_.dt, h = 0.5 * dt;
   const std::size_t n = p_.size();
+  const double Lx = settings_.box.Lx, Ly = settings_.box.Ly, Lz = settings_.box.Lz;
+  // Keep positions inside the periodic box. A particle moves far less than L in one step, so
+  // one conditional shift suffices (std::floor is a library call on baseline x86-64).
+  auto into = [](double& v, double L) {
+    if (L <= 0.0) return;
+    if (v >= L) v -= L;
+    else if (v < 0.0) v += L;
+  };
   for (std::size_t i = 0; i < n; ++i) {
     const double im = p_.invMass[i], ii = p_.invInertia[i];
     p_.vx[i] += h * p_.fx[i] * im; p_.vy[i] += h * p_.fy[i] * im; p_.vz[i] += h * p_.fz[i] * im;
     p_.wx[i] += h * p_.tx[i] * ii; p_.wy[i] += h * p_.ty[i] * ii; p_.wz[i] += h * p_.tz[i] * ii;
     p_.x[i] += dt * p_.vx[i]; p_.y[i] += dt * p_.vy[i]; p_.z[i] += dt * p_.vz[i];
+    into(p_.x[i], Lx);
+    into(p_.y[i], Ly);
+    into(p_.z[i], Lz);
   }
-  const Box& box = settings_.box;
-  // Keep positions inside the periodic box. A particle moves far less than L in one step, so
-  // one conditional shift suffices (std::floor is a library call on baseline x86-64).
-  auto into = [](std::vector<double>& c, double L) {
-    if (L <= 0.0) return;
-    for (double& v : c) {
-      if (v >= L) v -= L;
-      else if (v < 0.0) v += L;
-    }
-  };
-  into(p_.x, box.Lx);
-  into(p_.y, box.Ly);
-  into(p_.z, box.Lz);
   list_.update(p_);
   computeForces();
+  // Second half kick, with the loss and finiteness checks folded in (one pass over memory).
+  const double lossZ = settings_.lossBelowZ;
+  bool bad = false;
   for (std::size_t i = 0; i < n; ++i) {
     const double im = p_.invMass[i], ii = p_.invInertia[i];
     p_.vx[i] += h * p_.fx[i] * im; p_.vy[i] += h * p_.fy[i] * im; p_.vz[i] += h * p_.fz[i] * im;
     p_.wx[i] += h * p_.tx[i] * ii; p_.wy[i] += h * p_.ty[i] * ii; p_.wz[i] += h * p_.tz[i] * ii;
+    // !(a > b) is true for NaN as well; a non-finite value makes the sum non-finite.
+    const double probe = p_.x[i] + p_.z[i] + p_.vx[i] + p_.vz[i];
+    bad |= (p_.z[i] < lossZ && im > 0.0) || !(std::fabs(probe) < 1e300);
   }
   time_ += dt;
   ++steps_;
-  check();
+  if (bad || maxOverlapSeen_ > settings_.maxOverlap) check();
 }
 
 void DemEngine::check() const {

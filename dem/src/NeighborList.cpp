@@ -97,7 +97,12 @@ void NeighborList::build(const Particles& p) {
     // Small periodic boxes can reach the same neighbour through two images: keep one.
     std::sort(mine.begin(), mine.end());
     mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
-    for (auto j : mine) fresh.push_back({static_cast<std::uint32_t>(i), j, {}});
+    for (auto j : mine) {
+      Pair pr{static_cast<std::uint32_t>(i), j};
+      pr.mEff = 1.0 / (p.invMass[i] + p.invMass[j]);
+      pr.sqrtMEff = std::sqrt(pr.mEff);
+      fresh.push_back(pr);
+    }
   }
   // Carry the tangential history over from the previous list (both sorted by (i, j)).
   std::size_t k = 0;

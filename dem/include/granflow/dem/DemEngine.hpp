@@ -66,6 +66,8 @@ class DemEngine {
   bool coarseStep() const { return settings_.dt > tcMin_ / 35.0; }
   /// Tilts gravity (e.g. the 60 deg acceleration phase, then the slope angle).
   void setGravity(const std::array<double, 3>& g) { settings_.gravity = g; computeForces(); }
+  /// Pairs above which the force loop runs on OpenMP threads (DemSettings).
+  void setParallelPairThreshold(long pairs) { settings_.parallelPairThreshold = pairs; }
   /// Locks rotation of particle i (tests, and users who want frictional sliders).
   void lockRotation(std::size_t i) { p_.invInertia[i] = 0.0; }
 

@@ -27,6 +27,8 @@ struct Box {
 
 struct Pair {
   std::uint32_t i, j;          ///< i < j
+  double mEff = 0.0;           ///< 1 / (1/m_i + 1/m_j), set when the list is built
+  double sqrtMEff = 0.0;       ///< its square root (the restitution damping's factor)
   std::array<double, 3> xi{};  ///< tangential spring (d)
   bool touching = false;       ///< in contact at the last force evaluation
 };
