@@ -5,6 +5,7 @@ add_library(granflow_app STATIC
   lib/src/CompareStudy.cpp
   lib/src/ContractTables.cpp
   lib/src/CsvTable.cpp
+  lib/src/DemScene.cpp
   lib/src/Figures.cpp
   lib/src/Hdf5File.cpp
   lib/src/OutputStage.cpp
@@ -28,10 +29,13 @@ add_executable(granflow
   granflow/main.cpp
   granflow/BenchDem.cpp
   granflow/BenchShallow.cpp
+  granflow/BenchSteady.cpp
   granflow/CalibrationCommand.cpp
   granflow/CompareCommand.cpp
   granflow/DemCommand.cpp
   granflow/FitCommand.cpp
+  granflow/HstopCommand.cpp
+  granflow/SteadyCommand.cpp
   granflow/FrictionCommand.cpp
   granflow/KeysCommand.cpp
   granflow/RunoutCommand.cpp

@@ -8,6 +8,8 @@ add_executable(granflow_tests
   test_compare_cli.cpp
   test_contract_tables.cpp
   test_dem_contact.cpp
+  test_dem_observables.cpp
+  test_protocols_cli.cpp
   test_friction_law.cpp
   test_froude_law.cpp
   test_hstop_curve.cpp

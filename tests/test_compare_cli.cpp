@@ -48,6 +48,11 @@ TEST_CASE("Every example scene runs (shortened)", "[cli][examples]") {
       {"runout", "runout_lab.toml", " --set numerics.cells=300"},
       {"compare", "compare_ar.toml", " --set numerics.cells=300 --set compare.samples=1 --set compare.ar_list=[1.0,3.0]"},
       {"compare", "compare_field.toml", " --set numerics.cells=200 --set compare.samples=1 --set compare.ar_list=[1.0,3.0]"},
+      {"steady", "chute_steady.toml", " --set contact.preset=smoke --set chute.length_d=8 --set chute.width_d=4 --set chute.thickness_d=4"
+                                      " --set chute.settle_max_tau=20 --set steady.max_tau=5"},
+      {"hstop", "chute_hstop.toml", " --set contact.preset=smoke --set chute.length_d=8 --set chute.width_d=4 --set chute.thickness_d=4"
+                                    " --set chute.settle_max_tau=20 --set hstop.theta_low_deg=10 --set hstop.theta_high_deg=40"
+                                    " --set hstop.resolution_deg=10"},
   };
   int scenes = 0;
   for (const auto& entry : std::filesystem::directory_iterator(ex))

@@ -264,6 +264,7 @@ void addBenchCommand(CLI::App& app, Runner& run) {
   bench->require_subcommand(1);
   addBenchShallow(*bench, run);
   addBenchDem(*bench, run);
+  addBenchSteady(*bench, run);
 }
 
 }  // namespace granflow::cli

@@ -15,10 +15,13 @@ std::string commandLine();
 
 void addBenchCommand(CLI::App& app, Runner& run);
 void addBenchDem(CLI::App& bench, Runner& run);
+void addBenchSteady(CLI::App& bench, Runner& run);
 void addCalibrationCommand(CLI::App& app, Runner& run);
 void addCompareCommand(CLI::App& app, Runner& run);
 void addDemCommand(CLI::App& app, Runner& run);
 void addFitCommand(CLI::App& app, Runner& run);
+void addHstopCommand(CLI::App& app, Runner& run);
+void addSteadyCommand(CLI::App& app, Runner& run);
 void addFrictionCommand(CLI::App& app, Runner& run);
 void addKeysCommand(CLI::App& app, Runner& run);
 void addRunoutCommand(CLI::App& app, Runner& run);

@@ -7,6 +7,7 @@
 
 #include "Commands.hpp"
 #include "granflow/app/CsvTable.hpp"
+#include "granflow/app/DemScene.hpp"
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/InputError.hpp"
 #include "granflow/app/OutputStage.hpp"
@@ -19,21 +20,6 @@
 namespace granflow::cli {
 namespace {
 
-dem::DemSettings contactFromScene(const app::Scene& scene) {
-  dem::DemSettings s;
-  const bool fast = scene.text("contact", "preset") == "fast";
-  s.contact.kn = scene.has("contact", "kn") ? scene.real("contact", "kn") : (fast ? 2e5 : 7.5e5);
-  s.contact.kt = s.contact.kn * scene.real("contact", "kt_over_kn");
-  s.contact.restitution = scene.real("contact", "restitution");
-  s.contact.mu = scene.real("contact", "mu");
-  s.contact.ct = scene.real("contact", "ct");
-  s.contact.damping = scene.text("contact", "damping") == "gamma" ? dem::DampingForm::FixedGamma : dem::DampingForm::Restitution;
-  s.contact.gammaN = scene.real("contact", "gamma_n");
-  s.dt = scene.has("contact", "dt_tau") ? scene.real("contact", "dt_tau") : (fast ? 6.26e-5 * std::sqrt(7.5e5 / 2e5) : 6.26e-5);
-  s.lossBelowZ = -1.6;
-  return s;
-}
-
 struct Series {
   std::vector<double> t, ke, u, h, phase;
 };
@@ -41,25 +27,11 @@ struct Series {
 int runDem(const SceneOptions& o) {
   const app::Scene scene = app::Scene::load(o.scene, {"chute", "contact", "output"}, o.overrides);
   const app::RunRecord record(commandLine(), scene.resolvedToml());
-  dem::ChuteSpec spec;
-  spec.L = scene.real("chute", "length_d");
-  spec.W = scene.real("chute", "width_d");
-  spec.H = scene.real("chute", "thickness_d");
-  spec.dMin = scene.real("chute", "diameter_min");
-  spec.dMax = scene.real("chute", "diameter_max");
-  spec.packingFraction = scene.real("chute", "packing_fraction");
-  spec.seed = static_cast<unsigned long long>(scene.integer("chute", "seed"));
-  if (spec.dMax < spec.dMin) scene.fail("chute", "diameter_max", "must be >= diameter_min");
+  const dem::ChuteSpec spec = app::chuteSpecFromScene(scene);
   const dem::Chute chute = dem::buildChute(spec);
-  dem::DemSettings settings = contactFromScene(scene);
-  settings.box = chute.box;
+  dem::DemSettings settings = app::checkedSettings(scene, chute);
   settings.gravity = dem::tiltedGravity(0.0);
-  std::unique_ptr<dem::DemEngine> engine;
-  try {
-    engine = std::make_unique<dem::DemEngine>(chute.particles, settings);
-  } catch (const dem::DemError& e) {
-    scene.fail("contact", "dt_tau", e.what());
-  }
+  auto engine = std::make_unique<dem::DemEngine>(chute.particles, settings);
   if (engine->coarseStep())
     std::cerr << "warning: dt = " << settings.dt << " tau is above t_c/35 = " << engine->lightestContactTime() / 35.0
               << " tau of the lightest pair\n";

@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
   cli::addCompareCommand(app, run);
   cli::addDemCommand(app, run);
   cli::addFitCommand(app, run);
+  cli::addHstopCommand(app, run);
+  cli::addSteadyCommand(app, run);
   cli::addFrictionCommand(app, run);
   cli::addKeysCommand(app, run);
   cli::addRunoutCommand(app, run);

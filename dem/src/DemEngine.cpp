@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace granflow::dem {
 namespace {
@@ -154,7 +155,8 @@ void DemEngine::computeForces() {
   const long np = static_cast<long>(pairs.size());
   double overlap = 0.0;
   long started = 0;
-  if (np <= settings_.parallelPairThreshold) {
+  const bool parallel = np > settings_.parallelPairThreshold;
+  if (!parallel && !recordContacts_) {
     // Serial: accumulate as we go, in pair order.
     for (long k = 0; k < np; ++k) {
       Pair& pr = pairs[static_cast<std::size_t>(k)];
@@ -167,10 +169,11 @@ void DemEngine::computeForces() {
       accumulate(pr, f);
     }
   } else {
-    // Parallel: per-pair slots, then gathered in pair order. The sums are formed in the
-    // same order as the serial path, so results are bit-identical for any thread count.
+    // Per-pair slots (kept when contact forces are recorded), then gathered in pair order.
+    // The sums are formed in the same order as the serial path, so results are bit-identical
+    // for any thread count.
     pairForce_.resize(static_cast<std::size_t>(9 * np));
-#pragma omp parallel for schedule(static) reduction(max : overlap) reduction(+ : started)
+#pragma omp parallel for schedule(static) reduction(max : overlap) reduction(+ : started) if (parallel)
     for (long k = 0; k < np; ++k) {
       Pair& pr = pairs[static_cast<std::size_t>(k)];
       const bool was = pr.touching;

@@ -28,4 +28,26 @@ void Progress::finish() {
   std::fflush(stream_);
 }
 
+std::function<void(const std::string&, double, double)> phaseProgress(std::string prefix) {
+  struct State {
+    std::string prefix, phase;
+    std::unique_ptr<Progress> line;
+    double last = -1.0;
+    ~State() {
+      if (line) line->finish();
+    }
+  };
+  auto st = std::make_shared<State>();
+  st->prefix = std::move(prefix);
+  return [st](const std::string& phase, double t, double tEnd) {
+    if (!st->line || phase != st->phase || t < st->last) {
+      if (st->line) st->line->finish();
+      st->phase = phase;
+      st->line = std::make_unique<Progress>(st->prefix + phase, tEnd, "tau");
+    }
+    st->last = t;
+    st->line->update(t);
+  };
+}
+
 }  // namespace granflow::app

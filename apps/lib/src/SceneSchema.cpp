@@ -172,7 +172,7 @@ std::vector<SectionSpec> build() {
                 real("volume_rel_err", "0.05", 0.0, 0.5, "", "relative standard deviation of the release volume"),
                 real("d_rel_err", "0.1", 0.0, 0.5, "", "relative standard deviation of the particle diameter d")}});
   s.push_back({"chute",
-               "`granflow dem`: the periodic rough incline of spheres (units of d, m, g; tau = sqrt(d/g)).",
+               "`granflow dem`, `hstop`, `steady`: the periodic rough incline of spheres (units of d, m, g; tau = sqrt(d/g)).",
                {real("length_d", "20.0", 2.0, 1e4, "d", "periodic length L along the flow", true),
                 real("width_d", "5.0", 2.0, 1e4, "d", "periodic width W", true),
                 real("thickness_d", "20.0", 0.0, 1e3, "d", "settled thickness H = 2<z> at theta = 0 (target)", true),
@@ -186,12 +186,48 @@ std::vector<SectionSpec> build() {
                 real("accelerate_time_tau", "16.0", 0.0, 1e6, "tau", "duration of the acceleration phase"),
                 real("settle_max_tau", "200.0", 0.0, 1e7, "tau", "longest pluviation/settling at theta = 0", true),
                 real("t_end_tau", "100.0", 0.0, 1e8, "tau", "duration of the run at theta", true),
-                real("sample_interval_tau", "0.5", 0.0, 1e6, "tau", "time between time-series samples", true)}});
+                real("sample_interval_tau", "0.5", 0.0, 1e6, "tau", "time between time-series samples (granflow steady: at most average_tau / 64)", true)}});
+  s.push_back({"hstop",
+               "`granflow hstop`: for the chute's H, accelerate (accelerate_time is the preset's unless set "
+               "here), drop to theta, classify; bisect theta. Stopped: the kinetic energy per flowing particle, "
+               "averaged over the last window_tau, is below stopped_ke (decided early once a full window is "
+               "below). theta_stop = mean of the largest stopping and the smallest flowing angle, error half "
+               "their distance. Windows unset take the preset's (paper/fast: 16, 40, 5 tau; smoke: 1, 10, 1).",
+               {real("theta_low_deg", "18.0", 0.0, 89.0, "deg", "low end of the bracket (must stop)", true),
+                real("theta_high_deg", "30.0", 0.0, 89.0, "deg", "high end of the bracket (must flow)", true),
+                real("resolution_deg", "0.25", 0.0, 10.0, "deg", "bisect until the bracket is this narrow", true),
+                real("accelerate_tau", "", 0.0, 1e6, "tau", "acceleration at accelerate_angle_deg before each trial"),
+                real("observe_tau", "", 0.0, 1e7, "tau", "longest time at theta before deciding", true),
+                real("window_tau", "", 0.0, 1e6, "tau", "averaging window of the kinetic energy", true),
+                real("stopped_ke", "1e-4", 0.0, 1.0, "m g d", "kinetic energy per particle below which the layer has stopped", true)}});
+  s.push_back({"steady",
+               "`granflow steady`: run at [chute] theta_deg until u and h are steady, then average. Steady: over "
+               "the trailing trend_window_tau, the least-squares change of u and of h is below tolerance times "
+               "their mean and either within 2 standard errors of zero or below tolerance/4. A run whose kinetic "
+               "energy per particle falls below stopped_ke (5 tau mean) has stopped; one that is not steady by "
+               "max_tau is reported as not steady; neither is averaged. Windows unset take the preset's "
+               "(paper: 1000, 150, 0.02, 200 tau; fast: 600, 100, 0.02, 100; smoke: 12, 3, 0.2, 3).",
+               {flag("accelerate", false, "start with [chute] accelerate_time_tau at accelerate_angle_deg"),
+                real("max_tau", "", 0.0, 1e8, "tau", "longest approach to steady state", true),
+                real("trend_window_tau", "", 0.0, 1e7, "tau", "trailing window of the steady-state test", true),
+                real("tolerance", "", 0.0, 1.0, "", "allowed relative change over the window", true),
+                real("average_tau", "", 0.0, 1e8, "tau", "averaging window once steady", true),
+                real("stopped_ke", "1e-4", 0.0, 1.0, "m g d", "kinetic energy per particle below which the flow has stopped", true)}});
+  s.push_back({"observables",
+               "Optional measurements of `granflow steady`, over the averaging window (computed only when asked).",
+               {flag("profiles", false,
+                     "layer profiles of u, omega_y, shear rate, volume fraction, granular temperature, stress "
+                     "(kinetic + contact) and local mu(I); the omega-gamma_dot slope k_omega"),
+                real("layer_d", "2.0", 0.0, 100.0, "d", "layer thickness", true),
+                real("exclude_d", "2.0", 0.0, 100.0, "d", "excluded near the base and the free surface in summaries"),
+                real("interval_tau", "0.5", 0.0, 1e6, "tau", "time between profile snapshots", true)}});
   s.push_back({"contact",
                "Linear spring-dashpot contact law (units of m, d, g). preset \"paper\": k_n = k_t = 7.5e5, "
                "e = 0.56, mu = 0.5, dt = 6.26e-5 tau; \"fast\": k_n = k_t = 2e5 (Silbert et al. 2001) with "
-               "dt scaled by sqrt(7.5e5/2e5) to 1.21e-4 tau. Keys set here override the preset.",
-               {choice("preset", "paper", {"paper", "fast"}, "parameter set"),
+               "dt scaled by sqrt(7.5e5/2e5) to 1.21e-4 tau; \"smoke\": k_n = k_t = 2e4, dt = 3.83e-4 tau and "
+               "short protocol windows (seconds; for tests and for checking a scene, not physics). "
+               "Keys set here override the preset.",
+               {choice("preset", "paper", {"paper", "fast", "smoke"}, "fidelity: contact parameters and protocol windows"),
                 real("kn", "", 0.0, 1e9, "m g/d", "normal stiffness (unset: the preset's)", true),
                 real("kt_over_kn", "1.0", 0.0, 10.0, "", "tangential stiffness k_t / k_n"),
                 real("restitution", "0.56", 0.0, 1.0, "", "normal restitution e (restitution damping form)", true),

@@ -68,6 +68,14 @@ class DemEngine {
   void setGravity(const std::array<double, 3>& g) { settings_.gravity = g; computeForces(); }
   /// Pairs above which the force loop runs on OpenMP threads (DemSettings).
   void setParallelPairThreshold(long pairs) { settings_.parallelPairThreshold = pairs; }
+  /// Keep the contact forces of every pair after each force evaluation (for stress
+  /// observables; off by default, it costs a store per pair).
+  void setRecordContactForces(bool on) { recordContacts_ = on; computeForces(); }
+  bool recordsContactForces() const { return recordContacts_; }
+  /// 9 per neighbour pair: force on j, torque on i, torque on j; valid where the pair is touching.
+  const std::vector<double>& contactForces() const { return pairForce_; }
+  const Box& box() const { return settings_.box; }
+  const DemSettings& settings() const { return settings_; }
   /// Locks rotation of particle i (tests, and users who want frictional sliders).
   void lockRotation(std::size_t i) { p_.invInertia[i] = 0.0; }
 
@@ -81,6 +89,7 @@ class DemEngine {
   std::vector<double> pairForce_;  // 9 per pair: force on j, torque on i, torque on j
   double time_ = 0.0, tcMin_ = 0.0, maxOverlapSeen_ = 0.0;
   long steps_ = 0, collisions_ = 0;
+  bool recordContacts_ = false;
 };
 
 }  // namespace granflow::dem

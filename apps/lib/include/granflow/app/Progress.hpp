@@ -3,6 +3,8 @@
 // few times a second, only when the stream is a terminal (logs stay clean).
 #include <chrono>
 #include <cstdio>
+#include <functional>
+#include <memory>
 #include <string>
 
 namespace granflow::app {
@@ -24,5 +26,9 @@ class Progress {
   bool interactive_;
   std::chrono::steady_clock::time_point start_, last_;
 };
+
+/// A progress hook for runs made of named phases (the dem protocols' ProgressHook): a new
+/// line per phase, labelled "<prefix><phase>", with the phase's simulated time in tau.
+std::function<void(const std::string&, double, double)> phaseProgress(std::string prefix);
 
 }  // namespace granflow::app

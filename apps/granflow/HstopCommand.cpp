@@ -1,0 +1,88 @@
+// granflow hstop: one point of the h_stop curve (DESIGN section 2). Fill the chute to H by
+// pluviation, then for each trial angle accelerate at 60 deg, drop to theta and classify
+// flowing / stopped; bisect. Writes a row of the h_stop contract (hstop.csv, hstop.h5) that
+// `granflow fit` reads, and every trial.
+#include <algorithm>
+#include <iomanip>
+#include <iostream>
+
+#include "Commands.hpp"
+#include "granflow/app/ContractTables.hpp"
+#include "granflow/app/CsvTable.hpp"
+#include "granflow/app/DemScene.hpp"
+#include "granflow/app/Hdf5File.hpp"
+#include "granflow/app/InputError.hpp"
+#include "granflow/app/OutputStage.hpp"
+#include "granflow/app/Progress.hpp"
+#include "granflow/app/RunRecord.hpp"
+
+namespace granflow::cli {
+namespace {
+
+int runHstop(const SceneOptions& o) {
+  const app::Scene scene = app::Scene::load(o.scene, {"chute", "contact", "hstop", "output"}, o.overrides);
+  const app::RunRecord record(commandLine(), scene.resolvedToml());
+  const dem::Chute chute = dem::buildChute(app::chuteSpecFromScene(scene));
+  const dem::DemSettings settings = app::checkedSettings(scene, chute);
+  const dem::HstopSpec spec = app::hstopSpecFromScene(scene);
+  std::cout << "hstop: " << chute.flowing() << " spheres, preset " << app::demPreset(scene) << ", bracket ["
+            << spec.thetaLowDeg << ", " << spec.thetaHighDeg << "] deg to " << spec.resolutionDeg << " deg\n";
+  dem::SettledBed bed;
+  dem::HstopResult r;
+  try {
+    bed = dem::pluviate(chute, settings, scene.real("chute", "settle_max_tau"), 1e-6, app::phaseProgress(""));
+    std::cout << "settled: H = " << std::setprecision(4) << bed.H << " d (target " << scene.real("chute", "thickness_d")
+              << ") after " << bed.tau << " tau" << (bed.atRest ? "" : " (not at rest by settle_max_tau)") << "\n";
+    r = dem::runHstop(chute, bed, settings, spec, app::phaseProgress(""));
+  } catch (const dem::DemError& e) {
+    throw app::InputError(std::string("hstop run stopped: ") + e.what());
+  }
+  for (const auto& t : r.trials)
+    std::cout << "  theta = " << std::setw(7) << t.thetaDeg << " deg: " << (t.flowing ? "flowing" : "stopped") << " (KE/n = "
+              << t.kePerParticle << " m g d, u = " << t.u << " after " << t.tau << " tau)\n";
+  if (!r.bracketed) {
+    const bool lowFlows = r.trials[0].flowing;
+    scene.fail("hstop", lowFlows ? "theta_low_deg" : "theta_high_deg",
+               lowFlows ? "the layer flows at the low end of the bracket: lower theta_low_deg"
+                        : "the layer stops at the high end of the bracket: raise theta_high_deg");
+  }
+  std::cout << "theta_stop = " << r.thetaStopDeg << " +- " << r.thetaStopErr << " deg at H = " << r.H << " d ("
+            << r.trials.size() << " trials, " << r.steps << " steps, " << record.wallSeconds() << " s)\n";
+
+  const flowrule::HstopPoint point{1.0, r.H, r.thetaStopDeg, r.thetaStopErr};
+  app::OutputStage stage(scene.text("output", "dir"));
+  stage.writeText("hstop.csv", app::hstopTableCsv({point}, "granflow hstop, preset " + app::demPreset(scene)));
+  app::CsvWriter trials({"theta_deg", "flowing", "ke_per_particle", "u", "h", "tau"});
+  record.write(trials);
+  trials.comment("one row per trial: flowing 1/0; KE per flowing particle (m g d) averaged over the last window_tau; u in sqrt(g d), h in d at the decision; tau at theta");
+  for (const auto& t : r.trials) trials.row({t.thetaDeg, t.flowing ? 1.0 : 0.0, t.kePerParticle, t.u, t.h, t.tau});
+  stage.writeText("hstop_trials.csv", trials.str());
+  {
+    app::Hdf5Writer h5(stage.stage("hstop.h5"));
+    record.write(h5, "/");
+    h5.attribute("/", "steps", static_cast<double>(r.steps));
+    h5.attribute("/", "particles", static_cast<double>(chute.flowing()));
+    h5.attribute("/", "settling_tau", bed.tau);
+    app::writeHstopTable(h5, {point});
+    std::vector<double> th, fl, ke;
+    for (const auto& t : r.trials) { th.push_back(t.thetaDeg); fl.push_back(t.flowing ? 1.0 : 0.0); ke.push_back(t.kePerParticle); }
+    h5.dataset("/trials/theta_deg", th);
+    h5.dataset("/trials/flowing", fl);
+    h5.dataset("/trials/ke_per_particle", ke);
+    h5.close();
+  }
+  for (const auto& f : stage.commit()) std::cout << "wrote " << f.string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void addHstopCommand(CLI::App& app, Runner& run) {
+  auto* cmd = app.add_subcommand("hstop", "one h_stop point from DEM: pluviation to H, 60 deg acceleration, bisection of "
+                                          "the stopping angle (sections [chute] [contact] [hstop] [output])");
+  auto o = std::make_shared<SceneOptions>();
+  o->add(*cmd);
+  cmd->callback([&run, o] { run = [o] { return runHstop(*o); }; });
+}
+
+}  // namespace granflow::cli

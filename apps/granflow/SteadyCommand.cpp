@@ -1,0 +1,138 @@
+// granflow steady: one steady chute flow (DESIGN section 2). Fill to H, run at theta until u
+// and h pass the steady-state test, then average them with block-averaged errors (and, if the
+// scene asks, the layer profiles). Writes a row of the steady-flow contract (steady.csv,
+// steady.h5) only for a steady run; a run that stops or never settles is reported, its time
+// series written, and nothing is averaged.
+#include <iomanip>
+#include <iostream>
+
+#include "Commands.hpp"
+#include "granflow/app/ContractTables.hpp"
+#include "granflow/app/CsvTable.hpp"
+#include "granflow/app/DemScene.hpp"
+#include "granflow/app/Figures.hpp"
+#include "granflow/app/Hdf5File.hpp"
+#include "granflow/app/InputError.hpp"
+#include "granflow/app/OutputStage.hpp"
+#include "granflow/app/Progress.hpp"
+#include "granflow/app/RunRecord.hpp"
+
+namespace granflow::cli {
+namespace {
+
+const char* statusName(dem::SteadyStatus s) {
+  return s == dem::SteadyStatus::Steady ? "steady" : s == dem::SteadyStatus::Stopped ? "stopped" : "not_steady";
+}
+
+void writeProfiles(app::OutputStage& stage, app::Hdf5Writer& h5, const app::RunRecord& record, const dem::LayerProfile& p) {
+  app::CsvWriter csv({"z", "u", "omega_y", "gamma_dot", "phi", "temperature", "sxx", "syy", "szz", "sxz", "szz_kinetic",
+                      "sxz_kinetic", "mu", "I", "included"});
+  record.write(csv);
+  csv.comment("layer centres z (d); u (sqrt(g d)); omega_y, gamma_dot (1/tau); phi volume fraction; temperature (g d); "
+              "stress compressive positive (m g / d^2); mu = |sxz|/szz; I = gamma_dot d / sqrt(szz/rho_p); "
+              "included: outside exclude_d of the base and the surface");
+  for (std::size_t k = 0; k < p.z.size(); ++k)
+    csv.row({p.z[k], p.u[k], p.omegaY[k], p.gammaDot[k], p.phi[k], p.temperature[k], p.sxx[k], p.syy[k], p.szz[k], p.sxz[k],
+             p.szzKinetic[k], p.sxzKinetic[k], p.mu[k], p.inertialNumber[k], static_cast<double>(p.included[k])});
+  stage.writeText("profiles.csv", csv.str());
+  const std::pair<const char*, const std::vector<double>*> columns[] = {
+      {"z", &p.z}, {"u", &p.u}, {"omega_y", &p.omegaY}, {"gamma_dot", &p.gammaDot}, {"phi", &p.phi},
+      {"temperature", &p.temperature}, {"sxx", &p.sxx}, {"syy", &p.syy}, {"szz", &p.szz}, {"sxz", &p.sxz},
+      {"mu", &p.mu}, {"I", &p.inertialNumber}};
+  for (const auto& [name, v] : columns) h5.dataset(std::string("/profiles/") + name, *v);
+  h5.attribute("/profiles", "k_omega", p.kOmega);
+  h5.attribute("/profiles", "k_omega_err", p.kOmegaErr);
+  h5.attribute("/profiles", "mu_bulk", p.muBulk);
+  h5.attribute("/profiles", "samples", static_cast<double>(p.samples));
+}
+
+int runSteady(const SceneOptions& o) {
+  const app::Scene scene = app::Scene::load(o.scene, {"chute", "contact", "steady", "observables", "output"}, o.overrides);
+  const app::RunRecord record(commandLine(), scene.resolvedToml());
+  const dem::Chute chute = dem::buildChute(app::chuteSpecFromScene(scene));
+  const dem::DemSettings settings = app::checkedSettings(scene, chute);
+  const dem::SteadySpec spec = app::steadySpecFromScene(scene);
+  std::cout << "steady: " << chute.flowing() << " spheres, theta = " << spec.thetaDeg << " deg, preset " << app::demPreset(scene)
+            << "; steady when u and h change < " << spec.tolerance * 100 << " % over " << spec.trendWindowTau
+            << " tau (at most " << spec.maxTau << " tau), then " << spec.averageTau << " tau averaged\n";
+  dem::SettledBed bed;
+  dem::SteadyResult r;
+  try {
+    bed = dem::pluviate(chute, settings, scene.real("chute", "settle_max_tau"), 1e-6, app::phaseProgress(""));
+    std::cout << "settled: H = " << std::setprecision(4) << bed.H << " d after " << bed.tau << " tau\n";
+    r = dem::runSteady(chute, bed, settings, spec, app::phaseProgress(""));
+  } catch (const dem::DemError& e) {
+    throw app::InputError(std::string("steady run stopped: ") + e.what());
+  }
+  const double wall = record.wallSeconds();
+  if (r.status == dem::SteadyStatus::Steady)
+    std::cout << "steady after " << r.tSteady << " tau; averaged over [" << r.averageStart << ", " << r.averageEnd << "] tau:\n"
+              << "  u = " << r.u.mean << " +- " << r.u.stdError << " sqrt(gd)" << (r.u.converged ? "" : " (block error not converged)")
+              << ", h = " << r.h.mean << " +- " << r.h.stdError << " d, Fr = " << r.froude << " +- " << r.froudeErr
+              << "; drift of u over the window " << r.uChangeInWindow * 100 << " %\n";
+  else
+    std::cout << (r.status == dem::SteadyStatus::Stopped ? "the flow stopped" : "not steady by max_tau")
+              << " (t = " << (r.t.empty() ? 0.0 : r.t.back()) << " tau): nothing averaged, no steady.csv row\n";
+  if (r.profile)
+    std::cout << "  k_omega = " << r.profile->kOmega << " +- " << r.profile->kOmegaErr << ", bulk mu = " << r.profile->muBulk
+              << " (tan theta = " << std::tan(spec.thetaDeg * std::numbers::pi / 180.0) << ")\n";
+  std::cout << "cost: " << r.steps << " steps, " << wall << " s wall\n";
+
+  const std::string dir = scene.text("output", "dir");
+  app::OutputStage stage(dir);
+  if (r.status == dem::SteadyStatus::Steady) {
+    const flowrule::SteadyPoint point{1.0, spec.thetaDeg, bed.H, r.h.mean, r.u.mean, r.h.stdError, r.u.stdError};
+    stage.writeText("steady.csv", app::steadyTableCsv({point}, "granflow steady, preset " + app::demPreset(scene)));
+  }
+  app::CsvWriter ts({"t", "u", "h", "kinetic_energy"});
+  record.write(ts);
+  ts.comment(std::string("status ") + statusName(r.status) + "; t in tau at theta (negative: acceleration); averaging window [" +
+             std::to_string(r.averageStart) + ", " + std::to_string(r.averageEnd) + "]");
+  for (std::size_t k = 0; k < r.t.size(); ++k) ts.row({r.t[k], r.useries[k], r.hseries[k], r.ke[k]});
+  stage.writeText("steady_timeseries.csv", ts.str());
+  app::CsvWriter err({"averaged_tau", "wall_s", "u", "u_err", "h", "h_err"});
+  record.write(err);
+  err.comment("standard error of the time averages (block averaging) against the averaged simulated time and its wall cost");
+  for (const auto& e : r.errorVsTime) err.row({e.averagedTau, e.wallSeconds, e.u, e.uErr, e.h, e.hErr});
+  stage.writeText("error_vs_time.csv", err.str());
+  {
+    app::Hdf5Writer h5(stage.stage("steady.h5"));
+    record.write(h5, "/");
+    h5.attribute("/", "status", std::string(statusName(r.status)));
+    h5.attribute("/", "steps", static_cast<double>(r.steps));
+    h5.attribute("/", "particles", static_cast<double>(chute.flowing()));
+    h5.attribute("/", "H", bed.H);
+    h5.attribute("/", "t_steady_tau", r.tSteady);
+    h5.attribute("/", "average_start_tau", r.averageStart);
+    h5.attribute("/", "average_end_tau", r.averageEnd);
+    if (r.status == dem::SteadyStatus::Steady) {
+      app::writeSteadyTable(h5, {flowrule::SteadyPoint{1.0, spec.thetaDeg, bed.H, r.h.mean, r.u.mean, r.h.stdError, r.u.stdError}});
+      h5.attribute("/steady", "froude", r.froude);
+      h5.attribute("/steady", "froude_err", r.froudeErr);
+      h5.attribute("/steady", "u_block_converged", r.u.converged ? 1.0 : 0.0);
+    }
+    h5.dataset("/time_series/t", r.t);
+    h5.dataset("/time_series/u", r.useries);
+    h5.dataset("/time_series/h", r.hseries);
+    h5.dataset("/time_series/kinetic_energy", r.ke);
+    if (r.profile) writeProfiles(stage, h5, record, *r.profile);
+    h5.close();
+  }
+  for (const auto& f : stage.commit()) std::cout << "wrote " << f.string() << "\n";
+  if (scene.flag("output", "figures") && app::drawFigure("steady_figures.py", {dir}, std::cerr))
+    std::cout << "wrote figures in " << dir << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void addSteadyCommand(CLI::App& app, Runner& run) {
+  auto* cmd = app.add_subcommand("steady", "one steady chute flow from DEM: steady-state detection, time averages of u and h with "
+                                           "block-averaged errors, optional profiles (sections [chute] [contact] [steady] "
+                                           "[observables] [output])");
+  auto o = std::make_shared<SceneOptions>();
+  o->add(*cmd);
+  cmd->callback([&run, o] { run = [o] { return runSteady(*o); }; });
+}
+
+}  // namespace granflow::cli

@@ -1,0 +1,34 @@
+#pragma once
+// The DEM parts of a scene, read once for `granflow dem`, `hstop` and `steady`: the chute
+// geometry ([chute]), the contact law and fidelity preset ([contact]), and the protocol
+// windows whose defaults depend on the preset ([hstop], [steady], [observables]).
+//
+// Fidelity presets ([contact] preset):
+//   paper  k_n = k_t = 7.5e5 m g/d, dt = 6.26e-5 tau (DESIGN section 2);
+//   fast   k_n = k_t = 2e5 (Silbert et al. 2001), dt scaled by sqrt(7.5e5/2e5) to 1.21e-4 tau;
+//   smoke  k_n = k_t = 2e4, dt = 3.83e-4 tau and short protocol windows: seconds, for tests
+//          and for checking a scene; its numbers are not physics.
+#include <string>
+
+#include "granflow/app/Scene.hpp"
+#include "granflow/dem/Chute.hpp"
+#include "granflow/dem/ChuteProtocols.hpp"
+#include "granflow/dem/DemEngine.hpp"
+
+namespace granflow::app {
+
+/// The contact law and dt of a preset alone (scene keys not applied).
+dem::DemSettings presetSettings(const std::string& preset);
+dem::ChuteSpec chuteSpecFromScene(const Scene& scene);
+/// Contact law, dt and the loss check; box and gravity are set by the caller.
+dem::DemSettings demSettingsFromScene(const Scene& scene);
+/// The preset name ("paper", "fast", "smoke").
+std::string demPreset(const Scene& scene);
+dem::HstopSpec hstopSpecFromScene(const Scene& scene);
+dem::SteadySpec steadySpecFromScene(const Scene& scene);
+
+/// Builds the engine's settings for `chute` and checks dt against the contact time (a too large
+/// dt is an InputError naming [contact] dt_tau and the safe value).
+dem::DemSettings checkedSettings(const Scene& scene, const dem::Chute& chute);
+
+}  // namespace granflow::app

@@ -1,0 +1,109 @@
+#include "granflow/app/DemScene.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace granflow::app {
+namespace {
+
+constexpr double kPaperKn = 7.5e5, kPaperDt = 6.26e-5;
+
+double presetKn(const std::string& preset) { return preset == "fast" ? 2e5 : preset == "smoke" ? 2e4 : kPaperKn; }
+
+// A protocol window: the scene's value, else the preset's (paper, fast, smoke).
+double window(const Scene& scene, const char* section, const char* key, double paper, double fast, double smoke) {
+  if (scene.has(section, key)) return scene.real(section, key);
+  const std::string p = demPreset(scene);
+  return p == "fast" ? fast : p == "smoke" ? smoke : paper;
+}
+
+}  // namespace
+
+std::string demPreset(const Scene& scene) { return scene.text("contact", "preset"); }
+
+dem::DemSettings presetSettings(const std::string& preset) {
+  dem::DemSettings s;
+  s.contact.kn = s.contact.kt = presetKn(preset);
+  // The preset's dt keeps t_c / dt of the paper (41.7 for two spheres of d) at its stiffness.
+  s.dt = kPaperDt * std::sqrt(kPaperKn / s.contact.kn);
+  s.lossBelowZ = -1.6;  // below the base spheres' centres
+  return s;
+}
+
+dem::ChuteSpec chuteSpecFromScene(const Scene& scene) {
+  dem::ChuteSpec spec;
+  spec.L = scene.real("chute", "length_d");
+  spec.W = scene.real("chute", "width_d");
+  spec.H = scene.real("chute", "thickness_d");
+  spec.dMin = scene.real("chute", "diameter_min");
+  spec.dMax = scene.real("chute", "diameter_max");
+  spec.packingFraction = scene.real("chute", "packing_fraction");
+  spec.seed = static_cast<unsigned long long>(scene.integer("chute", "seed"));
+  if (spec.dMax < spec.dMin) scene.fail("chute", "diameter_max", "must be >= diameter_min");
+  return spec;
+}
+
+dem::DemSettings demSettingsFromScene(const Scene& scene) {
+  dem::DemSettings s = presetSettings(demPreset(scene));
+  if (scene.has("contact", "kn")) s.contact.kn = scene.real("contact", "kn");
+  s.contact.kt = s.contact.kn * scene.real("contact", "kt_over_kn");
+  s.contact.restitution = scene.real("contact", "restitution");
+  s.contact.mu = scene.real("contact", "mu");
+  s.contact.ct = scene.real("contact", "ct");
+  s.contact.damping = scene.text("contact", "damping") == "gamma" ? dem::DampingForm::FixedGamma : dem::DampingForm::Restitution;
+  s.contact.gammaN = scene.real("contact", "gamma_n");
+  if (scene.has("contact", "dt_tau")) s.dt = scene.real("contact", "dt_tau");
+  return s;
+}
+
+dem::DemSettings checkedSettings(const Scene& scene, const dem::Chute& chute) {
+  dem::DemSettings s = demSettingsFromScene(scene);
+  s.box = chute.box;
+  try {
+    const dem::DemEngine probe(chute.particles, s);  // checks dt against the lightest pair
+  } catch (const dem::DemError& e) {
+    scene.fail("contact", "dt_tau", e.what());
+  }
+  return s;
+}
+
+dem::HstopSpec hstopSpecFromScene(const Scene& scene) {
+  dem::HstopSpec h;
+  h.accelerateAngleDeg = scene.real("chute", "accelerate_angle_deg");
+  h.accelerateTau = scene.flag("chute", "accelerate") ? window(scene, "hstop", "accelerate_tau", 16.0, 16.0, 1.0) : 0.0;
+  h.thetaLowDeg = scene.real("hstop", "theta_low_deg");
+  h.thetaHighDeg = scene.real("hstop", "theta_high_deg");
+  if (h.thetaHighDeg <= h.thetaLowDeg) scene.fail("hstop", "theta_high_deg", "must be above theta_low_deg");
+  h.resolutionDeg = scene.real("hstop", "resolution_deg");
+  h.observeTau = window(scene, "hstop", "observe_tau", 40.0, 40.0, 10.0);
+  h.windowTau = window(scene, "hstop", "window_tau", 5.0, 5.0, 1.0);
+  if (h.windowTau > h.observeTau) scene.fail("hstop", "window_tau", "must not exceed observe_tau");
+  h.stoppedKe = scene.real("hstop", "stopped_ke");
+  return h;
+}
+
+dem::SteadySpec steadySpecFromScene(const Scene& scene) {
+  dem::SteadySpec s;
+  s.thetaDeg = scene.real("chute", "theta_deg");
+  s.accelerate = scene.flag("steady", "accelerate");
+  s.accelerateAngleDeg = scene.real("chute", "accelerate_angle_deg");
+  s.accelerateTau = scene.real("chute", "accelerate_time_tau");
+  s.maxTau = window(scene, "steady", "max_tau", 1000.0, 600.0, 12.0);
+  s.trendWindowTau = window(scene, "steady", "trend_window_tau", 150.0, 100.0, 3.0);
+  s.tolerance = window(scene, "steady", "tolerance", 0.02, 0.02, 0.2);
+  s.averageTau = window(scene, "steady", "average_tau", 200.0, 100.0, 3.0);
+  s.stoppedKe = scene.real("steady", "stopped_ke");
+  // At least 64 samples in the averaging window, so the block-averaged errors have levels to plateau on.
+  s.sampleIntervalTau = std::min(scene.real("chute", "sample_interval_tau"), s.averageTau / 64.0);
+  if (s.trendWindowTau > s.maxTau) scene.fail("steady", "trend_window_tau", "must not exceed max_tau");
+  if (scene.flag("observables", "profiles")) {
+    dem::ProfileSpec p;
+    p.layerD = scene.real("observables", "layer_d");
+    p.excludeD = scene.real("observables", "exclude_d");
+    p.intervalTau = scene.real("observables", "interval_tau");
+    s.profiles = p;
+  }
+  return s;
+}
+
+}  // namespace granflow::app

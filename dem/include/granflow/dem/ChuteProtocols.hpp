@@ -1,0 +1,121 @@
+#pragma once
+// The measurements the paper makes on a chute (DESIGN section 2), as pure computations with a
+// progress hook:
+//   pluviate   rain the column onto the base at theta = 0 until it is at rest; H = 2<z>.
+//   runHstop   for one H: from the settled bed, accelerate (16 tau at 60 deg), drop to theta,
+//              classify flowing / stopped, bisect theta; theta_stop is the mean of the largest
+//              stopping and the smallest flowing angle, its error half their distance.
+//   runSteady  for one (theta, H): run until the steady-state test holds for u and h over a
+//              trailing window (SteadyStateTest.hpp), then time-average u and h with
+//              block-averaged errors and, if asked, the layer profiles. A run that stops or
+//              never settles within the maximum time is reported as such and never averaged.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granflow/dem/BlockAverage.hpp"
+#include "granflow/dem/Chute.hpp"
+#include "granflow/dem/DemEngine.hpp"
+#include "granflow/dem/LayerProfiles.hpp"
+
+namespace granflow::dem {
+
+/// Called now and then with the phase name, the phase's simulated time and its planned end (tau).
+using ProgressHook = std::function<void(const std::string& phase, double t, double tEnd)>;
+
+/// Stopped: the kinetic energy per flowing particle, averaged over a window, is below this
+/// (m g d; 1e-4 is an rms speed of 0.014 sqrt(g d), far below any flow and far above the
+/// creep of a layer at rest).
+inline constexpr double kDefaultStoppedKe = 1e-4;
+
+struct SettledBed {
+  Particles particles;
+  double H = 0.0;        ///< measured 2<z>, d
+  double tau = 0.0;      ///< settling time used
+  bool atRest = false;   ///< KE per particle fell below restKe before maxTau
+};
+
+/// Pluviation at theta = 0 from the chute's loose column; at rest when KE per flowing particle
+/// stays below restKe for three checks 0.5 tau apart.
+SettledBed pluviate(const Chute& chute, const DemSettings& settings, double maxTau, double restKe,
+                    const ProgressHook& hook = {});
+
+struct HstopSpec {
+  double accelerateAngleDeg = 60.0, accelerateTau = 16.0;
+  double thetaLowDeg = 18.0, thetaHighDeg = 30.0;  ///< the bracket: low must stop, high must flow
+  double resolutionDeg = 0.25;                      ///< bisect until high - low <= this
+  double observeTau = 40.0;                         ///< time at theta before classifying
+  double windowTau = 5.0;                           ///< KE averaged over the last window
+  double stoppedKe = kDefaultStoppedKe;
+};
+
+struct HstopTrial {
+  double thetaDeg = 0.0;
+  bool flowing = false;
+  double kePerParticle = 0.0;  ///< window mean at the decision
+  double u = 0.0, h = 0.0;     ///< at the decision
+  double tau = 0.0;            ///< time spent at theta
+};
+
+struct HstopResult {
+  double H = 0.0;
+  double thetaStopDeg = 0.0, thetaStopErr = 0.0;
+  double largestStoppingDeg = 0.0, smallestFlowingDeg = 0.0;
+  bool bracketed = false;  ///< the low end stopped and the high end flowed
+  std::vector<HstopTrial> trials;
+  long steps = 0;
+};
+
+HstopResult runHstop(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const HstopSpec& spec,
+                     const ProgressHook& hook = {});
+
+/// One decision of the h_stop protocol: from the settled bed, accelerate, then theta.
+HstopTrial classifyAt(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const HstopSpec& spec,
+                      double thetaDeg, long* steps, const ProgressHook& hook = {});
+
+struct ProfileSpec {
+  double layerD = 2.0;        ///< layer thickness
+  double excludeD = 2.0;      ///< excluded near the base and the free surface in summaries
+  double intervalTau = 0.5;   ///< time between profile snapshots
+};
+
+struct SteadySpec {
+  double thetaDeg = 25.0;
+  bool accelerate = false;        ///< first accelerate like the h_stop protocol (a quicker start)
+  double accelerateAngleDeg = 60.0, accelerateTau = 16.0;
+  double maxTau = 600.0;          ///< give up (not steady) after this long at theta
+  double sampleIntervalTau = 0.5;
+  double trendWindowTau = 100.0;  ///< the steady-state test's trailing window
+  double tolerance = 0.02;        ///< allowed relative change of u and h over the window
+  double averageTau = 100.0;      ///< averaging window once steady
+  double stoppedKe = kDefaultStoppedKe;
+  std::optional<ProfileSpec> profiles;  ///< computed only when asked
+};
+
+/// Standard error of the time average against the averaged simulated time and its wall cost.
+struct ErrorPoint {
+  double averagedTau = 0.0, wallSeconds = 0.0;
+  double u = 0.0, uErr = 0.0, h = 0.0, hErr = 0.0;
+};
+
+enum class SteadyStatus { Steady, Stopped, NotSteady };
+
+struct SteadyResult {
+  SteadyStatus status = SteadyStatus::NotSteady;
+  double tSteady = 0.0;            ///< time at theta when the test first held
+  double averageStart = 0.0, averageEnd = 0.0;
+  BlockEstimate u, h;
+  double froude = 0.0, froudeErr = 0.0;  ///< u / sqrt(g h) (errors combined as independent)
+  double uChangeInWindow = 0.0;          ///< relative fitted change of u over the averaging window
+  std::vector<double> t, useries, hseries, ke;  ///< the whole run at theta (and acceleration, t < 0)
+  std::vector<ErrorPoint> errorVsTime;
+  std::optional<LayerProfile> profile;
+  long steps = 0;
+  double wallSeconds = 0.0;
+};
+
+SteadyResult runSteady(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const SteadySpec& spec,
+                       const ProgressHook& hook = {});
+
+}  // namespace granflow::dem

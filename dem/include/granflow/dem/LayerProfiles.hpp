@@ -1,0 +1,58 @@
+#pragma once
+// Time-averaged profiles across the flowing layer in horizontal layers of thickness dz
+// (DESIGN section 2 observables), accumulated from snapshots of a DemEngine:
+//   u(z), omega_y(z)         mass-weighted mean velocity along x, mean spin about y;
+//   phi(z)                   volume fraction (exact sphere-slab intersections);
+//   T(z)                     granular temperature <|v - u_layer|^2> / 3 (mass-weighted);
+//   sigma(z)                 stress, compressive positive: kinetic sum m v'_a v'_b / V plus
+//                            contact virial sum over contacts of l_a f_b / V (l from i to j,
+//                            f the force on j), spread over the layers the branch segment
+//                            crosses in proportion to its height in each;
+//   gamma_dot = du/dz        central differences;
+//   mu = |sigma_xz| / sigma_zz and I = gamma_dot d / sqrt(sigma_zz / rho_p), rho_p = 6/pi
+//                            (the GDR MiDi convention with sigma_zz as the pressure).
+// In a steady uniform chute flow the momentum balance gives sigma_xz / sigma_zz = tan theta
+// and sigma_zz(z) = the weight of the material above per unit area times cos theta.
+// The summaries (k_omega, mean mu) exclude layers within `exclude` of the base (z = 0) and of
+// the free surface h; they are NaN when no layer is left (a layer thinner than 2 exclude + dz).
+#include <cstddef>
+#include <vector>
+
+#include "granflow/dem/DemEngine.hpp"
+
+namespace granflow::dem {
+
+struct LayerProfile {
+  std::vector<double> z;  ///< layer centres, d
+  std::vector<double> u, omegaY, phi, temperature;
+  std::vector<double> sxx, syy, szz, sxz;           ///< total stress, m g / d^2
+  std::vector<double> szzKinetic, sxzKinetic;       ///< kinetic parts alone
+  std::vector<double> gammaDot, mu, inertialNumber;
+  std::vector<int> included;                         ///< 1 when outside the excluded zones
+  double kOmega = 0.0, kOmegaErr = 0.0;              ///< omega_y = k_omega gamma_dot (fit through 0)
+  double muBulk = 0.0;                               ///< mean of mu over the included layers
+  int samples = 0;
+};
+
+class LayerProfiles {
+ public:
+  /// Layers [k dz, (k+1) dz) for k = 0 .. ceil(zTop/dz) - 1 over the periodic area Lx * Ly;
+  /// particles [0, baseCount) are the fixed base and are not counted.
+  LayerProfiles(double dz, double zTop, double Lx, double Ly, std::size_t baseCount);
+  /// Accumulates one snapshot; the engine must record contact forces (DemEngine::setRecordContactForces).
+  void sample(const DemEngine& engine);
+  /// The time average over the samples so far, with the summaries for a surface at h.
+  LayerProfile result(double h, double exclude) const;
+  int samples() const { return samples_; }
+
+ private:
+  std::size_t layerOf(double z) const;  // layers_ when outside
+  double dz_, area_;
+  std::size_t layers_, base_;
+  int samples_ = 0;
+  // Per layer, summed over samples.
+  std::vector<double> mass_, mu_, mv_, spin_, count_, volume_, temperature_, temperatureSamples_;
+  std::vector<double> kxx_, kyy_, kzz_, kxz_, cxx_, cyy_, czz_, cxz_;
+};
+
+}  // namespace granflow::dem

@@ -1,0 +1,228 @@
+#include "granflow/dem/ChuteProtocols.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "granflow/dem/SteadyStateTest.hpp"
+
+namespace granflow::dem {
+namespace {
+
+// A steady run has stopped when its KE per particle, averaged over this window, is below stoppedKe.
+constexpr double kStoppedWindowTau = 5.0;
+
+long stepsFor(double tau, double dt) { return std::max(1L, static_cast<long>(std::llround(tau / dt))); }
+
+double kePerParticle(const DemEngine& e, const Chute& c) {
+  return e.kineticEnergy() / static_cast<double>(std::max<std::size_t>(1, c.flowing()));
+}
+
+// Runs `tau` in chunks of `every` steps, calling `each` after every chunk (return false to stop).
+template <class F>
+void runFor(DemEngine& e, double tau, long every, const std::string& phase, const ProgressHook& hook, F each) {
+  const long total = stepsFor(tau, e.settings().dt);
+  for (long k = 0; k < total;) {
+    const long n = std::min(every, total - k);
+    e.run(n);
+    k += n;
+    if (hook) hook(phase, static_cast<double>(k) * e.settings().dt, tau);
+    if (!each()) return;
+  }
+}
+
+}  // namespace
+
+SettledBed pluviate(const Chute& chute, const DemSettings& settings, double maxTau, double restKe, const ProgressHook& hook) {
+  DemSettings s = settings;
+  s.gravity = tiltedGravity(0.0);
+  DemEngine e(chute.particles, s);
+  int quiet = 0;
+  SettledBed bed;
+  runFor(e, maxTau, stepsFor(0.5, s.dt), "pluviation", hook, [&] {
+    quiet = kePerParticle(e, chute) < restKe ? quiet + 1 : 0;
+    return quiet < 3;
+  });
+  bed.atRest = quiet >= 3;
+  bed.particles = e.particles();
+  // Start the next phase from rest: what is left is the settling's residual jiggle.
+  for (auto* v : {&bed.particles.vx, &bed.particles.vy, &bed.particles.vz, &bed.particles.wx, &bed.particles.wy, &bed.particles.wz})
+    std::fill(v->begin(), v->end(), 0.0);
+  bed.H = layerThickness(chute, bed.particles);
+  bed.tau = e.time();
+  return bed;
+}
+
+HstopTrial classifyAt(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const HstopSpec& spec,
+                      double thetaDeg, long* steps, const ProgressHook& hook) {
+  DemSettings s = settings;
+  s.gravity = tiltedGravity(spec.accelerateAngleDeg);
+  DemEngine e(bed.particles, s);
+  const long every = stepsFor(0.25, s.dt);
+  if (spec.accelerateTau > 0.0) runFor(e, spec.accelerateTau, every, "acceleration", hook, [] { return true; });
+  e.setGravity(tiltedGravity(thetaDeg));
+  const double t0 = e.time();
+  std::vector<double> t, ke;
+  HstopTrial trial;
+  trial.thetaDeg = thetaDeg;
+  auto windowMean = [&] {
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t k = t.size(); k-- > 0 && t[k] >= t.back() - spec.windowTau;) { sum += ke[k]; ++n; }
+    return n ? sum / n : 0.0;
+  };
+  runFor(e, spec.observeTau, every, "theta", hook, [&] {
+    t.push_back(e.time() - t0);
+    ke.push_back(kePerParticle(e, chute));
+    // Once a full window is below the threshold the layer has stopped (it cannot restart below
+    // its start angle without a perturbation): decide early.
+    return !(t.back() >= spec.windowTau && windowMean() < spec.stoppedKe);
+  });
+  trial.kePerParticle = windowMean();
+  trial.flowing = !(trial.kePerParticle < spec.stoppedKe);
+  trial.u = meanVelocity(chute, e.particles());
+  trial.h = layerThickness(chute, e.particles());
+  trial.tau = e.time() - t0;
+  if (steps) *steps += e.steps();
+  return trial;
+}
+
+HstopResult runHstop(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const HstopSpec& spec,
+                     const ProgressHook& hook) {
+  HstopResult r;
+  r.H = bed.H;
+  auto trial = [&](double theta) {
+    // Phases named "trial N at theta: acceleration" / "...: theta".
+    ProgressHook named;
+    if (hook) {
+      std::ostringstream label;
+      label << "trial " << r.trials.size() + 1 << " at " << theta << " deg: ";
+      named = [&hook, prefix = label.str()](const std::string& phase, double t, double tEnd) { hook(prefix + phase, t, tEnd); };
+    }
+    r.trials.push_back(classifyAt(chute, bed, settings, spec, theta, &r.steps, named));
+    return r.trials.back().flowing;
+  };
+  double lo = spec.thetaLowDeg, hi = spec.thetaHighDeg;
+  const bool loFlows = trial(lo);
+  const bool hiFlows = trial(hi);
+  r.bracketed = !loFlows && hiFlows;
+  if (!r.bracketed) return r;
+  while (hi - lo > spec.resolutionDeg) {
+    const double mid = 0.5 * (lo + hi);
+    (trial(mid) ? hi : lo) = mid;
+  }
+  r.largestStoppingDeg = lo;
+  r.smallestFlowingDeg = hi;
+  r.thetaStopDeg = 0.5 * (lo + hi);
+  r.thetaStopErr = 0.5 * (hi - lo);
+  return r;
+}
+
+SteadyResult runSteady(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const SteadySpec& spec,
+                       const ProgressHook& hook) {
+  const auto start = std::chrono::steady_clock::now();
+  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  SteadyResult r;
+  DemSettings s = settings;
+  s.gravity = tiltedGravity(spec.accelerate ? spec.accelerateAngleDeg : spec.thetaDeg);
+  DemEngine e(bed.particles, s);
+  const long every = stepsFor(spec.sampleIntervalTau, s.dt);
+  auto record = [&](double t) {
+    r.t.push_back(t);
+    r.useries.push_back(meanVelocity(chute, e.particles()));
+    r.hseries.push_back(layerThickness(chute, e.particles()));
+    r.ke.push_back(kePerParticle(e, chute));
+  };
+  if (spec.accelerate) {
+    runFor(e, spec.accelerateTau, every, "acceleration", hook, [&] {
+      record(e.time() - spec.accelerateTau);
+      return true;
+    });
+    e.setGravity(tiltedGravity(spec.thetaDeg));
+  }
+  const double t0 = e.time();
+  const std::size_t first = r.t.size();  // samples at theta start here
+  auto atTheta = [&](const std::vector<double>& v) { return std::vector<double>(v.begin() + static_cast<long>(first), v.end()); };
+  runFor(e, spec.maxTau, every, "approach", hook, [&] {
+    const double t = e.time() - t0;
+    record(t);
+    // Stopped: the KE per particle over the last kStoppedWindowTau (or the trend window, if
+    // shorter) is below the threshold. Checked before the steady test: a bed at rest is steady
+    // too, but it is not a steady flow.
+    const double stopWindow = std::min(kStoppedWindowTau, spec.trendWindowTau);
+    if (t >= stopWindow) {
+      double ke = 0.0;
+      int n = 0;
+      for (std::size_t k = r.t.size(); k-- > first && r.t[k] >= t - stopWindow;) { ke += r.ke[k]; ++n; }
+      if (n && ke / n < spec.stoppedKe) {
+        r.status = SteadyStatus::Stopped;
+        return false;
+      }
+    }
+    if (t < spec.trendWindowTau) return true;
+    const auto tt = atTheta(r.t);
+    if (isSteady(trailingTrend(tt, atTheta(r.useries), spec.trendWindowTau), spec.tolerance) &&
+        isSteady(trailingTrend(tt, atTheta(r.hseries), spec.trendWindowTau), spec.tolerance)) {
+      r.status = SteadyStatus::Steady;
+      r.tSteady = t;
+      return false;
+    }
+    return true;
+  });
+  if (r.status != SteadyStatus::Steady) {
+    if (r.status != SteadyStatus::Stopped) r.status = SteadyStatus::NotSteady;
+    r.steps = e.steps();
+    r.wallSeconds = wall();
+    return r;
+  }
+  // Averaging window.
+  std::optional<LayerProfiles> profiles;
+  long profileEvery = 0;
+  if (spec.profiles) {
+    e.setRecordContactForces(true);
+    const double zTop = 1.5 * std::max(bed.H, r.hseries.back()) + 4.0;
+    profiles.emplace(spec.profiles->layerD, zTop, chute.box.Lx, chute.box.Ly, chute.baseCount);
+    profileEvery = std::max(1L, stepsFor(spec.profiles->intervalTau, s.dt) / every);
+  }
+  const double wallAtSteady = wall();
+  r.averageStart = r.tSteady;
+  std::vector<double> u, h, ta;
+  long chunk = 0;
+  const int checkpoints = 8;
+  int nextCheckpoint = 1;
+  runFor(e, spec.averageTau, every, "average", hook, [&] {
+    const double t = e.time() - t0;
+    record(t);
+    ta.push_back(t);
+    u.push_back(r.useries.back());
+    h.push_back(r.hseries.back());
+    if (profiles && ++chunk % profileEvery == 0) profiles->sample(e);
+    if (t - r.averageStart >= spec.averageTau * nextCheckpoint / checkpoints - 1e-9) {
+      const BlockEstimate bu = blockAverage(u), bh = blockAverage(h);
+      r.errorVsTime.push_back({t - r.averageStart, wall() - wallAtSteady, bu.mean, bu.stdError, bh.mean, bh.stdError});
+      ++nextCheckpoint;
+    }
+    return true;
+  });
+  if (nextCheckpoint <= checkpoints && !u.empty()) {  // the window's end fell just short of the last mark
+    const BlockEstimate bu = blockAverage(u), bh = blockAverage(h);
+    r.errorVsTime.push_back({ta.back() - r.averageStart, wall() - wallAtSteady, bu.mean, bu.stdError, bh.mean, bh.stdError});
+  }
+  r.averageEnd = e.time() - t0;
+  r.u = blockAverage(u);
+  r.h = blockAverage(h);
+  const auto trend = trailingTrend(ta, u, spec.averageTau);
+  r.uChangeInWindow = r.u.mean != 0.0 ? trend.change / r.u.mean : 0.0;
+  if (r.h.mean > 0.0) {
+    r.froude = r.u.mean / std::sqrt(r.h.mean);  // u in sqrt(g d), h in d
+    const double ru = r.u.mean != 0.0 ? r.u.stdError / r.u.mean : 0.0, rh = 0.5 * r.h.stdError / r.h.mean;
+    r.froudeErr = std::fabs(r.froude) * std::sqrt(ru * ru + rh * rh);
+  }
+  if (profiles) r.profile = profiles->result(r.h.mean, spec.profiles->excludeD);
+  r.steps = e.steps();
+  r.wallSeconds = wall();
+  return r;
+}
+
+}  // namespace granflow::dem

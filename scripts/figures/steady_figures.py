@@ -1,0 +1,61 @@
+"""Figures of `granflow steady` (output dir): the approach to steady state with the averaging
+window; with profiles, the layer profiles (paper Fig. 5) and omega_y against the shear rate
+(paper Fig. 6)."""
+import os
+import sys
+
+import h5py
+import numpy as np
+
+from figlib import plt, read_csv, save
+
+
+def main(d):
+    ts = read_csv(os.path.join(d, "steady_timeseries.csv"))
+    with h5py.File(os.path.join(d, "steady.h5"), "r") as f:
+        status = f.attrs["status"]
+        status = status.decode() if isinstance(status, bytes) else str(status)
+        a0, a1 = float(f.attrs["average_start_tau"]), float(f.attrs["average_end_tau"])
+        prof = {k: f["/profiles/" + k][:] for k in f["/profiles"]} if "/profiles" in f else None
+        kw = float(f["/profiles"].attrs["k_omega"]) if prof is not None else None
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 4.5), sharex=True)
+    ax1.plot(ts["t"], ts["u"], "tab:blue", lw=1)
+    ax2.plot(ts["t"], ts["h"], "tab:red", lw=1)
+    for ax in (ax1, ax2):
+        if a1 > a0:
+            ax.axvspan(a0, a1, color="0.85", label="averaging window")
+    ax1.set_ylabel(r"mean $u$ ($\sqrt{gd}$)")
+    ax2.set_ylabel(r"$h = 2\langle z\rangle$ ($d$)")
+    ax2.set_xlabel(r"time at $\theta$ ($\tau$)")
+    ax1.set_title(f"approach to steady state ({status})")
+    if a1 > a0:
+        ax1.legend(fontsize=8)
+    save(fig, os.path.join(d, "steady_timeseries.png"))
+    if prof is None:
+        return
+    z, inc = prof["z"], None
+    p = read_csv(os.path.join(d, "profiles.csv"))
+    inc = p["included"] > 0.5
+    fig, axes = plt.subplots(1, 4, figsize=(11, 3.6), sharey=True)
+    for ax, key, label in zip(axes, ["u", "phi", "omega_y", "mu"],
+                              [r"$u$ ($\sqrt{gd}$)", r"volume fraction $\phi$", r"$\omega_y$ ($1/\tau$)", r"$\mu = |\sigma_{xz}|/\sigma_{zz}$"]):
+        ax.plot(prof[key], z, "k.-", lw=1)
+        ax.plot(prof[key][inc], z[inc], "o", color="tab:blue", ms=4, label="used in summaries")
+        ax.set_xlabel(label)
+    axes[0].set_ylabel(r"$z$ ($d$)")
+    axes[0].legend(fontsize=7)
+    save(fig, os.path.join(d, "profiles.png"))
+    fig, ax = plt.subplots(figsize=(4.5, 4))
+    g, w = prof["gamma_dot"], prof["omega_y"]
+    ax.plot(g[inc], w[inc], "o", color="tab:blue", label="layers")
+    gg = np.linspace(0, max(g.max(), 1e-12), 10)
+    ax.plot(gg, kw * gg, "k-", label=rf"$k_\omega$ = {kw:.3f}")
+    ax.plot(gg, 0.5 * gg, "k:", label=r"$\omega_y = \dot\gamma/2$")
+    ax.set_xlabel(r"$\dot\gamma$ ($1/\tau$)")
+    ax.set_ylabel(r"$\omega_y$ ($1/\tau$)")
+    ax.legend(fontsize=8)
+    save(fig, os.path.join(d, "omega_gamma.png"))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
