@@ -5,7 +5,9 @@ add_library(granflow_app STATIC
   lib/src/CompareStudy.cpp
   lib/src/ContractTables.cpp
   lib/src/CsvTable.cpp
+  lib/src/DemCheckpoint.cpp
   lib/src/DemScene.cpp
+  lib/src/DemSnapshots.cpp
   lib/src/Figures.cpp
   lib/src/Hdf5File.cpp
   lib/src/OutputStage.cpp

@@ -7,6 +7,7 @@ add_executable(granflow_tests
   test_cli.cpp
   test_compare_cli.cpp
   test_contract_tables.cpp
+  test_dem_checkpoint.cpp
   test_dem_contact.cpp
   test_dem_observables.cpp
   test_protocols_cli.cpp
@@ -24,7 +25,8 @@ target_include_directories(granflow_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(granflow_tests PRIVATE
   GRANFLOW_BINARY="$<TARGET_FILE:granflow>"
   GRANFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GRANFLOW_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  GRANFLOW_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+  GRANFLOW_PYTHON="${GRANFLOW_PYTHON_EXECUTABLE}")
 add_dependencies(granflow_tests granflow)
 include(Catch)
 catch_discover_tests(granflow_tests)

@@ -55,9 +55,9 @@ struct CommandResult {
 };
 
 /// Runs the granflow binary built with this test suite; `args` is shell-quoted by the caller.
-inline CommandResult runGranflow(const std::string& args) {
+inline CommandResult runGranflow(const std::string& args, const std::string& prefix = "") {
   const TempDir tmp;
-  const std::string cmd = std::string(GRANFLOW_BINARY) + " " + args + " > " +
+  const std::string cmd = prefix + std::string(GRANFLOW_BINARY) + " " + args + " > " +
                           (tmp / "out.txt").string() + " 2>&1";
   const int raw = std::system(cmd.c_str());
   CommandResult r;
@@ -65,6 +65,12 @@ inline CommandResult runGranflow(const std::string& args) {
   std::ifstream in(tmp / "out.txt");
   r.output.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   return r;
+}
+
+/// The same, killed with SIGKILL after `seconds` if still running (coreutils timeout); the
+/// status is then not 0.
+inline CommandResult runGranflowKilledAfter(const std::string& args, double seconds) {
+  return runGranflow(args, "timeout -s KILL " + std::to_string(seconds) + " ");
 }
 
 inline bool isEmptyDir(const std::filesystem::path& p) {

@@ -123,6 +123,7 @@ TEST_CASE("A bed at rest on a slope: sigma_xz / sigma_zz = tan theta and sigma_z
   DemEngine e(bed.particles, s);
   e.run(static_cast<long>(10.0 / s.dt));  // relax the tangential springs at theta
   e.setRecordContactForces(true);
+  e.step();
   LayerProfiles profiles(2.0, 16.0, chute.box.Lx, chute.box.Ly, chute.baseCount);
   for (int k = 0; k < 20; ++k) {
     e.run(200);

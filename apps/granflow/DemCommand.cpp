@@ -1,5 +1,7 @@
 // granflow dem: fill the periodic rough chute by pluviation, (optionally) accelerate at 60 deg,
-// tilt to theta and run; a time series of kinetic energy, mean velocity and thickness.
+// tilt to theta and run; a time series of kinetic energy, mean velocity and thickness,
+// particle snapshots (H5MD-like, with an XDMF sidecar for ParaView) and checkpoints from which
+// `--resume` continues bit for bit (same thread count).
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -7,7 +9,10 @@
 
 #include "Commands.hpp"
 #include "granflow/app/CsvTable.hpp"
+#include "granflow/app/DemCheckpoint.hpp"
 #include "granflow/app/DemScene.hpp"
+#include "granflow/app/DemSnapshots.hpp"
+#include "granflow/app/Figures.hpp"
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/InputError.hpp"
 #include "granflow/app/OutputStage.hpp"
@@ -20,100 +25,142 @@
 namespace granflow::cli {
 namespace {
 
-struct Series {
-  std::vector<double> t, ke, u, h, phase;
+struct DemOptions : SceneOptions {
+  bool resume = false;
 };
 
-int runDem(const SceneOptions& o) {
+struct Phase {
+  const char* label;
+  double tau;
+  std::array<double, 3> gravity;
+  bool untilAtRest;
+};
+
+long stepsFor(double tau, double dt) { return static_cast<long>(std::llround(tau / dt)); }
+/// Every `every` steps counted from the run's start: due when a multiple was crossed.
+bool due(long stepsBefore, long stepsAfter, long every) { return every > 0 && stepsAfter / every > stepsBefore / every; }
+
+int runDem(const DemOptions& o) {
   const app::Scene scene = app::Scene::load(o.scene, {"chute", "contact", "output"}, o.overrides);
   const app::RunRecord record(commandLine(), scene.resolvedToml());
   const dem::ChuteSpec spec = app::chuteSpecFromScene(scene);
   const dem::Chute chute = dem::buildChute(spec);
   dem::DemSettings settings = app::checkedSettings(scene, chute);
-  settings.gravity = dem::tiltedGravity(0.0);
-  auto engine = std::make_unique<dem::DemEngine>(chute.particles, settings);
+  const std::string dir = scene.text("output", "dir");
+  const std::filesystem::path checkpointDir = std::filesystem::path(dir) / "checkpoints";
+
+  std::vector<Phase> phases = {{"pluviation", scene.real("chute", "settle_max_tau"), dem::tiltedGravity(0.0), true}};
+  if (scene.flag("chute", "accelerate"))
+    phases.push_back({"acceleration", scene.real("chute", "accelerate_time_tau"), dem::tiltedGravity(scene.real("chute", "accelerate_angle_deg")), false});
+  else
+    phases.push_back({"acceleration", 0.0, dem::tiltedGravity(0.0), false});
+  phases.push_back({"flow", scene.real("chute", "t_end_tau"), dem::tiltedGravity(scene.real("chute", "theta_deg")), false});
+
+  app::DemRunProgress run;
+  std::unique_ptr<dem::DemEngine> engine;
+  if (o.resume) {
+    auto ckpt = app::loadNewestDemCheckpoint(checkpointDir, std::cerr);
+    if (!ckpt)
+      throw app::InputError("--resume: no usable checkpoint in " + checkpointDir.string() +
+                            " (run without --resume to start, with [chute] checkpoint_interval_tau > 0)");
+    if (ckpt->scene != scene.resolvedToml())
+      throw app::InputError("--resume: the scene differs from the one that wrote " + ckpt->file.string() +
+                            " (a resumed run must use the same scene and --set values)");
+    run = std::move(ckpt->progress);
+    settings.gravity = phases[static_cast<std::size_t>(run.phase)].gravity;
+    engine = std::make_unique<dem::DemEngine>(ckpt->state, settings);
+    std::cout << "resuming from " << ckpt->file.string() << ": " << phases[static_cast<std::size_t>(run.phase)].label << ", t = "
+              << engine->time() << " tau, step " << engine->steps() << "\n";
+  } else {
+    settings.gravity = phases[0].gravity;
+    engine = std::make_unique<dem::DemEngine>(chute.particles, settings);
+  }
   if (engine->coarseStep())
     std::cerr << "warning: dt = " << settings.dt << " tau is above t_c/35 = " << engine->lightestContactTime() / 35.0
               << " tau of the lightest pair\n";
   const std::size_t n = chute.flowing();
-  std::cout << "dem: " << n << " spheres on a " << chute.nx << " x " << chute.ny << " base, L = " << spec.L
-            << " d, W = " << spec.W << " d, k_n = " << settings.contact.kn << " m g/d, dt = " << settings.dt << " tau\n";
+  std::cout << "dem: " << n << " spheres on a " << chute.nx << " x " << chute.ny << " base, L = " << spec.L << " d, W = " << spec.W
+            << " d, k_n = " << settings.contact.kn << " m g/d, dt = " << settings.dt << " tau\n";
 
-  Series series;
-  const double interval = scene.real("chute", "sample_interval_tau");
-  const long every = std::max(1L, static_cast<long>(std::llround(interval / settings.dt)));
-  auto sample = [&](double phase) {
-    series.t.push_back(engine->time());
-    series.ke.push_back(engine->kineticEnergy() / static_cast<double>(n));
-    series.u.push_back(dem::meanVelocity(chute, engine->particles()));
-    series.h.push_back(dem::layerThickness(chute, engine->particles()));
-    series.phase.push_back(phase);
-  };
+  const long every = std::max(1L, stepsFor(scene.real("chute", "sample_interval_tau"), settings.dt));
+  const long snapshotEvery = stepsFor(scene.real("chute", "snapshot_interval_tau"), settings.dt);
+  const long checkpointEvery = stepsFor(scene.real("chute", "checkpoint_interval_tau"), settings.dt);
   const auto start = std::chrono::steady_clock::now();
-  auto runPhase = [&](double duration, double phase, const char* label, bool stopWhenSettled) {
-    const long steps = static_cast<long>(std::llround(duration / settings.dt));
-    app::Progress progress(label, duration, "tau");
-    int quiet = 0;
-    for (long k = 0; k < steps; k += every) {
-      engine->run(std::min(every, steps - k));
-      sample(phase);
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::ostringstream extra;
-      extra << static_cast<long>(static_cast<double>(engine->steps()) / std::max(elapsed, 1e-9)) << " steps/s";
-      progress.update(static_cast<double>(k + every) * settings.dt, extra.str());
-      if (stopWhenSettled) {
-        quiet = series.ke.back() < 1e-6 ? quiet + 1 : 0;
-        if (quiet >= 3) break;
+  const long startSteps = engine->steps();
+  try {
+    for (std::size_t p = static_cast<std::size_t>(run.phase); p < phases.size(); ++p) {
+      const Phase& ph = phases[p];
+      if (static_cast<int>(p) != run.phase) {  // entering a new phase
+        run.phase = static_cast<int>(p);
+        run.stepInPhase = 0;
+        engine->setGravity(ph.gravity);
+      }
+      const long total = stepsFor(ph.tau, settings.dt);
+      app::Progress progress(ph.label, ph.tau, "tau");
+      while (run.stepInPhase < total && !(ph.untilAtRest && run.quiet >= 3)) {
+        const long before = engine->steps();
+        const long chunk = std::min(every, total - run.stepInPhase);
+        engine->run(chunk);
+        run.stepInPhase += chunk;
+        run.t.push_back(engine->time());
+        run.ke.push_back(engine->kineticEnergy() / static_cast<double>(n));
+        run.u.push_back(dem::meanVelocity(chute, engine->particles()));
+        run.h.push_back(dem::layerThickness(chute, engine->particles()));
+        run.phaseOf.push_back(static_cast<double>(p));
+        if (ph.untilAtRest) run.quiet = run.ke.back() < 1e-6 ? run.quiet + 1 : 0;
+        if (due(before, engine->steps(), snapshotEvery)) run.snapshots.push_back(app::takeSnapshot(*engine));
+        if (due(before, engine->steps(), checkpointEvery)) app::writeDemCheckpoint(checkpointDir, engine->state(), run, record);
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::ostringstream extra;
+        extra << static_cast<long>(static_cast<double>(engine->steps() - startSteps) / std::max(elapsed, 1e-9)) << " steps/s";
+        progress.update(static_cast<double>(run.stepInPhase) * settings.dt, extra.str());
+      }
+      progress.finish();
+      if (p == 0) {
+        run.settledH = run.h.empty() ? 0.0 : run.h.back();
+        std::cout << "settled: H = " << std::setprecision(4) << run.settledH << " d (target " << spec.H << ") at t = " << engine->time()
+                  << " tau\n";
       }
     }
-    progress.finish();
-  };
-  try {
-    runPhase(scene.real("chute", "settle_max_tau"), 0.0, "pluviation", true);
-    const double H = series.h.back();
-    std::cout << "settled: H = " << std::setprecision(4) << H << " d (target " << spec.H << ") at t = " << engine->time()
-              << " tau\n";
-    if (scene.flag("chute", "accelerate")) {
-      engine->setGravity(dem::tiltedGravity(scene.real("chute", "accelerate_angle_deg")));
-      runPhase(scene.real("chute", "accelerate_time_tau"), 1.0, "acceleration", false);
-    }
-    engine->setGravity(dem::tiltedGravity(scene.real("chute", "theta_deg")));
-    runPhase(scene.real("chute", "t_end_tau"), 2.0, "flow", false);
   } catch (const dem::DemError& e) {
     throw app::InputError(std::string("dem run stopped: ") + e.what());
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double rate = static_cast<double>(engine->steps()) * static_cast<double>(engine->particles().size()) / wall;
-  std::cout << "final: u = " << series.u.back() << " sqrt(gd), h = " << series.h.back() << " d, KE/particle "
-            << series.ke.back() << " m g d; " << engine->steps() << " steps in " << wall << " s (" << rate
-            << " atom-steps/s), " << engine->neighbors().rebuilds() << " list rebuilds\n";
+  if (run.snapshots.empty() || run.snapshots.back().step != engine->steps()) run.snapshots.push_back(app::takeSnapshot(*engine));
+  const double wall = record.wallSeconds();
+  const long steps = engine->steps() - startSteps;
+  const double rate = static_cast<double>(steps) * static_cast<double>(engine->particles().size()) / std::max(wall, 1e-9);
+  std::cout << "final: u = " << run.u.back() << " sqrt(gd), h = " << run.h.back() << " d, KE/particle " << run.ke.back()
+            << " m g d; " << steps << " steps in " << wall << " s (" << rate << " atom-steps/s), " << engine->neighbors().rebuilds()
+            << " list rebuilds\n";
 
-  const std::string dir = scene.text("output", "dir");
   app::OutputStage stage(dir);
   app::CsvWriter csv({"t", "kinetic_energy", "u", "h", "phase"});
   record.write(csv);
   csv.comment("t in tau; kinetic energy per flowing particle in m g d; u in sqrt(g d); h = 2 sum z / n in d; phase: 0 pluviation, 1 acceleration, 2 flow at theta");
-  for (std::size_t k = 0; k < series.t.size(); ++k) csv.row({series.t[k], series.ke[k], series.u[k], series.h[k], series.phase[k]});
+  for (std::size_t k = 0; k < run.t.size(); ++k) csv.row({run.t[k], run.ke[k], run.u[k], run.h[k], run.phaseOf[k]});
   stage.writeText("timeseries.csv", csv.str());
   {
     app::Hdf5Writer h5(stage.stage("dem.h5"));
     record.write(h5, "/");
     h5.attribute("/", "particles", static_cast<double>(n));
+    h5.attribute("/", "base_particles", static_cast<double>(chute.baseCount));
     h5.attribute("/", "steps", static_cast<double>(engine->steps()));
+    h5.attribute("/", "steps_this_process", static_cast<double>(steps));
     h5.attribute("/", "atom_steps_per_s", rate);
-    h5.dataset("/time_series/t", series.t);
-    h5.dataset("/time_series/kinetic_energy", series.ke);
-    h5.dataset("/time_series/u", series.u);
-    h5.dataset("/time_series/h", series.h);
-    h5.dataset("/time_series/phase", series.phase);
-    const auto& p = engine->particles();
-    std::vector<double> pos;
-    for (std::size_t i = 0; i < p.size(); ++i) { pos.push_back(p.x[i]); pos.push_back(p.y[i]); pos.push_back(p.z[i]); }
-    h5.dataset("/particles/position", pos, {p.size(), 3});
-    h5.dataset("/particles/radius", p.radius);
+    h5.attribute("/", "settled_H", run.settledH);
+    h5.attribute("/", "box", "L = " + std::to_string(chute.box.Lx) + " d, W = " + std::to_string(chute.box.Ly) + " d, periodic in x and y");
+    h5.dataset("/time_series/t", run.t);
+    h5.dataset("/time_series/kinetic_energy", run.ke);
+    h5.dataset("/time_series/u", run.u);
+    h5.dataset("/time_series/h", run.h);
+    h5.dataset("/time_series/phase", run.phaseOf);
+    app::writeSnapshots(h5, run.snapshots, engine->particles(), chute.baseCount, chute.box);
     h5.close();
   }
+  stage.writeText("dem.xdmf", app::snapshotsXdmf("dem.h5", run.snapshots.size(), engine->particles().size(), run.snapshots));
   for (const auto& f : stage.commit()) std::cout << "wrote " << f.string() << "\n";
+  if (scene.flag("output", "figures") && app::drawFigure("dem_figures.py", {dir}, std::cerr))
+    std::cout << "wrote figures in " << dir << "\n";
   return 0;
 }
 
@@ -121,9 +168,10 @@ int runDem(const SceneOptions& o) {
 
 void addDemCommand(CLI::App& app, Runner& run) {
   auto* cmd = app.add_subcommand("dem", "DEM of spheres on the periodic rough incline: pluviation, acceleration, "
-                                        "flow at theta (sections [chute] [contact] [output])");
-  auto o = std::make_shared<SceneOptions>();
+                                        "flow at theta; snapshots and checkpoints (sections [chute] [contact] [output])");
+  auto o = std::make_shared<DemOptions>();
   o->add(*cmd);
+  cmd->add_flag("--resume", o->resume, "continue from the newest valid checkpoint in <output.dir>/checkpoints (same scene)");
   cmd->callback([&run, o] { run = [o] { return runDem(*o); }; });
 }
 

@@ -46,22 +46,61 @@ inline Vec cross(Vec a, Vec b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x 
 
 DemEngine::DemEngine(Particles particles, const DemSettings& settings)
     : p_(std::move(particles)), settings_(settings), list_(settings.box, settings.skin) {
-  const std::size_t n = p_.size();
-  wallXi_.assign(n, {0.0, 0.0, 0.0});
+  wallXi_.assign(p_.size(), {0.0, 0.0, 0.0});
+  checkTimeStep();
+  list_.build(p_);
+  computeForces();
+}
+
+DemEngine::DemEngine(const EngineState& st, const DemSettings& settings)
+    : p_(st.particles), settings_(settings), list_(settings.box, settings.skin), wallXi_(st.wallXi) {
+  checkTimeStep();
+  list_.restore(st.pairs, st.listX0, st.listY0, st.listZ0, st.listRebuilds);
+  time_ = st.time;
+  maxOverlapSeen_ = st.maxOverlapSeen;
+  steps_ = st.steps;
+  collisions_ = st.collisions;
+}
+
+EngineState DemEngine::state() const {
+  EngineState st;
+  st.particles = p_;
+  st.pairs = list_.pairs();
+  st.listX0 = list_.referenceX();
+  st.listY0 = list_.referenceY();
+  st.listZ0 = list_.referenceZ();
+  st.listRebuilds = list_.rebuilds();
+  st.wallXi = wallXi_;
+  st.time = time_;
+  st.maxOverlapSeen = maxOverlapSeen_;
+  st.steps = steps_;
+  st.collisions = collisions_;
+  return st;
+}
+
+void DemEngine::setGravity(const std::array<double, 3>& g) {
+  const auto& old = settings_.gravity;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    p_.fx[i] += p_.mass[i] * (g[0] - old[0]);
+    p_.fy[i] += p_.mass[i] * (g[1] - old[1]);
+    p_.fz[i] += p_.mass[i] * (g[2] - old[2]);
+  }
+  settings_.gravity = g;
+}
+
+void DemEngine::checkTimeStep() {
   // The lightest pair is two of the smallest moving spheres (m_eff = m/2); a contact with a
   // fixed body or the wall (m_eff = m) lasts longer, so it never sets the limit.
   double mMin = 1e300;
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < p_.size(); ++i)
     if (!p_.fixed(i)) mMin = std::min(mMin, p_.mass[i]);
-  tcMin_ = mMin < 1e300 ? settings.contact.contactTime(0.5 * mMin) : 1e300;
-  if (settings.dt > tcMin_ / 20.0) {
+  tcMin_ = mMin < 1e300 ? settings_.contact.contactTime(0.5 * mMin) : 1e300;
+  if (settings_.dt > tcMin_ / 20.0) {
     std::ostringstream s;
-    s << "time step dt = " << settings.dt << " tau exceeds t_c/20 = " << tcMin_ / 20.0
+    s << "time step dt = " << settings_.dt << " tau exceeds t_c/20 = " << tcMin_ / 20.0
       << " tau of the lightest pair (t_c = " << tcMin_ << " tau): use dt <= " << tcMin_ / 20.0;
     throw DemError(s.str());
   }
-  list_.build(p_);
-  computeForces();
 }
 
 double DemEngine::kineticEnergy() const {

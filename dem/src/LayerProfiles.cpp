@@ -33,7 +33,8 @@ std::size_t LayerProfiles::layerOf(double z) const {
 }
 
 void LayerProfiles::sample(const DemEngine& engine) {
-  if (!engine.recordsContactForces()) throw std::logic_error("layer profiles: the engine does not record contact forces");
+  if (!engine.contactForcesReady())
+    throw std::logic_error("layer profiles: the engine has not recorded contact forces (setRecordContactForces, then step)");
   const Particles& p = engine.particles();
   const std::size_t L = layers_;
   std::vector<double> m(L, 0.0), mvx(L, 0.0), mvy(L, 0.0), mvz(L, 0.0), mxx(L, 0.0), myy(L, 0.0), mzz(L, 0.0), mxz(L, 0.0);

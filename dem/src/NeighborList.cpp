@@ -120,6 +120,15 @@ void NeighborList::build(const Particles& p) {
   ++rebuilds_;
 }
 
+void NeighborList::restore(std::vector<Pair> pairs, std::vector<double> x0, std::vector<double> y0, std::vector<double> z0,
+                           long rebuilds) {
+  pairs_ = std::move(pairs);
+  x0_ = std::move(x0);
+  y0_ = std::move(y0);
+  z0_ = std::move(z0);
+  rebuilds_ = rebuilds;
+}
+
 std::vector<std::pair<std::uint32_t, std::uint32_t>> bruteForcePairs(const Particles& p, const Box& box, double skin) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
   for (std::size_t i = 0; i < p.size(); ++i)

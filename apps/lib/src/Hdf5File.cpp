@@ -170,4 +170,16 @@ std::string Hdf5Reader::stringAttribute(const std::string& object, const std::st
   return out;
 }
 
+double Hdf5Reader::realAttribute(const std::string& object, const std::string& name) const {
+  const hid_t f = static_cast<hid_t>(id_);
+  if (H5Aexists_by_name(f, object.c_str(), name.c_str(), H5P_DEFAULT) <= 0)
+    throw InputError(errorOf(file_, "missing attribute " + object + "@" + name));
+  const hid_t attr = H5Aopen_by_name(f, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  double value = 0.0;
+  const herr_t st = attr < 0 ? -1 : H5Aread(attr, H5T_NATIVE_DOUBLE, &value);
+  if (attr >= 0) H5Aclose(attr);
+  if (st < 0) throw InputError(errorOf(file_, "cannot read attribute " + object + "@" + name));
+  return value;
+}
+
 }  // namespace granflow::app

@@ -186,6 +186,10 @@ std::vector<SectionSpec> build() {
                 real("accelerate_time_tau", "16.0", 0.0, 1e6, "tau", "duration of the acceleration phase"),
                 real("settle_max_tau", "200.0", 0.0, 1e7, "tau", "longest pluviation/settling at theta = 0", true),
                 real("t_end_tau", "100.0", 0.0, 1e8, "tau", "duration of the run at theta", true),
+                real("snapshot_interval_tau", "10.0", 0.0, 1e8, "tau",
+                     "granflow dem: time between particle snapshots in dem.h5 (0: the final state only)"),
+                real("checkpoint_interval_tau", "25.0", 0.0, 1e8, "tau",
+                     "granflow dem: time between checkpoints in <output.dir>/checkpoints (the last two kept; 0: none)"),
                 real("sample_interval_tau", "0.5", 0.0, 1e6, "tau", "time between time-series samples (granflow steady: at most average_tau / 64)", true)}});
   s.push_back({"hstop",
                "`granflow hstop`: for the chute's H, accelerate (accelerate_time is the preset's unless set "

@@ -39,10 +39,26 @@ struct DemSettings {
   double lossBelowZ = -1e300;
 };
 
+/// The engine's complete state as plain data (DESIGN section 1: a checkpoint is this, so a
+/// resumed run takes the same code path as a continued one and is bit-identical to it).
+struct EngineState {
+  Particles particles;  ///< including the forces and torques of the last evaluation
+  std::vector<Pair> pairs;
+  std::vector<double> listX0, listY0, listZ0;  ///< Verlet displacement reference
+  long listRebuilds = 0;
+  std::vector<std::array<double, 3>> wallXi;
+  double time = 0.0, maxOverlapSeen = 0.0;
+  long steps = 0, collisions = 0;
+};
+
 class DemEngine {
  public:
   /// Throws DemError if dt > t_c/20 of the lightest pair (with the largest safe dt).
   DemEngine(Particles particles, const DemSettings& settings);
+
+  /// Continues from a saved state exactly (no force re-evaluation: the springs are not touched).
+  DemEngine(const EngineState& state, const DemSettings& settings);
+  EngineState state() const;
 
   void step();
   void run(long steps) { for (long k = 0; k < steps; ++k) step(); }
@@ -64,13 +80,20 @@ class DemEngine {
   double lightestContactTime() const { return tcMin_; }
   /// dt exceeds t_c / 35 (allowed, but coarse).
   bool coarseStep() const { return settings_.dt > tcMin_ / 35.0; }
-  /// Tilts gravity (e.g. the 60 deg acceleration phase, then the slope angle).
-  void setGravity(const std::array<double, 3>& g) { settings_.gravity = g; computeForces(); }
+  /// Tilts gravity (e.g. the 60 deg acceleration phase, then the slope angle). The stored forces
+  /// change by m (g_new - g_old) only: contacts are not re-evaluated (that would advance the
+  /// tangential springs a second time at the same positions).
+  void setGravity(const std::array<double, 3>& g);
   /// Pairs above which the force loop runs on OpenMP threads (DemSettings).
   void setParallelPairThreshold(long pairs) { settings_.parallelPairThreshold = pairs; }
-  /// Keep the contact forces of every pair after each force evaluation (for stress
-  /// observables; off by default, it costs a store per pair).
-  void setRecordContactForces(bool on) { recordContacts_ = on; computeForces(); }
+  /// Keep the contact forces of every pair from the next step on (for stress observables; off
+  /// by default, it costs a store per pair).
+  void setRecordContactForces(bool on) {
+    recordContacts_ = on;
+    if (!on) pairForce_.clear();
+  }
+  /// Contact forces are recorded and available for the current positions.
+  bool contactForcesReady() const { return recordContacts_ && pairForce_.size() == 9 * list_.pairs().size(); }
   bool recordsContactForces() const { return recordContacts_; }
   /// 9 per neighbour pair: force on j, torque on i, torque on j; valid where the pair is touching.
   const std::vector<double>& contactForces() const { return pairForce_; }
@@ -82,6 +105,7 @@ class DemEngine {
  private:
   void computeForces();
   void check() const;
+  void checkTimeStep();
   Particles p_;
   DemSettings settings_;
   NeighborList list_;

@@ -39,7 +39,8 @@ class LayerProfiles {
   /// Layers [k dz, (k+1) dz) for k = 0 .. ceil(zTop/dz) - 1 over the periodic area Lx * Ly;
   /// particles [0, baseCount) are the fixed base and are not counted.
   LayerProfiles(double dz, double zTop, double Lx, double Ly, std::size_t baseCount);
-  /// Accumulates one snapshot; the engine must record contact forces (DemEngine::setRecordContactForces).
+  /// Accumulates one snapshot; the engine must have recorded contact forces for its current
+  /// positions (DemEngine::setRecordContactForces, then at least one step).
   void sample(const DemEngine& engine);
   /// The time average over the samples so far, with the summaries for a surface at h.
   LayerProfile result(double h, double exclude) const;

@@ -43,6 +43,12 @@ class NeighborList {
   std::vector<Pair>& pairs() { return pairs_; }
   const std::vector<Pair>& pairs() const { return pairs_; }
   long rebuilds() const { return rebuilds_; }
+  /// The positions at the last build (the displacement reference), for checkpoints.
+  const std::vector<double>& referenceX() const { return x0_; }
+  const std::vector<double>& referenceY() const { return y0_; }
+  const std::vector<double>& referenceZ() const { return z0_; }
+  /// Restores a list exactly as it was (pairs with histories, reference positions, count).
+  void restore(std::vector<Pair> pairs, std::vector<double> x0, std::vector<double> y0, std::vector<double> z0, long rebuilds);
   double skin() const { return skin_; }
 
  private:

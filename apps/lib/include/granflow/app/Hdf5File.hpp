@@ -40,6 +40,7 @@ class Hdf5Reader {
   std::vector<double> dataset(const std::string& path,
                               std::vector<unsigned long long>* dims = nullptr) const;
   std::string stringAttribute(const std::string& object, const std::string& name) const;
+  double realAttribute(const std::string& object, const std::string& name) const;
   const std::filesystem::path& file() const { return file_; }
 
  private:

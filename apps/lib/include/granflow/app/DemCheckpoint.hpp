@@ -1,0 +1,62 @@
+#pragma once
+// Checkpoints of a DEM run (DESIGN section 6): separate HDF5 files carrying the engine's
+// complete state (particles with forces, neighbour pairs with their tangential springs, the
+// Verlet reference positions, wall springs, the clock) and the run's own progress (phase,
+// step in phase, time series and snapshots so far), the scene, the code version, a format
+// version and an end marker. Written to a temporary name and renamed; the last `keep` kept.
+// Layout: docs/dem-output.md.
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "granflow/dem/DemEngine.hpp"
+
+namespace granflow::app {
+
+class RunRecord;
+
+inline constexpr int kDemCheckpointVersion = 1;
+
+/// One particle snapshot (H5MD-like layout in dem.h5: /particles/all/<field>/value [S, N, 3]).
+struct DemSnapshot {
+  double time = 0.0;
+  long step = 0;
+  std::vector<double> position, velocity, omega;  ///< N x 3, row-major
+};
+
+/// Where a `granflow dem` run is, beyond the engine.
+struct DemRunProgress {
+  int phase = 0;            ///< 0 pluviation, 1 acceleration, 2 flow at theta
+  long stepInPhase = 0;
+  int quiet = 0;            ///< consecutive at-rest checks in the pluviation
+  double settledH = 0.0;    ///< measured H once the pluviation is over
+  std::vector<double> t, ke, u, h, phaseOf;  ///< time series so far
+  std::vector<DemSnapshot> snapshots;
+};
+
+struct DemCheckpoint {
+  std::filesystem::path file;
+  dem::EngineState state;
+  DemRunProgress progress;
+  std::string scene;  ///< the resolved scene TOML of the run that wrote it
+};
+
+DemSnapshot takeSnapshot(const dem::DemEngine& engine);
+/// One field of every snapshot, stacked [S, N, 3].
+std::vector<double> stacked(const std::vector<DemSnapshot>& snapshots, std::vector<double> DemSnapshot::*field);
+
+/// Writes dir/checkpoint_<steps>.h5 atomically and removes all but the newest `keep`.
+std::filesystem::path writeDemCheckpoint(const std::filesystem::path& dir, const dem::EngineState& state,
+                                         const DemRunProgress& progress, const RunRecord& record, int keep = 2);
+
+/// Reads one checkpoint; throws InputError naming the file and what is wrong (not HDF5,
+/// truncated, no end marker, wrong format or version, inconsistent sizes).
+DemCheckpoint readDemCheckpoint(const std::filesystem::path& file);
+
+/// The newest checkpoint in dir that reads cleanly; each unusable newer one is reported on
+/// `messages` with the reason. Empty when there is none.
+std::optional<DemCheckpoint> loadNewestDemCheckpoint(const std::filesystem::path& dir, std::ostream& messages);
+
+}  // namespace granflow::app

@@ -1,0 +1,223 @@
+#include "granflow/app/DemCheckpoint.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <regex>
+
+#include "granflow/app/Hdf5File.hpp"
+#include "granflow/app/InputError.hpp"
+#include "granflow/app/RunRecord.hpp"
+
+namespace granflow::app {
+namespace {
+
+namespace fs = std::filesystem;
+using Field = std::vector<double> dem::Particles::*;
+
+// Every per-particle array of the engine's state, by name.
+const std::pair<const char*, Field> kParticleFields[] = {
+    {"x", &dem::Particles::x},           {"y", &dem::Particles::y},           {"z", &dem::Particles::z},
+    {"vx", &dem::Particles::vx},         {"vy", &dem::Particles::vy},         {"vz", &dem::Particles::vz},
+    {"wx", &dem::Particles::wx},         {"wy", &dem::Particles::wy},         {"wz", &dem::Particles::wz},
+    {"fx", &dem::Particles::fx},         {"fy", &dem::Particles::fy},         {"fz", &dem::Particles::fz},
+    {"tx", &dem::Particles::tx},         {"ty", &dem::Particles::ty},         {"tz", &dem::Particles::tz},
+    {"radius", &dem::Particles::radius}, {"mass", &dem::Particles::mass},     {"inv_mass", &dem::Particles::invMass},
+    {"inv_inertia", &dem::Particles::invInertia}};
+
+std::vector<double> flatten(const std::vector<std::array<double, 3>>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const auto& a : v) out.insert(out.end(), a.begin(), a.end());
+  return out;
+}
+
+std::optional<long> stepOf(const fs::path& p) {
+  static const std::regex name(R"(checkpoint_(\d+)\.h5)");
+  std::smatch m;
+  const std::string f = p.filename().string();
+  if (!std::regex_match(f, m, name)) return std::nullopt;
+  return std::stol(m[1].str());
+}
+
+}  // namespace
+
+std::vector<double> stacked(const std::vector<DemSnapshot>& snaps, std::vector<double> DemSnapshot::*field) {
+  std::vector<double> out;
+  for (const auto& s : snaps) out.insert(out.end(), (s.*field).begin(), (s.*field).end());
+  return out;
+}
+
+DemSnapshot takeSnapshot(const dem::DemEngine& engine) {
+  const auto& p = engine.particles();
+  DemSnapshot s;
+  s.time = engine.time();
+  s.step = engine.steps();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    s.position.insert(s.position.end(), {p.x[i], p.y[i], p.z[i]});
+    s.velocity.insert(s.velocity.end(), {p.vx[i], p.vy[i], p.vz[i]});
+    s.omega.insert(s.omega.end(), {p.wx[i], p.wy[i], p.wz[i]});
+  }
+  return s;
+}
+
+fs::path writeDemCheckpoint(const fs::path& dir, const dem::EngineState& st, const DemRunProgress& pr, const RunRecord& record,
+                            int keep) {
+  fs::create_directories(dir);
+  const fs::path final = dir / ("checkpoint_" + std::to_string(st.steps) + ".h5");
+  const fs::path temp = dir / (".checkpoint_" + std::to_string(st.steps) + ".h5.tmp");
+  {
+    Hdf5Writer h5(temp);
+    record.write(h5, "/");
+    h5.attribute("/", "format", std::string("granflow-dem-checkpoint"));
+    h5.attribute("/", "format_version", static_cast<double>(kDemCheckpointVersion));
+    for (const auto& [name, field] : kParticleFields) h5.dataset(std::string("/engine/particles/") + name, st.particles.*field);
+    const std::size_t np = st.pairs.size();
+    std::vector<double> i(np), j(np), meff(np), root(np), xi(3 * np), touching(np);
+    for (std::size_t k = 0; k < np; ++k) {
+      const auto& q = st.pairs[k];
+      i[k] = q.i;
+      j[k] = q.j;
+      meff[k] = q.mEff;
+      root[k] = q.sqrtMEff;
+      std::copy(q.xi.begin(), q.xi.end(), xi.begin() + static_cast<long>(3 * k));
+      touching[k] = q.touching ? 1.0 : 0.0;
+    }
+    h5.dataset("/engine/pairs/i", i);
+    h5.dataset("/engine/pairs/j", j);
+    h5.dataset("/engine/pairs/m_eff", meff);
+    h5.dataset("/engine/pairs/sqrt_m_eff", root);
+    h5.dataset("/engine/pairs/xi", xi, {np, 3});
+    h5.dataset("/engine/pairs/touching", touching);
+    h5.dataset("/engine/list/x0", st.listX0);
+    h5.dataset("/engine/list/y0", st.listY0);
+    h5.dataset("/engine/list/z0", st.listZ0);
+    h5.dataset("/engine/wall_xi", flatten(st.wallXi), {st.wallXi.size(), 3});
+    h5.dataset("/engine/clock", {st.time, st.maxOverlapSeen, static_cast<double>(st.steps), static_cast<double>(st.collisions),
+                                 static_cast<double>(st.listRebuilds)});
+    h5.dataset("/run/progress", {static_cast<double>(pr.phase), static_cast<double>(pr.stepInPhase), static_cast<double>(pr.quiet),
+                                 pr.settledH});
+    h5.dataset("/run/series/t", pr.t);
+    h5.dataset("/run/series/kinetic_energy", pr.ke);
+    h5.dataset("/run/series/u", pr.u);
+    h5.dataset("/run/series/h", pr.h);
+    h5.dataset("/run/series/phase", pr.phaseOf);
+    const std::size_t ns = pr.snapshots.size(), n = st.particles.size();
+    std::vector<double> times, steps;
+    for (const auto& s : pr.snapshots) { times.push_back(s.time); steps.push_back(static_cast<double>(s.step)); }
+    h5.dataset("/run/snapshots/time", times);
+    h5.dataset("/run/snapshots/step", steps);
+    h5.dataset("/run/snapshots/position", stacked(pr.snapshots, &DemSnapshot::position), {ns, n, 3});
+    h5.dataset("/run/snapshots/velocity", stacked(pr.snapshots, &DemSnapshot::velocity), {ns, n, 3});
+    h5.dataset("/run/snapshots/omega", stacked(pr.snapshots, &DemSnapshot::omega), {ns, n, 3});
+    h5.dataset("/end_marker", {1.0});  // last: a file without it was cut short
+    h5.close();
+  }
+  fs::rename(temp, final);
+  // Keep the newest `keep`.
+  std::vector<std::pair<long, fs::path>> all;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (auto s = stepOf(e.path())) all.emplace_back(*s, e.path());
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t k = static_cast<std::size_t>(std::max(keep, 1)); k < all.size(); ++k) fs::remove(all[k].second);
+  return final;
+}
+
+DemCheckpoint readDemCheckpoint(const fs::path& file) {
+  if (fs::exists(file) && fs::file_size(file) == 0) throw InputError(file.string() + ": empty checkpoint (zero length)");
+  const Hdf5Reader h5(file);
+  if (!h5.exists("/end_marker")) throw InputError(file.string() + ": no end marker (the write was cut short)");
+  const std::string format = h5.stringAttribute("/", "format");
+  if (format != "granflow-dem-checkpoint") throw InputError(file.string() + ": not a granflow DEM checkpoint (format '" + format + "')");
+  const double version = h5.realAttribute("/", "format_version");
+  if (version != kDemCheckpointVersion)
+    throw InputError(file.string() + ": checkpoint format version " + std::to_string(static_cast<int>(version)) + ", this granflow reads version " +
+                     std::to_string(kDemCheckpointVersion));
+  DemCheckpoint c;
+  c.file = file;
+  c.scene = h5.stringAttribute("/", "scene");
+  auto& st = c.state;
+  for (const auto& [name, field] : kParticleFields) st.particles.*field = h5.dataset(std::string("/engine/particles/") + name);
+  const std::size_t n = st.particles.x.size();
+  for (const auto& [name, field] : kParticleFields)
+    if ((st.particles.*field).size() != n) throw InputError(file.string() + ": particle array " + name + " has the wrong length");
+  const auto i = h5.dataset("/engine/pairs/i"), j = h5.dataset("/engine/pairs/j"), meff = h5.dataset("/engine/pairs/m_eff"),
+             root = h5.dataset("/engine/pairs/sqrt_m_eff"), xi = h5.dataset("/engine/pairs/xi"),
+             touching = h5.dataset("/engine/pairs/touching");
+  const std::size_t np = i.size();
+  if (j.size() != np || meff.size() != np || root.size() != np || touching.size() != np || xi.size() != 3 * np)
+    throw InputError(file.string() + ": pair arrays of different lengths");
+  st.pairs.resize(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    if (!(i[k] >= 0 && j[k] > i[k] && j[k] < static_cast<double>(n))) throw InputError(file.string() + ": pair index out of range");
+    auto& q = st.pairs[k];
+    q.i = static_cast<std::uint32_t>(i[k]);
+    q.j = static_cast<std::uint32_t>(j[k]);
+    q.mEff = meff[k];
+    q.sqrtMEff = root[k];
+    q.xi = {xi[3 * k], xi[3 * k + 1], xi[3 * k + 2]};
+    q.touching = touching[k] != 0.0;
+  }
+  st.listX0 = h5.dataset("/engine/list/x0");
+  st.listY0 = h5.dataset("/engine/list/y0");
+  st.listZ0 = h5.dataset("/engine/list/z0");
+  if (st.listX0.size() != n || st.listY0.size() != n || st.listZ0.size() != n)
+    throw InputError(file.string() + ": Verlet reference positions of the wrong length");
+  const auto wall = h5.dataset("/engine/wall_xi");
+  if (wall.size() != 3 * n) throw InputError(file.string() + ": wall springs of the wrong length");
+  st.wallXi.resize(n);
+  for (std::size_t k = 0; k < n; ++k) st.wallXi[k] = {wall[3 * k], wall[3 * k + 1], wall[3 * k + 2]};
+  const auto clock = h5.dataset("/engine/clock");
+  if (clock.size() != 5) throw InputError(file.string() + ": clock of the wrong length");
+  st.time = clock[0];
+  st.maxOverlapSeen = clock[1];
+  st.steps = static_cast<long>(clock[2]);
+  st.collisions = static_cast<long>(clock[3]);
+  st.listRebuilds = static_cast<long>(clock[4]);
+  const auto prog = h5.dataset("/run/progress");
+  if (prog.size() != 4) throw InputError(file.string() + ": run progress of the wrong length");
+  auto& pr = c.progress;
+  pr.phase = static_cast<int>(prog[0]);
+  pr.stepInPhase = static_cast<long>(prog[1]);
+  pr.quiet = static_cast<int>(prog[2]);
+  pr.settledH = prog[3];
+  pr.t = h5.dataset("/run/series/t");
+  pr.ke = h5.dataset("/run/series/kinetic_energy");
+  pr.u = h5.dataset("/run/series/u");
+  pr.h = h5.dataset("/run/series/h");
+  pr.phaseOf = h5.dataset("/run/series/phase");
+  const auto times = h5.dataset("/run/snapshots/time"), steps = h5.dataset("/run/snapshots/step");
+  const auto pos = h5.dataset("/run/snapshots/position"), vel = h5.dataset("/run/snapshots/velocity"),
+             om = h5.dataset("/run/snapshots/omega");
+  const std::size_t ns = times.size();
+  if (pos.size() != ns * n * 3 || vel.size() != pos.size() || om.size() != pos.size() || steps.size() != ns)
+    throw InputError(file.string() + ": snapshot arrays of the wrong shape");
+  for (std::size_t s = 0; s < ns; ++s) {
+    DemSnapshot snap;
+    snap.time = times[s];
+    snap.step = static_cast<long>(steps[s]);
+    const auto from = static_cast<long>(s * n * 3), to = static_cast<long>((s + 1) * n * 3);
+    snap.position.assign(pos.begin() + from, pos.begin() + to);
+    snap.velocity.assign(vel.begin() + from, vel.begin() + to);
+    snap.omega.assign(om.begin() + from, om.begin() + to);
+    pr.snapshots.push_back(std::move(snap));
+  }
+  return c;
+}
+
+std::optional<DemCheckpoint> loadNewestDemCheckpoint(const fs::path& dir, std::ostream& messages) {
+  if (!fs::is_directory(dir)) return std::nullopt;
+  std::vector<std::pair<long, fs::path>> all;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (auto s = stepOf(e.path())) all.emplace_back(*s, e.path());
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (const auto& [step, path] : all) {
+    try {
+      return readDemCheckpoint(path);
+    } catch (const InputError& e) {
+      messages << "checkpoint " << path.string() << " is unusable (" << e.what() << "); trying the previous one\n";
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace granflow::app

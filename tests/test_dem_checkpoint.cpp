@@ -1,0 +1,231 @@
+// Checkpoints and resume (DESIGN section 6): the engine state round-trips exactly, a resumed run
+// is bit-identical to an uninterrupted one (also after SIGKILL at arbitrary moments, checkpoint
+// writes included), damaged checkpoints are detected with a message and the previous one is used;
+// the XDMF sidecar points at datasets that exist with the declared shapes.
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "TestSupport.hpp"
+#include "granflow/app/DemCheckpoint.hpp"
+#include "granflow/app/Hdf5File.hpp"
+#include "granflow/app/RunRecord.hpp"
+#include "granflow/dem/Chute.hpp"
+#include "granflow/dem/DemEngine.hpp"
+
+using namespace granflow;
+using namespace granflow::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+dem::DemSettings smallChute(dem::Chute& c) {
+  dem::ChuteSpec s;
+  s.L = 6.0;
+  s.W = 4.0;
+  s.H = 3.0;
+  c = dem::buildChute(s);
+  dem::DemSettings ds;
+  ds.box = c.box;
+  ds.contact.kn = ds.contact.kt = 2e4;
+  ds.dt = 3.8e-4;
+  ds.lossBelowZ = -1.6;
+  ds.gravity = dem::tiltedGravity(0.0);
+  return ds;
+}
+
+void requireIdentical(const dem::Particles& a, const dem::Particles& b) {
+  REQUIRE(a.size() == b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    REQUIRE(a.x[i] == b.x[i]);
+    REQUIRE(a.y[i] == b.y[i]);
+    REQUIRE(a.z[i] == b.z[i]);
+    REQUIRE(a.vx[i] == b.vx[i]);
+    REQUIRE(a.vz[i] == b.vz[i]);
+    REQUIRE(a.wy[i] == b.wy[i]);
+    REQUIRE(a.fx[i] == b.fx[i]);
+  }
+}
+
+std::string dataRows(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') out += line + "\n";
+  return out;
+}
+
+const std::string kRun =
+    "dem --set chute.length_d=8 --set chute.width_d=4 --set chute.thickness_d=4 --set contact.preset=smoke"
+    " --set chute.settle_max_tau=20 --set chute.accelerate_time_tau=1 --set chute.t_end_tau=6 --set chute.theta_deg=26"
+    " --set chute.snapshot_interval_tau=2 --set output.figures=false";
+
+}  // namespace
+
+TEST_CASE("An engine continued from its state (and from a checkpoint file) is bit-identical", "[dem][checkpoint]") {
+  dem::Chute c;
+  dem::DemSettings ds = smallChute(c);
+  const long total = 6000, k = 2500;
+  dem::DemEngine straight(c.particles, ds);
+  straight.run(2000);
+  straight.setGravity(dem::tiltedGravity(30.0));  // a phase change inside the run
+  straight.run(total - 2000);
+
+  dem::DemEngine first(c.particles, ds);
+  first.run(2000);
+  first.setGravity(dem::tiltedGravity(30.0));
+  first.run(k - 2000);
+  dem::DemSettings tilted = ds;
+  tilted.gravity = dem::tiltedGravity(30.0);
+  SECTION("in memory") {
+    dem::DemEngine resumed(first.state(), tilted);
+    resumed.run(total - k);
+    requireIdentical(straight.particles(), resumed.particles());
+    CHECK(resumed.time() == straight.time());
+    CHECK(resumed.collisions() == straight.collisions());
+    CHECK(resumed.neighbors().rebuilds() == straight.neighbors().rebuilds());
+  }
+  SECTION("through an HDF5 checkpoint") {
+    TempDir d;
+    const app::RunRecord record("test", "scene");
+    app::DemRunProgress progress;
+    progress.t = {1.0, 2.0};
+    progress.ke = progress.u = progress.h = progress.phaseOf = {0.5, 0.25};
+    const auto file = app::writeDemCheckpoint(d / "c", first.state(), progress, record);
+    const auto ckpt = app::readDemCheckpoint(file);
+    CHECK(ckpt.progress.t == progress.t);
+    CHECK(ckpt.scene == "scene");
+    dem::DemEngine resumed(ckpt.state, tilted);
+    resumed.run(total - k);
+    requireIdentical(straight.particles(), resumed.particles());
+  }
+}
+
+TEST_CASE("granflow dem --resume after SIGKILL reproduces the uninterrupted run bit for bit", "[cli][checkpoint]") {
+  TempDir d;
+  const auto whole = runGranflow(kRun + " --set output.dir=" + (d / "a").string());
+  INFO(whole.output);
+  REQUIRE(whole.status == 0);
+  // Checkpoints every 0.2 tau (a few ms apart): kills land between and during writes.
+  const std::string args = kRun + " --set chute.checkpoint_interval_tau=0.2 --set output.dir=" + (d / "b").string();
+  int kills = 0, status = -1;
+  std::string log;
+  for (int attempt = 0; attempt < 40 && status != 0; ++attempt) {
+    const bool resume = attempt > 0 && fs::exists(d / "b" / "checkpoints");
+    const double delay = 0.15 + 0.07 * (attempt % 5);
+    const auto r = runGranflowKilledAfter(args + (resume ? " --resume" : ""), delay);
+    status = r.status;
+    if (status != 0) ++kills;
+    log += r.output;
+  }
+  INFO(log);
+  REQUIRE(status == 0);
+  CHECK(kills >= 2);
+  CHECK(dataRows(d / "a" / "timeseries.csv") == dataRows(d / "b" / "timeseries.csv"));
+  const app::Hdf5Reader a(d / "a" / "dem.h5"), b(d / "b" / "dem.h5");
+  CHECK(a.dataset("/particles/all/position/value") == b.dataset("/particles/all/position/value"));
+  CHECK(a.dataset("/particles/all/velocity/value") == b.dataset("/particles/all/velocity/value"));
+  // Only the newest two checkpoints are kept; no temporaries are left behind... except the one
+  // a kill may have cut short, which is never taken for a checkpoint.
+  int kept = 0;
+  for (const auto& e : fs::directory_iterator(d / "b" / "checkpoints"))
+    if (e.path().extension() == ".h5" && e.path().filename().string()[0] != '.') ++kept;
+  CHECK(kept == 2);
+}
+
+TEST_CASE("Damaged checkpoints are reported and the previous one is used; none usable fails cleanly", "[cli][checkpoint]") {
+  TempDir d;
+  const std::string args = kRun + " --set chute.checkpoint_interval_tau=3 --set output.dir=" + (d / "o").string();
+  REQUIRE(runGranflow(args).status == 0);
+  std::vector<fs::path> ckpts;
+  for (const auto& e : fs::directory_iterator(d / "o" / "checkpoints")) ckpts.push_back(e.path());
+  std::sort(ckpts.begin(), ckpts.end(), [](const fs::path& x, const fs::path& y) {
+    return std::stol(std::regex_replace(x.filename().string(), std::regex("\\D"), "")) <
+           std::stol(std::regex_replace(y.filename().string(), std::regex("\\D"), ""));
+  });
+  REQUIRE(ckpts.size() == 2);
+  const auto before = dataRows(d / "o" / "timeseries.csv");
+
+  SECTION("truncated newest: falls back to the previous one with a message") {
+    fs::resize_file(ckpts[1], fs::file_size(ckpts[1]) / 2);
+    const auto r = runGranflow(args + " --resume");
+    INFO(r.output);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.output, Catch::Contains("is unusable") && Catch::Contains("trying the previous one") &&
+                             Catch::Contains(ckpts[0].filename().string()));
+    CHECK(dataRows(d / "o" / "timeseries.csv") == before);  // the same run, continued to the same end
+  }
+  SECTION("zero length and wrong version: both reported; nothing usable fails and overwrites nothing") {
+    std::ofstream(ckpts[1], std::ios::trunc).close();
+    {
+      app::Hdf5Writer w(ckpts[0].string() + ".new");
+      w.attribute("/", "format", std::string("granflow-dem-checkpoint"));
+      w.attribute("/", "format_version", 99.0);
+      w.dataset("/end_marker", {1.0});
+      w.close();
+    }
+    fs::rename(ckpts[0].string() + ".new", ckpts[0]);
+    const auto stamp = fs::last_write_time(d / "o" / "dem.h5");
+    const auto r = runGranflow(args + " --resume");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.output, Catch::Contains("zero length") && Catch::Contains("format version 99") &&
+                             Catch::Contains("no usable checkpoint"));
+    CHECK(fs::last_write_time(d / "o" / "dem.h5") == stamp);
+  }
+}
+
+TEST_CASE("The XDMF sidecar names datasets that exist with the declared shapes; the Python reader loads the run", "[cli][checkpoint]") {
+  TempDir d;
+  REQUIRE(runGranflow(kRun + " --set output.dir=" + (d / "o").string()).status == 0);
+  std::ifstream in(d / "o" / "dem.xdmf");
+  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(xml.rfind("<?xml", 0) == 0);
+  // Well formed at the level ParaView needs: every opened element is closed.
+  const auto count = [&](const std::string& s) {
+    std::size_t c = 0;
+    for (auto p = xml.find(s); p != std::string::npos; p = xml.find(s, p + 1)) ++c;
+    return c;
+  };
+  CHECK(count("<Grid ") == count("</Grid>"));
+  CHECK(count("<DataItem ") == count("</DataItem>"));
+  CHECK(count("<Attribute ") == count("</Attribute>"));
+  const app::Hdf5Reader h5(d / "o" / "dem.h5");
+  const std::regex item(R"re(<DataItem Dimensions="([0-9 ]+)" NumberType="Float" Precision="8" Format="HDF">dem\.h5:([^<]+)</DataItem>)re");
+  int checked = 0;
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), item); it != std::sregex_iterator(); ++it) {
+    std::vector<unsigned long long> declared, actual;
+    std::istringstream dims((*it)[1].str());
+    for (unsigned long long v; dims >> v;) declared.push_back(v);
+    h5.dataset((*it)[2].str(), &actual);
+    INFO((*it)[2].str());
+    CHECK(declared == actual);
+    ++checked;
+  }
+  CHECK(checked >= 6);
+  const std::string python = GRANFLOW_PYTHON;
+  const std::string probe = python + " -c 'import h5py, numpy' > /dev/null 2>&1";
+  if (std::system(probe.c_str()) != 0) {
+    WARN("python3-h5py missing: the Python reader round trip is skipped");
+    return;
+  }
+  const std::string script = "import sys; sys.path.insert(0, '" + std::string(GRANFLOW_SOURCE_DIR) + "/scripts'); import granflow_dem; "
+                             "r = granflow_dem.load('" + (d / "o" / "dem.h5").string() + "'); "
+                             "print(r['position'].shape, repr(float(r['position'][-1, -1, 2])), int(r['fixed'].sum()))";
+  const auto out = std::system((python + " -c \"" + script + "\" > " + (d / "py.txt").string()).c_str());
+  REQUIRE(out == 0);
+  std::ifstream py(d / "py.txt");
+  const std::string line((std::istreambuf_iterator<char>(py)), std::istreambuf_iterator<char>());
+  std::vector<unsigned long long> dims;
+  const auto pos = h5.dataset("/particles/all/position/value", &dims);
+  std::ostringstream expect;
+  expect.precision(17);
+  expect << "(" << dims[0] << ", " << dims[1] << ", 3)";
+  CHECK_THAT(line, Catch::StartsWith(expect.str()));
+  // The last particle's z in the last snapshot, to full precision (Python's repr round-trips).
+  const double z = pos.back();
+  double parsed = 0.0;
+  std::istringstream(line.substr(expect.str().size())) >> parsed;
+  CHECK(parsed == z);
+}
