@@ -38,8 +38,9 @@ int runHstop(const SceneOptions& o) {
     throw app::InputError(std::string("hstop run stopped: ") + e.what());
   }
   for (const auto& t : r.trials)
-    std::cout << "  theta = " << std::setw(7) << t.thetaDeg << " deg: " << (t.flowing ? "flowing" : "stopped") << " (KE/n = "
-              << t.kePerParticle << " m g d, u = " << t.u << " after " << t.tau << " tau)\n";
+    std::cout << "  theta = " << std::setw(7) << t.thetaDeg << " deg: "
+              << (t.flowing ? (t.stillDecelerating ? "flowing (still decelerating at observe_tau)" : "flowing") : "stopped")
+              << " (window means u = " << t.uWindow << " sqrt(gd), KE/n = " << t.kePerParticle << " m g d; after " << t.tau << " tau)\n";
   if (!r.bracketed) {
     const bool lowFlows = r.trials[0].flowing;
     scene.fail("hstop", lowFlows ? "theta_low_deg" : "theta_high_deg",
@@ -52,10 +53,11 @@ int runHstop(const SceneOptions& o) {
   const flowrule::HstopPoint point{1.0, r.H, r.thetaStopDeg, r.thetaStopErr};
   app::OutputStage stage(scene.text("output", "dir"));
   stage.writeText("hstop.csv", app::hstopTableCsv({point}, "granflow hstop, preset " + app::demPreset(scene)));
-  app::CsvWriter trials({"theta_deg", "flowing", "ke_per_particle", "u", "h", "tau"});
+  app::CsvWriter trials({"theta_deg", "flowing", "still_decelerating", "ke_per_particle", "u", "h", "tau"});
   record.write(trials);
-  trials.comment("one row per trial: flowing 1/0; KE per flowing particle (m g d) averaged over the last window_tau; u in sqrt(g d), h in d at the decision; tau at theta");
-  for (const auto& t : r.trials) trials.row({t.thetaDeg, t.flowing ? 1.0 : 0.0, t.kePerParticle, t.u, t.h, t.tau});
+  trials.comment("one row per trial: flowing 1/0; still_decelerating 1: classified at observe_tau; KE per flowing particle (m g d) averaged over the last window_tau; u (sqrt(g d)) and h (d) at the decision; tau at theta");
+  for (const auto& t : r.trials)
+    trials.row({t.thetaDeg, t.flowing ? 1.0 : 0.0, t.stillDecelerating ? 1.0 : 0.0, t.kePerParticle, t.u, t.h, t.tau});
   stage.writeText("hstop_trials.csv", trials.str());
   {
     app::Hdf5Writer h5(stage.stage("hstop.h5"));

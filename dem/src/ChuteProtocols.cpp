@@ -10,7 +10,7 @@
 namespace granflow::dem {
 namespace {
 
-// A steady run has stopped when its KE per particle, averaged over this window, is below stoppedKe.
+// A steady run has stopped when its mean velocity, averaged over this window, is below stoppedU.
 constexpr double kStoppedWindowTau = 5.0;
 
 long stepsFor(double tau, double dt) { return std::max(1L, static_cast<long>(std::llround(tau / dt))); }
@@ -63,24 +63,45 @@ HstopTrial classifyAt(const Chute& chute, const SettledBed& bed, const DemSettin
   if (spec.accelerateTau > 0.0) runFor(e, spec.accelerateTau, every, "acceleration", hook, [] { return true; });
   e.setGravity(tiltedGravity(thetaDeg));
   const double t0 = e.time();
-  std::vector<double> t, ke;
+  std::vector<double> t, u, ke;
   HstopTrial trial;
   trial.thetaDeg = thetaDeg;
-  auto windowMean = [&] {
+  auto windowMean = [&](const std::vector<double>& v) {
     double sum = 0.0;
     int n = 0;
-    for (std::size_t k = t.size(); k-- > 0 && t[k] >= t.back() - spec.windowTau;) { sum += ke[k]; ++n; }
+    for (std::size_t k = t.size(); k-- > 0 && t[k] >= t.back() - spec.windowTau;) { sum += v[k]; ++n; }
     return n ? sum / n : 0.0;
   };
+  bool decided = false;
   runFor(e, spec.observeTau, every, "theta", hook, [&] {
     t.push_back(e.time() - t0);
+    u.push_back(meanVelocity(chute, e.particles()));
     ke.push_back(kePerParticle(e, chute));
-    // Once a full window is below the threshold the layer has stopped (it cannot restart below
-    // its start angle without a perturbation): decide early.
-    return !(t.back() >= spec.windowTau && windowMean() < spec.stoppedKe);
+    if (t.back() < spec.windowTau) return true;
+    // Stopped: the mean velocity over a full window is below the threshold (the bed may still
+    // rattle, but it no longer flows; it cannot restart below its start angle).
+    if (std::fabs(windowMean(u)) < spec.stoppedU) {
+      trial.flowing = false;
+      decided = true;
+      return false;
+    }
+    // Flowing: after two windows, the mean velocity is clearly above the threshold (10x) and
+    // no longer falling (steady or accelerating). A layer still decelerating is watched until
+    // observeTau.
+    if (t.back() >= 2.0 * spec.windowTau && windowMean(u) > 10.0 * spec.stoppedU) {
+      const TrendEstimate trend = trailingTrend(t, u, spec.windowTau);
+      if (trend.change >= -spec.decelerationTolerance * trend.mean) {
+        trial.flowing = true;
+        decided = true;
+        return false;
+      }
+    }
+    return true;
   });
-  trial.kePerParticle = windowMean();
-  trial.flowing = !(trial.kePerParticle < spec.stoppedKe);
+  trial.kePerParticle = windowMean(ke);
+  trial.uWindow = windowMean(u);
+  if (!decided) trial.flowing = !(std::fabs(trial.uWindow) < spec.stoppedU);
+  trial.stillDecelerating = !decided && trial.flowing;
   trial.u = meanVelocity(chute, e.particles());
   trial.h = layerThickness(chute, e.particles());
   trial.tau = e.time() - t0;
@@ -147,15 +168,15 @@ SteadyResult runSteady(const Chute& chute, const SettledBed& bed, const DemSetti
   runFor(e, spec.maxTau, every, "approach", hook, [&] {
     const double t = e.time() - t0;
     record(t);
-    // Stopped: the KE per particle over the last kStoppedWindowTau (or the trend window, if
+    // Stopped: the mean velocity over the last kStoppedWindowTau (or the trend window, if
     // shorter) is below the threshold. Checked before the steady test: a bed at rest is steady
     // too, but it is not a steady flow.
     const double stopWindow = std::min(kStoppedWindowTau, spec.trendWindowTau);
     if (t >= stopWindow) {
-      double ke = 0.0;
+      double um = 0.0;
       int n = 0;
-      for (std::size_t k = r.t.size(); k-- > first && r.t[k] >= t - stopWindow;) { ke += r.ke[k]; ++n; }
-      if (n && ke / n < spec.stoppedKe) {
+      for (std::size_t k = r.t.size(); k-- > first && r.t[k] >= t - stopWindow;) { um += r.useries[k]; ++n; }
+      if (n && std::fabs(um / n) < spec.stoppedU) {
         r.status = SteadyStatus::Stopped;
         return false;
       }

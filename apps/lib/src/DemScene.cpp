@@ -75,10 +75,11 @@ dem::HstopSpec hstopSpecFromScene(const Scene& scene) {
   h.thetaHighDeg = scene.real("hstop", "theta_high_deg");
   if (h.thetaHighDeg <= h.thetaLowDeg) scene.fail("hstop", "theta_high_deg", "must be above theta_low_deg");
   h.resolutionDeg = scene.real("hstop", "resolution_deg");
-  h.observeTau = window(scene, "hstop", "observe_tau", 40.0, 40.0, 10.0);
-  h.windowTau = window(scene, "hstop", "window_tau", 5.0, 5.0, 1.0);
+  h.observeTau = window(scene, "hstop", "observe_tau", 200.0, 200.0, 10.0);
+  h.windowTau = window(scene, "hstop", "window_tau", 10.0, 10.0, 1.0);
   if (h.windowTau > h.observeTau) scene.fail("hstop", "window_tau", "must not exceed observe_tau");
-  h.stoppedKe = scene.real("hstop", "stopped_ke");
+  h.stoppedU = scene.real("hstop", "stopped_u");
+  h.decelerationTolerance = scene.real("hstop", "deceleration_tolerance");
   return h;
 }
 
@@ -92,7 +93,7 @@ dem::SteadySpec steadySpecFromScene(const Scene& scene) {
   s.trendWindowTau = window(scene, "steady", "trend_window_tau", 150.0, 100.0, 3.0);
   s.tolerance = window(scene, "steady", "tolerance", 0.02, 0.02, 0.2);
   s.averageTau = window(scene, "steady", "average_tau", 200.0, 100.0, 3.0);
-  s.stoppedKe = scene.real("steady", "stopped_ke");
+  s.stoppedU = scene.real("steady", "stopped_u");
   // At least 64 samples in the averaging window, so the block-averaged errors have levels to plateau on.
   s.sampleIntervalTau = std::min(scene.real("chute", "sample_interval_tau"), s.averageTau / 64.0);
   if (s.trendWindowTau > s.maxTau) scene.fail("steady", "trend_window_tau", "must not exceed max_tau");

@@ -192,23 +192,26 @@ std::vector<SectionSpec> build() {
                      "granflow dem: time between checkpoints in <output.dir>/checkpoints (the last two kept; 0: none)"),
                 real("sample_interval_tau", "0.5", 0.0, 1e6, "tau", "time between time-series samples (granflow steady: at most average_tau / 64)", true)}});
   s.push_back({"hstop",
-               "`granflow hstop`: for the chute's H, accelerate (accelerate_time is the preset's unless set "
-               "here), drop to theta, classify; bisect theta. Stopped: the kinetic energy per flowing particle, "
-               "averaged over the last window_tau, is below stopped_ke (decided early once a full window is "
-               "below). theta_stop = mean of the largest stopping and the smallest flowing angle, error half "
-               "their distance. Windows unset take the preset's (paper/fast: 16, 40, 5 tau; smoke: 1, 10, 1).",
+               "`granflow hstop`: for the chute's H, accelerate (accelerate_tau, the preset's unless set here) at "
+               "[chute] accelerate_angle_deg, drop to theta, classify; bisect theta. Stopped: the mean velocity u "
+               "along the slope averaged over the last window_tau is below stopped_u (the bed may still rattle). "
+               "Flowing: after two windows u is above 10 stopped_u and its least-squares change over the last window "
+               "is above -deceleration_tolerance times its mean (steady or accelerating); a layer still decelerating "
+               "at observe_tau counts as flowing if above stopped_u and is flagged. theta_stop = mean of the largest stopping and the smallest flowing angle, "
+               "error half their distance. Windows unset take the preset's (paper/fast: 16, 200, 10 tau; smoke: 1, 10, 1).",
                {real("theta_low_deg", "18.0", 0.0, 89.0, "deg", "low end of the bracket (must stop)", true),
                 real("theta_high_deg", "30.0", 0.0, 89.0, "deg", "high end of the bracket (must flow)", true),
                 real("resolution_deg", "0.25", 0.0, 10.0, "deg", "bisect until the bracket is this narrow", true),
                 real("accelerate_tau", "", 0.0, 1e6, "tau", "acceleration at accelerate_angle_deg before each trial"),
                 real("observe_tau", "", 0.0, 1e7, "tau", "longest time at theta before deciding", true),
                 real("window_tau", "", 0.0, 1e6, "tau", "averaging window of the kinetic energy", true),
-                real("stopped_ke", "1e-4", 0.0, 1.0, "m g d", "kinetic energy per particle below which the layer has stopped", true)}});
+                real("stopped_u", "5e-3", 0.0, 1.0, "sqrt(g d)", "mean velocity below which the layer has stopped", true),
+                real("deceleration_tolerance", "0.05", 0.0, 1.0, "", "relative fall of the kinetic energy over a window still counted as steady")}});
   s.push_back({"steady",
                "`granflow steady`: run at [chute] theta_deg until u and h are steady, then average. Steady: over "
                "the trailing trend_window_tau, the least-squares change of u and of h is below tolerance times "
-               "their mean and either within 2 standard errors of zero or below tolerance/4. A run whose kinetic "
-               "energy per particle falls below stopped_ke (5 tau mean) has stopped; one that is not steady by "
+               "their mean and either within 2 standard errors of zero or below tolerance/4. A run whose mean "
+               "velocity falls below stopped_u (5 tau mean) has stopped; one that is not steady by "
                "max_tau is reported as not steady; neither is averaged. Windows unset take the preset's "
                "(paper: 1000, 150, 0.02, 200 tau; fast: 600, 100, 0.02, 100; smoke: 12, 3, 0.2, 3).",
                {flag("accelerate", false, "start with [chute] accelerate_time_tau at accelerate_angle_deg"),
@@ -216,7 +219,7 @@ std::vector<SectionSpec> build() {
                 real("trend_window_tau", "", 0.0, 1e7, "tau", "trailing window of the steady-state test", true),
                 real("tolerance", "", 0.0, 1.0, "", "allowed relative change over the window", true),
                 real("average_tau", "", 0.0, 1e8, "tau", "averaging window once steady", true),
-                real("stopped_ke", "1e-4", 0.0, 1.0, "m g d", "kinetic energy per particle below which the flow has stopped", true)}});
+                real("stopped_u", "5e-3", 0.0, 1.0, "sqrt(g d)", "mean velocity below which the flow has stopped", true)}});
   s.push_back({"observables",
                "Optional measurements of `granflow steady`, over the averaging window (computed only when asked).",
                {flag("profiles", false,

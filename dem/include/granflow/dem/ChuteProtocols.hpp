@@ -3,7 +3,9 @@
 // progress hook:
 //   pluviate   rain the column onto the base at theta = 0 until it is at rest; H = 2<z>.
 //   runHstop   for one H: from the settled bed, accelerate (16 tau at 60 deg), drop to theta,
-//              classify flowing / stopped, bisect theta; theta_stop is the mean of the largest
+//              classify: stopped when the mean velocity over a window is below a threshold,
+//              flowing when it is above 10x the threshold and no longer falls (or is above the threshold at the longest
+//              observation, flagged as still decelerating); bisect theta; theta_stop is the mean of the largest
 //              stopping and the smallest flowing angle, its error half their distance.
 //   runSteady  for one (theta, H): run until the steady-state test holds for u and h over a
 //              trailing window (SteadyStateTest.hpp), then time-average u and h with
@@ -24,10 +26,10 @@ namespace granflow::dem {
 /// Called now and then with the phase name, the phase's simulated time and its planned end (tau).
 using ProgressHook = std::function<void(const std::string& phase, double t, double tEnd)>;
 
-/// Stopped: the kinetic energy per flowing particle, averaged over a window, is below this
-/// (m g d; 1e-4 is an rms speed of 0.014 sqrt(g d), far below any flow and far above the
-/// creep of a layer at rest).
-inline constexpr double kDefaultStoppedKe = 1e-4;
+/// Stopped: the mean velocity along the slope, averaged over a window, is below this
+/// (sqrt(g d); a flow near its stopping angle moves at 0.1-0.5, a bed at rest creeps at
+/// < 1e-4 while its particles may still rattle, so kinetic energy is the worse criterion).
+inline constexpr double kDefaultStoppedU = 5e-3;
 
 struct SettledBed {
   Particles particles;
@@ -45,15 +47,20 @@ struct HstopSpec {
   double accelerateAngleDeg = 60.0, accelerateTau = 16.0;
   double thetaLowDeg = 18.0, thetaHighDeg = 30.0;  ///< the bracket: low must stop, high must flow
   double resolutionDeg = 0.25;                      ///< bisect until high - low <= this
-  double observeTau = 40.0;                         ///< time at theta before classifying
-  double windowTau = 5.0;                           ///< KE averaged over the last window
-  double stoppedKe = kDefaultStoppedKe;
+  double observeTau = 200.0;                        ///< longest time at theta before classifying
+  double windowTau = 10.0;                          ///< mean velocity averaged over the last window
+  double stoppedU = kDefaultStoppedU;
+  /// Flowing once the mean velocity's fitted change over the last window is above -this * its mean
+  /// (steady or accelerating), after at least two windows.
+  double decelerationTolerance = 0.05;
 };
 
 struct HstopTrial {
   double thetaDeg = 0.0;
   bool flowing = false;
-  double kePerParticle = 0.0;  ///< window mean at the decision
+  bool stillDecelerating = false;  ///< classified flowing at observeTau while still slowing down
+  double kePerParticle = 0.0;  ///< window mean at the decision (m g d)
+  double uWindow = 0.0;        ///< window mean of the mean velocity at the decision
   double u = 0.0, h = 0.0;     ///< at the decision
   double tau = 0.0;            ///< time spent at theta
 };
@@ -89,7 +96,7 @@ struct SteadySpec {
   double trendWindowTau = 100.0;  ///< the steady-state test's trailing window
   double tolerance = 0.02;        ///< allowed relative change of u and h over the window
   double averageTau = 100.0;      ///< averaging window once steady
-  double stoppedKe = kDefaultStoppedKe;
+  double stoppedU = kDefaultStoppedU;
   std::optional<ProfileSpec> profiles;  ///< computed only when asked
 };
 
