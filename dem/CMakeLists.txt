@@ -8,6 +8,8 @@ add_library(granflow_dem
   src/NeighborList.cpp
   src/Orientation.cpp
   src/Particles.cpp
+  src/RigidRotation.cpp
+  src/RodShape.cpp
   src/SteadyStateTest.cpp)
 add_library(granflow::dem ALIAS granflow_dem)
 target_include_directories(granflow_dem PUBLIC include)

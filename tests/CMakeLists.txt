@@ -11,6 +11,7 @@ add_executable(granflow_tests
   test_dem_contact.cpp
   test_dem_observables.cpp
   test_protocols_cli.cpp
+  test_rod_shape.cpp
   test_friction_law.cpp
   test_froude_law.cpp
   test_hstop_curve.cpp

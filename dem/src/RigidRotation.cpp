@@ -1,0 +1,73 @@
+#include "granflow/dem/RigidRotation.hpp"
+
+#include <cmath>
+
+namespace granflow::dem {
+namespace {
+
+// Quaternion product a * b.
+Quaternion mul(const Quaternion& a, const Quaternion& b) {
+  return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3], a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+          a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1], a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
+}
+Quaternion conj(const Quaternion& a) { return {a[0], -a[1], -a[2], -a[3]}; }
+
+// The permutation P_k of NO_SQUISH: P_k q = q * e_k (e_k the k-th unit pure quaternion).
+Quaternion permute(int k, const Quaternion& q) {
+  switch (k) {
+    case 1: return {-q[1], q[0], q[3], -q[2]};
+    case 2: return {-q[2], -q[3], q[0], q[1]};
+    default: return {-q[3], q[2], -q[1], q[0]};
+  }
+}
+
+// Exact free rotation about body axis k for time dt.
+void rotateAbout(int k, Quaternion& p, Quaternion& q, double inertia, double dt) {
+  const Quaternion kq = permute(k, q), kp = permute(k, p);
+  const double phi = inertia > 0.0 ? (p[0] * kq[0] + p[1] * kq[1] + p[2] * kq[2] + p[3] * kq[3]) / (4.0 * inertia) : 0.0;
+  const double c = std::cos(dt * phi), s = std::sin(dt * phi);
+  for (int i = 0; i < 4; ++i) {
+    const double pi = c * p[static_cast<std::size_t>(i)] + s * kp[static_cast<std::size_t>(i)];
+    const double qi = c * q[static_cast<std::size_t>(i)] + s * kq[static_cast<std::size_t>(i)];
+    p[static_cast<std::size_t>(i)] = pi;
+    q[static_cast<std::size_t>(i)] = qi;
+  }
+}
+
+}  // namespace
+
+Vector3 rotateToSpace(const Quaternion& q, const Vector3& b) {
+  const Quaternion r = mul(mul(q, {0.0, b[0], b[1], b[2]}), conj(q));
+  return {r[1], r[2], r[3]};
+}
+
+Vector3 rotateToBody(const Quaternion& q, const Vector3& v) {
+  const Quaternion r = mul(mul(conj(q), {0.0, v[0], v[1], v[2]}), q);
+  return {r[1], r[2], r[3]};
+}
+
+void freeRotation(Quaternion& q, Vector3& L, const Vector3& inertia, double dt) {
+  const Vector3 Lb = rotateToBody(q, L);
+  // Conjugate momentum p = 2 q (0, L_body).
+  Quaternion p = mul(q, {0.0, Lb[0], Lb[1], Lb[2]});
+  for (double& v : p) v *= 2.0;
+  rotateAbout(3, p, q, inertia[2], 0.5 * dt);
+  rotateAbout(2, p, q, inertia[1], 0.5 * dt);
+  rotateAbout(1, p, q, inertia[0], dt);
+  rotateAbout(2, p, q, inertia[1], 0.5 * dt);
+  rotateAbout(3, p, q, inertia[2], 0.5 * dt);
+  // Renormalise against round-off drift only (each rotation keeps |q| exactly).
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (double& v : q) v /= n;
+  const Quaternion lb = mul(conj(q), p);  // (0, 2 L_body)
+  L = rotateToSpace(q, {0.5 * lb[1], 0.5 * lb[2], 0.5 * lb[3]});
+}
+
+Vector3 angularVelocity(const Quaternion& q, const Vector3& L, const Vector3& inertia) {
+  const Vector3 Lb = rotateToBody(q, L);
+  Vector3 w{};
+  for (int i = 0; i < 3; ++i) w[static_cast<std::size_t>(i)] = inertia[static_cast<std::size_t>(i)] > 0.0 ? Lb[static_cast<std::size_t>(i)] / inertia[static_cast<std::size_t>(i)] : 0.0;
+  return rotateToSpace(q, w);
+}
+
+}  // namespace granflow::dem

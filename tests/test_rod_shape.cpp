@@ -1,0 +1,105 @@
+// Rod-like clumps (DESIGN section 2): the P rule, the union's volume, mass and inertia against
+// an independent Monte Carlo integration, C_x (paper Eq. 8); the NO_SQUISH rotation of a
+// torque-free symmetric top against the analytic precession.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "granflow/dem/RigidRotation.hpp"
+#include "granflow/dem/RodShape.hpp"
+
+using namespace granflow::dem;
+
+TEST_CASE("The P rule and the paper's convexity", "[dem][clump]") {
+  CHECK(defaultSphereCount(1.0) == 1);
+  CHECK(defaultSphereCount(1.1) == 2);
+  CHECK(defaultSphereCount(1.5) == 2);
+  CHECK(defaultSphereCount(1.7) == 3);
+  CHECK(defaultSphereCount(2.0) == 3);
+  CHECK(defaultSphereCount(2.5) == 4);
+  CHECK(defaultSphereCount(3.0) == 5);  // the paper's P = 5 at AR = 3
+  for (double ar : {1.5, 2.0, 2.5, 3.0}) CHECK(makeRodShape(ar).convexity == Approx(0.917).margin(5e-4));
+  CHECK(makeRodShape(1.7).convexity > 0.917);  // s < r between the paper's points
+  // An overridden P must keep s < 2r: 2 spheres cannot make AR 3.
+  CHECK_THROWS_WITH(makeRodShape(3.0, 2), Catch::Contains("must stay below 2r"));
+  CHECK_NOTHROW(makeRodShape(3.0, 9));  // the corrugation study: more, smaller-spaced spheres
+}
+
+TEST_CASE("Union mass, centre and inertia match an independent Monte Carlo integration", "[dem][clump]") {
+  std::mt19937_64 rng(5);
+  for (double ar : {1.1, 1.5, 1.7, 2.0, 3.0}) {
+    const RodShape s = makeRodShape(ar);
+    CHECK(s.volume == Approx(std::numbers::pi / 6.0).epsilon(1e-12));  // volume-equivalent to d
+    CHECK(s.mass == Approx(1.0).epsilon(1e-12));
+    CHECK(s.length == Approx(ar * 2.0 * s.radius).epsilon(1e-12));
+    CHECK(s.convexity == Approx(1.0 - s.spacing * s.spacing / (12.0 * s.radius * s.radius)));
+    // Monte Carlo over the bounding box: inside if inside any sphere.
+    std::uniform_real_distribution<double> ux(-0.5 * s.length, 0.5 * s.length), ur(-s.radius, s.radius);
+    const long n = 400000;
+    double inside = 0.0, mx = 0.0, iax = 0.0, iperp = 0.0;
+    for (long k = 0; k < n; ++k) {
+      const double x = ux(rng), y = ur(rng), z = ur(rng);
+      bool in = false;
+      for (double c : s.centres) in = in || (x - c) * (x - c) + y * y + z * z < s.radius * s.radius;
+      if (!in) continue;
+      inside += 1.0;
+      mx += x;
+      iax += y * y + z * z;
+      iperp += x * x + z * z;
+    }
+    const double box = s.length * 4.0 * s.radius * s.radius, density = 6.0 / std::numbers::pi;
+    const double volume = box * inside / n;
+    INFO("AR " << ar << ": P " << s.spheres);
+    CHECK(volume == Approx(s.volume).epsilon(4e-3));
+    CHECK(std::fabs(mx / inside) < 4e-3 * s.length);  // centre of mass at the middle
+    CHECK(density * box * iax / n == Approx(s.inertiaAxial).epsilon(6e-3));
+    CHECK(density * box * iperp / n == Approx(s.inertiaPerp).epsilon(6e-3));
+    // Not the sum of the spheres' own inertias: overlaps are counted once.
+    double sum = 0.0;
+    for (double c : s.centres) sum += (s.mass / s.spheres) * (0.4 * s.radius * s.radius + c * c);
+    if (s.spheres > 1) CHECK(std::fabs(sum - s.inertiaPerp) > 0.01 * s.inertiaPerp);
+  }
+  const RodShape sphere = makeRodShape(1.0);
+  CHECK(sphere.radius == Approx(0.5));
+  CHECK(sphere.inertiaAxial == Approx(0.1));  // 2/5 m r^2
+  CHECK(sphere.inertiaPerp == Approx(0.1));
+}
+
+TEST_CASE("A torque-free symmetric top precesses as the analytic solution (NO_SQUISH)", "[dem][clump]") {
+  const RodShape rod = makeRodShape(3.0);
+  const Vector3 inertia{rod.inertiaAxial, rod.inertiaPerp, rod.inertiaPerp};  // body x = rod axis
+  Quaternion q{1.0, 0.0, 0.0, 0.0};
+  // Spin about the axis plus a tumble: L not along a principal axis.
+  const Vector3 L0{rod.inertiaAxial * 3.0, rod.inertiaPerp * 0.7, 0.0};
+  Vector3 L = L0;
+  const double dt = 1e-3;
+  const long steps = 100000;
+  double energy0 = 0.0;
+  {
+    const Vector3 w = angularVelocity(q, L, inertia);
+    energy0 = 0.5 * (w[0] * L[0] + w[1] * L[1] + w[2] * L[2]);
+  }
+  for (long k = 0; k < steps; ++k) freeRotation(q, L, inertia, dt);
+  const double Lmag = std::sqrt(L0[0] * L0[0] + L0[1] * L0[1]);
+  for (int i = 0; i < 3; ++i) CHECK(std::fabs(L[static_cast<std::size_t>(i)] - L0[static_cast<std::size_t>(i)]) < 1e-10 * Lmag);
+  CHECK(std::fabs(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] - 1.0) < 1e-14);
+  const Vector3 w = angularVelocity(q, L, inertia);
+  // Energy is not a NO_SQUISH invariant; its error is bounded and O(dt^2) (measured 1.7e-8).
+  CHECK(0.5 * (w[0] * L[0] + w[1] * L[1] + w[2] * L[2]) == Approx(energy0).epsilon(1e-7));
+  // Analytic: the symmetry axis e_x precesses about L at |L| / I_perp, keeping its angle to L.
+  const double t = dt * steps, rate = Lmag / rod.inertiaPerp;
+  const Vector3 n{L0[0] / Lmag, L0[1] / Lmag, 0.0};
+  const Vector3 e0{1.0, 0.0, 0.0};
+  // Rodrigues rotation of e0 about n by rate * t.
+  const double a = rate * t, c = std::cos(a), s = std::sin(a), nd = n[0] * e0[0] + n[1] * e0[1] + n[2] * e0[2];
+  const Vector3 cr{n[1] * e0[2] - n[2] * e0[1], n[2] * e0[0] - n[0] * e0[2], n[0] * e0[1] - n[1] * e0[0]};
+  Vector3 expect{};
+  for (int i = 0; i < 3; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    expect[u] = e0[u] * c + cr[u] * s + n[u] * nd * (1.0 - c);
+  }
+  const Vector3 axis = rotateToSpace(q, {1.0, 0.0, 0.0});
+  INFO("precession angle " << a << " rad after " << steps << " steps");
+  for (int i = 0; i < 3; ++i) CHECK(axis[static_cast<std::size_t>(i)] == Approx(expect[static_cast<std::size_t>(i)]).margin(1e-5));
+}
