@@ -1,6 +1,7 @@
 # dem: discrete-element engine (spheres so far), chute protocols and observables. Pure computation.
 add_library(granflow_dem
   src/BlockAverage.cpp
+  src/Bodies.cpp
   src/Chute.cpp
   src/ChuteProtocols.cpp
   src/DemEngine.cpp

@@ -97,7 +97,7 @@ std::vector<DemBenchRow> benchChute(double H, double flowTau, long timedSteps, i
     row.rate = work / walls[walls.size() / 2];
     row.bestRate = work / walls.front();
     row.wallPerTau = walls[walls.size() / 2] / (static_cast<double>(timedSteps) * paper.dt);
-    row.u = dem::meanVelocity(chute, e.particles());
+    row.u = dem::meanVelocity(chute, e);
     rows.push_back(row);
   }
   omp_set_num_threads(saved);

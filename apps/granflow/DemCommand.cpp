@@ -73,7 +73,7 @@ int runDem(const DemOptions& o) {
               << engine->time() << " tau, step " << engine->steps() << "\n";
   } else {
     settings.gravity = phases[0].gravity;
-    engine = std::make_unique<dem::DemEngine>(chute.particles, settings);
+    engine = dem::startEngine(chute.particles, chute.bodies, settings);
   }
   if (engine->coarseStep())
     std::cerr << "warning: dt = " << settings.dt << " tau is above t_c/35 = " << engine->lightestContactTime() / 35.0
@@ -104,8 +104,8 @@ int runDem(const DemOptions& o) {
         run.stepInPhase += chunk;
         run.t.push_back(engine->time());
         run.ke.push_back(engine->kineticEnergy() / static_cast<double>(n));
-        run.u.push_back(dem::meanVelocity(chute, engine->particles()));
-        run.h.push_back(dem::layerThickness(chute, engine->particles()));
+        run.u.push_back(dem::meanVelocity(chute, *engine));
+        run.h.push_back(dem::layerThickness(chute, *engine));
         run.phaseOf.push_back(static_cast<double>(p));
         if (ph.untilAtRest) run.quiet = run.ke.back() < 1e-6 ? run.quiet + 1 : 0;
         if (due(before, engine->steps(), snapshotEvery)) run.snapshots.push_back(app::takeSnapshot(*engine));

@@ -7,23 +7,70 @@
 
 namespace granflow::dem {
 
+namespace {
+
+// Rods at random non-overlapping positions (bounding spheres) and uniformly random
+// orientations in a loose column above the base.
+void rainRods(Chute& c, const ChuteSpec& s, double Lx, double Ly) {
+  const RodShape& sh = c.shape;
+  const std::size_t n = static_cast<std::size_t>(std::llround(s.packingFraction * Lx * Ly * s.H / (std::numbers::pi / 6.0)));
+  const double R = 0.5 * sh.length + 0.02;  // bounding sphere and a gap
+  // A loose column of bounding spheres (volume fraction 0.3 of them; random sequential
+  // addition jams near 0.38).
+  const double columnHeight = static_cast<double>(n) * (4.0 / 3.0) * std::numbers::pi * R * R * R / (0.3 * Lx * Ly) + 2.0 * R;
+  std::mt19937_64 rng(s.seed);
+  std::uniform_real_distribution<double> ux(0.0, Lx), uy(0.0, Ly), uz(0.2 + R, 0.2 + R + columnHeight);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  Bodies bodies;
+  std::vector<std::array<double, 3>> placed;
+  std::size_t attempts = 0;
+  while (placed.size() < n) {
+    if (++attempts > 1000 * n + 100000) throw std::runtime_error("chute: cannot place the rods in the column");
+    const double x = ux(rng), y = uy(rng), z = uz(rng);
+    bool ok = true;
+    for (const auto& q : placed) {
+      const double dx = Box::wrap(x - q[0], Lx), dy = Box::wrap(y - q[1], Ly), dz = z - q[2];
+      if (dx * dx + dy * dy + dz * dz < 4.0 * R * R) { ok = false; break; }
+    }
+    if (!ok) continue;
+    // Uniform random rotation: a normalised 4-d Gaussian.
+    Quaternion q{gauss(rng), gauss(rng), gauss(rng), gauss(rng)};
+    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (double& v : q) v /= norm;
+    bodies.add(c.particles, sh, {x, y, z}, q);
+    placed.push_back({x, y, z});
+  }
+  for (std::size_t b = 0; b < bodies.size(); ++b) bodies.placeSpheres(b, c.particles, Lx, Ly);
+  c.bodies = std::move(bodies);
+}
+
+}  // namespace
+
 Chute buildChute(const ChuteSpec& s) {
   if (!(s.L > 2.0 && s.W > 2.0 && s.H > 0.0 && s.dMin > 0.0 && s.dMax >= s.dMin))
     throw std::invalid_argument("chute: needs L, W > 2 d, H > 0 and 0 < dMin <= dMax");
   Chute c;
-  c.box = Box{s.L, s.W, 0.0};
-  c.nx = std::max(1, static_cast<int>(std::floor(s.L / 1.6)));
-  c.ny = std::max(1, static_cast<int>(std::floor(s.W / 1.6)));
-  const double rMin = 0.5 * s.dMin;
+  const bool rods = s.aspectRatio > 1.0;
+  c.shape = makeRodShape(s.aspectRatio, s.spheresPerRod);
+  const double la = rods ? c.shape.length : 1.0;
+  const double Lx = s.L * la, Ly = s.W * la;
+  c.box = Box{Lx, Ly, 0.0};
+  c.nx = std::max(1, static_cast<int>(std::floor(Lx / 1.6)));
+  c.ny = std::max(1, static_cast<int>(std::floor(Ly / 1.6)));
+  const double rMin = rods ? c.shape.radius : 0.5 * s.dMin;
   for (;;) {
-    c.ax = s.L / c.nx;
-    c.ay = s.W / c.ny;
+    c.ax = Lx / c.nx;
+    c.ay = Ly / c.ny;
     if (0.5 * std::sqrt(c.ax * c.ax + c.ay * c.ay) < 0.8 + rMin) break;
     if (c.ax >= c.ay) ++c.nx; else ++c.ny;
   }
   for (int j = 0; j < c.ny; ++j)
     for (int i = 0; i < c.nx; ++i) c.particles.add((i + 0.5) * c.ax, (j + 0.5) * c.ay, -0.8, 1.6, true);
   c.baseCount = c.particles.size();
+  if (rods) {
+    rainRods(c, s, Lx, Ly);
+    return c;
+  }
 
   // Particle count from the target thickness: N <d^3> pi/6 = phi L W H.
   const double a = s.dMin, b = s.dMax;
@@ -81,6 +128,27 @@ double meanVelocity(const Chute& c, const Particles& p) {
   double sum = 0.0;
   for (std::size_t i = c.baseCount; i < p.size(); ++i) sum += p.vx[i];
   return c.flowing() ? sum / static_cast<double>(c.flowing()) : 0.0;
+}
+
+double layerThickness(const Chute& c, const DemEngine& e) {
+  const Bodies* b = e.bodies();
+  if (!b) return layerThickness(c, e.particles());
+  double sum = 0.0;
+  for (double z : b->z) sum += z;
+  return b->size() ? 2.0 * sum / static_cast<double>(b->size()) : 0.0;
+}
+
+double meanVelocity(const Chute& c, const DemEngine& e) {
+  const Bodies* b = e.bodies();
+  if (!b) return meanVelocity(c, e.particles());
+  double sum = 0.0;
+  for (double v : b->vx) sum += v;
+  return b->size() ? sum / static_cast<double>(b->size()) : 0.0;
+}
+
+std::unique_ptr<DemEngine> startEngine(const Particles& p, const std::optional<Bodies>& bodies, const DemSettings& s) {
+  if (bodies) return std::make_unique<DemEngine>(p, *bodies, s);
+  return std::make_unique<DemEngine>(p, s);
 }
 
 std::array<double, 3> tiltedGravity(double thetaDeg) {

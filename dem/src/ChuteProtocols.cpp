@@ -37,7 +37,8 @@ void runFor(DemEngine& e, double tau, long every, const std::string& phase, cons
 SettledBed pluviate(const Chute& chute, const DemSettings& settings, double maxTau, double restKe, const ProgressHook& hook) {
   DemSettings s = settings;
   s.gravity = tiltedGravity(0.0);
-  DemEngine e(chute.particles, s);
+  auto engine = startEngine(chute.particles, chute.bodies, s);
+  DemEngine& e = *engine;
   int quiet = 0;
   SettledBed bed;
   runFor(e, maxTau, stepsFor(0.5, s.dt), "pluviation", hook, [&] {
@@ -49,7 +50,12 @@ SettledBed pluviate(const Chute& chute, const DemSettings& settings, double maxT
   // Start the next phase from rest: what is left is the settling's residual jiggle.
   for (auto* v : {&bed.particles.vx, &bed.particles.vy, &bed.particles.vz, &bed.particles.wx, &bed.particles.wy, &bed.particles.wz})
     std::fill(v->begin(), v->end(), 0.0);
-  bed.H = layerThickness(chute, bed.particles);
+  if (e.bodies()) {
+    bed.bodies = *e.bodies();
+    for (auto* v : {&bed.bodies->vx, &bed.bodies->vy, &bed.bodies->vz}) std::fill(v->begin(), v->end(), 0.0);
+    std::fill(bed.bodies->L.begin(), bed.bodies->L.end(), Vector3{0.0, 0.0, 0.0});
+  }
+  bed.H = layerThickness(chute, e);
   bed.tau = e.time();
   return bed;
 }
@@ -58,7 +64,8 @@ HstopTrial classifyAt(const Chute& chute, const SettledBed& bed, const DemSettin
                       double thetaDeg, long* steps, const ProgressHook& hook) {
   DemSettings s = settings;
   s.gravity = tiltedGravity(spec.accelerateAngleDeg);
-  DemEngine e(bed.particles, s);
+  auto engine = startEngine(bed.particles, bed.bodies, s);
+  DemEngine& e = *engine;
   const long every = stepsFor(0.25, s.dt);
   if (spec.accelerateTau > 0.0) runFor(e, spec.accelerateTau, every, "acceleration", hook, [] { return true; });
   e.setGravity(tiltedGravity(thetaDeg));
@@ -75,7 +82,7 @@ HstopTrial classifyAt(const Chute& chute, const SettledBed& bed, const DemSettin
   bool decided = false;
   runFor(e, spec.observeTau, every, "theta", hook, [&] {
     t.push_back(e.time() - t0);
-    u.push_back(meanVelocity(chute, e.particles()));
+    u.push_back(meanVelocity(chute, e));
     ke.push_back(kePerParticle(e, chute));
     if (t.back() < spec.windowTau) return true;
     // Stopped: the mean velocity over a full window is below the threshold (the bed may still
@@ -102,8 +109,8 @@ HstopTrial classifyAt(const Chute& chute, const SettledBed& bed, const DemSettin
   trial.uWindow = windowMean(u);
   if (!decided) trial.flowing = !(std::fabs(trial.uWindow) < spec.stoppedU);
   trial.stillDecelerating = !decided && trial.flowing;
-  trial.u = meanVelocity(chute, e.particles());
-  trial.h = layerThickness(chute, e.particles());
+  trial.u = meanVelocity(chute, e);
+  trial.h = layerThickness(chute, e);
   trial.tau = e.time() - t0;
   if (steps) *steps += e.steps();
   return trial;
@@ -147,12 +154,13 @@ SteadyResult runSteady(const Chute& chute, const SettledBed& bed, const DemSetti
   SteadyResult r;
   DemSettings s = settings;
   s.gravity = tiltedGravity(spec.accelerate ? spec.accelerateAngleDeg : spec.thetaDeg);
-  DemEngine e(bed.particles, s);
+  auto engine = startEngine(bed.particles, bed.bodies, s);
+  DemEngine& e = *engine;
   const long every = stepsFor(spec.sampleIntervalTau, s.dt);
   auto record = [&](double t) {
     r.t.push_back(t);
-    r.useries.push_back(meanVelocity(chute, e.particles()));
-    r.hseries.push_back(layerThickness(chute, e.particles()));
+    r.useries.push_back(meanVelocity(chute, e));
+    r.hseries.push_back(layerThickness(chute, e));
     r.ke.push_back(kePerParticle(e, chute));
   };
   if (spec.accelerate) {

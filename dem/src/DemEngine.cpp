@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
 #include <utility>
 
 namespace granflow::dem {
@@ -52,8 +53,21 @@ DemEngine::DemEngine(Particles particles, const DemSettings& settings)
   computeForces();
 }
 
+DemEngine::DemEngine(Particles particles, Bodies bodies, const DemSettings& settings)
+    : p_(std::move(particles)), settings_(settings), list_(settings.box, settings.skin), bodies_(std::move(bodies)) {
+  wallXi_.assign(p_.size(), {0.0, 0.0, 0.0});
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (!p_.fixed(i) && (p_.body.size() != p_.size() || p_.body[i] < 0))
+      throw DemError("clump engine: moving particle " + std::to_string(i) + " belongs to no body (free spheres and clumps do not mix yet)");
+  checkTimeStep();
+  for (std::size_t b = 0; b < bodies_->size(); ++b) bodies_->placeSpheres(b, p_, settings_.box.Lx, settings_.box.Ly);
+  list_.build(p_);
+  computeForces();
+  gatherToBodies();
+}
+
 DemEngine::DemEngine(const EngineState& st, const DemSettings& settings)
-    : p_(st.particles), settings_(settings), list_(settings.box, settings.skin), wallXi_(st.wallXi) {
+    : p_(st.particles), settings_(settings), list_(settings.box, settings.skin), wallXi_(st.wallXi), bodies_(st.bodies) {
   checkTimeStep();
   list_.restore(st.pairs, st.listX0, st.listY0, st.listZ0, st.listRebuilds);
   time_ = st.time;
@@ -71,6 +85,7 @@ EngineState DemEngine::state() const {
   st.listZ0 = list_.referenceZ();
   st.listRebuilds = list_.rebuilds();
   st.wallXi = wallXi_;
+  st.bodies = bodies_;
   st.time = time_;
   st.maxOverlapSeen = maxOverlapSeen_;
   st.steps = steps_;
@@ -85,6 +100,12 @@ void DemEngine::setGravity(const std::array<double, 3>& g) {
     p_.fy[i] += p_.mass[i] * (g[1] - old[1]);
     p_.fz[i] += p_.mass[i] * (g[2] - old[2]);
   }
+  if (bodies_)
+    for (std::size_t b = 0; b < bodies_->size(); ++b) {
+      bodies_->fx[b] += bodies_->mass[b] * (g[0] - old[0]);
+      bodies_->fy[b] += bodies_->mass[b] * (g[1] - old[1]);
+      bodies_->fz[b] += bodies_->mass[b] * (g[2] - old[2]);
+    }
   settings_.gravity = g;
 }
 
@@ -93,7 +114,7 @@ void DemEngine::checkTimeStep() {
   // fixed body or the wall (m_eff = m) lasts longer, so it never sets the limit.
   double mMin = 1e300;
   for (std::size_t i = 0; i < p_.size(); ++i)
-    if (!p_.fixed(i)) mMin = std::min(mMin, p_.mass[i]);
+    if (!p_.fixed(i)) mMin = std::min(mMin, 1.0 / p_.invMass[i]);  // the body's mass for a clump's sphere
   tcMin_ = mMin < 1e300 ? settings_.contact.contactTime(0.5 * mMin) : 1e300;
   if (settings_.dt > tcMin_ / 20.0) {
     std::ostringstream s;
@@ -105,6 +126,15 @@ void DemEngine::checkTimeStep() {
 
 double DemEngine::kineticEnergy() const {
   double e = 0.0;
+  if (bodies_) {
+    const Bodies& B = *bodies_;
+    for (std::size_t b = 0; b < B.size(); ++b) {
+      const Vector3 w = angularVelocity(B.q[b], B.L[b], B.inertia[b]);
+      e += 0.5 * B.mass[b] * (B.vx[b] * B.vx[b] + B.vy[b] * B.vy[b] + B.vz[b] * B.vz[b]) +
+           0.5 * (w[0] * B.L[b][0] + w[1] * B.L[b][1] + w[2] * B.L[b][2]);
+    }
+    return e;  // the base does not move
+  }
   for (std::size_t i = 0; i < p_.size(); ++i) {
     if (p_.fixed(i)) continue;
     e += 0.5 * p_.mass[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
@@ -244,7 +274,7 @@ void DemEngine::computeForces() {
       const Vec w{p_.wx[i], p_.wy[i], p_.wz[i]};
       const Vec vc = Vec{p_.vx[i], p_.vy[i], p_.vz[i]} + cross(w, (-p_.radius[i]) * nrm);
       const double vn = dot(vc, nrm);
-      const double fn = law.kn * delta - law.normalDamping(p_.mass[i]) * vn;
+      const double fn = law.kn * delta - law.normalDamping(p_.body.empty() ? p_.mass[i] : 1.0 / p_.invMass[i]) * vn;
       const Vec vt = vc - vn * nrm;
       const Vec ft = tangential(wallXi_[i], nrm, vt, fn, law, dt);
       p_.fx[i] += ft.x; p_.fy[i] += ft.y; p_.fz[i] += fn + ft.z;
@@ -255,6 +285,10 @@ void DemEngine::computeForces() {
 }
 
 void DemEngine::step() {
+  if (bodies_) {
+    stepBodies();
+    return;
+  }
   const double dt = settings_.dt, h = 0.5 * dt;
   const std::size_t n = p_.size();
   const double Lx = settings_.box.Lx, Ly = settings_.box.Ly, Lz = settings_.box.Lz;
@@ -290,6 +324,58 @@ void DemEngine::step() {
   time_ += dt;
   ++steps_;
   if (bad || maxOverlapSeen_ > settings_.maxOverlap) check();
+}
+
+// Clumps: velocity Verlet for the centres of mass, NO_SQUISH for the orientations (half kicks of
+// the space-frame angular momentum by the torque around a free rotation), the spheres placed
+// from their bodies before the force evaluation and their forces gathered back after it.
+void DemEngine::stepBodies() {
+  Bodies& B = *bodies_;
+  const double dt = settings_.dt, h = 0.5 * dt;
+  const double Lx = settings_.box.Lx, Ly = settings_.box.Ly;
+  for (std::size_t b = 0; b < B.size(); ++b) {
+    const double im = B.invMass[b];
+    B.vx[b] += h * B.fx[b] * im; B.vy[b] += h * B.fy[b] * im; B.vz[b] += h * B.fz[b] * im;
+    for (int k = 0; k < 3; ++k) B.L[b][static_cast<std::size_t>(k)] += h * B.torque[b][static_cast<std::size_t>(k)];
+    B.x[b] += dt * B.vx[b]; B.y[b] += dt * B.vy[b]; B.z[b] += dt * B.vz[b];
+    if (Lx > 0.0) B.x[b] = B.x[b] >= Lx ? B.x[b] - Lx : B.x[b] < 0.0 ? B.x[b] + Lx : B.x[b];
+    if (Ly > 0.0) B.y[b] = B.y[b] >= Ly ? B.y[b] - Ly : B.y[b] < 0.0 ? B.y[b] + Ly : B.y[b];
+    freeRotation(B.q[b], B.L[b], B.inertia[b], dt);
+    B.placeSpheres(b, p_, Lx, Ly);
+  }
+  list_.update(p_);
+  computeForces();
+  gatherToBodies();
+  bool bad = false;
+  for (std::size_t b = 0; b < B.size(); ++b) {
+    const double im = B.invMass[b];
+    B.vx[b] += h * B.fx[b] * im; B.vy[b] += h * B.fy[b] * im; B.vz[b] += h * B.fz[b] * im;
+    for (int k = 0; k < 3; ++k) B.L[b][static_cast<std::size_t>(k)] += h * B.torque[b][static_cast<std::size_t>(k)];
+    B.placeSpheres(b, p_, Lx, Ly);  // sphere velocities at the full step, for observers
+    const double probe = B.x[b] + B.z[b] + B.vx[b] + B.vz[b] + B.L[b][1];
+    bad |= B.z[b] < settings_.lossBelowZ || !(std::fabs(probe) < 1e300);
+  }
+  time_ += dt;
+  ++steps_;
+  if (bad || maxOverlapSeen_ > settings_.maxOverlap) check();
+}
+
+void DemEngine::gatherToBodies() {
+  Bodies& B = *bodies_;
+  const double Lx = settings_.box.Lx, Ly = settings_.box.Ly;
+  for (std::size_t b = 0; b < B.size(); ++b) {
+    double F[3] = {0.0, 0.0, 0.0}, T[3] = {0.0, 0.0, 0.0};
+    for (std::uint32_t k = 0; k < B.count[b]; ++k) {
+      const std::size_t i = B.first[b] + k;
+      const double rx = Box::wrap(p_.x[i] - B.x[b], Lx), ry = Box::wrap(p_.y[i] - B.y[b], Ly), rz = p_.z[i] - B.z[b];
+      F[0] += p_.fx[i]; F[1] += p_.fy[i]; F[2] += p_.fz[i];
+      T[0] += ry * p_.fz[i] - rz * p_.fy[i] + p_.tx[i];
+      T[1] += rz * p_.fx[i] - rx * p_.fz[i] + p_.ty[i];
+      T[2] += rx * p_.fy[i] - ry * p_.fx[i] + p_.tz[i];
+    }
+    B.fx[b] = F[0]; B.fy[b] = F[1]; B.fz[b] = F[2];
+    B.torque[b] = {T[0], T[1], T[2]};
+  }
 }
 
 void DemEngine::check() const {

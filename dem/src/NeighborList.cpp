@@ -87,7 +87,7 @@ void NeighborList::build(const Particles& p) {
           for (std::int64_t j = head[id]; j >= 0; j = next[static_cast<std::size_t>(j)]) {
             const std::size_t jj = static_cast<std::size_t>(j);
             if (jj <= i) continue;
-            if (p.fixed(i) && p.fixed(jj)) continue;
+            if ((p.fixed(i) && p.fixed(jj)) || p.sameBody(i, jj)) continue;
             const double ddx = Box::wrap(p.x[jj] - p.x[i], L[0]), ddy = Box::wrap(p.y[jj] - p.y[i], L[1]),
                          ddz = Box::wrap(p.z[jj] - p.z[i], L[2]);
             const double rc = p.radius[i] + p.radius[jj] + skin_;
@@ -133,7 +133,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> bruteForcePairs(const Parti
   std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::size_t j = i + 1; j < p.size(); ++j) {
-      if (p.fixed(i) && p.fixed(j)) continue;
+      if ((p.fixed(i) && p.fixed(j)) || p.sameBody(i, j)) continue;
       const double dx = Box::wrap(p.x[j] - p.x[i], box.Lx), dy = Box::wrap(p.y[j] - p.y[i], box.Ly),
                    dz = Box::wrap(p.z[j] - p.z[i], box.Lz);
       const double rc = p.radius[i] + p.radius[j] + skin;

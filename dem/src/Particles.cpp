@@ -15,6 +15,7 @@ std::size_t Particles::add(double px, double py, double pz, double diameter, boo
   mass.push_back(m);
   invMass.push_back(isFixed ? 0.0 : 1.0 / m);
   invInertia.push_back(isFixed ? 0.0 : 1.0 / inertia);
+  if (!body.empty()) body.push_back(-1);
   return x.size() - 1;
 }
 

@@ -60,7 +60,7 @@ dem::DemSettings checkedSettings(const Scene& scene, const dem::Chute& chute) {
   dem::DemSettings s = demSettingsFromScene(scene);
   s.box = chute.box;
   try {
-    const dem::DemEngine probe(chute.particles, s);  // checks dt against the lightest pair
+    const auto probe = dem::startEngine(chute.particles, chute.bodies, s);  // checks dt against the lightest pair
   } catch (const dem::DemError& e) {
     scene.fail("contact", "dt_tau", e.what());
   }

@@ -33,6 +33,7 @@ inline constexpr double kDefaultStoppedU = 5e-3;
 
 struct SettledBed {
   Particles particles;
+  std::optional<Bodies> bodies;  ///< rods only
   double H = 0.0;        ///< measured 2<z>, d
   double tau = 0.0;      ///< settling time used
   bool atRest = false;   ///< KE per particle fell below restKe before maxTau

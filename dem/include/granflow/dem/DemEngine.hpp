@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "granflow/dem/Bodies.hpp"
 #include "granflow/dem/ContactLaw.hpp"
 #include "granflow/dem/NeighborList.hpp"
 #include "granflow/dem/Particles.hpp"
@@ -47,6 +48,7 @@ struct EngineState {
   std::vector<double> listX0, listY0, listZ0;  ///< Verlet displacement reference
   long listRebuilds = 0;
   std::vector<std::array<double, 3>> wallXi;
+  std::optional<Bodies> bodies;  ///< clump scenes only
   double time = 0.0, maxOverlapSeen = 0.0;
   long steps = 0, collisions = 0;
 };
@@ -56,6 +58,8 @@ class DemEngine {
   /// Throws DemError if dt > t_c/20 of the lightest pair (with the largest safe dt).
   DemEngine(Particles particles, const DemSettings& settings);
 
+  /// Clumps: `particles` holds the fixed base followed by the bodies' sub-spheres (Bodies::add).
+  DemEngine(Particles particles, Bodies bodies, const DemSettings& settings);
   /// Continues from a saved state exactly (no force re-evaluation: the springs are not touched).
   DemEngine(const EngineState& state, const DemSettings& settings);
   EngineState state() const;
@@ -64,6 +68,8 @@ class DemEngine {
   void run(long steps) { for (long k = 0; k < steps; ++k) step(); }
 
   const Particles& particles() const { return p_; }
+  /// The clumps (nullptr for a scene of spheres).
+  const Bodies* bodies() const { return bodies_ ? &*bodies_ : nullptr; }
   Particles& particles() { return p_; }
   double time() const { return time_; }
   long steps() const { return steps_; }
@@ -106,10 +112,13 @@ class DemEngine {
   void computeForces();
   void check() const;
   void checkTimeStep();
+  void stepBodies();
+  void gatherToBodies();
   Particles p_;
   DemSettings settings_;
   NeighborList list_;
   std::vector<std::array<double, 3>> wallXi_;
+  std::optional<Bodies> bodies_;
   std::vector<double> pairForce_;  // 9 per pair: force on j, torque on i, torque on j
   double time_ = 0.0, tcMin_ = 0.0, maxOverlapSeen_ = 0.0;
   long steps_ = 0, collisions_ = 0;

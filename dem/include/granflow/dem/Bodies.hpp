@@ -1,0 +1,38 @@
+#pragma once
+// Rigid clumps of spheres (rods, DESIGN section 2) as a structure of arrays. Each body owns a
+// contiguous range of sub-spheres in Particles; contacts are computed between sub-spheres
+// (history keyed by sub-sphere pair, no intra-body pairs) and gathered to the body, which is
+// integrated by velocity Verlet (translation) and NO_SQUISH (rotation, RigidRotation.hpp).
+// A scene of spheres has no Bodies at all: the engine's sphere path carries no orientation and
+// no body maps.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "granflow/dem/Particles.hpp"
+#include "granflow/dem/RigidRotation.hpp"
+#include "granflow/dem/RodShape.hpp"
+
+namespace granflow::dem {
+
+struct Bodies {
+  std::vector<double> x, y, z;      ///< centre of mass, d
+  std::vector<double> vx, vy, vz;   ///< sqrt(g d)
+  std::vector<Quaternion> q;        ///< body to space
+  std::vector<Vector3> L;           ///< angular momentum, space frame, m d sqrt(g d)
+  std::vector<double> fx, fy, fz;   ///< total force, m g
+  std::vector<Vector3> torque;      ///< about the centre of mass, space frame, m g d
+  std::vector<double> mass, invMass;
+  std::vector<Vector3> inertia;     ///< principal moments (body x = rod axis)
+  std::vector<std::uint32_t> first, count;  ///< sub-spheres [first, first + count) in Particles
+  std::vector<Vector3> offset;      ///< body-frame offset of each sub-sphere, indexed by particle - firstParticle
+  std::size_t firstParticle = 0;    ///< particles before this index (the base) belong to no body
+  std::size_t size() const { return x.size(); }
+
+  /// Adds a rod of `shape` at centre c with orientation q; its spheres are appended to p.
+  std::size_t add(Particles& p, const RodShape& shape, const Vector3& c, const Quaternion& q);
+  /// Positions and velocities of body b's spheres from its state (periodic lengths Lx, Ly; 0 = open).
+  void placeSpheres(std::size_t b, Particles& p, double Lx, double Ly) const;
+};
+
+}  // namespace granflow::dem

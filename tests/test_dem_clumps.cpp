@@ -1,0 +1,150 @@
+// Rod-like clumps in the engine (DESIGN section 2): end-on restitution, contacts of a rod lying
+// on the base, the neighbour list against brute force, a free rod's angular momentum, and AR = 3
+// rods through the 60 deg phase at smoke size.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <set>
+
+#include "granflow/dem/Chute.hpp"
+#include "granflow/dem/DemEngine.hpp"
+
+using namespace granflow::dem;
+
+namespace {
+
+Quaternion aboutZ(double angle) { return {std::cos(0.5 * angle), 0.0, 0.0, std::sin(0.5 * angle)}; }
+
+// Two AR = 3 rods on the x axis approaching end to end at relative speed 1.
+double endOnRestitution(double dt) {
+  const RodShape rod = makeRodShape(3.0);
+  Particles p;
+  Bodies b;
+  b.add(p, rod, {0.0, 0.0, 0.0}, {1.0, 0.0, 0.0, 0.0});
+  b.add(p, rod, {rod.length + 1e-3, 0.0, 0.0}, {1.0, 0.0, 0.0, 0.0});
+  b.vx = {0.5, -0.5};
+  DemSettings s;
+  s.gravity = {0.0, 0.0, 0.0};
+  s.dt = dt;
+  DemEngine e(p, b, s);
+  auto gap = [&] { return e.bodies()->x[1] - e.bodies()->x[0] - rod.length; };
+  while (gap() > 0.0 || e.time() < 1e-3) e.step();
+  while (gap() < 0.0) e.step();
+  return e.bodies()->vx[1] - e.bodies()->vx[0];
+}
+
+}  // namespace
+
+TEST_CASE("Two rods colliding end-on rebound with e = 0.56", "[dem][clump]") {
+  CHECK(endOnRestitution(6.26e-6) == Approx(0.56).epsilon(0.01));
+  CHECK(endOnRestitution(6.26e-5) == Approx(0.56).epsilon(0.03));
+}
+
+TEST_CASE("A free rod keeps its angular momentum in the engine", "[dem][clump]") {
+  const RodShape rod = makeRodShape(2.0);
+  Particles p;
+  Bodies b;
+  b.add(p, rod, {5.0, 5.0, 5.0}, aboutZ(0.3));
+  b.L[0] = {0.02, -0.05, 0.11};
+  DemSettings s;
+  s.gravity = {0.0, 0.0, 0.0};
+  DemEngine e(p, b, s);
+  const Vector3 L0 = e.bodies()->L[0];
+  e.run(100000);
+  const double mag = std::sqrt(L0[0] * L0[0] + L0[1] * L0[1] + L0[2] * L0[2]);
+  for (int k = 0; k < 3; ++k) CHECK(std::fabs(e.bodies()->L[0][static_cast<std::size_t>(k)] - L0[static_cast<std::size_t>(k)]) < 1e-10 * mag);
+}
+
+TEST_CASE("A rod lying flat on the base has one contact per base sphere under it", "[dem][clump]") {
+  ChuteSpec spec;
+  spec.aspectRatio = 3.0;
+  spec.H = 0.5;
+  Chute c = buildChute(spec);
+  CHECK(c.nx == 25);  // DESIGN: AR 3 becomes 25 x 6
+  CHECK(c.ny == 6);
+  // One rod along x over a base row, centred between two base spheres, just above contact.
+  Particles p;
+  for (std::size_t i = 0; i < c.baseCount; ++i) p.add(c.particles.x[i], c.particles.y[i], c.particles.z[i], 1.6, true);
+  Bodies b;
+  const double x0 = c.particles.x[3] + 0.5 * c.ax, y0 = c.particles.y[3];
+  b.add(p, c.shape, {x0, y0, c.shape.radius + 0.3}, {1.0, 0.0, 0.0, 0.0});
+  DemSettings s;
+  s.box = c.box;
+  s.contact.kn = s.contact.kt = 2e5;
+  s.dt = 1.2e-4;
+  s.lossBelowZ = -1.6;
+  DemEngine e(p, b, s);
+  e.run(static_cast<long>(10.0 / s.dt));  // drop and settle
+  std::set<std::uint32_t> touchedBase;
+  int contacts = 0;
+  for (const auto& pr : e.neighbors().pairs())
+    if (pr.touching) {
+      ++contacts;
+      touchedBase.insert(pr.i < c.baseCount ? pr.i : pr.j);
+    }
+  int under = 0;
+  for (std::size_t i = 0; i < c.baseCount; ++i)
+    if (std::fabs(Box::wrap(c.particles.x[i] - x0, c.box.Lx)) < 0.5 * c.shape.length && std::fabs(c.particles.y[i] - y0) < 1e-9) ++under;
+  INFO("rod length " << c.shape.length << ", base spacing " << c.ax);
+  CHECK(under == 2);
+  CHECK(contacts == under);  // history keyed by sub-sphere pair: two contacts, not one body pair
+  CHECK(static_cast<int>(touchedBase.size()) == under);
+  CHECK(e.kineticEnergy() < 1e-8);
+}
+
+TEST_CASE("The Verlet list of rods equals brute force on periodic configurations", "[dem][clump][neighbors]") {
+  std::mt19937_64 rng(9);
+  const RodShape rod = makeRodShape(2.5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 4; ++trial) {
+    Particles p;
+    Bodies b;
+    const double L = 8.0;
+    for (int k = 0; k < 120; ++k) b.add(p, rod, {L * u(rng), L * u(rng), L * u(rng)}, aboutZ(6.28 * u(rng)));
+    for (std::size_t k = 0; k < b.size(); ++k) b.placeSpheres(k, p, L, L);
+    const Box box{L, L, L};
+    NeighborList list(box, 0.1);
+    list.build(p);
+    std::set<std::pair<std::uint32_t, std::uint32_t>> got, want;
+    for (const auto& pr : list.pairs()) got.insert({pr.i, pr.j});
+    for (const auto& pr : bruteForcePairs(p, box, 0.1)) want.insert(pr);
+    CHECK(got == want);
+    for (const auto& pr : got) REQUIRE_FALSE(p.sameBody(pr.first, pr.second));  // no intra-clump pairs
+  }
+}
+
+TEST_CASE("AR = 3 rods rain onto the base and go through the 60 deg phase without loss (smoke size)", "[dem][clump][chute]") {
+  ChuteSpec spec;
+  spec.aspectRatio = 3.0;
+  spec.L = 5.0;  // in l_a
+  spec.W = 3.0;
+  spec.H = 3.0;
+  spec.packingFraction = 0.5;
+  const Chute c = buildChute(spec);
+  REQUIRE(c.bodies);
+  CHECK(c.shape.spheres == 5);
+  DemSettings s;
+  s.box = c.box;
+  s.contact.kn = s.contact.kt = 2e4;  // the smoke preset
+  s.dt = 6.26e-5 * std::sqrt(7.5e5 / 2e4);
+  s.lossBelowZ = -1.6;
+  auto e = startEngine(c.particles, c.bodies, s);
+  e->run(static_cast<long>(14.0 / s.dt));  // rain in
+  const double h0 = layerThickness(c, *e);
+  INFO("h after the rain " << h0 << ", KE per rod " << e->kineticEnergy() / static_cast<double>(c.flowing()));
+  CHECK(h0 > 1.5);
+  CHECK(h0 < 6.0);
+  CHECK(e->kineticEnergy() / static_cast<double>(c.flowing()) < 0.1);
+  e->setGravity(tiltedGravity(60.0));
+  double maxKE = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    e->run(static_cast<long>(0.1 / s.dt));  // 2 tau at 60 deg
+    maxKE = std::max(maxKE, e->kineticEnergy() / static_cast<double>(c.flowing()));
+    REQUIRE(e->maxOverlapSeen() < 0.05);
+  }
+  INFO("KE per rod " << maxKE << ", mean u " << meanVelocity(c, *e));
+  CHECK(maxKE < 6.0);  // below free fall along the slope for 2 tau
+  CHECK(meanVelocity(c, *e) > 0.05);
+  for (double z : e->bodies()->z) REQUIRE(z > -0.5);  // none through the base
+}
