@@ -102,6 +102,40 @@ TEST_CASE("An engine continued from its state (and from a checkpoint file) is bi
   }
 }
 
+TEST_CASE("A rod engine continued from a checkpoint file is bit-identical", "[dem][checkpoint][clump]") {
+  dem::ChuteSpec spec;
+  spec.aspectRatio = 2.0;
+  spec.L = 4.0;
+  spec.W = 3.0;
+  spec.H = 2.0;
+  const dem::Chute c = dem::buildChute(spec);
+  dem::DemSettings ds;
+  ds.box = c.box;
+  ds.contact.kn = ds.contact.kt = 2e4;
+  ds.dt = 3.8e-4;
+  ds.lossBelowZ = -1.6;
+  auto straight = dem::startEngine(c.particles, c.bodies, ds);
+  straight->run(8000);
+  auto first = dem::startEngine(c.particles, c.bodies, ds);
+  first->run(3000);
+  TempDir d;
+  const app::RunRecord record("test", "scene");
+  app::DemRunProgress progress;
+  progress.snapshots.push_back(app::takeSnapshot(*first));
+  const auto ckpt = app::readDemCheckpoint(app::writeDemCheckpoint(d / "c", first->state(), progress, record));
+  REQUIRE(ckpt.state.bodies);
+  CHECK(ckpt.progress.snapshots.at(0).orientation == progress.snapshots[0].orientation);
+  dem::DemEngine resumed(ckpt.state, ds);
+  resumed.run(5000);
+  requireIdentical(straight->particles(), resumed.particles());
+  const auto& a = *straight->bodies();
+  const auto& b = *resumed.bodies();
+  CHECK(a.q == b.q);
+  CHECK(a.L == b.L);
+  CHECK(a.x == b.x);
+  CHECK(a.vz == b.vz);
+}
+
 TEST_CASE("granflow dem --resume after SIGKILL reproduces the uninterrupted run bit for bit", "[cli][checkpoint]") {
   TempDir d;
   const auto whole = runGranflow(kRun + " --set output.dir=" + (d / "a").string());

@@ -1,4 +1,5 @@
-// granflow bench dem: throughput of the sphere engine on the paper's chute (paper contact
+// granflow bench dem: throughput of the engine on the paper's chute (spheres; AR = 3 rods,
+// compare LAMMPS fix rigid/small: ~1.23e6 rod-steps/s on one core for 3850 rods at H = 40 d) (paper contact
 // parameters, L = 20 d, W = 5 d, H = 20 d and 40 d) in dense flow reached from a random start:
 // rained and settled with the fast preset, then switched to the paper's parameters, tilted to
 // 25 deg and flowed before timing. Compare: LAMMPS gran/hooke/history on one core (DESIGN 2),
@@ -15,6 +16,7 @@
 #include "granflow/app/OutputStage.hpp"
 #include "granflow/app/RunRecord.hpp"
 #include "granflow/dem/Chute.hpp"
+#include "granflow/dem/ChuteProtocols.hpp"
 #include "granflow/dem/DemEngine.hpp"
 
 #include <omp.h>
@@ -23,6 +25,8 @@ namespace granflow::cli {
 namespace {
 
 struct DemBenchRow {
+  double ar = 1.0;
+  std::size_t bodies = 0;  ///< flowing particles (spheres or rods)
   double H = 0.0;
   int threads = 1;
   std::size_t atoms = 0;
@@ -45,14 +49,9 @@ dem::DemSettings fastSettings(const dem::Chute& chute) {
   return fast;
 }
 
-/// Rained and settled with the fast preset (at most 96 tau).
-dem::Particles settledChute(const dem::Chute& chute) {
-  dem::DemEngine settle(chute.particles, fastSettings(chute));
-  for (int k = 0; k < 400; ++k) {
-    settle.run(2000);
-    if (settle.kineticEnergy() / static_cast<double>(chute.flowing()) < 1e-5) break;
-  }
-  return settle.particles();
+/// Rained and settled with the fast preset (the h_stop/steady pluviation; at most maxTau).
+dem::SettledBed settledChute(const dem::Chute& chute, double maxTau = 96.0) {
+  return dem::pluviate(chute, fastSettings(chute), maxTau, 1e-5);
 }
 
 dem::DemSettings paperSettings(const dem::Chute& chute, double thetaDeg) {
@@ -67,13 +66,20 @@ double seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-std::vector<DemBenchRow> benchChute(double H, double flowTau, long timedSteps, int repeats) {
+std::vector<DemBenchRow> benchChute(double ar, double H, double flowTau, long timedSteps, int repeats, bool quick) {
   dem::ChuteSpec spec;
   spec.H = H;
+  spec.aspectRatio = ar;
+  if (quick && ar > 1.0) {
+    spec.L = 5.0;
+    spec.W = 3.0;
+  }
   const dem::Chute chute = dem::buildChute(spec);
-  dem::DemSettings paper = paperSettings(chute, 25.0);
+  dem::DemSettings paper = paperSettings(chute, ar > 1.0 ? 35.0 : 25.0);  // rods need a steeper slope to flow
   paper.parallelPairThreshold = 0;  // measure the threaded pair loop as it is
-  dem::DemEngine e(settledChute(chute), paper);
+  const dem::SettledBed bed = settledChute(chute, quick ? 10.0 : 96.0);
+  auto engine = dem::startEngine(bed.particles, bed.bodies, paper);
+  dem::DemEngine& e = *engine;
   e.run(static_cast<long>(flowTau / paper.dt));
   std::vector<DemBenchRow> rows;
   const int saved = omp_get_max_threads();
@@ -90,6 +96,8 @@ std::vector<DemBenchRow> benchChute(double H, double flowTau, long timedSteps, i
     }
     std::sort(walls.begin(), walls.end());
     DemBenchRow row;
+    row.ar = ar;
+    row.bodies = chute.flowing();
     row.H = H;
     row.threads = threads;
     row.atoms = e.particles().size();
@@ -113,7 +121,8 @@ DemExtremeRow extremeChute(double H, double tau) {
   const dem::Chute chute = dem::buildChute(spec);
   const dem::DemSettings paper = paperSettings(chute, 60.0);
   const auto start = std::chrono::steady_clock::now();
-  dem::DemEngine e(settledChute(chute), paper);
+  const dem::SettledBed bed = settledChute(chute);
+  dem::DemEngine e(bed.particles, paper);
   DemExtremeRow row;
   row.H = H;
   row.atoms = e.particles().size();
@@ -132,17 +141,22 @@ DemExtremeRow extremeChute(double H, double tau) {
 
 int runBenchDem(const std::string& out, bool quick) {
   const app::RunRecord record(commandLine(), "");
-  std::cout << "sphere chute, paper contact parameters (k_n = 7.5e5 m g/d, dt = 6.26e-5 tau), theta = 25 deg, "
-               "1 and 2 threads (OpenMP pair loop; the integration and neighbour updates are serial); "
-               "median and best of the repeats\n"
-            << std::left << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(10) << "atoms" << std::setw(16)
-            << "atom-steps/s" << std::setw(16) << "best" << std::setw(16) << "wall s per tau" << "mean u (sqrt(gd))\n";
+  std::cout << "the paper's chute (20 x 5 particle lengths), paper contact parameters (k_n = 7.5e5 m g/d, dt = 6.26e-5 tau), "
+               "spheres at 25 deg and AR 3 rods at 35 deg from a settled bed, 1 and 2 threads (OpenMP pair loop; the "
+               "integration and neighbour updates are serial); median and best of the repeats, in sphere-steps/s\n"
+            << std::left << std::setw(6) << "AR" << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(9) << "bodies"
+            << std::setw(10) << "spheres" << std::setw(15) << "sphere-steps/s" << std::setw(13) << "best" << std::setw(15)
+            << "body-steps/s" << std::setw(15) << "wall s per tau" << "mean u (sqrt(gd))\n";
   std::vector<DemBenchRow> rows;
-  for (double H : quick ? std::vector<double>{4.0} : std::vector<double>{20.0, 40.0}) {
-    for (const auto& r : benchChute(H, quick ? 0.2 : 10.0, quick ? 200 : 4000, quick ? 3 : 7)) {
+  struct Case { double ar, H; };
+  const std::vector<Case> cases = quick ? std::vector<Case>{{1.0, 4.0}, {3.0, 3.0}} : std::vector<Case>{{1.0, 20.0}, {1.0, 40.0}, {3.0, 40.0}};
+  for (const auto& c : cases) {
+    for (const auto& r : benchChute(c.ar, c.H, quick ? 0.2 : 10.0, quick ? 200 : (c.ar > 1.0 ? 1000 : 4000), quick ? 3 : 7, quick)) {
       rows.push_back(r);
-      std::cout << std::setw(8) << r.H << std::setw(9) << r.threads << std::setw(10) << r.atoms << std::setw(16) << std::setprecision(3)
-                << r.rate << std::setw(16) << r.bestRate << std::setw(16) << r.wallPerTau << r.u << "\n";
+      const double bodyRate = r.rate * static_cast<double>(r.bodies) / static_cast<double>(r.atoms);
+      std::cout << std::setw(6) << r.ar << std::setw(8) << r.H << std::setw(9) << r.threads << std::setw(9) << r.bodies << std::setw(10)
+                << r.atoms << std::setw(15) << std::setprecision(3) << r.rate << std::setw(13) << r.bestRate << std::setw(15) << bodyRate
+                << std::setw(15) << r.wallPerTau << r.u << "\n";
     }
   }
   std::cout << (quick ? "\nextreme case, quick size (H = 2 d, 0.5 tau)" : "\nextreme cases at full size (H = 2 d and 40 d, 16 tau)")
@@ -158,10 +172,12 @@ int runBenchDem(const std::string& out, bool quick) {
               << r.maxKePerParticle << std::setw(18) << r.finalKePerParticle << r.wall << "\n";
   }
   app::OutputStage stage(out);
-  app::CsvWriter csv({"H", "threads", "atoms", "atom_steps_per_s", "best_atom_steps_per_s", "wall_s_per_tau", "u"});
+  app::CsvWriter csv({"AR", "H", "threads", "bodies", "atoms", "atom_steps_per_s", "best_atom_steps_per_s", "wall_s_per_tau", "u"});
   record.write(csv);
+  csv.comment("atoms: every sphere, base and rods' sub-spheres included; bodies: flowing spheres or rods");
   for (const auto& r : rows)
-    csv.row({r.H, static_cast<double>(r.threads), static_cast<double>(r.atoms), r.rate, r.bestRate, r.wallPerTau, r.u});
+    csv.row({r.ar, r.H, static_cast<double>(r.threads), static_cast<double>(r.bodies), static_cast<double>(r.atoms), r.rate, r.bestRate,
+             r.wallPerTau, r.u});
   stage.writeText("bench_dem.csv", csv.str());
   app::CsvWriter ext({"H", "atoms", "tau", "max_overlap", "max_ke_per_particle", "final_ke_per_particle", "wall_s"});
   record.write(ext);
@@ -175,11 +191,11 @@ int runBenchDem(const std::string& out, bool quick) {
 }  // namespace
 
 void addBenchDem(CLI::App& bench, Runner& run) {
-  auto* cmd = bench.add_subcommand("dem", "throughput of the sphere DEM engine on the paper's chute");
+  auto* cmd = bench.add_subcommand("dem", "throughput of the DEM engine on the paper's chute (spheres, AR 3 rods), extreme cases");
   auto out = std::make_shared<std::string>("out/bench_dem");
   auto quick = std::make_shared<bool>(false);
   cmd->add_option("--out", *out, "output directory");
-  cmd->add_flag("--quick", *quick, "a few seconds' version (H = 4 d)");
+  cmd->add_flag("--quick", *quick, "a few seconds' version (spheres at H = 4 d, a small box of rods)");
   cmd->callback([&run, out, quick] { run = [out, quick] { return runBenchDem(*out, *quick); }; });
 }
 

@@ -25,7 +25,7 @@ int runHstop(const SceneOptions& o) {
   const dem::Chute chute = dem::buildChute(app::chuteSpecFromScene(scene));
   const dem::DemSettings settings = app::checkedSettings(scene, chute);
   const dem::HstopSpec spec = app::hstopSpecFromScene(scene);
-  std::cout << "hstop: " << chute.flowing() << " spheres, preset " << app::demPreset(scene) << ", bracket ["
+  std::cout << "hstop: " << chute.flowing() << " " << app::particleLabel(chute) << ", preset " << app::demPreset(scene) << ", bracket ["
             << spec.thetaLowDeg << ", " << spec.thetaHighDeg << "] deg to " << spec.resolutionDeg << " deg\n";
   dem::SettledBed bed;
   dem::HstopResult r;
@@ -50,7 +50,7 @@ int runHstop(const SceneOptions& o) {
   std::cout << "theta_stop = " << r.thetaStopDeg << " +- " << r.thetaStopErr << " deg at H = " << r.H << " d ("
             << r.trials.size() << " trials, " << r.steps << " steps, " << record.wallSeconds() << " s)\n";
 
-  const flowrule::HstopPoint point{1.0, r.H, r.thetaStopDeg, r.thetaStopErr};
+  const flowrule::HstopPoint point{scene.real("chute", "ar"), r.H, r.thetaStopDeg, r.thetaStopErr};
   app::OutputStage stage(scene.text("output", "dir"));
   stage.writeText("hstop.csv", app::hstopTableCsv({point}, "granflow hstop, preset " + app::demPreset(scene)));
   app::CsvWriter trials({"theta_deg", "flowing", "still_decelerating", "ke_per_particle", "u", "h", "tau"});

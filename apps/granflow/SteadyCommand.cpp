@@ -52,7 +52,7 @@ int runSteady(const SceneOptions& o) {
   const dem::Chute chute = dem::buildChute(app::chuteSpecFromScene(scene));
   const dem::DemSettings settings = app::checkedSettings(scene, chute);
   const dem::SteadySpec spec = app::steadySpecFromScene(scene);
-  std::cout << "steady: " << chute.flowing() << " spheres, theta = " << spec.thetaDeg << " deg, preset " << app::demPreset(scene)
+  std::cout << "steady: " << chute.flowing() << " " << app::particleLabel(chute) << ", theta = " << spec.thetaDeg << " deg, preset " << app::demPreset(scene)
             << "; steady when u and h change < " << spec.tolerance * 100 << " % over " << spec.trendWindowTau
             << " tau (at most " << spec.maxTau << " tau), then " << spec.averageTau << " tau averaged\n";
   dem::SettledBed bed;
@@ -81,7 +81,7 @@ int runSteady(const SceneOptions& o) {
   const std::string dir = scene.text("output", "dir");
   app::OutputStage stage(dir);
   if (r.status == dem::SteadyStatus::Steady) {
-    const flowrule::SteadyPoint point{1.0, spec.thetaDeg, bed.H, r.h.mean, r.u.mean, r.h.stdError, r.u.stdError};
+    const flowrule::SteadyPoint point{scene.real("chute", "ar"), spec.thetaDeg, bed.H, r.h.mean, r.u.mean, r.h.stdError, r.u.stdError};
     stage.writeText("steady.csv", app::steadyTableCsv({point}, "granflow steady, preset " + app::demPreset(scene)));
   }
   app::CsvWriter ts({"t", "u", "h", "kinetic_energy"});
@@ -106,7 +106,7 @@ int runSteady(const SceneOptions& o) {
     h5.attribute("/", "average_start_tau", r.averageStart);
     h5.attribute("/", "average_end_tau", r.averageEnd);
     if (r.status == dem::SteadyStatus::Steady) {
-      app::writeSteadyTable(h5, {flowrule::SteadyPoint{1.0, spec.thetaDeg, bed.H, r.h.mean, r.u.mean, r.h.stdError, r.u.stdError}});
+      app::writeSteadyTable(h5, {flowrule::SteadyPoint{scene.real("chute", "ar"), spec.thetaDeg, bed.H, r.h.mean, r.u.mean, r.h.stdError, r.u.stdError}});
       h5.attribute("/steady", "froude", r.froude);
       h5.attribute("/steady", "froude_err", r.froudeErr);
       h5.attribute("/steady", "u_block_converged", r.u.converged ? 1.0 : 0.0);

@@ -31,6 +31,65 @@ std::vector<double> flatten(const std::vector<std::array<double, 3>>& v) {
   return out;
 }
 
+template <std::size_t K>
+std::vector<double> flat(const std::vector<std::array<double, K>>& v) {
+  std::vector<double> out;
+  for (const auto& a : v) out.insert(out.end(), a.begin(), a.end());
+  return out;
+}
+
+template <std::size_t K>
+std::vector<std::array<double, K>> unflat(const std::vector<double>& v, std::size_t n, const fs::path& file, const char* what) {
+  if (v.size() != K * n) throw InputError(file.string() + ": " + what + " of the wrong shape");
+  std::vector<std::array<double, K>> out(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < K; ++k) out[i][k] = v[K * i + k];
+  return out;
+}
+
+void writeBodies(Hdf5Writer& h5, const dem::Bodies& b) {
+  const std::size_t n = b.size();
+  const std::pair<const char*, const std::vector<double>*> scalars[] = {
+      {"x", &b.x}, {"y", &b.y}, {"z", &b.z}, {"vx", &b.vx}, {"vy", &b.vy}, {"vz", &b.vz},
+      {"fx", &b.fx}, {"fy", &b.fy}, {"fz", &b.fz}, {"mass", &b.mass}, {"inv_mass", &b.invMass}};
+  for (const auto& [name, v] : scalars) h5.dataset(std::string("/engine/bodies/") + name, *v);
+  h5.dataset("/engine/bodies/q", flat(b.q), {n, 4});
+  h5.dataset("/engine/bodies/L", flat(b.L), {n, 3});
+  h5.dataset("/engine/bodies/torque", flat(b.torque), {n, 3});
+  h5.dataset("/engine/bodies/inertia", flat(b.inertia), {n, 3});
+  h5.dataset("/engine/bodies/offset", flat(b.offset), {b.offset.size(), 3});
+  h5.dataset("/engine/bodies/first", std::vector<double>(b.first.begin(), b.first.end()));
+  h5.dataset("/engine/bodies/count", std::vector<double>(b.count.begin(), b.count.end()));
+  h5.dataset("/engine/bodies/first_particle", {static_cast<double>(b.firstParticle)});
+}
+
+dem::Bodies readBodies(const Hdf5Reader& h5, std::size_t particles) {
+  const fs::path& file = h5.file();
+  dem::Bodies b;
+  const std::pair<const char*, std::vector<double>*> scalars[] = {
+      {"x", &b.x}, {"y", &b.y}, {"z", &b.z}, {"vx", &b.vx}, {"vy", &b.vy}, {"vz", &b.vz},
+      {"fx", &b.fx}, {"fy", &b.fy}, {"fz", &b.fz}, {"mass", &b.mass}, {"inv_mass", &b.invMass}};
+  for (const auto& [name, v] : scalars) *v = h5.dataset(std::string("/engine/bodies/") + name);
+  const std::size_t n = b.x.size();
+  for (const auto& [name, v] : scalars)
+    if (v->size() != n) throw InputError(file.string() + ": body array " + name + " of the wrong length");
+  b.q = unflat<4>(h5.dataset("/engine/bodies/q"), n, file, "body orientations");
+  b.L = unflat<3>(h5.dataset("/engine/bodies/L"), n, file, "body angular momenta");
+  b.torque = unflat<3>(h5.dataset("/engine/bodies/torque"), n, file, "body torques");
+  b.inertia = unflat<3>(h5.dataset("/engine/bodies/inertia"), n, file, "body inertias");
+  const auto first = h5.dataset("/engine/bodies/first"), count = h5.dataset("/engine/bodies/count");
+  if (first.size() != n || count.size() != n) throw InputError(file.string() + ": body sphere ranges of the wrong length");
+  const auto offset = h5.dataset("/engine/bodies/offset");
+  b.offset = unflat<3>(offset, offset.size() / 3, file, "sphere offsets");
+  b.firstParticle = static_cast<std::size_t>(h5.dataset("/engine/bodies/first_particle").at(0));
+  for (std::size_t k = 0; k < n; ++k) {
+    b.first.push_back(static_cast<std::uint32_t>(first[k]));
+    b.count.push_back(static_cast<std::uint32_t>(count[k]));
+    if (first[k] + count[k] > static_cast<double>(particles)) throw InputError(file.string() + ": a body's spheres are out of range");
+  }
+  return b;
+}
+
 std::optional<long> stepOf(const fs::path& p) {
   static const std::regex name(R"(checkpoint_(\d+)\.h5)");
   std::smatch m;
@@ -57,6 +116,11 @@ DemSnapshot takeSnapshot(const dem::DemEngine& engine) {
     s.velocity.insert(s.velocity.end(), {p.vx[i], p.vy[i], p.vz[i]});
     s.omega.insert(s.omega.end(), {p.wx[i], p.wy[i], p.wz[i]});
   }
+  if (const dem::Bodies* b = engine.bodies())
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const auto& q = p.body[i] >= 0 ? b->q[static_cast<std::size_t>(p.body[i])] : dem::Quaternion{1.0, 0.0, 0.0, 0.0};
+      s.orientation.insert(s.orientation.end(), q.begin(), q.end());
+    }
   return s;
 }
 
@@ -92,6 +156,9 @@ fs::path writeDemCheckpoint(const fs::path& dir, const dem::EngineState& st, con
     h5.dataset("/engine/list/y0", st.listY0);
     h5.dataset("/engine/list/z0", st.listZ0);
     h5.dataset("/engine/wall_xi", flatten(st.wallXi), {st.wallXi.size(), 3});
+    if (!st.particles.body.empty())
+      h5.dataset("/engine/particles/body", std::vector<double>(st.particles.body.begin(), st.particles.body.end()));
+    if (st.bodies) writeBodies(h5, *st.bodies);
     h5.dataset("/engine/clock", {st.time, st.maxOverlapSeen, static_cast<double>(st.steps), static_cast<double>(st.collisions),
                                  static_cast<double>(st.listRebuilds)});
     h5.dataset("/run/progress", {static_cast<double>(pr.phase), static_cast<double>(pr.stepInPhase), static_cast<double>(pr.quiet),
@@ -109,6 +176,8 @@ fs::path writeDemCheckpoint(const fs::path& dir, const dem::EngineState& st, con
     h5.dataset("/run/snapshots/position", stacked(pr.snapshots, &DemSnapshot::position), {ns, n, 3});
     h5.dataset("/run/snapshots/velocity", stacked(pr.snapshots, &DemSnapshot::velocity), {ns, n, 3});
     h5.dataset("/run/snapshots/omega", stacked(pr.snapshots, &DemSnapshot::omega), {ns, n, 3});
+    if (ns > 0 && !pr.snapshots.front().orientation.empty())
+      h5.dataset("/run/snapshots/orientation", stacked(pr.snapshots, &DemSnapshot::orientation), {ns, n, 4});
     h5.dataset("/end_marker", {1.0});  // last: a file without it was cut short
     h5.close();
   }
@@ -173,6 +242,13 @@ DemCheckpoint readDemCheckpoint(const fs::path& file) {
   st.steps = static_cast<long>(clock[2]);
   st.collisions = static_cast<long>(clock[3]);
   st.listRebuilds = static_cast<long>(clock[4]);
+  if (h5.exists("/engine/particles/body")) {
+    const auto body = h5.dataset("/engine/particles/body");
+    if (body.size() != n) throw InputError(file.string() + ": body ids of the wrong length");
+    st.particles.body.clear();
+    for (double v : body) st.particles.body.push_back(static_cast<std::int32_t>(v));
+  }
+  if (h5.exists("/engine/bodies")) st.bodies = readBodies(h5, n);
   const auto prog = h5.dataset("/run/progress");
   if (prog.size() != 4) throw InputError(file.string() + ": run progress of the wrong length");
   auto& pr = c.progress;
@@ -189,6 +265,8 @@ DemCheckpoint readDemCheckpoint(const fs::path& file) {
   const auto pos = h5.dataset("/run/snapshots/position"), vel = h5.dataset("/run/snapshots/velocity"),
              om = h5.dataset("/run/snapshots/omega");
   const std::size_t ns = times.size();
+  const auto orient = h5.exists("/run/snapshots/orientation") ? h5.dataset("/run/snapshots/orientation") : std::vector<double>{};
+  if (!orient.empty() && orient.size() != ns * n * 4) throw InputError(file.string() + ": snapshot orientations of the wrong shape");
   if (pos.size() != ns * n * 3 || vel.size() != pos.size() || om.size() != pos.size() || steps.size() != ns)
     throw InputError(file.string() + ": snapshot arrays of the wrong shape");
   for (std::size_t s = 0; s < ns; ++s) {
@@ -199,6 +277,8 @@ DemCheckpoint readDemCheckpoint(const fs::path& file) {
     snap.position.assign(pos.begin() + from, pos.begin() + to);
     snap.velocity.assign(vel.begin() + from, vel.begin() + to);
     snap.omega.assign(om.begin() + from, om.begin() + to);
+    if (!orient.empty())
+      snap.orientation.assign(orient.begin() + static_cast<long>(s * n * 4), orient.begin() + static_cast<long>((s + 1) * n * 4));
     pr.snapshots.push_back(std::move(snap));
   }
   return c;

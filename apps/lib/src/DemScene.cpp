@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <stdexcept>
 
 namespace granflow::app {
 namespace {
@@ -18,6 +20,13 @@ double window(const Scene& scene, const char* section, const char* key, double p
 }
 
 }  // namespace
+
+std::string particleLabel(const dem::Chute& chute) {
+  if (!chute.bodies) return "spheres";
+  std::ostringstream s;
+  s << "rods (AR " << chute.shape.aspectRatio << ", " << chute.shape.spheres << " spheres each, l_a = " << chute.shape.length << " d)";
+  return s.str();
+}
 
 std::string demPreset(const Scene& scene) { return scene.text("contact", "preset"); }
 
@@ -40,6 +49,16 @@ dem::ChuteSpec chuteSpecFromScene(const Scene& scene) {
   spec.packingFraction = scene.real("chute", "packing_fraction");
   spec.seed = static_cast<unsigned long long>(scene.integer("chute", "seed"));
   if (spec.dMax < spec.dMin) scene.fail("chute", "diameter_max", "must be >= diameter_min");
+  spec.aspectRatio = scene.real("chute", "ar");
+  if (const long long P = scene.integer("chute", "spheres_per_rod"); P > 0) {
+    if (spec.aspectRatio == 1.0) scene.fail("chute", "spheres_per_rod", "applies to rods only (ar > 1)");
+    spec.spheresPerRod = static_cast<int>(P);
+    try {
+      (void)dem::makeRodShape(spec.aspectRatio, spec.spheresPerRod);
+    } catch (const std::invalid_argument& e) {
+      scene.fail("chute", "spheres_per_rod", e.what());
+    }
+  }
   return spec;
 }
 

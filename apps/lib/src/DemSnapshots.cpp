@@ -21,9 +21,14 @@ void writeSnapshots(Hdf5Writer& h5, const std::vector<DemSnapshot>& snaps, const
     h5.dataset(g + "/time", time);
     h5.dataset(g + "/step", step);
   }
+  if (s > 0 && !snaps.front().orientation.empty()) {
+    h5.dataset("/particles/all/orientation/value", stacked(snaps, &DemSnapshot::orientation), {s, n, 4});
+    h5.dataset("/particles/all/orientation/time", time);
+    h5.dataset("/particles/all/orientation/step", step);
+  }
   std::vector<double> body(n), fixed(n);
   for (std::size_t i = 0; i < n; ++i) {
-    body[i] = static_cast<double>(i);
+    body[i] = p.body.empty() ? static_cast<double>(i) : static_cast<double>(p.body[i]);  // -1: the base
     fixed[i] = i < baseCount ? 1.0 : 0.0;
   }
   h5.dataset("/particles/all/radius", p.radius);

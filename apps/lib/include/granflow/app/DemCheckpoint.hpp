@@ -24,6 +24,7 @@ struct DemSnapshot {
   double time = 0.0;
   long step = 0;
   std::vector<double> position, velocity, omega;  ///< N x 3, row-major
+  std::vector<double> orientation;                 ///< N x 4 (w, x, y, z) of each sphere's body; rods only
 };
 
 /// Where a `granflow dem` run is, beyond the engine.

@@ -22,6 +22,8 @@ dem::DemSettings presetSettings(const std::string& preset);
 dem::ChuteSpec chuteSpecFromScene(const Scene& scene);
 /// Contact law, dt and the loss check; box and gravity are set by the caller.
 dem::DemSettings demSettingsFromScene(const Scene& scene);
+/// "spheres", or "rods (AR 3, 5 spheres each)", for messages.
+std::string particleLabel(const dem::Chute& chute);
 /// The preset name ("paper", "fast", "smoke").
 std::string demPreset(const Scene& scene);
 dem::HstopSpec hstopSpecFromScene(const Scene& scene);
