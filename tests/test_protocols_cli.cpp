@@ -99,6 +99,33 @@ TEST_CASE("granflow steady averages a steady flow with error bars and profiles",
   CHECK(std::filesystem::exists(d / "s" / "steady_timeseries.csv"));
 }
 
+TEST_CASE("granflow steady with rods writes a contract row with their AR and orientation statistics", "[cli][protocols][clump]") {
+  TempDir d;
+  const auto r = runGranflow("steady --set chute.ar=1.5 --set chute.length_d=6 --set chute.width_d=3 --set chute.thickness_d=8"
+                             " --set contact.preset=smoke --set chute.settle_max_tau=20 --set chute.theta_deg=36 --set steady.tolerance=0.5"
+                             " --set observables.profiles=true --set observables.exclude_d=1 --set output.figures=false --set output.dir=" +
+                             (d / "o").string());
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("rods (AR 1.5, 2 spheres each"));
+  const auto table = app::readSteadyTable(d / "o" / "steady.csv");
+  REQUIRE(table.points.size() == 1);
+  CHECK(table.points[0].AR == 1.5);
+  const app::Hdf5Reader h5(d / "o" / "steady.h5");
+  const double S = h5.realAttribute("/orientation", "S_xz");
+  CHECK(S > -0.5);
+  CHECK(S <= 1.0);
+  CHECK(h5.realAttribute("/orientation", "samples") > 100.0);
+  const auto pdf = h5.dataset("/orientation/pdf_alpha_xz");
+  double integral = 0.0;
+  for (double v : pdf) integral += v * 180.0 / static_cast<double>(pdf.size());
+  CHECK(integral == Approx(1.0));
+  // The spheres-only options are refused for rods' P where they make no sense.
+  const auto bad = runGranflow("steady --set chute.spheres_per_rod=3 --set output.dir=" + (d / "p").string());
+  CHECK(bad.status == 2);
+  CHECK_THAT(bad.output, Catch::Contains("chute.spheres_per_rod") && Catch::Contains("rods only"));
+}
+
 TEST_CASE("granflow bench dem and bench steady --quick write their tables", "[cli][bench]") {
   TempDir d;
   const auto dem = runGranflow("bench dem --quick --out " + (d / "d").string());

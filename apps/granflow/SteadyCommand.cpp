@@ -76,6 +76,10 @@ int runSteady(const SceneOptions& o) {
   if (r.profile)
     std::cout << "  k_omega = " << r.profile->kOmega << " +- " << r.profile->kOmegaErr << ", bulk mu = " << r.profile->muBulk
               << " (tan theta = " << std::tan(spec.thetaDeg * std::numbers::pi / 180.0) << ")\n";
+  if (r.orientation)
+    std::cout << "  orientation (" << r.orientation->count << " rod samples): alpha_xz mean " << r.orientation->meanXz << " deg, mode "
+              << r.orientation->preferredXz << " deg, S_xz = " << r.orientation->orderXz << "; alpha_xy mean " << r.orientation->meanXy
+              << " deg, S_xy = " << r.orientation->orderXy << "\n";
   std::cout << "cost: " << r.steps << " steps, " << wall << " s wall\n";
 
   const std::string dir = scene.text("output", "dir");
@@ -116,6 +120,21 @@ int runSteady(const SceneOptions& o) {
     h5.dataset("/time_series/h", r.hseries);
     h5.dataset("/time_series/kinetic_energy", r.ke);
     if (r.profile) writeProfiles(stage, h5, record, *r.profile);
+    if (r.orientation) {
+      const auto& ori = *r.orientation;
+      std::vector<double> centres;
+      for (std::size_t k = 0; k < ori.pdfXz.size(); ++k)
+        centres.push_back(-90.0 + (static_cast<double>(k) + 0.5) * 180.0 / static_cast<double>(ori.pdfXz.size()));
+      h5.dataset("/orientation/angle_deg", centres);
+      h5.dataset("/orientation/pdf_alpha_xz", ori.pdfXz);
+      h5.dataset("/orientation/pdf_alpha_xy", ori.pdfXy);
+      h5.attribute("/orientation", "mean_alpha_xz_deg", ori.meanXz);
+      h5.attribute("/orientation", "mean_alpha_xy_deg", ori.meanXy);
+      h5.attribute("/orientation", "S_xz", ori.orderXz);
+      h5.attribute("/orientation", "S_xy", ori.orderXy);
+      h5.attribute("/orientation", "preferred_alpha_xz_deg", ori.preferredXz);
+      h5.attribute("/orientation", "samples", static_cast<double>(ori.count));
+    }
     h5.close();
   }
   for (const auto& f : stage.commit()) std::cout << "wrote " << f.string() << "\n";

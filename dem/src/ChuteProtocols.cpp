@@ -207,6 +207,7 @@ SteadyResult runSteady(const Chute& chute, const SettledBed& bed, const DemSetti
   }
   // Averaging window.
   std::optional<LayerProfiles> profiles;
+  OrientationSample orientations;
   long profileEvery = 0;
   if (spec.profiles) {
     e.setRecordContactForces(true);
@@ -226,7 +227,12 @@ SteadyResult runSteady(const Chute& chute, const SettledBed& bed, const DemSetti
     ta.push_back(t);
     u.push_back(r.useries.back());
     h.push_back(r.hseries.back());
-    if (profiles && ++chunk % profileEvery == 0) profiles->sample(e);
+    if (profiles && ++chunk % profileEvery == 0) {
+      profiles->sample(e);
+      // Orientation of the rods outside the excluded zones (the h of this snapshot).
+      const double hNow = r.hseries.back();
+      orientations.sample(e, spec.profiles->excludeD, hNow - spec.profiles->excludeD);
+    }
     if (t - r.averageStart >= spec.averageTau * nextCheckpoint / checkpoints - 1e-9) {
       const BlockEstimate bu = blockAverage(u), bh = blockAverage(h);
       r.errorVsTime.push_back({t - r.averageStart, wall() - wallAtSteady, bu.mean, bu.stdError, bh.mean, bh.stdError});
@@ -249,6 +255,7 @@ SteadyResult runSteady(const Chute& chute, const SettledBed& bed, const DemSetti
     r.froudeErr = std::fabs(r.froude) * std::sqrt(ru * ru + rh * rh);
   }
   if (profiles) r.profile = profiles->result(r.h.mean, spec.profiles->excludeD);
+  if (profiles && e.bodies()) r.orientation = summarize(orientations);
   r.steps = e.steps();
   r.wallSeconds = wall();
   return r;

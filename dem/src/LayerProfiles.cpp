@@ -145,7 +145,7 @@ LayerProfile LayerProfiles::result(double h, double exclude) const {
     double ss = 0.0;
     for (std::size_t k = 0; k < n; ++k)
       if (r.included[k]) ss += std::pow(r.omegaY[k] - r.kOmega * r.gammaDot[k], 2);
-    r.kOmegaErr = used > 1 ? std::sqrt(ss / (used - 1) / sgg) : 0.0;
+    r.kOmegaErr = used > 1 ? std::sqrt(ss / (used - 1) / sgg) : std::numeric_limits<double>::quiet_NaN();
   }
   return r;
 }

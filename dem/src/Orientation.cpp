@@ -1,5 +1,7 @@
 #include "granflow/dem/Orientation.hpp"
 
+#include "granflow/dem/DemEngine.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -54,6 +56,32 @@ double preferredAngle(const std::vector<double>& angles, int bins) {
   const auto k = static_cast<double>(std::max_element(pdf.begin(), pdf.end()) - pdf.begin());
   const double width = 180.0 / static_cast<double>(pdf.size());
   return -90.0 + (k + 0.5) * width;
+}
+
+void OrientationSample::sample(const DemEngine& engine, double zLow, double zHigh) {
+  const Bodies* b = engine.bodies();
+  if (!b) return;
+  for (std::size_t k = 0; k < b->size(); ++k) {
+    if (b->z[k] < zLow || b->z[k] > zHigh) continue;
+    const Vector3 e = rotateToSpace(b->q[k], {1.0, 0.0, 0.0});
+    // atan2 of the projection, folded: a director has no sign.
+    alphaXz.push_back(foldDirector(std::atan2(e[2], e[0]) / kRad));
+    alphaXy.push_back(foldDirector(std::atan2(e[1], e[0]) / kRad));
+  }
+}
+
+OrientationSummary summarize(const OrientationSample& s, int bins) {
+  OrientationSummary r;
+  r.count = s.alphaXz.size();
+  if (r.count == 0) return r;
+  r.meanXz = directorMean(s.alphaXz);
+  r.meanXy = directorMean(s.alphaXy);
+  r.orderXz = orderParameter(s.alphaXz);
+  r.orderXy = orderParameter(s.alphaXy);
+  r.preferredXz = preferredAngle(s.alphaXz, bins);
+  r.pdfXz = directorPdf(s.alphaXz, bins);
+  r.pdfXy = directorPdf(s.alphaXy, bins);
+  return r;
 }
 
 }  // namespace granflow::dem

@@ -18,6 +18,11 @@ def main(d):
         a0, a1 = float(f.attrs["average_start_tau"]), float(f.attrs["average_end_tau"])
         prof = {k: f["/profiles/" + k][:] for k in f["/profiles"]} if "/profiles" in f else None
         kw = float(f["/profiles"].attrs["k_omega"]) if prof is not None else None
+        orient = None
+        if "/orientation" in f:
+            g = f["/orientation"]
+            orient = {k: g[k][:] for k in g}
+            orient.update({k: float(v) for k, v in g.attrs.items()})
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 4.5), sharex=True)
     ax1.plot(ts["t"], ts["u"], "tab:blue", lw=1)
     ax2.plot(ts["t"], ts["h"], "tab:red", lw=1)
@@ -55,6 +60,19 @@ def main(d):
     ax.set_ylabel(r"$\omega_y$ ($1/\tau$)")
     ax.legend(fontsize=8)
     save(fig, os.path.join(d, "omega_gamma.png"))
+    if orient is not None:
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.5), sharey=True)
+        a = orient["angle_deg"]
+        w = a[1] - a[0]
+        a1.bar(a, orient["pdf_alpha_xz"], width=w, color="tab:blue")
+        a1.set_title(rf"$\alpha_{{xz}}$: mean {orient['mean_alpha_xz_deg']:.1f}°, S = {orient['S_xz']:.2f}")
+        a2.bar(a, orient["pdf_alpha_xy"], width=w, color="tab:green")
+        a2.set_title(rf"$\alpha_{{xy}}$: mean {orient['mean_alpha_xy_deg']:.1f}°, S = {orient['S_xy']:.2f}")
+        for ax, lab in ((a1, r"$\alpha_{xz}$ (deg)"), (a2, r"$\alpha_{xy}$ (deg)")):
+            ax.set_xlabel(lab)
+            ax.set_xlim(-90, 90)
+        a1.set_ylabel("PDF (1/deg)")
+        save(fig, os.path.join(d, "orientation.png"))
 
 
 if __name__ == "__main__":

@@ -20,6 +20,7 @@
 #include "granflow/dem/Chute.hpp"
 #include "granflow/dem/DemEngine.hpp"
 #include "granflow/dem/LayerProfiles.hpp"
+#include "granflow/dem/Orientation.hpp"
 
 namespace granflow::dem {
 
@@ -119,6 +120,7 @@ struct SteadyResult {
   std::vector<double> t, useries, hseries, ke;  ///< the whole run at theta (and acceleration, t < 0)
   std::vector<ErrorPoint> errorVsTime;
   std::optional<LayerProfile> profile;
+  std::optional<OrientationSummary> orientation;  ///< rods with profiles asked: over the same snapshots and zone
   long steps = 0;
   double wallSeconds = 0.0;
 };

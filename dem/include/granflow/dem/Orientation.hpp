@@ -10,6 +10,8 @@
 
 namespace granflow::dem {
 
+class DemEngine;
+
 /// Folds any angle (deg) into (-90, 90].
 double foldDirector(double angleDeg);
 /// Director mean (deg) of directors given in degrees.
@@ -20,5 +22,23 @@ double orderParameter(const std::vector<double>& anglesDeg);
 std::vector<double> directorPdf(const std::vector<double>& anglesDeg, int bins);
 /// Centre (deg) of the most populated of `bins` bins.
 double preferredAngle(const std::vector<double>& anglesDeg, int bins);
+
+/// Projected directors of the rods' major axes, collected over snapshots:
+/// alpha_xz = atan(e_z / e_x) in the flow-gradient plane, alpha_xy = atan(e_y / e_x) in the
+/// bed plane (deg, folded into (-90, 90]), for rods whose centre lies in [zLow, zHigh].
+struct OrientationSample {
+  std::vector<double> alphaXz, alphaXy;
+  void sample(const DemEngine& engine, double zLow, double zHigh);
+};
+
+struct OrientationSummary {
+  double meanXz = 0.0, meanXy = 0.0;        ///< director means
+  double orderXz = 0.0, orderXy = 0.0;      ///< S about each mean
+  double preferredXz = 0.0;                 ///< alpha_xz^p, the mode of the `bins`-bin histogram
+  std::vector<double> pdfXz, pdfXy;         ///< on (-90, 90], `bins` bins
+  std::size_t count = 0;
+};
+
+OrientationSummary summarize(const OrientationSample& s, int bins = 36);
 
 }  // namespace granflow::dem
