@@ -35,7 +35,7 @@ struct DemBenchRow {
 
 /// Extreme case at full size: the 60 deg acceleration phase, paper parameters.
 struct DemExtremeRow {
-  double H = 0.0;
+  double ar = 1.0, H = 0.0;
   std::size_t atoms = 0;
   double tau = 0.0, maxOverlap = 0.0, maxKePerParticle = 0.0, finalKePerParticle = 0.0, wall = 0.0;
 };
@@ -66,7 +66,15 @@ double seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-std::vector<DemBenchRow> benchChute(double ar, double H, double flowTau, long timedSteps, int repeats, bool quick) {
+/// A chute of the paper's shape (a small box of rods for --quick), rained and settled once and
+/// shared by the throughput and the extreme-case rows.
+struct BenchBed {
+  dem::Chute chute;
+  dem::SettledBed bed;
+  double ar = 1.0, H = 0.0, settleWall = 0.0;
+};
+
+BenchBed benchBed(double ar, double H, bool quick) {
   dem::ChuteSpec spec;
   spec.H = H;
   spec.aspectRatio = ar;
@@ -74,10 +82,18 @@ std::vector<DemBenchRow> benchChute(double ar, double H, double flowTau, long ti
     spec.L = 5.0;
     spec.W = 3.0;
   }
-  const dem::Chute chute = dem::buildChute(spec);
+  const auto start = std::chrono::steady_clock::now();
+  dem::Chute chute = dem::buildChute(spec);
+  dem::SettledBed bed = settledChute(chute, quick ? 10.0 : 96.0);
+  return {std::move(chute), std::move(bed), ar, H, seconds(start)};
+}
+
+std::vector<DemBenchRow> benchChute(const BenchBed& b, double flowTau, long timedSteps, int repeats) {
+  const dem::Chute& chute = b.chute;
+  const dem::SettledBed& bed = b.bed;
+  const double ar = b.ar, H = b.H;
   dem::DemSettings paper = paperSettings(chute, ar > 1.0 ? 35.0 : 25.0);  // rods need a steeper slope to flow
   paper.parallelPairThreshold = 0;  // measure the threaded pair loop as it is
-  const dem::SettledBed bed = settledChute(chute, quick ? 10.0 : 96.0);
   auto engine = dem::startEngine(bed.particles, bed.bodies, paper);
   dem::DemEngine& e = *engine;
   e.run(static_cast<long>(flowTau / paper.dt));
@@ -115,16 +131,15 @@ std::vector<DemBenchRow> benchChute(double ar, double H, double flowTau, long ti
 /// From a settled bed, 16 tau at 60 deg (the hstop protocol's acceleration phase) with the
 /// paper's parameters: no particle lost, overlaps within the limit, energy bounded (the
 /// layer accelerates, so KE grows; bounded means finite and below free fall's g t^2 / 2).
-DemExtremeRow extremeChute(double H, double tau) {
-  dem::ChuteSpec spec;
-  spec.H = H;
-  const dem::Chute chute = dem::buildChute(spec);
+DemExtremeRow extremeChute(const BenchBed& b, double tau) {
+  const dem::Chute& chute = b.chute;
   const dem::DemSettings paper = paperSettings(chute, 60.0);
   const auto start = std::chrono::steady_clock::now();
-  const dem::SettledBed bed = settledChute(chute);
-  dem::DemEngine e(bed.particles, paper);
+  auto engine = dem::startEngine(b.bed.particles, b.bed.bodies, paper);
+  dem::DemEngine& e = *engine;
   DemExtremeRow row;
-  row.H = H;
+  row.ar = b.ar;
+  row.H = b.H;
   row.atoms = e.particles().size();
   row.tau = tau;
   const double n = static_cast<double>(chute.flowing());
@@ -135,41 +150,57 @@ DemExtremeRow extremeChute(double H, double tau) {
     row.maxKePerParticle = std::max(row.maxKePerParticle, e.kineticEnergy() / n);
   }
   row.finalKePerParticle = e.kineticEnergy() / n;
-  row.wall = seconds(start);
+  row.wall = seconds(start) + b.settleWall;
   return row;
 }
 
-int runBenchDem(const std::string& out, bool quick) {
+int runBenchDem(const std::string& out, bool quick, const std::string& part) {
   const app::RunRecord record(commandLine(), "");
-  std::cout << "the paper's chute (20 x 5 particle lengths), paper contact parameters (k_n = 7.5e5 m g/d, dt = 6.26e-5 tau), "
-               "spheres at 25 deg and AR 3 rods at 35 deg from a settled bed, 1 and 2 threads (OpenMP pair loop; the "
-               "integration and neighbour updates are serial); median and best of the repeats, in sphere-steps/s\n"
-            << std::left << std::setw(6) << "AR" << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(9) << "bodies"
-            << std::setw(10) << "spheres" << std::setw(15) << "sphere-steps/s" << std::setw(13) << "best" << std::setw(15)
-            << "body-steps/s" << std::setw(15) << "wall s per tau" << "mean u (sqrt(gd))\n";
+  const bool spheres = part == "all" || part == "spheres", rods = part == "all" || part == "rods",
+             extremes = part == "all" || part == "extremes";
+  std::cout << std::left << std::setprecision(3);
   std::vector<DemBenchRow> rows;
+  std::vector<DemExtremeRow> extremeRows;
   struct Case { double ar, H; };
-  const std::vector<Case> cases = quick ? std::vector<Case>{{1.0, 4.0}, {3.0, 3.0}} : std::vector<Case>{{1.0, 20.0}, {1.0, 40.0}, {3.0, 40.0}};
+  std::vector<Case> cases;
+  if (spheres)
+    for (double H : quick ? std::vector<double>{4.0} : std::vector<double>{20.0, 40.0}) cases.push_back({1.0, H});
+  if (rods) cases.push_back(quick ? Case{3.0, 3.0} : Case{3.0, 40.0});
+  if (!cases.empty())
+    std::cout << "the paper's chute (20 x 5 particle lengths), paper contact parameters (k_n = 7.5e5 m g/d, dt = 6.26e-5 tau), "
+                 "spheres at 25 deg and AR 3 rods at 35 deg from a settled bed, 1 and 2 threads (OpenMP pair loop; the "
+                 "integration and neighbour updates are serial); median and best of the repeats, in sphere-steps/s\n"
+              << std::left << std::setw(6) << "AR" << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(9) << "bodies"
+              << std::setw(10) << "spheres" << std::setw(15) << "sphere-steps/s" << std::setw(13) << "best" << std::setw(15)
+              << "body-steps/s" << std::setw(15) << "wall s per tau" << "mean u (sqrt(gd))" << std::endl;
   for (const auto& c : cases) {
-    for (const auto& r : benchChute(c.ar, c.H, quick ? 0.2 : 10.0, quick ? 200 : (c.ar > 1.0 ? 1000 : 4000), quick ? 3 : 7, quick)) {
+    const BenchBed bed = benchBed(c.ar, c.H, quick);
+    for (const auto& r : benchChute(bed, quick ? 0.2 : 10.0, quick ? 200 : (c.ar > 1.0 ? 1000 : 4000), quick ? 3 : 7)) {
       rows.push_back(r);
       const double bodyRate = r.rate * static_cast<double>(r.bodies) / static_cast<double>(r.atoms);
       std::cout << std::setw(6) << r.ar << std::setw(8) << r.H << std::setw(9) << r.threads << std::setw(9) << r.bodies << std::setw(10)
-                << r.atoms << std::setw(15) << std::setprecision(3) << r.rate << std::setw(13) << r.bestRate << std::setw(15) << bodyRate
-                << std::setw(15) << r.wallPerTau << r.u << "\n";
+                << r.atoms << std::setw(15) << r.rate << std::setw(13) << r.bestRate << std::setw(15) << bodyRate
+                << std::setw(15) << r.wallPerTau << r.u << std::endl;
     }
+    // The rods' extreme case (AR 3, H = 40 d through the 60 deg phase) reuses this bed.
+    if (extremes && c.ar > 1.0) extremeRows.push_back(extremeChute(bed, quick ? 0.5 : 16.0));
   }
-  std::cout << (quick ? "\nextreme case, quick size (H = 2 d, 0.5 tau)" : "\nextreme cases at full size (H = 2 d and 40 d, 16 tau)")
-            << ": a settled bed, then the 60 deg acceleration phase with the paper's parameters "
-               "(a lost particle, a NaN or an overlap beyond 5 % of d would stop the bench with an error)\n"
-            << std::setw(8) << "H (d)" << std::setw(10) << "atoms" << std::setw(10) << "tau" << std::setw(14) << "max overlap"
-            << std::setw(18) << "max KE/n (mgd)" << std::setw(18) << "final KE/n" << "wall s\n";
-  std::vector<DemExtremeRow> extremes;
-  for (double H : quick ? std::vector<double>{2.0} : std::vector<double>{2.0, 40.0}) {
-    const auto r = extremeChute(H, quick ? 0.5 : 16.0);
-    extremes.push_back(r);
-    std::cout << std::setw(8) << r.H << std::setw(10) << r.atoms << std::setw(10) << r.tau << std::setw(14) << r.maxOverlap << std::setw(18)
-              << r.maxKePerParticle << std::setw(18) << r.finalKePerParticle << r.wall << "\n";
+  if (extremes) {
+    for (double H : quick ? std::vector<double>{2.0} : std::vector<double>{2.0, 40.0})
+      extremeRows.push_back(extremeChute(benchBed(1.0, H, quick), quick ? 0.5 : 16.0));
+    if (!rods) extremeRows.push_back(extremeChute(benchBed(3.0, quick ? 3.0 : 40.0, quick), quick ? 0.5 : 16.0));
+    std::sort(extremeRows.begin(), extremeRows.end(),
+              [](const DemExtremeRow& a, const DemExtremeRow& b) { return a.ar < b.ar || (a.ar == b.ar && a.H < b.H); });
+    std::cout << (quick ? "\nextreme cases, quick size (spheres at H = 2 d, a small box of AR 3 rods; 0.5 tau)"
+                        : "\nextreme cases at full size (spheres at H = 2 d and 40 d, AR 3 rods at H = 40 d; 16 tau)")
+              << ": a settled bed, then the 60 deg acceleration phase with the paper's parameters "
+                 "(a lost particle, a NaN or an overlap beyond 5 % of d would stop the bench with an error); wall time "
+                 "includes the settling\n"
+              << std::setw(6) << "AR" << std::setw(8) << "H (d)" << std::setw(10) << "atoms" << std::setw(10) << "tau" << std::setw(14)
+              << "max overlap" << std::setw(18) << "max KE/n (mgd)" << std::setw(18) << "final KE/n" << "wall s\n";
+    for (const auto& r : extremeRows)
+      std::cout << std::setw(6) << r.ar << std::setw(8) << r.H << std::setw(10) << r.atoms << std::setw(10) << r.tau << std::setw(14)
+                << r.maxOverlap << std::setw(18) << r.maxKePerParticle << std::setw(18) << r.finalKePerParticle << r.wall << "\n";
   }
   app::OutputStage stage(out);
   app::CsvWriter csv({"AR", "H", "threads", "bodies", "atoms", "atom_steps_per_s", "best_atom_steps_per_s", "wall_s_per_tau", "u"});
@@ -178,12 +209,12 @@ int runBenchDem(const std::string& out, bool quick) {
   for (const auto& r : rows)
     csv.row({r.ar, r.H, static_cast<double>(r.threads), static_cast<double>(r.bodies), static_cast<double>(r.atoms), r.rate, r.bestRate,
              r.wallPerTau, r.u});
-  stage.writeText("bench_dem.csv", csv.str());
-  app::CsvWriter ext({"H", "atoms", "tau", "max_overlap", "max_ke_per_particle", "final_ke_per_particle", "wall_s"});
+  if (!rows.empty()) stage.writeText("bench_dem.csv", csv.str());
+  app::CsvWriter ext({"AR", "H", "atoms", "tau", "max_overlap", "max_ke_per_particle", "final_ke_per_particle", "wall_s"});
   record.write(ext);
-  for (const auto& r : extremes)
-    ext.row({r.H, static_cast<double>(r.atoms), r.tau, r.maxOverlap, r.maxKePerParticle, r.finalKePerParticle, r.wall});
-  stage.writeText("bench_dem_extremes.csv", ext.str());
+  for (const auto& r : extremeRows)
+    ext.row({r.ar, r.H, static_cast<double>(r.atoms), r.tau, r.maxOverlap, r.maxKePerParticle, r.finalKePerParticle, r.wall});
+  if (!extremeRows.empty()) stage.writeText("bench_dem_extremes.csv", ext.str());
   for (const auto& p : stage.commit()) std::cout << "wrote " << p.string() << "\n";
   return 0;
 }
@@ -194,9 +225,12 @@ void addBenchDem(CLI::App& bench, Runner& run) {
   auto* cmd = bench.add_subcommand("dem", "throughput of the DEM engine on the paper's chute (spheres, AR 3 rods), extreme cases");
   auto out = std::make_shared<std::string>("out/bench_dem");
   auto quick = std::make_shared<bool>(false);
+  auto part = std::make_shared<std::string>("all");
   cmd->add_option("--out", *out, "output directory");
+  cmd->add_option("--part", *part, "what to run: all, spheres (H = 20 d and 40 d), rods (AR 3, H = 40 d, with its extreme case) or extremes")
+      ->check(CLI::IsMember({"all", "spheres", "rods", "extremes"}));
   cmd->add_flag("--quick", *quick, "a few seconds' version (spheres at H = 4 d, a small box of rods)");
-  cmd->callback([&run, out, quick] { run = [out, quick] { return runBenchDem(*out, *quick); }; });
+  cmd->callback([&run, out, quick, part] { run = [out, quick, part] { return runBenchDem(*out, *quick, *part); }; });
 }
 
 }  // namespace granflow::cli
