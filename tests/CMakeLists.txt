@@ -32,3 +32,7 @@ target_compile_definitions(granflow_tests PRIVATE
 add_dependencies(granflow_tests granflow)
 include(Catch)
 catch_discover_tests(granflow_tests)
+# ctest splits discovered names at ';' (a CMake list separator), and the halves match no
+# test case, so such a test would silently never run: refuse the name instead.
+add_test(NAME "test case names contain no semicolon"
+         COMMAND sh -c "! '$<TARGET_FILE:granflow_tests>' --list-test-names-only | grep ';'")

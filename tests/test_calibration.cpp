@@ -49,7 +49,7 @@ TEST_CASE("Round trip holds with gamma too", "[calibration][friction]") {
   }
 }
 
-TEST_CASE("Interpolation keeps h_stop(theta; AR) monotone in AR between rows", "[calibration]") {
+TEST_CASE("Interpolation keeps h_stop(theta, AR) monotone in AR between rows", "[calibration]") {
   const Calibration& cal = embeddedCalibration();
   const auto& rows = cal.rows();
   for (std::size_t k = 0; k + 1 < rows.size(); ++k) {

@@ -168,7 +168,7 @@ TEST_CASE("granflow dem --resume after SIGKILL reproduces the uninterrupted run 
   CHECK(kept == 2);
 }
 
-TEST_CASE("Damaged checkpoints are reported and the previous one is used; none usable fails cleanly", "[cli][checkpoint]") {
+TEST_CASE("Damaged checkpoints are reported and the previous one is used, none usable fails cleanly", "[cli][checkpoint]") {
   TempDir d;
   const std::string args = kRun + " --set chute.checkpoint_interval_tau=3 --set output.dir=" + (d / "o").string();
   REQUIRE(runGranflow(args).status == 0);
@@ -210,7 +210,7 @@ TEST_CASE("Damaged checkpoints are reported and the previous one is used; none u
   }
 }
 
-TEST_CASE("The XDMF sidecar names datasets that exist with the declared shapes; the Python reader loads the run", "[cli][checkpoint]") {
+TEST_CASE("The XDMF sidecar names datasets that exist with the declared shapes and the Python reader loads the run", "[cli][checkpoint]") {
   TempDir d;
   REQUIRE(runGranflow(kRun + " --set output.dir=" + (d / "o").string()).status == 0);
   std::ifstream in(d / "o" / "dem.xdmf");

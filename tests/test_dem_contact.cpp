@@ -228,10 +228,13 @@ TEST_CASE("Stiff and thin: k_n = 1e7 at its safe dt and an H = 2 d layer through
   }
 }
 
+#include <limits>
 #include <omp.h>
 
 TEST_CASE("The force loop is bit-for-bit reproducible and independent of the thread count", "[dem][threads]") {
-  auto runWith = [](int threads) {
+  // threshold 0 forces the threaded slot-and-gather path; the maximum keeps the serial one,
+  // which sums each particle's forces in registers over its run of pairs.
+  auto runWith = [](int threads, long threshold = 0) {
     omp_set_num_threads(threads);
     ChuteSpec s;
     s.L = 8.0;
@@ -241,16 +244,21 @@ TEST_CASE("The force loop is bit-for-bit reproducible and independent of the thr
     DemSettings ds;
     ds.box = c.box;
     ds.lossBelowZ = -1.6;
-    ds.parallelPairThreshold = 0;  // force the threaded path
+    ds.parallelPairThreshold = threshold;
     DemEngine e(c.particles, ds);
     e.run(20000);
     return e.particles();
   };
   const int saved = omp_get_max_threads();
-  const Particles a = runWith(1), b = runWith(2), c = runWith(1);
+  const Particles a = runWith(1), b = runWith(2), c = runWith(1), serial = runWith(1, std::numeric_limits<long>::max());
   omp_set_num_threads(saved);
   CHECK(a.x == b.x);
   CHECK(a.z == b.z);
   CHECK(a.wy == b.wy);
   CHECK(a.vx == c.vx);
+  CHECK(serial.x == b.x);
+  CHECK(serial.vz == b.vz);
+  CHECK(serial.wy == b.wy);
+  CHECK(serial.fx == b.fx);
+  CHECK(serial.tz == b.tz);
 }

@@ -103,7 +103,7 @@ TEST_CASE("granflow steady with rods writes a contract row with their AR and ori
   TempDir d;
   const auto r = runGranflow("steady --set chute.ar=1.5 --set chute.length_d=6 --set chute.width_d=3 --set chute.thickness_d=8"
                              " --set contact.preset=smoke --set chute.settle_max_tau=20 --set chute.theta_deg=36 --set steady.tolerance=0.5"
-                             " --set observables.profiles=true --set observables.exclude_d=1 --set output.figures=false --set output.dir=" +
+                             " --set observables.orientation=true --set observables.exclude_d=1 --set output.figures=false --set output.dir=" +
                              (d / "o").string());
   INFO(r.output);
   REQUIRE(r.status == 0);
@@ -124,6 +124,10 @@ TEST_CASE("granflow steady with rods writes a contract row with their AR and ori
   const auto bad = runGranflow("steady --set chute.spheres_per_rod=3 --set output.dir=" + (d / "p").string());
   CHECK(bad.status == 2);
   CHECK_THAT(bad.output, Catch::Contains("chute.spheres_per_rod") && Catch::Contains("rods only"));
+  const auto sph = runGranflow("steady --set observables.orientation=true --set output.dir=" + (d / "q").string());
+  CHECK(sph.status == 2);
+  CHECK_THAT(sph.output, Catch::Contains("observables.orientation") && Catch::Contains("needs rods"));
+  CHECK_FALSE(std::filesystem::exists(d / "q"));
 }
 
 TEST_CASE("granflow bench dem and bench steady --quick write their tables", "[cli][bench]") {

@@ -104,7 +104,7 @@ TEST_CASE("Steady uniform flow of Eq. 7 is preserved and a perturbed one relaxes
   }
 }
 
-TEST_CASE("Below its start friction a release does not move; above it flows, stops and stays stopped", "[shallow][rest]") {
+TEST_CASE("Below its start friction a release does not move, above it flows, stops and stays stopped", "[shallow][rest]") {
   const double d = 1e-3;
   const flowrule::PouliquenForterreFriction pf(flowrule::embeddedCalibration().at(1.0), 1e-3);
   ModelParameters p;

@@ -208,13 +208,15 @@ SteadyResult runSteady(const Chute& chute, const SettledBed& bed, const DemSetti
   // Averaging window.
   std::optional<LayerProfiles> profiles;
   OrientationSample orientations;
-  long profileEvery = 0;
+  const bool orient = spec.orientation && e.bodies();
+  const ProfileSpec& observe = spec.profiles ? *spec.profiles : spec.observation;
+  long observeEvery = 0;
   if (spec.profiles) {
     e.setRecordContactForces(true);
     const double zTop = 1.5 * std::max(bed.H, r.hseries.back()) + 4.0;
     profiles.emplace(spec.profiles->layerD, zTop, chute.box.Lx, chute.box.Ly, chute.baseCount);
-    profileEvery = std::max(1L, stepsFor(spec.profiles->intervalTau, s.dt) / every);
   }
+  if (spec.profiles || orient) observeEvery = std::max(1L, stepsFor(observe.intervalTau, s.dt) / every);
   const double wallAtSteady = wall();
   r.averageStart = r.tSteady;
   std::vector<double> u, h, ta;
@@ -227,11 +229,10 @@ SteadyResult runSteady(const Chute& chute, const SettledBed& bed, const DemSetti
     ta.push_back(t);
     u.push_back(r.useries.back());
     h.push_back(r.hseries.back());
-    if (profiles && ++chunk % profileEvery == 0) {
-      profiles->sample(e);
+    if (observeEvery > 0 && ++chunk % observeEvery == 0) {
+      if (profiles) profiles->sample(e);
       // Orientation of the rods outside the excluded zones (the h of this snapshot).
-      const double hNow = r.hseries.back();
-      orientations.sample(e, spec.profiles->excludeD, hNow - spec.profiles->excludeD);
+      if (orient) orientations.sample(e, observe.excludeD, r.hseries.back() - observe.excludeD);
     }
     if (t - r.averageStart >= spec.averageTau * nextCheckpoint / checkpoints - 1e-9) {
       const BlockEstimate bu = blockAverage(u), bh = blockAverage(h);
@@ -255,7 +256,7 @@ SteadyResult runSteady(const Chute& chute, const SettledBed& bed, const DemSetti
     r.froudeErr = std::fabs(r.froude) * std::sqrt(ru * ru + rh * rh);
   }
   if (profiles) r.profile = profiles->result(r.h.mean, spec.profiles->excludeD);
-  if (profiles && e.bodies()) r.orientation = summarize(orientations);
+  if (orient) r.orientation = summarize(orientations);
   r.steps = e.steps();
   r.wallSeconds = wall();
   return r;

@@ -181,14 +181,19 @@ void DemEngine::computeForces() {
   const bool restitutionDamping = law.damping == DampingForm::Restitution;
   const double twoZetaSqrtKn = 2.0 * law.zeta() * std::sqrt(law.kn);  // c_n = 2 zeta sqrt(m_eff k_n)
   const Particles& P = p_;
+  // What the contact law reads of one sphere.
+  struct Side {
+    double x, y, z, r, vx, vy, vz, wx, wy, wz;
+  };
+  auto load = [&P](std::size_t k) __attribute__((always_inline)) -> Side {
+    return {P.x[k], P.y[k], P.z[k], P.radius[k], P.vx[k], P.vy[k], P.vz[k], P.wx[k], P.wy[k], P.wz[k]};
+  };
   // One pair: fills out[9] = force on j, torque on i, torque on j and returns whether the
   // spheres touch; relOverlap gets delta / smaller diameter.
-  auto evaluate = [&](Pair& pr, double* out, double& relOverlap) __attribute__((always_inline)) -> bool {
-    const std::size_t i = pr.i, j = pr.j;
-    const Vec d{Box::wrap(P.x[j] - P.x[i], box.Lx), Box::wrap(P.y[j] - P.y[i], box.Ly),
-                Box::wrap(P.z[j] - P.z[i], box.Lz)};
+  auto evaluate = [&](Pair& pr, const Side& a, const Side& b, double* out, double& relOverlap) __attribute__((always_inline)) -> bool {
+    const Vec d{Box::wrap(b.x - a.x, box.Lx), Box::wrap(b.y - a.y, box.Ly), Box::wrap(b.z - a.z, box.Lz)};
     const double dist2 = dot(d, d);
-    const double ri = P.radius[i], rj = P.radius[j], rsum = ri + rj;
+    const double ri = a.r, rj = b.r, rsum = ri + rj;
     if (dist2 >= rsum * rsum) {
       pr.xi = {0.0, 0.0, 0.0};  // not in contact: the spring is released
       pr.touching = false;
@@ -199,8 +204,8 @@ void DemEngine::computeForces() {
     relOverlap = delta / (2.0 * std::min(ri, rj));
     const Vec nrm = (1.0 / dist) * d;  // from i to j
     // Contact-point velocity of j relative to i: v_j - v_i - (r_j w_j + r_i w_i) x n.
-    const Vec wsum{rj * P.wx[j] + ri * P.wx[i], rj * P.wy[j] + ri * P.wy[i], rj * P.wz[j] + ri * P.wz[i]};
-    const Vec vc = Vec{P.vx[j] - P.vx[i], P.vy[j] - P.vy[i], P.vz[j] - P.vz[i]} - cross(wsum, nrm);
+    const Vec wsum{rj * b.wx + ri * a.wx, rj * b.wy + ri * a.wy, rj * b.wz + ri * a.wz};
+    const Vec vc = Vec{b.vx - a.vx, b.vy - a.vy, b.vz - a.vz} - cross(wsum, nrm);
     const double vn = dot(vc, nrm);
     const double cn = restitutionDamping ? twoZetaSqrtKn * pr.sqrtMEff : pr.mEff * law.gammaN;
     const double fn = law.kn * delta - cn * vn;  // not clamped (as LAMMPS)
@@ -221,41 +226,57 @@ void DemEngine::computeForces() {
     p_.tx[i] += f[3]; p_.ty[i] += f[4]; p_.tz[i] += f[5];
     p_.tx[j] += f[6]; p_.ty[j] += f[7]; p_.tz[j] += f[8];
   };
-  const long np = static_cast<long>(pairs.size());
+  const std::size_t np = pairs.size();
   double overlap = 0.0;
   long started = 0;
-  const bool parallel = np > settings_.parallelPairThreshold;
+  const bool parallel = static_cast<long>(np) > settings_.parallelPairThreshold;
   if (!parallel && !recordContacts_) {
-    // Serial: accumulate as we go, in pair order.
-    for (long k = 0; k < np; ++k) {
-      Pair& pr = pairs[static_cast<std::size_t>(k)];
-      const bool was = pr.touching;
-      double f[9], rel = 0.0;
-      if (!evaluate(pr, f, rel)) continue;
-      started += was ? 0 : 1;
-      pr.touching = true;
-      overlap = std::max(overlap, rel);
-      accumulate(pr, f);
+    // Serial, in pair order. The list is sorted by i (and j > i), so the pairs of one i form a
+    // run: i's state is loaded once and its force and torque summed in registers, starting from
+    // the stored value (every pair in which i is the j comes before the run). The operations on
+    // each sum are those of the gather below in the same order, hence bit-identical results.
+    std::size_t k = 0;
+    while (k < np) {
+      const std::size_t i = pairs[k].i;
+      const Side a = load(i);
+      double fxi = p_.fx[i], fyi = p_.fy[i], fzi = p_.fz[i], txi = p_.tx[i], tyi = p_.ty[i], tzi = p_.tz[i];
+      for (; k < np && pairs[k].i == i; ++k) {
+        Pair& pr = pairs[k];
+        const std::size_t j = pr.j;
+        const bool was = pr.touching;
+        double f[9], rel = 0.0;
+        if (!evaluate(pr, a, load(j), f, rel)) continue;
+        started += was ? 0 : 1;
+        pr.touching = true;
+        overlap = std::max(overlap, rel);
+        p_.fx[j] += f[0]; p_.fy[j] += f[1]; p_.fz[j] += f[2];
+        fxi -= f[0]; fyi -= f[1]; fzi -= f[2];
+        txi += f[3]; tyi += f[4]; tzi += f[5];
+        p_.tx[j] += f[6]; p_.ty[j] += f[7]; p_.tz[j] += f[8];
+      }
+      p_.fx[i] = fxi; p_.fy[i] = fyi; p_.fz[i] = fzi;
+      p_.tx[i] = txi; p_.ty[i] = tyi; p_.tz[i] = tzi;
     }
   } else {
     // Per-pair slots (kept when contact forces are recorded), then gathered in pair order.
     // The sums are formed in the same order as the serial path, so results are bit-identical
     // for any thread count.
-    pairForce_.resize(static_cast<std::size_t>(9 * np));
+    pairForce_.resize(9 * np);
+    const long npl = static_cast<long>(np);
 #pragma omp parallel for schedule(static) reduction(max : overlap) reduction(+ : started) if (parallel)
-    for (long k = 0; k < np; ++k) {
+    for (long k = 0; k < npl; ++k) {
       Pair& pr = pairs[static_cast<std::size_t>(k)];
       const bool was = pr.touching;
       double* out = &pairForce_[static_cast<std::size_t>(9 * k)];
       double rel = 0.0;
-      if (!evaluate(pr, out, rel)) continue;
+      if (!evaluate(pr, load(pr.i), load(pr.j), out, rel)) continue;
       started += was ? 0 : 1;
       pr.touching = true;
       overlap = std::max(overlap, rel);
     }
-    for (long k = 0; k < np; ++k) {
-      const Pair& pr = pairs[static_cast<std::size_t>(k)];
-      if (pr.touching) accumulate(pr, &pairForce_[static_cast<std::size_t>(9 * k)]);
+    for (std::size_t k = 0; k < np; ++k) {
+      const Pair& pr = pairs[k];
+      if (pr.touching) accumulate(pr, &pairForce_[9 * k]);
     }
   }
   maxOverlapSeen_ = overlap;

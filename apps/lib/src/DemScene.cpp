@@ -116,13 +116,13 @@ dem::SteadySpec steadySpecFromScene(const Scene& scene) {
   // At least 64 samples in the averaging window, so the block-averaged errors have levels to plateau on.
   s.sampleIntervalTau = std::min(scene.real("chute", "sample_interval_tau"), s.averageTau / 64.0);
   if (s.trendWindowTau > s.maxTau) scene.fail("steady", "trend_window_tau", "must not exceed max_tau");
-  if (scene.flag("observables", "profiles")) {
-    dem::ProfileSpec p;
-    p.layerD = scene.real("observables", "layer_d");
-    p.excludeD = scene.real("observables", "exclude_d");
-    p.intervalTau = scene.real("observables", "interval_tau");
-    s.profiles = p;
-  }
+  s.observation.layerD = scene.real("observables", "layer_d");
+  s.observation.excludeD = scene.real("observables", "exclude_d");
+  s.observation.intervalTau = scene.real("observables", "interval_tau");
+  if (scene.flag("observables", "profiles")) s.profiles = s.observation;
+  s.orientation = scene.flag("observables", "orientation");
+  if (s.orientation && scene.real("chute", "ar") <= 1.0)
+    scene.fail("observables", "orientation", "needs rods ([chute] ar > 1): spheres have no orientation");
   return s;
 }
 

@@ -227,6 +227,9 @@ std::vector<SectionSpec> build() {
                {flag("profiles", false,
                      "layer profiles of u, omega_y, shear rate, volume fraction, granular temperature, stress "
                      "(kinetic + contact) and local mu(I); the omega-gamma_dot slope k_omega"),
+                flag("orientation", false,
+                     "rods: director mean, order parameter S, preferred angle and PDFs of alpha_xz and alpha_xy "
+                     "outside the excluded zones"),
                 real("layer_d", "2.0", 0.0, 100.0, "d", "layer thickness", true),
                 real("exclude_d", "2.0", 0.0, 100.0, "d", "excluded near the base and the free surface in summaries"),
                 real("interval_tau", "0.5", 0.0, 1e6, "tau", "time between profile snapshots", true)}});

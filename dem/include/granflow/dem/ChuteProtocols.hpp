@@ -99,7 +99,11 @@ struct SteadySpec {
   double tolerance = 0.02;        ///< allowed relative change of u and h over the window
   double averageTau = 100.0;      ///< averaging window once steady
   double stoppedU = kDefaultStoppedU;
-  std::optional<ProfileSpec> profiles;  ///< computed only when asked
+  std::optional<ProfileSpec> profiles;  ///< layer profiles, computed only when asked
+  /// Rods: orientation statistics outside the excluded zones, computed only when asked (sampled
+  /// at observation.intervalTau, excluding observation.excludeD; the profiles' values when both).
+  bool orientation = false;
+  ProfileSpec observation;  ///< sampling of the orientation statistics
 };
 
 /// Standard error of the time average against the averaged simulated time and its wall cost.
@@ -120,7 +124,7 @@ struct SteadyResult {
   std::vector<double> t, useries, hseries, ke;  ///< the whole run at theta (and acceleration, t < 0)
   std::vector<ErrorPoint> errorVsTime;
   std::optional<LayerProfile> profile;
-  std::optional<OrientationSummary> orientation;  ///< rods with profiles asked: over the same snapshots and zone
+  std::optional<OrientationSummary> orientation;  ///< rods, when asked: over the averaging window, outside the excluded zones
   long steps = 0;
   double wallSeconds = 0.0;
 };
