@@ -23,6 +23,7 @@ void rainRods(Chute& c, const ChuteSpec& s, double Lx, double Ly) {
   std::normal_distribution<double> gauss(0.0, 1.0);
   Bodies bodies;
   std::vector<std::array<double, 3>> placed;
+  std::vector<Quaternion> orientation;
   std::size_t attempts = 0;
   while (placed.size() < n) {
     if (++attempts > 1000 * n + 100000) throw std::runtime_error("chute: cannot place the rods in the column");
@@ -37,9 +38,14 @@ void rainRods(Chute& c, const ChuteSpec& s, double Lx, double Ly) {
     Quaternion q{gauss(rng), gauss(rng), gauss(rng), gauss(rng)};
     const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     for (double& v : q) v /= norm;
-    bodies.add(c.particles, sh, {x, y, z}, q);
     placed.push_back({x, y, z});
+    orientation.push_back(q);
   }
+  // Numbered from the bottom up, as the spheres of buildChute (memory order follows space).
+  std::vector<std::size_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) { return placed[l][2] < placed[r][2]; });
+  for (std::size_t k : order) bodies.add(c.particles, sh, placed[k], orientation[k]);
   for (std::size_t b = 0; b < bodies.size(); ++b) bodies.placeSpheres(b, c.particles, Lx, Ly);
   c.bodies = std::move(bodies);
 }
@@ -91,6 +97,11 @@ Chute buildChute(const ChuteSpec& s) {
     k[1] = std::min(gy - 1, static_cast<int>(y / s.W * gy));
     k[2] = std::clamp(static_cast<int>((z - 1.2) / columnHeight * gz), 0, gz - 1);
   };
+  struct Placed {
+    double x, y, z, d;
+  };
+  std::vector<Placed> column;
+  column.reserve(n);
   std::size_t placed = 0, attempts = 0;
   while (placed < n) {
     if (++attempts > 1000 * n + 100000) throw std::runtime_error("chute: cannot place the particles in the column");
@@ -104,17 +115,23 @@ Chute buildChute(const ChuteSpec& s) {
           const int bx = (k[0] + dx + gx) % gx, by = (k[1] + dy + gy) % gy, bz = k[2] + dz;
           if (bz < 0 || bz >= gz) continue;
           for (std::size_t q : buckets[static_cast<std::size_t>((bz * gy + by) * gx + bx)]) {
-            const auto& P = c.particles;
-            const double ddx = Box::wrap(x - P.x[q], s.L), ddy = Box::wrap(y - P.y[q], s.W), ddz = z - P.z[q];
-            const double rr = 0.5 * d + P.radius[q] + 0.02;
+            const Placed& P = column[q];
+            const double ddx = Box::wrap(x - P.x, s.L), ddy = Box::wrap(y - P.y, s.W), ddz = z - P.z;
+            const double rr = 0.5 * (d + P.d) + 0.02;
             if (ddx * ddx + ddy * ddy + ddz * ddz < rr * rr) { ok = false; break; }
           }
         }
     if (!ok) continue;
-    const std::size_t id = c.particles.add(x, y, z, d, false);
-    buckets[static_cast<std::size_t>((k[2] * gy + k[1]) * gx + k[0])].push_back(id);
+    buckets[static_cast<std::size_t>((k[2] * gy + k[1]) * gx + k[0])].push_back(column.size());
+    column.push_back({x, y, z, d});
     ++placed;
   }
+  // Numbered from the bottom of the column up: the column settles without much vertical
+  // mixing, so particles close in space stay close in memory (DESIGN: cell-sorted particles).
+  // At H = 20 d the arrays fit in L2 and the order made no measurable difference; it is meant
+  // for beds whose arrays do not (H = 40 d rods: 19 250 spheres).
+  std::stable_sort(column.begin(), column.end(), [](const Placed& l, const Placed& r) { return l.z < r.z; });
+  for (const Placed& q : column) c.particles.add(q.x, q.y, q.z, q.d, false);
   return c;
 }
 
