@@ -147,7 +147,9 @@ TEST_CASE("granflow dem --resume after SIGKILL reproduces the uninterrupted run 
   std::string log;
   for (int attempt = 0; attempt < 40 && status != 0; ++attempt) {
     const bool resume = attempt > 0 && fs::exists(d / "b" / "checkpoints");
-    const double delay = 0.15 + 0.07 * (attempt % 5);
+    // After six kills the run is left to finish: on a loaded machine a resume may not get far
+    // before its kill, and the test is about resuming, not about the machine's speed.
+    const double delay = kills >= 6 ? 600.0 : 0.15 + 0.07 * (attempt % 5);
     const auto r = runGranflowKilledAfter(args + (resume ? " --resume" : ""), delay);
     status = r.status;
     if (status != 0) ++kills;

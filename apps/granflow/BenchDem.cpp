@@ -78,9 +78,13 @@ BenchBed benchBed(double ar, double H, bool quick) {
   dem::ChuteSpec spec;
   spec.H = H;
   spec.aspectRatio = ar;
-  if (quick && ar > 1.0) {
-    spec.L = 5.0;
-    spec.W = 3.0;
+  if (ar > 1.0) {
+    // The box of the LAMMPS reference (fix rigid/small, 3850 rods in 20 d x 5 d at H = 40 d),
+    // so rod-steps/s compare at the same size; L and W are in rod lengths. The paper's 20 x 5
+    // rod lengths hold 4.3 times more rods (16 500 at H = 40 d).
+    const double la = dem::makeRodShape(ar).length;
+    spec.L = quick ? 5.0 : 20.0 / la;
+    spec.W = quick ? 3.0 : 5.0 / la;
   }
   const auto start = std::chrono::steady_clock::now();
   dem::Chute chute = dem::buildChute(spec);
@@ -167,7 +171,7 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part) {
     for (double H : quick ? std::vector<double>{4.0} : std::vector<double>{20.0, 40.0}) cases.push_back({1.0, H});
   if (rods) cases.push_back(quick ? Case{3.0, 3.0} : Case{3.0, 40.0});
   if (!cases.empty())
-    std::cout << "the paper's chute (20 x 5 particle lengths), paper contact parameters (k_n = 7.5e5 m g/d, dt = 6.26e-5 tau), "
+    std::cout << "the paper's chute (spheres: 20 d x 5 d; rods: the LAMMPS reference's 20 d x 5 d), paper contact parameters (k_n = 7.5e5 m g/d, dt = 6.26e-5 tau), "
                  "spheres at 25 deg and AR 3 rods at 35 deg from a settled bed, 1 and 2 threads (OpenMP pair loop; the "
                  "integration and neighbour updates are serial); median and best of the repeats, in sphere-steps/s\n"
               << std::left << std::setw(6) << "AR" << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(9) << "bodies"

@@ -79,8 +79,9 @@ int runDem(const DemOptions& o) {
     std::cerr << "warning: dt = " << settings.dt << " tau is above t_c/35 = " << engine->lightestContactTime() / 35.0
               << " tau of the lightest pair\n";
   const std::size_t n = chute.flowing();
-  std::cout << "dem: " << n << (chute.bodies ? " rods" : " spheres") << " on a " << chute.nx << " x " << chute.ny << " base, L = " << spec.L << " d, W = " << spec.W
-            << " d, k_n = " << settings.contact.kn << " m g/d, dt = " << settings.dt << " tau\n";
+  std::cout << "dem: " << n << (chute.bodies ? " rods" : " spheres") << " on a " << chute.nx << " x " << chute.ny << " base, L = " << chute.box.Lx << " d, W = " << chute.box.Ly
+            << " d" << (chute.bodies ? " (" + std::to_string(spec.L).substr(0, 5) + " x " + std::to_string(spec.W).substr(0, 5) + " rod lengths)" : std::string())
+            << ", k_n = " << settings.contact.kn << " m g/d, dt = " << settings.dt << " tau\n";
 
   const long every = std::max(1L, stepsFor(scene.real("chute", "sample_interval_tau"), settings.dt));
   const long snapshotEvery = stepsFor(scene.real("chute", "snapshot_interval_tau"), settings.dt);

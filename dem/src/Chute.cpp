@@ -9,42 +9,72 @@ namespace granflow::dem {
 
 namespace {
 
-// Rods at random non-overlapping positions (bounding spheres) and uniformly random
-// orientations in a loose column above the base.
+// Rods at random positions and uniformly random orientations in a loose column above the
+// base, rejected when one of their spheres comes within 0.02 d of a sphere of a rod already
+// placed. Testing the spheres, not bounding spheres, lets the column be dense (rod volume
+// fraction 0.25, as the spheres'; bounding spheres jam at 0.05 of it for AR 3), so the rain falls from
+// a few tens of d, as the spheres' does: from 480 d (H = 40 d) the impacts overran the
+// overlap limit of the settling preset.
 void rainRods(Chute& c, const ChuteSpec& s, double Lx, double Ly) {
   const RodShape& sh = c.shape;
   const std::size_t n = static_cast<std::size_t>(std::llround(s.packingFraction * Lx * Ly * s.H / (std::numbers::pi / 6.0)));
-  const double R = 0.5 * sh.length + 0.02;  // bounding sphere and a gap
-  // A loose column of bounding spheres (volume fraction 0.3 of them; random sequential
-  // addition jams near 0.38).
-  const double columnHeight = static_cast<double>(n) * (4.0 / 3.0) * std::numbers::pi * R * R * R / (0.3 * Lx * Ly) + 2.0 * R;
+  const double gap = 0.02, R = 0.5 * sh.length + gap;  // bounding sphere and the gap
+  const double columnHeight = static_cast<double>(n) * (std::numbers::pi / 6.0) / (0.25 * Lx * Ly) + 2.0 * R;
   std::mt19937_64 rng(s.seed);
   std::uniform_real_distribution<double> ux(0.0, Lx), uy(0.0, Ly), uz(0.2 + R, 0.2 + R + columnHeight);
   std::normal_distribution<double> gauss(0.0, 1.0);
-  Bodies bodies;
-  std::vector<std::array<double, 3>> placed;
+  // Buckets at least a bounding diameter wide: rods that can touch sit in neighbouring ones.
+  const int gx = std::max(1, static_cast<int>(Lx / (2.0 * R))), gy = std::max(1, static_cast<int>(Ly / (2.0 * R))),
+            gz = std::max(1, static_cast<int>(columnHeight / (2.0 * R)) + 1);
+  std::vector<std::vector<std::size_t>> buckets(static_cast<std::size_t>(gx * gy * gz));
+  const std::size_t P = sh.centres.size();
+  std::vector<std::array<double, 3>> placed, spheres;  // rod centres; their spheres' centres (P per rod)
   std::vector<Quaternion> orientation;
+  std::vector<std::array<double, 3>> mine(P);
   std::size_t attempts = 0;
   while (placed.size() < n) {
     if (++attempts > 1000 * n + 100000) throw std::runtime_error("chute: cannot place the rods in the column");
     const double x = ux(rng), y = uy(rng), z = uz(rng);
-    bool ok = true;
-    for (const auto& q : placed) {
-      const double dx = Box::wrap(x - q[0], Lx), dy = Box::wrap(y - q[1], Ly), dz = z - q[2];
-      if (dx * dx + dy * dy + dz * dz < 4.0 * R * R) { ok = false; break; }
-    }
-    if (!ok) continue;
     // Uniform random rotation: a normalised 4-d Gaussian.
     Quaternion q{gauss(rng), gauss(rng), gauss(rng), gauss(rng)};
     const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     for (double& v : q) v /= norm;
+    const Vector3 axis = rotateToSpace(q, {1.0, 0.0, 0.0});
+    for (std::size_t k = 0; k < P; ++k)
+      mine[k] = {x + sh.centres[k] * axis[0], y + sh.centres[k] * axis[1], z + sh.centres[k] * axis[2]};
+    const int bx = std::min(gx - 1, static_cast<int>(x / Lx * gx)), by = std::min(gy - 1, static_cast<int>(y / Ly * gy)),
+              bz = std::clamp(static_cast<int>((z - 0.2 - R) / columnHeight * gz), 0, gz - 1);
+    bool ok = true;
+    for (int dz = -1; dz <= 1 && ok; ++dz)
+      for (int dy = -1; dy <= 1 && ok; ++dy)
+        for (int dx = -1; dx <= 1 && ok; ++dx) {
+          const int cx = (bx + dx + gx) % gx, cy = (by + dy + gy) % gy, cz = bz + dz;
+          if (cz < 0 || cz >= gz) continue;
+          for (std::size_t o : buckets[static_cast<std::size_t>((cz * gy + cy) * gx + cx)]) {
+            const double ox = Box::wrap(x - placed[o][0], Lx), oy = Box::wrap(y - placed[o][1], Ly), oz = z - placed[o][2];
+            if (ox * ox + oy * oy + oz * oz >= 4.0 * R * R) continue;  // bounding spheres apart
+            const double contact = 2.0 * sh.radius + gap;
+            for (std::size_t k = 0; k < P && ok; ++k)
+              for (std::size_t m = 0; m < P; ++m) {
+                const auto& a = mine[k];
+                const auto& b2 = spheres[o * P + m];
+                const double ex = Box::wrap(a[0] - b2[0], Lx), ey = Box::wrap(a[1] - b2[1], Ly), ez = a[2] - b2[2];
+                if (ex * ex + ey * ey + ez * ez < contact * contact) { ok = false; break; }
+              }
+            if (!ok) break;
+          }
+        }
+    if (!ok) continue;
+    buckets[static_cast<std::size_t>((bz * gy + by) * gx + bx)].push_back(placed.size());
     placed.push_back({x, y, z});
     orientation.push_back(q);
+    spheres.insert(spheres.end(), mine.begin(), mine.end());
   }
   // Numbered from the bottom up, as the spheres of buildChute (memory order follows space).
   std::vector<std::size_t> order(n);
   for (std::size_t k = 0; k < n; ++k) order[k] = k;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) { return placed[l][2] < placed[r][2]; });
+  Bodies bodies;
   for (std::size_t k : order) bodies.add(c.particles, sh, placed[k], orientation[k]);
   for (std::size_t b = 0; b < bodies.size(); ++b) bodies.placeSpheres(b, c.particles, Lx, Ly);
   c.bodies = std::move(bodies);
