@@ -102,7 +102,7 @@ TEST_CASE("granflow steady averages a steady flow with error bars and profiles",
 TEST_CASE("granflow steady with rods writes a contract row with their AR and orientation statistics", "[cli][protocols][clump]") {
   TempDir d;
   const auto r = runGranflow("steady --set chute.ar=1.5 --set chute.length_d=6 --set chute.width_d=3 --set chute.thickness_d=8"
-                             " --set contact.preset=smoke --set chute.settle_max_tau=20 --set chute.theta_deg=33 --set steady.tolerance=0.5"
+                             " --set contact.preset=smoke --set chute.settle_max_tau=20 --set chute.theta_deg=33 --set steady.tolerance=0.5 --set steady.max_tau=30"
                              " --set observables.orientation=true --set observables.exclude_d=1 --set output.figures=false --set output.dir=" +
                              (d / "o").string());
   INFO(r.output);

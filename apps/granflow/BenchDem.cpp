@@ -187,12 +187,13 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part) {
                 << std::setw(15) << r.wallPerTau << r.u << std::endl;
     }
     // The rods' extreme case (AR 3, H = 40 d through the 60 deg phase) reuses this bed.
-    if (extremes && c.ar > 1.0) extremeRows.push_back(extremeChute(bed, quick ? 0.5 : 16.0));
+    if (c.ar > 1.0) extremeRows.push_back(extremeChute(bed, quick ? 0.5 : 16.0));
   }
-  if (extremes) {
-    for (double H : quick ? std::vector<double>{2.0} : std::vector<double>{2.0, 40.0})
-      extremeRows.push_back(extremeChute(benchBed(1.0, H, quick), quick ? 0.5 : 16.0));
-    if (!rods) extremeRows.push_back(extremeChute(benchBed(3.0, quick ? 3.0 : 40.0, quick), quick ? 0.5 : 16.0));
+  if (!extremeRows.empty() || extremes) {
+    if (extremes)
+      for (double H : quick ? std::vector<double>{2.0} : std::vector<double>{2.0, 40.0})
+        extremeRows.push_back(extremeChute(benchBed(1.0, H, quick), quick ? 0.5 : 16.0));
+    if (extremes && !rods) extremeRows.push_back(extremeChute(benchBed(3.0, quick ? 3.0 : 40.0, quick), quick ? 0.5 : 16.0));
     std::sort(extremeRows.begin(), extremeRows.end(),
               [](const DemExtremeRow& a, const DemExtremeRow& b) { return a.ar < b.ar || (a.ar == b.ar && a.H < b.H); });
     std::cout << (quick ? "\nextreme cases, quick size (spheres at H = 2 d, a small box of AR 3 rods; 0.5 tau)"

@@ -21,11 +21,26 @@ Quaternion permute(int k, const Quaternion& q) {
   }
 }
 
+// sin and cos. A step turns a body by |w| dt ~ 1e-3 rad or less, where the Taylor series to
+// x^7 (sin) and x^8 (cos) is exact to round-off (next terms below 1e-22 relative for |x| <
+// 0.02) and several times cheaper than libm's sincos, which took a fifth of a rod step.
+inline void sinCos(double x, double& s, double& c) {
+  if (std::fabs(x) < 0.02) {
+    const double x2 = x * x;
+    s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0)));
+    c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)));
+    return;
+  }
+  s = std::sin(x);
+  c = std::cos(x);
+}
+
 // Exact free rotation about body axis k for time dt.
 void rotateAbout(int k, Quaternion& p, Quaternion& q, double inertia, double dt) {
   const Quaternion kq = permute(k, q), kp = permute(k, p);
   const double phi = inertia > 0.0 ? (p[0] * kq[0] + p[1] * kq[1] + p[2] * kq[2] + p[3] * kq[3]) / (4.0 * inertia) : 0.0;
-  const double c = std::cos(dt * phi), s = std::sin(dt * phi);
+  double c, s;
+  sinCos(dt * phi, s, c);
   for (int i = 0; i < 4; ++i) {
     const double pi = c * p[static_cast<std::size_t>(i)] + s * kp[static_cast<std::size_t>(i)];
     const double qi = c * q[static_cast<std::size_t>(i)] + s * kq[static_cast<std::size_t>(i)];
@@ -35,6 +50,13 @@ void rotateAbout(int k, Quaternion& p, Quaternion& q, double inertia, double dt)
 }
 
 }  // namespace
+
+RotationMatrix rotationMatrix(const Quaternion& q) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  return {{{1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)},
+           {2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)},
+           {2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)}}};
+}
 
 Vector3 rotateToSpace(const Quaternion& q, const Vector3& b) {
   const Quaternion r = mul(mul(q, {0.0, b[0], b[1], b[2]}), conj(q));

@@ -13,6 +13,18 @@ namespace granflow::dem {
 using Quaternion = std::array<double, 4>;  ///< (w, x, y, z), body to space
 using Vector3 = std::array<double, 3>;
 
+/// Rows of the body-to-space rotation of a unit quaternion (R b = q b q*).
+using RotationMatrix = std::array<std::array<double, 3>, 3>;
+RotationMatrix rotationMatrix(const Quaternion& q);
+inline Vector3 apply(const RotationMatrix& R, const Vector3& b) {
+  return {R[0][0] * b[0] + R[0][1] * b[1] + R[0][2] * b[2], R[1][0] * b[0] + R[1][1] * b[1] + R[1][2] * b[2],
+          R[2][0] * b[0] + R[2][1] * b[1] + R[2][2] * b[2]};
+}
+inline Vector3 applyTransposed(const RotationMatrix& R, const Vector3& v) {
+  return {R[0][0] * v[0] + R[1][0] * v[1] + R[2][0] * v[2], R[0][1] * v[0] + R[1][1] * v[1] + R[2][1] * v[2],
+          R[0][2] * v[0] + R[1][2] * v[1] + R[2][2] * v[2]};
+}
+
 /// Body-frame vector b rotated to the space frame by q.
 Vector3 rotateToSpace(const Quaternion& q, const Vector3& b);
 /// Space-frame vector v in the body frame of q.
