@@ -26,9 +26,11 @@ Quaternion permute(int k, const Quaternion& q) {
 // 0.02) and several times cheaper than libm's sincos, which took a fifth of a rod step.
 inline void sinCos(double x, double& s, double& c) {
   if (std::fabs(x) < 0.02) {
+    // Reciprocals as constants: x / 6.0 would stay a division (not exact, so not rewritten).
+    constexpr double k6 = 1.0 / 6.0, k20 = 1.0 / 20.0, k42 = 1.0 / 42.0, k12 = 1.0 / 12.0, k30 = 1.0 / 30.0, k56 = 1.0 / 56.0;
     const double x2 = x * x;
-    s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0)));
-    c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)));
+    s = x * (1.0 - x2 * k6 * (1.0 - x2 * k20 * (1.0 - x2 * k42)));
+    c = 1.0 - 0.5 * x2 * (1.0 - x2 * k12 * (1.0 - x2 * k30 * (1.0 - x2 * k56)));
     return;
   }
   s = std::sin(x);
@@ -36,9 +38,11 @@ inline void sinCos(double x, double& s, double& c) {
 }
 
 // Exact free rotation about body axis k for time dt.
-void rotateAbout(int k, Quaternion& p, Quaternion& q, double inertia, double dt) {
+// quarterInvInertia = 1 / (4 I_k) (0 for a zero moment), formed once per step: a division
+// here would sit on the five sub-rotations' chain of dependent operations.
+void rotateAbout(int k, Quaternion& p, Quaternion& q, double quarterInvInertia, double dt) {
   const Quaternion kq = permute(k, q), kp = permute(k, p);
-  const double phi = inertia > 0.0 ? (p[0] * kq[0] + p[1] * kq[1] + p[2] * kq[2] + p[3] * kq[3]) / (4.0 * inertia) : 0.0;
+  const double phi = (p[0] * kq[0] + p[1] * kq[1] + p[2] * kq[2] + p[3] * kq[3]) * quarterInvInertia;
   double c, s;
   sinCos(dt * phi, s, c);
   for (int i = 0; i < 4; ++i) {
@@ -73,11 +77,13 @@ void freeRotation(Quaternion& q, Vector3& L, const Vector3& inertia, double dt) 
   // Conjugate momentum p = 2 q (0, L_body).
   Quaternion p = mul(q, {0.0, Lb[0], Lb[1], Lb[2]});
   for (double& v : p) v *= 2.0;
-  rotateAbout(3, p, q, inertia[2], 0.5 * dt);
-  rotateAbout(2, p, q, inertia[1], 0.5 * dt);
-  rotateAbout(1, p, q, inertia[0], dt);
-  rotateAbout(2, p, q, inertia[1], 0.5 * dt);
-  rotateAbout(3, p, q, inertia[2], 0.5 * dt);
+  auto quarterInv = [](double I) { return I > 0.0 ? 0.25 / I : 0.0; };
+  const double c1 = quarterInv(inertia[0]), c2 = quarterInv(inertia[1]), c3 = quarterInv(inertia[2]);
+  rotateAbout(3, p, q, c3, 0.5 * dt);
+  rotateAbout(2, p, q, c2, 0.5 * dt);
+  rotateAbout(1, p, q, c1, dt);
+  rotateAbout(2, p, q, c2, 0.5 * dt);
+  rotateAbout(3, p, q, c3, 0.5 * dt);
   // Renormalise against round-off drift only (each rotation keeps |q| exactly).
   const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
   for (double& v : q) v /= n;
