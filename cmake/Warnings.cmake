@@ -10,3 +10,8 @@ target_compile_options(granflow_warnings INTERFACE
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(granflow_warnings INTERFACE -Wno-restrict)
 endif()
+# With -fsanitize=address GCC 12 reports false -Wmaybe-uninitialized inside libstdc++'s
+# <regex>/<functional> (GCC bug 105562); the Release build keeps the warning as an error.
+if(GRANFLOW_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(granflow_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <regex>
 
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/InputError.hpp"
@@ -90,12 +89,15 @@ dem::Bodies readBodies(const Hdf5Reader& h5, std::size_t particles) {
   return b;
 }
 
+/// The step of a file named checkpoint_<digits>.h5 (temporaries start with '.').
 std::optional<long> stepOf(const fs::path& p) {
-  static const std::regex name(R"(checkpoint_(\d+)\.h5)");
-  std::smatch m;
-  const std::string f = p.filename().string();
-  if (!std::regex_match(f, m, name)) return std::nullopt;
-  return std::stol(m[1].str());
+  const std::string f = p.filename().string(), head = "checkpoint_", tail = ".h5";
+  if (f.size() <= head.size() + tail.size() || f.compare(0, head.size(), head) != 0 ||
+      f.compare(f.size() - tail.size(), tail.size(), tail) != 0)
+    return std::nullopt;
+  const std::string digits = f.substr(head.size(), f.size() - head.size() - tail.size());
+  if (digits.size() > 18 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) return std::nullopt;
+  return std::stol(digits);
 }
 
 }  // namespace
