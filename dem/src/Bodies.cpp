@@ -42,8 +42,7 @@ std::size_t Bodies::add(Particles& p, const RodShape& shape, const Vector3& c, c
 void Bodies::placeSpheres(std::size_t b, Particles& p, double Lx, double Ly) const {
   // One rotation matrix per body serves the angular velocity and every sphere's offset.
   const RotationMatrix R = rotationMatrix(q[b]);
-  const Vector3 Lb = applyTransposed(R, L[b]), I = inertia[b];
-  const Vector3 w = apply(R, {I[0] > 0.0 ? Lb[0] / I[0] : 0.0, I[1] > 0.0 ? Lb[1] / I[1] : 0.0, I[2] > 0.0 ? Lb[2] / I[2] : 0.0});
+  const Vector3 w = angularVelocity(R, L[b], inertia[b]);
   for (std::uint32_t k = 0; k < count[b]; ++k) {
     const std::size_t i = first[b] + k;
     const Vector3 r = apply(R, offset[i - firstParticle]);

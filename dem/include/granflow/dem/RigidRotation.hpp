@@ -35,6 +35,12 @@ Vector3 rotateToBody(const Quaternion& q, const Vector3& v);
 /// `inertia` holds the principal moments (body x, y, z).
 void freeRotation(Quaternion& q, Vector3& L, const Vector3& inertia, double dt);
 
+/// Angular velocity in the space frame for angular momentum L, with q's rotation matrix
+/// (callers that also rotate offsets form R once).
+inline Vector3 angularVelocity(const RotationMatrix& R, const Vector3& L, const Vector3& I) {
+  const Vector3 Lb = applyTransposed(R, L);
+  return apply(R, {I[0] > 0.0 ? Lb[0] / I[0] : 0.0, I[1] > 0.0 ? Lb[1] / I[1] : 0.0, I[2] > 0.0 ? Lb[2] / I[2] : 0.0});
+}
 /// Angular velocity in the space frame for angular momentum L.
 Vector3 angularVelocity(const Quaternion& q, const Vector3& L, const Vector3& inertia);
 
