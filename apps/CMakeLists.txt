@@ -10,12 +10,14 @@ add_library(granflow_app STATIC
   lib/src/DemSnapshots.cpp
   lib/src/Figures.cpp
   lib/src/Hdf5File.cpp
+  lib/src/LammpsDeck.cpp
   lib/src/OutputStage.cpp
   lib/src/Progress.cpp
   lib/src/RunRecord.cpp
   lib/src/RunoutScenario.cpp
   lib/src/Scene.cpp
   lib/src/SceneSchema.cpp
+  lib/src/Subprocess.cpp
   "${GRANFLOW_VERSION_CPP}")
 add_dependencies(granflow_app granflow_version_stamp)
 target_include_directories(granflow_app PUBLIC lib/include)

@@ -16,6 +16,7 @@ add_executable(granflow_tests
   test_friction_law.cpp
   test_froude_law.cpp
   test_hstop_curve.cpp
+  test_lammps_deck.cpp
   test_runout_cli.cpp
   test_scene.cpp
   test_shallow_analytic.cpp

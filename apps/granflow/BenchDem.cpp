@@ -5,16 +5,25 @@
 // 25 deg and flowed before timing. Compare: LAMMPS gran/hooke/history on one core (DESIGN 2),
 // ~1.3e7 atom-steps/s at H = 20 d, ~8e6 on a close variant at H = 40 d.
 #include <algorithm>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <stdlib.h>
 #include <chrono>
 #include <limits>
 #include <cmath>
 #include <iomanip>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "Commands.hpp"
 #include "granflow/app/CsvTable.hpp"
+#include "granflow/app/InputError.hpp"
+#include "granflow/app/LammpsDeck.hpp"
 #include "granflow/app/OutputStage.hpp"
 #include "granflow/app/RunRecord.hpp"
+#include "granflow/app/Subprocess.hpp"
 #include "granflow/dem/Chute.hpp"
 #include "granflow/dem/ChuteProtocols.hpp"
 #include "granflow/dem/DemEngine.hpp"
@@ -31,6 +40,54 @@ struct DemBenchRow {
   int threads = 1;
   std::size_t atoms = 0;
   double rate = 0.0, bestRate = 0.0, wallPerTau = 0.0, u = 0.0;
+  double lammpsRate = 0.0, lammpsBest = 0.0;  ///< same state run by LAMMPS (1 thread, --lammps); 0: not run
+};
+
+/// LAMMPS on the engine's current state (--lammps): the deck written once into a temporary
+/// directory, each call one `lmp` process timing `steps` steps (its "Loop time", setup excluded).
+class LammpsRunner {
+ public:
+  LammpsRunner(const dem::DemEngine& e, long steps, const std::string& label) : steps_(steps), atoms_(e.particles().size()) {
+    namespace fs = std::filesystem;
+    std::string pattern = (fs::temp_directory_path() / ("granflow-lammps-" + label + "-XXXXXX")).string();
+    if (!::mkdtemp(pattern.data())) throw std::runtime_error("cannot create a temporary directory for LAMMPS");
+    dir_ = pattern;
+    // LAMMPS's best neighbour settings on this chute (measured: skin 0.1 d, newton off).
+    deck_ = app::lammpsChuteDeck(e, steps, 0.1, false);
+    std::ofstream(dir_ / "chute.data") << deck_.data;
+    std::ofstream(dir_ / "in.chute") << deck_.input;
+  }
+  ~LammpsRunner() {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+  LammpsRunner(const LammpsRunner&) = delete;
+  LammpsRunner& operator=(const LammpsRunner&) = delete;
+  /// atom-steps/s of one run; throws if LAMMPS fails.
+  double run() const {
+    const int status = app::runProcess({"lmp", "-in", "in.chute", "-log", "log.lammps", "-screen", "none"},
+                                       {{{"OMP_NUM_THREADS", "1"}}, false, true, dir_.string()});
+    std::ifstream log(dir_ / "log.lammps");
+    std::stringstream text;
+    text << log.rdbuf();
+    const auto loop = app::lammpsLoopSeconds(text.str());
+    if (status != 0 || !loop || *loop <= 0.0) {
+      std::string errors;  // the directory goes with this runner: quote LAMMPS's own words
+      std::istringstream lines(text.str());
+      for (std::string line; std::getline(lines, line);)
+        if (line.find("ERROR") != std::string::npos) errors += "\n  " + line;
+      throw std::runtime_error("LAMMPS failed (exit " + std::to_string(status) + ") on the deck written as " +
+                               (dir_ / "in.chute").string() + errors);
+    }
+    return static_cast<double>(atoms_) * static_cast<double>(steps_) / *loop;
+  }
+  const app::LammpsDeck& deck() const { return deck_; }
+
+ private:
+  std::filesystem::path dir_;
+  app::LammpsDeck deck_;
+  long steps_;
+  std::size_t atoms_;
 };
 
 /// Extreme case at full size: the 60 deg acceleration phase, paper parameters.
@@ -92,29 +149,41 @@ BenchBed benchBed(double ar, double H, bool quick) {
   return {std::move(chute), std::move(bed), ar, H, seconds(start)};
 }
 
-std::vector<DemBenchRow> benchChute(const BenchBed& b, double flowTau, long timedSteps, int repeats) {
+/// Throughput rows at 1 .. maxThreads threads; with `lammps` non-null, LAMMPS runs the same state for
+/// the same steps between the 1-thread repeats (interleaved, so both see the machine's state)
+/// and its deck is kept in `lammps`.
+std::vector<DemBenchRow> benchChute(const BenchBed& b, double flowTau, long timedSteps, int repeats, int maxThreads,
+                                    app::LammpsDeck* lammps = nullptr) {
   const dem::Chute& chute = b.chute;
   const dem::SettledBed& bed = b.bed;
   const double ar = b.ar, H = b.H;
   dem::DemSettings paper = paperSettings(chute, ar > 1.0 ? 35.0 : 25.0);  // rods need a steeper slope to flow
-  paper.parallelPairThreshold = 0;  // measure the threaded pair loop as it is
   auto engine = dem::startEngine(bed.particles, bed.bodies, paper);
   dem::DemEngine& e = *engine;
   e.run(static_cast<long>(flowTau / paper.dt));
   std::vector<DemBenchRow> rows;
   const int saved = omp_get_max_threads();
-  for (int threads : {1, 2}) {
+  for (int threads = 1; threads <= maxThreads; ++threads) {
     omp_set_num_threads(threads);
     e.setParallelPairThreshold(threads == 1 ? std::numeric_limits<long>::max() : 0);
     // This machine's timings vary by up to 30 % run to run (shared host): the median of the
     // repeats is the number to quote, the best one the machine's capability.
-    std::vector<double> walls;
+    std::optional<LammpsRunner> reference;
+    if (lammps && threads == 1) {
+      std::ostringstream label;
+      label << "ar" << ar << "-H" << H;
+      reference.emplace(e, timedSteps, label.str());
+      *lammps = reference->deck();
+    }
+    std::vector<double> walls, lammpsRates;
     for (int r = 0; r < repeats; ++r) {
       const auto start = std::chrono::steady_clock::now();
       e.run(timedSteps);
       walls.push_back(seconds(start));
+      if (reference) lammpsRates.push_back(reference->run());
     }
     std::sort(walls.begin(), walls.end());
+    std::sort(lammpsRates.begin(), lammpsRates.end());
     DemBenchRow row;
     row.ar = ar;
     row.bodies = chute.flowing();
@@ -126,6 +195,10 @@ std::vector<DemBenchRow> benchChute(const BenchBed& b, double flowTau, long time
     row.bestRate = work / walls.front();
     row.wallPerTau = walls[walls.size() / 2] / (static_cast<double>(timedSteps) * paper.dt);
     row.u = dem::meanVelocity(chute, e);
+    if (!lammpsRates.empty()) {
+      row.lammpsRate = lammpsRates[lammpsRates.size() / 2];
+      row.lammpsBest = lammpsRates.back();
+    }
     rows.push_back(row);
   }
   omp_set_num_threads(saved);
@@ -158,7 +231,7 @@ DemExtremeRow extremeChute(const BenchBed& b, double tau) {
   return row;
 }
 
-int runBenchDem(const std::string& out, bool quick, const std::string& part) {
+int runBenchDem(const std::string& out, bool quick, const std::string& part, bool lammps, int maxThreads) {
   const app::RunRecord record(commandLine(), "");
   const bool spheres = part == "all" || part == "spheres", rods = part == "all" || part == "rods",
              extremes = part == "all" || part == "extremes";
@@ -167,24 +240,37 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part) {
   std::vector<DemExtremeRow> extremeRows;
   struct Case { double ar, H; };
   std::vector<Case> cases;
+  if (lammps && !app::onPath("lmp"))
+    throw app::InputError("granflow bench dem --lammps: `lmp` is not on PATH (Debian: apt-get install lammps)");
   if (spheres)
     for (double H : quick ? std::vector<double>{4.0} : std::vector<double>{20.0, 40.0}) cases.push_back({1.0, H});
   if (rods) cases.push_back(quick ? Case{3.0, 3.0} : Case{3.0, 40.0});
   if (!cases.empty())
     std::cout << "the paper's chute (spheres: 20 d x 5 d; rods: the LAMMPS reference's 20 d x 5 d), paper contact parameters (k_n = 7.5e5 m g/d, dt = 6.26e-5 tau), "
-                 "spheres at 25 deg and AR 3 rods at 35 deg from a settled bed, 1 and 2 threads (OpenMP pair loop; the "
+                 "spheres at 25 deg and AR 3 rods at 35 deg from a settled bed, 1 to --threads threads (OpenMP pair loop; the "
                  "integration and neighbour updates are serial); median and best of the repeats, in sphere-steps/s\n"
               << std::left << std::setw(6) << "AR" << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(9) << "bodies"
               << std::setw(10) << "spheres" << std::setw(15) << "sphere-steps/s" << std::setw(13) << "best" << std::setw(15)
-              << "body-steps/s" << std::setw(15) << "wall s per tau" << "mean u (sqrt(gd))" << std::endl;
+              << "body-steps/s" << std::setw(15) << "wall s per tau" << std::setw(19) << "mean u (sqrt(gd))"
+              << (lammps ? "LAMMPS same state: sphere-steps/s, best, ours/LAMMPS" : "") << std::endl;
+  std::vector<std::pair<std::string, app::LammpsDeck>> decks;
   for (const auto& c : cases) {
     const BenchBed bed = benchBed(c.ar, c.H, quick);
-    for (const auto& r : benchChute(bed, quick ? 0.2 : 10.0, quick ? 200 : (c.ar > 1.0 ? 1000 : 4000), quick ? 3 : 7)) {
+    app::LammpsDeck deck;
+    for (const auto& r : benchChute(bed, quick ? 0.2 : 10.0, quick ? 200 : (c.ar > 1.0 ? 1000 : 4000), quick ? 3 : 7, maxThreads,
+                                    lammps ? &deck : nullptr)) {
       rows.push_back(r);
       const double bodyRate = r.rate * static_cast<double>(r.bodies) / static_cast<double>(r.atoms);
       std::cout << std::setw(6) << r.ar << std::setw(8) << r.H << std::setw(9) << r.threads << std::setw(9) << r.bodies << std::setw(10)
                 << r.atoms << std::setw(15) << r.rate << std::setw(13) << r.bestRate << std::setw(15) << bodyRate
-                << std::setw(15) << r.wallPerTau << r.u << std::endl;
+                << std::setw(15) << r.wallPerTau << std::setw(19) << r.u;
+      if (r.lammpsRate > 0.0) std::cout << r.lammpsRate << ", " << r.lammpsBest << ", " << r.rate / r.lammpsRate;
+      std::cout << std::endl;
+    }
+    if (lammps) {
+      std::ostringstream name;
+      name << "lammps_ar" << c.ar << "_H" << c.H;
+      decks.emplace_back(name.str(), std::move(deck));
     }
     // The rods' extreme case (AR 3, H = 40 d through the 60 deg phase) reuses this bed.
     if (c.ar > 1.0) extremeRows.push_back(extremeChute(bed, quick ? 0.5 : 16.0));
@@ -208,13 +294,20 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part) {
                 << r.maxOverlap << std::setw(18) << r.maxKePerParticle << std::setw(18) << r.finalKePerParticle << r.wall << "\n";
   }
   app::OutputStage stage(out);
-  app::CsvWriter csv({"AR", "H", "threads", "bodies", "atoms", "atom_steps_per_s", "best_atom_steps_per_s", "wall_s_per_tau", "u"});
+  app::CsvWriter csv({"AR", "H", "threads", "bodies", "atoms", "atom_steps_per_s", "best_atom_steps_per_s", "wall_s_per_tau", "u",
+                      "lammps_atom_steps_per_s", "lammps_best_atom_steps_per_s"});
   record.write(csv);
   csv.comment("atoms: every sphere, base and rods' sub-spheres included; bodies: flowing spheres or rods");
+  csv.comment("lammps_*: LAMMPS (gran/hooke/history; rods rigid/small) on the same state, interleaved with the 1-thread repeats "
+              "(--lammps; 0: not run); decks in lammps_*.in and lammps_*.data");
   for (const auto& r : rows)
     csv.row({r.ar, r.H, static_cast<double>(r.threads), static_cast<double>(r.bodies), static_cast<double>(r.atoms), r.rate, r.bestRate,
-             r.wallPerTau, r.u});
+             r.wallPerTau, r.u, r.lammpsRate, r.lammpsBest});
   if (!rows.empty()) stage.writeText("bench_dem.csv", csv.str());
+  for (const auto& [name, deck] : decks) {
+    stage.writeText(name + ".in", deck.input);
+    stage.writeText(name + ".data", deck.data);
+  }
   app::CsvWriter ext({"AR", "H", "atoms", "tau", "max_overlap", "max_ke_per_particle", "final_ke_per_particle", "wall_s"});
   record.write(ext);
   for (const auto& r : extremeRows)
@@ -234,8 +327,16 @@ void addBenchDem(CLI::App& bench, Runner& run) {
   cmd->add_option("--out", *out, "output directory");
   cmd->add_option("--part", *part, "what to run: all, spheres (H = 20 d and 40 d), rods (AR 3, H = 40 d, with its extreme case) or extremes")
       ->check(CLI::IsMember({"all", "spheres", "rods", "extremes"}));
+  auto lammps = std::make_shared<bool>(false);
+  auto maxThreads = std::make_shared<int>(2);
+  cmd->add_option("--threads", *maxThreads, "throughput rows for 1 .. this many OpenMP threads")->check(CLI::Range(1, 64));
   cmd->add_flag("--quick", *quick, "a few seconds' version (spheres at H = 4 d, a small box of rods)");
-  cmd->callback([&run, out, quick, part] { run = [out, quick, part] { return runBenchDem(*out, *quick, *part); }; });
+  cmd->add_flag("--lammps", *lammps,
+                "also run LAMMPS (`lmp` on PATH) on the same state for the same steps, interleaved with the 1-thread repeats; "
+                "writes its decks");
+  cmd->callback([&run, out, quick, part, lammps, maxThreads] {
+    run = [out, quick, part, lammps, maxThreads] { return runBenchDem(*out, *quick, *part, *lammps, *maxThreads); };
+  });
 }
 
 }  // namespace granflow::cli
