@@ -193,7 +193,11 @@ TEST_CASE("A rained pile settles at theta = 0 and comes to rest on the base", "[
   INFO("kinetic energy per particle " << ke << " at t = " << e.time());
   CHECK(ke < 1e-6);
   const double h = layerThickness(c, e.particles());
-  CHECK(h == Approx(4.0).epsilon(0.15));  // the packing fraction 0.58 is a preset estimate
+  // The count comes from the preset packing fraction 0.58 (measured on thick layers). A layer
+  // this thin settles to h = 2<z> of 3.39-3.42 d (two builds, baseline and FMA: the rain is
+  // chaotic), not 4: the first layer nestles into the base's pockets, below the datum's
+  // z = r. Hence the recorded, measured H (DESIGN section 2).
+  CHECK(h == Approx(3.4).epsilon(0.05));
   // Spheres nestle in the pockets between base spheres (centre down to -0.38 d for d = 0.9)
   // but none passes through.
   for (std::size_t i = c.baseCount; i < e.particles().size(); ++i) REQUIRE(e.particles().z[i] > -0.39);

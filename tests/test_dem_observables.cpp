@@ -121,7 +121,10 @@ TEST_CASE("A bed at rest on a slope: sigma_xz / sigma_zz = tan theta and sigma_z
   const double theta = 12.0;  // well below the stopping angle of a 10 d layer (~20 deg)
   s.gravity = tiltedGravity(theta);
   DemEngine e(bed.particles, s);
-  e.run(static_cast<long>(10.0 / s.dt));  // relax the tangential springs at theta
+  // Tilting a bed settled at 0 deg sets off small rearrangements that die out within ~15 tau
+  // (measured); relax until the layer is at rest again, at most 40 tau.
+  for (int t = 0; t < 40 && (t < 10 || e.kineticEnergy() / static_cast<double>(chute.flowing()) > 1e-7); ++t)
+    e.run(static_cast<long>(1.0 / s.dt));
   e.setRecordContactForces(true);
   e.step();
   LayerProfiles profiles(2.0, 16.0, chute.box.Lx, chute.box.Ly, chute.baseCount);

@@ -20,16 +20,24 @@ inline Vec cross(Vec a, Vec b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x 
 
 // Tangential spring update (Cundall-Strack): rotate the stored spring into the current
 // tangent plane keeping its length, add v_t dt, cap by Coulomb. Returns the tangential force
-// on the body the normal points to. Inlined into the pair loop; one square root unless the
-// contact slides.
-[[gnu::always_inline]] inline Vec tangential(std::array<double, 3>& store, Vec n, Vec vt, double fnMag,
+// on the body the normal points to. Inlined into the pair loop. The projection uses the
+// separation d and 1/|d|^2, not the unit normal, so this chain does not wait for the normal
+// part's square root (the loop is bound by the latency of one contact's chain).
+[[gnu::always_inline]] inline Vec tangential(std::array<double, 3>& store, Vec d, double invDist2, Vec vt, double fnMag,
                                              const ContactLaw& law, double dt) {
   Vec xi{store[0], store[1], store[2]};
   const double len2 = dot(xi, xi);
   if (len2 > 0.0) {
-    xi = xi - dot(xi, n) * n;
+    xi = xi - (dot(xi, d) * invDist2) * d;
     const double rotated2 = dot(xi, xi);
-    if (rotated2 > 0.0) xi = std::sqrt(len2 / rotated2) * xi;
+    if (rotated2 > 0.0) {
+      // Length kept: xi *= sqrt(len2 / rotated2). The spring turns little in one step, so the
+      // ratio is 1 + eps with eps tiny; below 1e-4 the cubic series is exact to round-off
+      // (error < 4e-18) and saves the square root.
+      const double eps = len2 / rotated2 - 1.0;
+      const double keep = eps < 1e-4 ? 1.0 + eps * (0.5 - eps * (0.125 - 0.0625 * eps)) : std::sqrt(1.0 + eps);
+      xi = keep * xi;
+    }
   }
   xi = xi + dt * vt;
   Vec ft = (-law.kt) * xi - law.ct * vt;
@@ -189,8 +197,8 @@ void DemEngine::computeForces() {
     return {P.x[k], P.y[k], P.z[k], P.radius[k], P.vx[k], P.vy[k], P.vz[k], P.wx[k], P.wy[k], P.wz[k]};
   };
   // One pair: fills out[9] = force on j, torque on i, torque on j and returns whether the
-  // spheres touch; relOverlap gets delta / smaller diameter.
-  auto evaluate = [&](Pair& pr, const Side& a, const Side& b, double* out, double& relOverlap) __attribute__((always_inline)) -> bool {
+  // spheres touch; overlap is raised to delta / smaller diameter where that is larger.
+  auto evaluate = [&](Pair& pr, const Side& a, const Side& b, double* out, double& overlap) __attribute__((always_inline)) -> bool {
     const Vec d{Box::wrap(b.x - a.x, box.Lx), Box::wrap(b.y - a.y, box.Ly), Box::wrap(b.z - a.z, box.Lz)};
     const double dist2 = dot(d, d);
     const double ri = a.r, rj = b.r, rsum = ri + rj;
@@ -199,10 +207,13 @@ void DemEngine::computeForces() {
       pr.touching = false;
       return false;
     }
+    // 1/|d|^2 and |d| side by side (both from dist2) rather than 1/|d| after the square root.
+    const double invDist2 = 1.0 / dist2;
     const double dist = std::sqrt(dist2);
     const double delta = rsum - dist;
-    relOverlap = delta / (2.0 * std::min(ri, rj));
-    const Vec nrm = (1.0 / dist) * d;  // from i to j
+    const double smaller = 2.0 * std::min(ri, rj);
+    if (delta > overlap * smaller) overlap = delta / smaller;  // divides only for a new maximum
+    const Vec nrm = (dist * invDist2) * d;  // from i to j
     // Contact-point velocity of j relative to i: v_j - v_i - (r_j w_j + r_i w_i) x n.
     const Vec wsum{rj * b.wx + ri * a.wx, rj * b.wy + ri * a.wy, rj * b.wz + ri * a.wz};
     const Vec vc = Vec{b.vx - a.vx, b.vy - a.vy, b.vz - a.vz} - cross(wsum, nrm);
@@ -210,7 +221,7 @@ void DemEngine::computeForces() {
     const double cn = restitutionDamping ? twoZetaSqrtKn * pr.sqrtMEff : pr.mEff * law.gammaN;
     const double fn = law.kn * delta - cn * vn;  // not clamped (as LAMMPS)
     const Vec vt = vc - vn * nrm;
-    const Vec ft = tangential(pr.xi, nrm, vt, fn, law, dt);
+    const Vec ft = tangential(pr.xi, d, invDist2, vt, fn, law, dt);
     const Vec f = fn * nrm + ft;  // on j
     // Torques r_i n x (-F_t) on i and (-r_j n) x F_t on j.
     const Vec nxf = cross(nrm, ft);
@@ -244,11 +255,10 @@ void DemEngine::computeForces() {
         Pair& pr = pairs[k];
         const std::size_t j = pr.j;
         const bool was = pr.touching;
-        double f[9], rel = 0.0;
-        if (!evaluate(pr, a, load(j), f, rel)) continue;
+        double f[9];
+        if (!evaluate(pr, a, load(j), f, overlap)) continue;
         started += was ? 0 : 1;
         pr.touching = true;
-        overlap = std::max(overlap, rel);
         p_.fx[j] += f[0]; p_.fy[j] += f[1]; p_.fz[j] += f[2];
         fxi -= f[0]; fyi -= f[1]; fzi -= f[2];
         txi += f[3]; tyi += f[4]; tzi += f[5];
@@ -268,11 +278,9 @@ void DemEngine::computeForces() {
       Pair& pr = pairs[static_cast<std::size_t>(k)];
       const bool was = pr.touching;
       double* out = &pairForce_[static_cast<std::size_t>(9 * k)];
-      double rel = 0.0;
-      if (!evaluate(pr, load(pr.i), load(pr.j), out, rel)) continue;
+      if (!evaluate(pr, load(pr.i), load(pr.j), out, overlap)) continue;
       started += was ? 0 : 1;
       pr.touching = true;
-      overlap = std::max(overlap, rel);
     }
     for (std::size_t k = 0; k < np; ++k) {
       const Pair& pr = pairs[k];
@@ -297,7 +305,7 @@ void DemEngine::computeForces() {
       const double vn = dot(vc, nrm);
       const double fn = law.kn * delta - law.normalDamping(p_.body.empty() ? p_.mass[i] : 1.0 / p_.invMass[i]) * vn;
       const Vec vt = vc - vn * nrm;
-      const Vec ft = tangential(wallXi_[i], nrm, vt, fn, law, dt);
+      const Vec ft = tangential(wallXi_[i], nrm, 1.0, vt, fn, law, dt);
       p_.fx[i] += ft.x; p_.fy[i] += ft.y; p_.fz[i] += fn + ft.z;
       const Vec t = cross((-p_.radius[i]) * nrm, ft);
       p_.tx[i] += t.x; p_.ty[i] += t.y; p_.tz[i] += t.z;
