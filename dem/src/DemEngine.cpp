@@ -198,10 +198,12 @@ void DemEngine::computeForces() {
   };
   // One pair: fills out[9] = force on j, torque on i, torque on j and returns whether the
   // spheres touch; overlap is raised to delta / smaller diameter where that is larger.
-  auto evaluate = [&](Pair& pr, const Side& a, const Side& b, double* out, double& overlap) __attribute__((always_inline)) -> bool {
-    const Vec d{Box::wrap(b.x - a.x, box.Lx), Box::wrap(b.y - a.y, box.Ly), Box::wrap(b.z - a.z, box.Lz)};
+  // Sphere j is read field by field where needed: two thirds of the list's pairs are not in
+  // contact in dense flow (skin 0.1 d), and for them only the position and radius are loaded.
+  auto evaluate = [&](Pair& pr, const Side& a, std::size_t j, double* out, double& overlap) __attribute__((always_inline)) -> bool {
+    const Vec d{Box::wrap(P.x[j] - a.x, box.Lx), Box::wrap(P.y[j] - a.y, box.Ly), Box::wrap(P.z[j] - a.z, box.Lz)};
     const double dist2 = dot(d, d);
-    const double ri = a.r, rj = b.r, rsum = ri + rj;
+    const double ri = a.r, rj = P.radius[j], rsum = ri + rj;
     if (dist2 >= rsum * rsum) {
       pr.xi = {0.0, 0.0, 0.0};  // not in contact: the spring is released
       pr.touching = false;
@@ -215,8 +217,8 @@ void DemEngine::computeForces() {
     if (delta > overlap * smaller) overlap = delta / smaller;  // divides only for a new maximum
     const Vec nrm = (dist * invDist2) * d;  // from i to j
     // Contact-point velocity of j relative to i: v_j - v_i - (r_j w_j + r_i w_i) x n.
-    const Vec wsum{rj * b.wx + ri * a.wx, rj * b.wy + ri * a.wy, rj * b.wz + ri * a.wz};
-    const Vec vc = Vec{b.vx - a.vx, b.vy - a.vy, b.vz - a.vz} - cross(wsum, nrm);
+    const Vec wsum{rj * P.wx[j] + ri * a.wx, rj * P.wy[j] + ri * a.wy, rj * P.wz[j] + ri * a.wz};
+    const Vec vc = Vec{P.vx[j] - a.vx, P.vy[j] - a.vy, P.vz[j] - a.vz} - cross(wsum, nrm);
     const double vn = dot(vc, nrm);
     const double cn = restitutionDamping ? twoZetaSqrtKn * pr.sqrtMEff : pr.mEff * law.gammaN;
     const double fn = law.kn * delta - cn * vn;  // not clamped (as LAMMPS)
@@ -256,7 +258,7 @@ void DemEngine::computeForces() {
         const std::size_t j = pr.j;
         const bool was = pr.touching;
         double f[9];
-        if (!evaluate(pr, a, load(j), f, overlap)) continue;
+        if (!evaluate(pr, a, j, f, overlap)) continue;
         started += was ? 0 : 1;
         pr.touching = true;
         p_.fx[j] += f[0]; p_.fy[j] += f[1]; p_.fz[j] += f[2];
@@ -278,7 +280,7 @@ void DemEngine::computeForces() {
       Pair& pr = pairs[static_cast<std::size_t>(k)];
       const bool was = pr.touching;
       double* out = &pairForce_[static_cast<std::size_t>(9 * k)];
-      if (!evaluate(pr, load(pr.i), load(pr.j), out, overlap)) continue;
+      if (!evaluate(pr, load(pr.i), pr.j, out, overlap)) continue;
       started += was ? 0 : 1;
       pr.touching = true;
     }
