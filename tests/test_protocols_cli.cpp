@@ -137,6 +137,11 @@ TEST_CASE("granflow bench dem and bench steady --quick write their tables", "[cl
   CHECK(dem.status == 0);
   CHECK(std::filesystem::exists(d / "d" / "bench_dem.csv"));
   CHECK(std::filesystem::exists(d / "d" / "bench_dem_extremes.csv"));
+  // --lammps without LAMMPS: a clear message, exit 2, nothing written.
+  const auto noLammps = runGranflow("bench dem --quick --lammps --out " + (d / "l").string(), "env PATH=/nonexistent ");
+  CHECK(noLammps.status == 2);
+  CHECK_THAT(noLammps.output, Catch::Contains("`lmp` is not on PATH"));
+  CHECK(isEmptyDir(d / "l"));
   const auto st = runGranflow("bench steady --quick --out " + (d / "s").string());
   INFO(st.output);
   CHECK(st.status == 0);

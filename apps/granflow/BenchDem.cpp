@@ -1,9 +1,11 @@
-// granflow bench dem: throughput of the engine on the paper's chute (spheres; AR = 3 rods,
-// compare LAMMPS fix rigid/small: ~1.23e6 rod-steps/s on one core for 3850 rods at H = 40 d) (paper contact
-// parameters, L = 20 d, W = 5 d, H = 20 d and 40 d) in dense flow reached from a random start:
-// rained and settled with the fast preset, then switched to the paper's parameters, tilted to
-// 25 deg and flowed before timing. Compare: LAMMPS gran/hooke/history on one core (DESIGN 2),
-// ~1.3e7 atom-steps/s at H = 20 d, ~8e6 on a close variant at H = 40 d.
+// granflow bench dem: throughput of the engine on the paper's chute (spheres, and AR 3 rods in
+// the LAMMPS reference's box) with the paper's contact parameters, L = 20 d, W = 5 d,
+// H = 20 d and 40 d, in dense flow reached from a random start: rained and settled with the
+// fast preset, switched to the paper's parameters, a quarter of the 60 deg phase, then flowed
+// at 25 deg (rods 35 deg) before timing. Compare: LAMMPS gran/hooke/history on one core
+// (DESIGN 2), ~1.3e7 atom-steps/s at H = 20 d, ~8e6 on a close variant at H = 40 d, fix
+// rigid/small ~1.23e6 rod-steps/s for 3850 AR 3 rods at H = 40 d; --lammps runs LAMMPS on the
+// bench's own state beside it.
 #include <algorithm>
 #include <filesystem>
 #include <optional>
@@ -157,9 +159,15 @@ std::vector<DemBenchRow> benchChute(const BenchBed& b, double flowTau, long time
   const dem::Chute& chute = b.chute;
   const dem::SettledBed& bed = b.bed;
   const double ar = b.ar, H = b.H;
-  dem::DemSettings paper = paperSettings(chute, ar > 1.0 ? 35.0 : 25.0);  // rods need a steeper slope to flow
+  const double theta = ar > 1.0 ? 35.0 : 25.0;  // rods need a steeper slope to flow
+  dem::DemSettings paper = paperSettings(chute, 60.0);
   auto engine = dem::startEngine(bed.particles, bed.bodies, paper);
   dem::DemEngine& e = *engine;
+  // Dense flow, as the protocols see it: a short 60 deg phase (a quarter of the hstop
+  // protocol's 16 tau) sets the layer moving, then flowTau at theta. From rest at theta the
+  // layer only creeps for tens of tau (u = 0.67 after 10 tau at 25 deg, H = 20 d).
+  e.run(static_cast<long>(flowTau / 4.0 / paper.dt));
+  e.setGravity(dem::tiltedGravity(theta));
   e.run(static_cast<long>(flowTau / paper.dt));
   std::vector<DemBenchRow> rows;
   const int saved = omp_get_max_threads();
@@ -247,7 +255,7 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part, boo
   if (rods) cases.push_back(quick ? Case{3.0, 3.0} : Case{3.0, 40.0});
   if (!cases.empty())
     std::cout << "the paper's chute (spheres: 20 d x 5 d; rods: the LAMMPS reference's 20 d x 5 d), paper contact parameters (k_n = 7.5e5 m g/d, dt = 6.26e-5 tau), "
-                 "spheres at 25 deg and AR 3 rods at 35 deg from a settled bed, 1 to --threads threads (OpenMP pair loop; the "
+                 "spheres at 25 deg and AR 3 rods at 35 deg in dense flow (a settled bed, 2.5 tau at 60 deg, 10 tau at the angle), 1 to --threads threads (OpenMP pair loop; the "
                  "integration and neighbour updates are serial); median and best of the repeats, in sphere-steps/s\n"
               << std::left << std::setw(6) << "AR" << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(9) << "bodies"
               << std::setw(10) << "spheres" << std::setw(15) << "sphere-steps/s" << std::setw(13) << "best" << std::setw(15)
