@@ -26,14 +26,18 @@ bool NeighborList::update(const Particles& p) {
 
 void NeighborList::build(const Particles& p) {
   const std::size_t n = p.size();
-  double rmax = 0.0;
+  // Fixed particles (the base) never pair with each other, so cells need only hold the
+  // largest moving radius plus the largest radius: 1.45 d instead of 1.7 d over the paper's
+  // base (0.63x the candidates).
+  double rmax = 0.0, rmaxMoving = 0.0;
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
   for (std::size_t i = 0; i < n; ++i) {
     rmax = std::max(rmax, p.radius[i]);
+    if (!p.fixed(i)) rmaxMoving = std::max(rmaxMoving, p.radius[i]);
     const double c[3] = {p.x[i], p.y[i], p.z[i]};
     for (int k = 0; k < 3; ++k) { lo[k] = std::min(lo[k], c[k]); hi[k] = std::max(hi[k], c[k]); }
   }
-  const double cut = 2.0 * rmax + skin_;
+  const double cut = rmax + (rmaxMoving > 0.0 ? rmaxMoving : rmax) + skin_;
   const double L[3] = {box_.Lx, box_.Ly, box_.Lz};
   int nc[3];
   double origin[3], size[3];
@@ -57,20 +61,39 @@ void NeighborList::build(const Particles& p) {
       c[k] = std::clamp(static_cast<int>(u / size[k]), 0, nc[k] - 1);
     }
   };
+  // Counting sort into cells, with the candidates' positions, radii and pairing flags copied
+  // in cell order: each neighbour cell is then one contiguous run of memory.
   const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
-  std::vector<std::int64_t> head(ncell, -1), next(n, -1);
   std::vector<int> cells(3 * n);
+  std::vector<std::uint32_t> cellId(n), start(ncell + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     cellOf(i, &cells[3 * i]);
-    const std::size_t id = (static_cast<std::size_t>(cells[3 * i + 2]) * nc[1] + cells[3 * i + 1]) * nc[0] + cells[3 * i];
-    next[i] = head[id];
-    head[id] = static_cast<std::int64_t>(i);
+    cellId[i] = static_cast<std::uint32_t>((static_cast<std::size_t>(cells[3 * i + 2]) * nc[1] + cells[3 * i + 1]) * nc[0] + cells[3 * i]);
+    ++start[cellId[i] + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
+  struct Candidate {
+    double x, y, z, r;
+    std::uint32_t index;
+    std::int32_t body;  ///< -1: pairs with everything; else not with its own body
+    bool fixed;
+  };
+  std::vector<Candidate> sorted(n);
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      sorted[fill[cellId[i]]++] = {p.x[i], p.y[i], p.z[i], p.radius[i], static_cast<std::uint32_t>(i),
+                                   p.body.empty() ? -1 : p.body[i], p.fixed(i)};
   }
   std::vector<Pair> fresh;
+  fresh.reserve(pairs_.size() + pairs_.size() / 8);
   std::vector<std::uint32_t> mine;
   for (std::size_t i = 0; i < n; ++i) {
     mine.clear();
     const int* c = &cells[3 * i];
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
+    const bool fixedI = p.fixed(i);
+    const std::int32_t bodyI = p.body.empty() ? -1 : p.body[i];
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
@@ -84,14 +107,13 @@ void NeighborList::build(const Particles& p) {
           }
           if (skip) continue;
           const std::size_t id = (static_cast<std::size_t>(cc[2]) * nc[1] + cc[1]) * nc[0] + cc[0];
-          for (std::int64_t j = head[id]; j >= 0; j = next[static_cast<std::size_t>(j)]) {
-            const std::size_t jj = static_cast<std::size_t>(j);
-            if (jj <= i) continue;
-            if ((p.fixed(i) && p.fixed(jj)) || p.sameBody(i, jj)) continue;
-            const double ddx = Box::wrap(p.x[jj] - p.x[i], L[0]), ddy = Box::wrap(p.y[jj] - p.y[i], L[1]),
-                         ddz = Box::wrap(p.z[jj] - p.z[i], L[2]);
-            const double rc = p.radius[i] + p.radius[jj] + skin_;
-            if (ddx * ddx + ddy * ddy + ddz * ddz < rc * rc) mine.push_back(static_cast<std::uint32_t>(jj));
+          for (std::uint32_t k = start[id]; k < start[id + 1]; ++k) {
+            const Candidate& q = sorted[k];
+            if (q.index <= i) continue;
+            if ((fixedI && q.fixed) || (bodyI >= 0 && q.body == bodyI)) continue;
+            const double ddx = Box::wrap(q.x - xi, L[0]), ddy = Box::wrap(q.y - yi, L[1]), ddz = Box::wrap(q.z - zi, L[2]);
+            const double rc = ri + q.r + skin_;  // as bruteForcePairs adds them
+            if (ddx * ddx + ddy * ddy + ddz * ddz < rc * rc) mine.push_back(q.index);
           }
         }
     // Small periodic boxes can reach the same neighbour through two images: keep one.
