@@ -43,6 +43,9 @@ struct DemBenchRow {
   std::size_t atoms = 0;
   double rate = 0.0, bestRate = 0.0, wallPerTau = 0.0, u = 0.0;
   double lammpsRate = 0.0, lammpsBest = 0.0;  ///< same state run by LAMMPS (1 thread, --lammps); 0: not run
+  /// Median over the repeats of (this repeat's rate / the LAMMPS run right after it): the
+  /// host's speed drifts within minutes, and adjacent runs share its state.
+  double pairedRatio = 0.0;
 };
 
 /// LAMMPS on the engine's current state (--lammps): the deck written once into a temporary
@@ -190,6 +193,10 @@ std::vector<DemBenchRow> benchChute(const BenchBed& b, double flowTau, long time
       walls.push_back(seconds(start));
       if (reference) lammpsRates.push_back(reference->run());
     }
+    const double work = static_cast<double>(e.particles().size()) * static_cast<double>(timedSteps);
+    std::vector<double> ratios;
+    for (std::size_t r = 0; r < lammpsRates.size(); ++r) ratios.push_back(work / walls[r] / lammpsRates[r]);
+    std::sort(ratios.begin(), ratios.end());
     std::sort(walls.begin(), walls.end());
     std::sort(lammpsRates.begin(), lammpsRates.end());
     DemBenchRow row;
@@ -198,7 +205,6 @@ std::vector<DemBenchRow> benchChute(const BenchBed& b, double flowTau, long time
     row.H = H;
     row.threads = threads;
     row.atoms = e.particles().size();
-    const double work = static_cast<double>(row.atoms) * static_cast<double>(timedSteps);
     row.rate = work / walls[walls.size() / 2];
     row.bestRate = work / walls.front();
     row.wallPerTau = walls[walls.size() / 2] / (static_cast<double>(timedSteps) * paper.dt);
@@ -206,6 +212,7 @@ std::vector<DemBenchRow> benchChute(const BenchBed& b, double flowTau, long time
     if (!lammpsRates.empty()) {
       row.lammpsRate = lammpsRates[lammpsRates.size() / 2];
       row.lammpsBest = lammpsRates.back();
+      row.pairedRatio = ratios[ratios.size() / 2];
     }
     rows.push_back(row);
   }
@@ -260,19 +267,19 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part, boo
               << std::left << std::setw(6) << "AR" << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(9) << "bodies"
               << std::setw(10) << "spheres" << std::setw(15) << "sphere-steps/s" << std::setw(13) << "best" << std::setw(15)
               << "body-steps/s" << std::setw(15) << "wall s per tau" << std::setw(19) << "mean u (sqrt(gd))"
-              << (lammps ? "LAMMPS same state: sphere-steps/s, best, ours/LAMMPS" : "") << std::endl;
+              << (lammps ? "LAMMPS same state: sphere-steps/s, best, ours/LAMMPS (median of the paired repeats)" : "") << std::endl;
   std::vector<std::pair<std::string, app::LammpsDeck>> decks;
   for (const auto& c : cases) {
     const BenchBed bed = benchBed(c.ar, c.H, quick);
     app::LammpsDeck deck;
-    for (const auto& r : benchChute(bed, quick ? 0.2 : 10.0, quick ? 200 : (c.ar > 1.0 ? 1000 : 4000), quick ? 3 : 7, maxThreads,
+    for (const auto& r : benchChute(bed, quick ? 0.2 : 10.0, quick ? 200 : (c.ar > 1.0 ? 1000 : 4000), quick ? 3 : 11, maxThreads,
                                     lammps ? &deck : nullptr)) {
       rows.push_back(r);
       const double bodyRate = r.rate * static_cast<double>(r.bodies) / static_cast<double>(r.atoms);
       std::cout << std::setw(6) << r.ar << std::setw(8) << r.H << std::setw(9) << r.threads << std::setw(9) << r.bodies << std::setw(10)
                 << r.atoms << std::setw(15) << r.rate << std::setw(13) << r.bestRate << std::setw(15) << bodyRate
                 << std::setw(15) << r.wallPerTau << std::setw(19) << r.u;
-      if (r.lammpsRate > 0.0) std::cout << r.lammpsRate << ", " << r.lammpsBest << ", " << r.rate / r.lammpsRate;
+      if (r.lammpsRate > 0.0) std::cout << r.lammpsRate << ", " << r.lammpsBest << ", " << r.pairedRatio;
       std::cout << std::endl;
     }
     if (lammps) {
@@ -303,14 +310,14 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part, boo
   }
   app::OutputStage stage(out);
   app::CsvWriter csv({"AR", "H", "threads", "bodies", "atoms", "atom_steps_per_s", "best_atom_steps_per_s", "wall_s_per_tau", "u",
-                      "lammps_atom_steps_per_s", "lammps_best_atom_steps_per_s"});
+                      "lammps_atom_steps_per_s", "lammps_best_atom_steps_per_s", "ratio_to_lammps"});
   record.write(csv);
   csv.comment("atoms: every sphere, base and rods' sub-spheres included; bodies: flowing spheres or rods");
   csv.comment("lammps_*: LAMMPS (gran/hooke/history; rods rigid/small) on the same state, interleaved with the 1-thread repeats "
-              "(--lammps; 0: not run); decks in lammps_*.in and lammps_*.data");
+              "(--lammps; 0: not run); ratio_to_lammps: median over the repeats of ours / the LAMMPS run after it; decks in lammps_*.in and lammps_*.data");
   for (const auto& r : rows)
     csv.row({r.ar, r.H, static_cast<double>(r.threads), static_cast<double>(r.bodies), static_cast<double>(r.atoms), r.rate, r.bestRate,
-             r.wallPerTau, r.u, r.lammpsRate, r.lammpsBest});
+             r.wallPerTau, r.u, r.lammpsRate, r.lammpsBest, r.pairedRatio});
   if (!rows.empty()) stage.writeText("bench_dem.csv", csv.str());
   for (const auto& [name, deck] : decks) {
     stage.writeText(name + ".in", deck.input);
