@@ -3,6 +3,7 @@
 // writes included), damaged checkpoints are detected with a message and the previous one is used;
 // the XDMF sidecar points at datasets that exist with the declared shapes.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -143,21 +144,33 @@ TEST_CASE("granflow dem --resume after SIGKILL reproduces the uninterrupted run 
   REQUIRE(whole.status == 0);
   // Checkpoints every 0.2 tau (a few ms apart): kills land between and during writes.
   const std::string args = kRun + " --set chute.checkpoint_interval_tau=0.2 --set output.dir=" + (d / "b").string();
-  int kills = 0, status = -1;
+  int kills = 0, resumedKills = 0, fresh = 0, status = -1;
+  bool resumedToEnd = false;
   std::string log;
   for (int attempt = 0; attempt < 40 && status != 0; ++attempt) {
-    const bool resume = attempt > 0 && fs::exists(d / "b" / "checkpoints");
-    // After six kills the run is left to finish: on a loaded machine a resume may not get far
-    // before its kill, and the test is about resuming, not about the machine's speed.
-    const double delay = kills >= 6 ? 600.0 : 0.15 + 0.07 * (attempt % 5);
+    // Resume once a finished checkpoint exists; a kill before the first one (a slow machine,
+    // or the sanitizer build, may still be raining the bed) means starting again, with twice
+    // the time each such attempt.
+    bool resume = false;
+    if (fs::exists(d / "b" / "checkpoints"))
+      for (const auto& e : fs::directory_iterator(d / "b" / "checkpoints"))
+        resume = resume || (e.path().extension() == ".h5" && e.path().filename().string()[0] != '.');
+    // After six kills of resumed runs the run is left to finish: on a loaded machine a resume
+    // may not get far before its kill, and the test is about resuming, not the machine's speed.
+    const double delay = !resume ? 0.3 * std::pow(2.0, fresh++) : resumedKills >= 6 ? 600.0 : 0.15 + 0.07 * (attempt % 5);
     const auto r = runGranflowKilledAfter(args + (resume ? " --resume" : ""), delay);
     status = r.status;
-    if (status != 0) ++kills;
+    if (status != 0) {
+      ++kills;
+      resumedKills += resume ? 1 : 0;
+    }
+    resumedToEnd = resume && status == 0;
     log += r.output;
   }
   INFO(log);
   REQUIRE(status == 0);
   CHECK(kills >= 2);
+  CHECK(resumedToEnd);  // the finished run is a resumed one
   CHECK(dataRows(d / "a" / "timeseries.csv") == dataRows(d / "b" / "timeseries.csv"));
   const app::Hdf5Reader a(d / "a" / "dem.h5"), b(d / "b" / "dem.h5");
   CHECK(a.dataset("/particles/all/position/value") == b.dataset("/particles/all/position/value"));
