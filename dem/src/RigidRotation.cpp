@@ -92,10 +92,7 @@ void freeRotation(Quaternion& q, Vector3& L, const Vector3& inertia, double dt) 
 }
 
 Vector3 angularVelocity(const Quaternion& q, const Vector3& L, const Vector3& inertia) {
-  const Vector3 Lb = rotateToBody(q, L);
-  Vector3 w{};
-  for (int i = 0; i < 3; ++i) w[static_cast<std::size_t>(i)] = inertia[static_cast<std::size_t>(i)] > 0.0 ? Lb[static_cast<std::size_t>(i)] / inertia[static_cast<std::size_t>(i)] : 0.0;
-  return rotateToSpace(q, w);
+  return angularVelocity(rotationMatrix(q), L, inertia);
 }
 
 }  // namespace granflow::dem
