@@ -7,11 +7,6 @@
 #include <sstream>
 
 namespace granflow::app {
-namespace {
-
-double wrapInto(double x, double L) { return L > 0.0 ? x - L * std::floor(x / L) : x; }
-
-}  // namespace
 
 LammpsDeck lammpsChuteDeck(const dem::DemEngine& engine, long steps, double skin, bool newton) {
   const dem::Particles& p = engine.particles();
@@ -41,7 +36,7 @@ LammpsDeck lammpsChuteDeck(const dem::DemEngine& engine, long steps, double skin
   };
   for (std::size_t i = 0; i < n; ++i) {
     const double d = 2.0 * p.radius[i];
-    double ux = wrapInto(p.x[i], s.box.Lx), uy = wrapInto(p.y[i], s.box.Ly);
+    double ux = p.x[i], uy = p.y[i];  // free spheres: the engine keeps them inside the box
     if (bodies && p.body[i] >= 0) {
       const auto b = static_cast<std::size_t>(p.body[i]);
       ux = bodies->x[b] + dem::Box::wrap(p.x[i] - bodies->x[b], s.box.Lx);
