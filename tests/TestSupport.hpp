@@ -5,9 +5,23 @@
 #include <stdexcept>
 #include <sys/wait.h>
 
+#include "granflow/dem/Chute.hpp"
+#include "granflow/dem/DemEngine.hpp"
 #include "granflow/flowrule/Statistics.hpp"
 
 namespace granflow::test {
+
+/// Soft contacts (k_n = k_t = 2e4 m g/d, dt = 3.8e-4 tau: the smoke preset's) on chute c's box at
+/// slope theta, a particle below the base counted lost: small DEM chutes that run in seconds.
+inline dem::DemSettings softChuteSettings(const dem::Chute& c, double thetaDeg = 0.0) {
+  dem::DemSettings ds;
+  ds.box = c.box;
+  ds.contact.kn = ds.contact.kt = 2e4;
+  ds.dt = 3.8e-4;
+  ds.lossBelowZ = -1.6;
+  ds.gravity = dem::tiltedGravity(thetaDeg);
+  return ds;
+}
 
 /// Is |estimate - truth| within the Student-t interval equivalent to +-2 sigma?
 inline bool withinTwoSigma(double estimate, double stdError, double truth, double dof) {

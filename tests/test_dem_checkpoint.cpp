@@ -27,13 +27,7 @@ dem::DemSettings smallChute(dem::Chute& c) {
   s.W = 4.0;
   s.H = 3.0;
   c = dem::buildChute(s);
-  dem::DemSettings ds;
-  ds.box = c.box;
-  ds.contact.kn = ds.contact.kt = 2e4;
-  ds.dt = 3.8e-4;
-  ds.lossBelowZ = -1.6;
-  ds.gravity = dem::tiltedGravity(0.0);
-  return ds;
+  return softChuteSettings(c);
 }
 
 void requireIdentical(const dem::Particles& a, const dem::Particles& b) {
@@ -47,6 +41,15 @@ void requireIdentical(const dem::Particles& a, const dem::Particles& b) {
     REQUIRE(a.wy[i] == b.wy[i]);
     REQUIRE(a.fx[i] == b.fx[i]);
   }
+}
+
+/// Checkpoints in dir that were written to the end (temporaries, cut short by a kill, start with '.').
+int finishedCheckpoints(const fs::path& dir) {
+  int n = 0;
+  if (fs::exists(dir))
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".h5" && e.path().filename().string()[0] != '.') ++n;
+  return n;
 }
 
 std::string dataRows(const fs::path& csv) {
@@ -110,11 +113,7 @@ TEST_CASE("A rod engine continued from a checkpoint file is bit-identical", "[de
   spec.W = 3.0;
   spec.H = 2.0;
   const dem::Chute c = dem::buildChute(spec);
-  dem::DemSettings ds;
-  ds.box = c.box;
-  ds.contact.kn = ds.contact.kt = 2e4;
-  ds.dt = 3.8e-4;
-  ds.lossBelowZ = -1.6;
+  const dem::DemSettings ds = softChuteSettings(c);
   auto straight = dem::startEngine(c.particles, c.bodies, ds);
   straight->run(8000);
   auto first = dem::startEngine(c.particles, c.bodies, ds);
@@ -151,10 +150,7 @@ TEST_CASE("granflow dem --resume after SIGKILL reproduces the uninterrupted run 
     // Resume once a finished checkpoint exists; a kill before the first one (a slow machine,
     // or the sanitizer build, may still be raining the bed) means starting again, with twice
     // the time each such attempt.
-    bool resume = false;
-    if (fs::exists(d / "b" / "checkpoints"))
-      for (const auto& e : fs::directory_iterator(d / "b" / "checkpoints"))
-        resume = resume || (e.path().extension() == ".h5" && e.path().filename().string()[0] != '.');
+    const bool resume = finishedCheckpoints(d / "b" / "checkpoints") > 0;
     // After six kills of resumed runs the run is left to finish: on a loaded machine a resume
     // may not get far before its kill, and the test is about resuming, not the machine's speed.
     const double delay = !resume ? 0.3 * std::pow(2.0, fresh++) : resumedKills >= 6 ? 600.0 : 0.15 + 0.07 * (attempt % 5);
@@ -177,10 +173,7 @@ TEST_CASE("granflow dem --resume after SIGKILL reproduces the uninterrupted run 
   CHECK(a.dataset("/particles/all/velocity/value") == b.dataset("/particles/all/velocity/value"));
   // Only the newest two checkpoints are kept; no temporaries are left behind... except the one
   // a kill may have cut short, which is never taken for a checkpoint.
-  int kept = 0;
-  for (const auto& e : fs::directory_iterator(d / "b" / "checkpoints"))
-    if (e.path().extension() == ".h5" && e.path().filename().string()[0] != '.') ++kept;
-  CHECK(kept == 2);
+  CHECK(finishedCheckpoints(d / "b" / "checkpoints") == 2);
 }
 
 TEST_CASE("Damaged checkpoints are reported and the previous one is used, none usable fails cleanly", "[cli][checkpoint]") {

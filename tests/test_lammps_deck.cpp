@@ -8,6 +8,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "TestSupport.hpp"
 #include "granflow/app/LammpsDeck.hpp"
 #include "granflow/dem/Chute.hpp"
 #include "granflow/dem/DemEngine.hpp"
@@ -15,16 +16,6 @@
 using namespace granflow;
 
 namespace {
-
-dem::DemSettings settingsFor(const dem::Chute& c) {
-  dem::DemSettings ds;
-  ds.box = c.box;
-  ds.contact.kn = ds.contact.kt = 2e4;
-  ds.dt = 3.8e-4;
-  ds.lossBelowZ = -1.6;
-  ds.gravity = dem::tiltedGravity(25.0);
-  return ds;
-}
 
 /// Lines of the section `name` of a LAMMPS data file, split into numbers.
 std::vector<std::vector<double>> section(const std::string& data, const std::string& name) {
@@ -51,7 +42,7 @@ TEST_CASE("The LAMMPS deck of a sphere chute carries every atom's state and the 
   spec.W = 4.0;
   spec.H = 3.0;
   const dem::Chute c = dem::buildChute(spec);
-  const dem::DemSettings ds = settingsFor(c);
+  const dem::DemSettings ds = test::softChuteSettings(c, 25.0);
   auto engine = dem::startEngine(c.particles, c.bodies, ds);
   engine->run(2000);  // particles have moved, some across the periodic edges
   const dem::Particles& p = engine->particles();
@@ -113,7 +104,7 @@ TEST_CASE("The LAMMPS deck of a rod chute makes each rod a rigid/small molecule"
   spec.W = 3.0;
   spec.H = 2.0;
   const dem::Chute c = dem::buildChute(spec);
-  auto engine = dem::startEngine(c.particles, c.bodies, settingsFor(c));
+  auto engine = dem::startEngine(c.particles, c.bodies, test::softChuteSettings(c, 25.0));
   engine->run(200);
   const dem::Particles& p = engine->particles();
   const app::LammpsDeck deck = app::lammpsChuteDeck(*engine, 100, 0.1, true);
