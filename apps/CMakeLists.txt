@@ -6,6 +6,7 @@ add_library(granflow_app STATIC
   lib/src/ContractTables.cpp
   lib/src/CsvTable.cpp
   lib/src/DemCheckpoint.cpp
+  lib/src/SteadyCheckpoint.cpp
   lib/src/DemScene.cpp
   lib/src/DemSnapshots.cpp
   lib/src/Figures.cpp

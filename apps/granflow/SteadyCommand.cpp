@@ -3,12 +3,14 @@
 // scene asks, the layer profiles). Writes a row of the steady-flow contract (steady.csv,
 // steady.h5) only for a steady run; a run that stops or never settles is reported, its time
 // series written, and nothing is averaged.
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 
 #include "Commands.hpp"
 #include "granflow/app/ContractTables.hpp"
 #include "granflow/app/CsvTable.hpp"
+#include "granflow/app/DemCheckpoint.hpp"
 #include "granflow/app/DemScene.hpp"
 #include "granflow/app/Figures.hpp"
 #include "granflow/app/Hdf5File.hpp"
@@ -16,6 +18,7 @@
 #include "granflow/app/OutputStage.hpp"
 #include "granflow/app/Progress.hpp"
 #include "granflow/app/RunRecord.hpp"
+#include "granflow/app/SteadyCheckpoint.hpp"
 
 namespace granflow::cli {
 namespace {
@@ -46,25 +49,104 @@ void writeProfiles(app::OutputStage& stage, app::Hdf5Writer& h5, const app::RunR
   h5.attribute("/profiles", "samples", static_cast<double>(p.samples));
 }
 
-int runSteady(const SceneOptions& o) {
+struct SteadyOptions : SceneOptions {
+  bool resume = false;
+  std::string from;
+};
+
+long stepsFor(double tau, double dt) { return static_cast<long>(std::llround(tau / dt)); }
+
+/// A warm start must carry the particles this scene builds: same count, radii and base.
+void requireSameChute(const app::CheckpointFile& c, const dem::Chute& chute) {
+  const auto& p = c.state.particles;
+  const auto& q = chute.particles;
+  std::string why;
+  if (p.size() != q.size()) why = std::to_string(p.size()) + " particles, this scene has " + std::to_string(q.size());
+  else if (c.state.bodies.has_value() != chute.bodies.has_value()) why = c.state.bodies ? "rods, this scene has spheres" : "spheres, this scene has rods";
+  else if (p.radius != q.radius) why = "other particle sizes";
+  else
+    for (std::size_t i = 0; i < chute.baseCount && why.empty(); ++i)
+      if (p.x[i] != q.x[i] || p.y[i] != q.y[i] || p.z[i] != q.z[i]) why = "another base";
+  if (!why.empty())
+    throw app::InputError("--from " + c.file.string() + ": its chute differs from this scene's (" + why +
+                          "); a warm start needs the same [chute] ar, length_d, width_d, thickness_d, diameters, "
+                          "packing_fraction and seed (theta, [contact] and [steady] may differ)");
+  if (c.settledH <= 0.0)
+    throw app::InputError("--from " + c.file.string() + ": written during the pluviation, before the bed had settled");
+}
+
+int runSteady(const SteadyOptions& o) {
   const app::Scene scene = app::Scene::load(o.scene, {"chute", "contact", "steady", "observables", "output"}, o.overrides);
   const app::RunRecord record(commandLine(), scene.resolvedToml());
   const dem::Chute chute = dem::buildChute(app::chuteSpecFromScene(scene));
-  const dem::DemSettings settings = app::checkedSettings(scene, chute);
+  dem::DemSettings settings = app::checkedSettings(scene, chute);
   const dem::SteadySpec spec = app::steadySpecFromScene(scene);
-  std::cout << "steady: " << chute.flowing() << " " << app::particleLabel(chute) << ", theta = " << spec.thetaDeg << " deg, preset " << app::demPreset(scene)
+  const std::string dir = scene.text("output", "dir");
+  const std::filesystem::path checkpointDir = std::filesystem::path(dir) / "checkpoints";
+  const long checkpointEvery = stepsFor(scene.real("chute", "checkpoint_interval_tau"), settings.dt);
+  std::cout << std::setprecision(4) << "steady: " << chute.flowing() << " " << app::particleLabel(chute) << ", theta = " << spec.thetaDeg << " deg, preset " << app::demPreset(scene)
             << "; steady when u and h change < " << spec.tolerance * 100 << " % over " << spec.trendWindowTau
             << " tau (at most " << spec.maxTau << " tau), then " << spec.averageTau << " tau averaged\n";
-  dem::SettledBed bed;
-  dem::SteadyResult r;
+  std::unique_ptr<dem::DemEngine> engine;
+  dem::SteadyProgress progress;
+  std::string warmStart, resumedFrom;
   try {
-    bed = dem::pluviate(chute, settings, scene.real("chute", "settle_max_tau"), 1e-6, app::phaseProgress(""));
-    std::cout << "settled: H = " << std::setprecision(4) << bed.H << " d after " << bed.tau << " tau\n";
-    r = dem::runSteady(chute, bed, settings, spec, app::phaseProgress(""));
+    if (o.resume) {
+      auto ckpt = app::loadNewestSteadyCheckpoint(checkpointDir, std::cerr);
+      if (!ckpt)
+        throw app::InputError("--resume: no usable steady checkpoint in " + checkpointDir.string() +
+                              " (run without --resume to start, with [chute] checkpoint_interval_tau > 0)");
+      if (ckpt->scene != scene.resolvedToml())
+        throw app::InputError("--resume: the scene differs from the one that wrote " + ckpt->file.string() +
+                              " (a resumed run must use the same scene and --set values; to start anew from its state, use --from)");
+      progress = std::move(ckpt->progress);
+      warmStart = ckpt->warmStart;
+      resumedFrom = ckpt->file.string();
+      settings.gravity = dem::steadyGravity(spec, progress);
+      engine = std::make_unique<dem::DemEngine>(ckpt->state, settings);
+      std::cout << "resuming from " << resumedFrom << ": t = " << engine->time() << " tau, step " << engine->steps() << "\n";
+    } else if (!o.from.empty()) {
+      const std::filesystem::path from(o.from);
+      std::optional<app::CheckpointFile> ckpt;
+      if (std::filesystem::is_directory(from)) {
+        ckpt = app::loadNewest<app::CheckpointFile>(from, std::cerr, app::openCheckpoint);
+        if (!ckpt) throw app::InputError("--from " + from.string() + ": no usable checkpoint in this directory");
+      } else {
+        ckpt = app::openCheckpoint(from);
+      }
+      requireSameChute(*ckpt, chute);
+      warmStart = ckpt->file.string();
+      progress = dem::startSteady(spec, ckpt->settledH, ckpt->state.steps);
+      settings.gravity = dem::steadyGravity(spec, progress);
+      engine = std::make_unique<dem::DemEngine>(ckpt->state, settings);
+      std::cout << "warm start from " << warmStart << " (granflow " << ckpt->protocol << ", t = " << engine->time()
+                << " tau, settled H = " << ckpt->settledH << " d): its particles, velocities and contacts; the steady test starts anew\n";
+    } else {
+      const dem::SettledBed bed = dem::pluviate(chute, settings, scene.real("chute", "settle_max_tau"), 1e-6, app::phaseProgress(""));
+      std::cout << "settled: H = " << bed.H << " d after " << bed.tau << " tau\n";
+      progress = dem::startSteady(spec, bed.H, 0);
+      settings.gravity = dem::steadyGravity(spec, progress);
+      engine = dem::startEngine(bed.particles, bed.bodies, settings);
+      // The first checkpoint holds the settled bed: a run stopped later never settles again.
+      if (checkpointEvery > 0) app::writeSteadyCheckpoint(checkpointDir, engine->state(), progress, record, warmStart);
+    }
   } catch (const dem::DemError& e) {
     throw app::InputError(std::string("steady run stopped: ") + e.what());
   }
-  const double wall = record.wallSeconds();
+  const double settledH = progress.settledH;
+  dem::SteadyResult r;
+  long lastCheckpoint = engine->steps();
+  const dem::SteadySampleHook checkpoint = [&](const dem::DemEngine& e, const dem::SteadyProgress& p) {
+    if (checkpointEvery > 0 && e.steps() / checkpointEvery > lastCheckpoint / checkpointEvery) {
+      app::writeSteadyCheckpoint(checkpointDir, e.state(), p, record, warmStart);
+      lastCheckpoint = e.steps();
+    }
+  };
+  try {
+    r = dem::runSteady(chute, *engine, spec, std::move(progress), app::phaseProgress(""), checkpoint);
+  } catch (const dem::DemError& e) {
+    throw app::InputError(std::string("steady run stopped: ") + e.what());
+  }
   if (r.status == dem::SteadyStatus::Steady)
     std::cout << "steady after " << r.tSteady << " tau; averaged over [" << r.averageStart << ", " << r.averageEnd << "] tau:\n"
               << "  u = " << r.u.mean << " +- " << r.u.stdError << " sqrt(gd)" << (r.u.converged ? "" : " (block error not converged)")
@@ -80,18 +162,19 @@ int runSteady(const SceneOptions& o) {
     std::cout << "  orientation (" << r.orientation->count << " rod samples): alpha_xz mean " << r.orientation->meanXz << " deg, mode "
               << r.orientation->preferredXz << " deg, S_xz = " << r.orientation->orderXz << "; alpha_xy mean " << r.orientation->meanXy
               << " deg, S_xy = " << r.orientation->orderXy << "\n";
-  std::cout << "cost: " << r.steps << " steps, " << wall << " s wall\n";
+  std::cout << "cost: " << r.steps << " steps, " << r.wallSeconds << " s wall"
+            << (resumedFrom.empty() ? "" : " (with the processes before the resume; this one " + std::to_string(record.wallSeconds()) + " s)") << "\n";
 
-  const std::string dir = scene.text("output", "dir");
   app::OutputStage stage(dir);
   if (r.status == dem::SteadyStatus::Steady) {
-    const flowrule::SteadyPoint point{scene.real("chute", "ar"), spec.thetaDeg, bed.H, r.h.mean, r.u.mean, r.h.stdError, r.u.stdError};
+    const flowrule::SteadyPoint point{scene.real("chute", "ar"), spec.thetaDeg, settledH, r.h.mean, r.u.mean, r.h.stdError, r.u.stdError};
     stage.writeText("steady.csv", app::steadyTableCsv({point}, "granflow steady, preset " + app::demPreset(scene)));
   }
   app::CsvWriter ts({"t", "u", "h", "kinetic_energy"});
   record.write(ts);
   ts.comment(std::string("status ") + statusName(r.status) + "; t in tau at theta (negative: acceleration); averaging window [" +
              std::to_string(r.averageStart) + ", " + std::to_string(r.averageEnd) + "]");
+  if (!warmStart.empty()) ts.comment("warm start from " + warmStart + " (t = 0 at the warm start)");
   for (std::size_t k = 0; k < r.t.size(); ++k) ts.row({r.t[k], r.useries[k], r.hseries[k], r.ke[k]});
   stage.writeText("steady_timeseries.csv", ts.str());
   app::CsvWriter err({"averaged_tau", "wall_s", "u", "u_err", "h", "h_err"});
@@ -105,12 +188,15 @@ int runSteady(const SceneOptions& o) {
     h5.attribute("/", "status", std::string(statusName(r.status)));
     h5.attribute("/", "steps", static_cast<double>(r.steps));
     h5.attribute("/", "particles", static_cast<double>(chute.flowing()));
-    h5.attribute("/", "H", bed.H);
+    h5.attribute("/", "H", settledH);
     h5.attribute("/", "t_steady_tau", r.tSteady);
+    h5.attribute("/", "wall_time_all_processes_s", r.wallSeconds);
+    h5.attribute("/", "warm_start_from", warmStart);
+    h5.attribute("/", "resumed_from", resumedFrom);
     h5.attribute("/", "average_start_tau", r.averageStart);
     h5.attribute("/", "average_end_tau", r.averageEnd);
     if (r.status == dem::SteadyStatus::Steady) {
-      app::writeSteadyTable(h5, {flowrule::SteadyPoint{scene.real("chute", "ar"), spec.thetaDeg, bed.H, r.h.mean, r.u.mean, r.h.stdError, r.u.stdError}});
+      app::writeSteadyTable(h5, {flowrule::SteadyPoint{scene.real("chute", "ar"), spec.thetaDeg, settledH, r.h.mean, r.u.mean, r.h.stdError, r.u.stdError}});
       h5.attribute("/steady", "froude", r.froude);
       h5.attribute("/steady", "froude_err", r.froudeErr);
       h5.attribute("/steady", "u_block_converged", r.u.converged ? 1.0 : 0.0);
@@ -149,8 +235,13 @@ void addSteadyCommand(CLI::App& app, Runner& run) {
   auto* cmd = app.add_subcommand("steady", "one steady chute flow from DEM: steady-state detection, time averages of u and h with "
                                            "block-averaged errors, optional profiles (sections [chute] [contact] [steady] "
                                            "[observables] [output])");
-  auto o = std::make_shared<SceneOptions>();
+  auto o = std::make_shared<SteadyOptions>();
   o->add(*cmd);
+  auto* resume = cmd->add_flag("--resume", o->resume, "continue from the newest valid checkpoint in <output.dir>/checkpoints (same scene)");
+  cmd->add_option("--from", o->from,
+                  "warm start: begin at theta from the particles, velocities and contacts of a granflow dem or steady checkpoint "
+                  "(a file, or a checkpoints directory for its newest) of the same chute, instead of a fresh pluviation")
+      ->excludes(resume);
   cmd->callback([&run, o] { run = [o] { return runSteady(*o); }; });
 }
 

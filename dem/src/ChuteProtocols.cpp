@@ -147,105 +147,152 @@ HstopResult runHstop(const Chute& chute, const SettledBed& bed, const DemSetting
   return r;
 }
 
+SteadyProgress startSteady(const SteadySpec& spec, double settledH, long engineSteps) {
+  SteadyProgress p;
+  p.phase = spec.accelerate && spec.accelerateTau > 0.0 ? SteadyPhase::Acceleration : SteadyPhase::Approach;
+  p.settledH = settledH;
+  p.stepsAtStart = engineSteps;
+  return p;
+}
+
 SteadyResult runSteady(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const SteadySpec& spec,
                        const ProgressHook& hook) {
-  const auto start = std::chrono::steady_clock::now();
-  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  SteadyResult r;
+  const SteadyProgress start = startSteady(spec, bed.H, 0);
   DemSettings s = settings;
-  s.gravity = tiltedGravity(spec.accelerate ? spec.accelerateAngleDeg : spec.thetaDeg);
+  s.gravity = steadyGravity(spec, start);
   auto engine = startEngine(bed.particles, bed.bodies, s);
-  DemEngine& e = *engine;
-  const long every = stepsFor(spec.sampleIntervalTau, s.dt);
+  return runSteady(chute, *engine, spec, start, hook);
+}
+
+std::array<double, 3> steadyGravity(const SteadySpec& spec, const SteadyProgress& progress) {
+  return tiltedGravity(progress.phase == SteadyPhase::Acceleration ? spec.accelerateAngleDeg : spec.thetaDeg);
+}
+
+SteadyResult runSteady(const Chute& chute, DemEngine& e, const SteadySpec& spec, SteadyProgress p, const ProgressHook& hook,
+                       const SteadySampleHook& onSample) {
+  const auto start = std::chrono::steady_clock::now();
+  const double wallBefore = p.wallSeconds;
+  auto wall = [&] { return wallBefore + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  SteadyResult& r = p.result;
+  const double dt = e.settings().dt;
+  const long every = stepsFor(spec.sampleIntervalTau, dt);
   auto record = [&](double t) {
     r.t.push_back(t);
     r.useries.push_back(meanVelocity(chute, e));
     r.hseries.push_back(layerThickness(chute, e));
     r.ke.push_back(kePerParticle(e, chute));
   };
-  if (spec.accelerate) {
-    runFor(e, spec.accelerateTau, every, "acceleration", hook, [&] {
-      record(e.time() - spec.accelerateTau);
+  // Runs the current phase (tau long) on from p.stepInPhase in chunks of `every` steps; after
+  // each chunk `each` samples (return false to end the phase), then the sample hook sees it all.
+  auto runPhase = [&](double tau, const char* name, auto each) {
+    const long total = stepsFor(tau, dt);
+    while (p.stepInPhase < total) {
+      const long n = std::min(every, total - p.stepInPhase);
+      e.run(n);
+      p.stepInPhase += n;
+      if (hook) hook(name, static_cast<double>(p.stepInPhase) * dt, tau);
+      const bool more = each();
+      p.wallSeconds = wall();
+      if (onSample) onSample(e, p);
+      if (!more) return;
+    }
+  };
+  auto enter = [&](SteadyPhase phase) {
+    p.phase = phase;
+    p.stepInPhase = 0;
+  };
+  auto atTheta = [&](const std::vector<double>& v) { return std::vector<double>(v.begin() + static_cast<long>(p.firstAtTheta), v.end()); };
+
+  if (p.phase == SteadyPhase::Acceleration) {
+    e.setGravity(tiltedGravity(spec.accelerateAngleDeg));
+    runPhase(spec.accelerateTau, "acceleration", [&] {
+      record(static_cast<double>(p.stepInPhase) * dt - spec.accelerateTau);
       return true;
     });
-    e.setGravity(tiltedGravity(spec.thetaDeg));
+    enter(SteadyPhase::Approach);
   }
-  const double t0 = e.time();
-  const std::size_t first = r.t.size();  // samples at theta start here
-  auto atTheta = [&](const std::vector<double>& v) { return std::vector<double>(v.begin() + static_cast<long>(first), v.end()); };
-  runFor(e, spec.maxTau, every, "approach", hook, [&] {
-    const double t = e.time() - t0;
-    record(t);
-    // Stopped: the mean velocity over the last kStoppedWindowTau (or the trend window, if
-    // shorter) is below the threshold. Checked before the steady test: a bed at rest is steady
-    // too, but it is not a steady flow.
-    const double stopWindow = std::min(kStoppedWindowTau, spec.trendWindowTau);
-    if (t >= stopWindow) {
-      double um = 0.0;
-      int n = 0;
-      for (std::size_t k = r.t.size(); k-- > first && r.t[k] >= t - stopWindow;) { um += r.useries[k]; ++n; }
-      if (n && std::fabs(um / n) < spec.stoppedU) {
-        r.status = SteadyStatus::Stopped;
+  e.setGravity(tiltedGravity(spec.thetaDeg));
+  if (p.phase == SteadyPhase::Approach) {
+    if (p.stepInPhase == 0) {
+      p.t0 = e.time();
+      p.firstAtTheta = r.t.size();
+    }
+    runPhase(spec.maxTau, "approach", [&] {
+      const double t = e.time() - p.t0;
+      record(t);
+      // Stopped: the mean velocity over the last kStoppedWindowTau (or the trend window, if
+      // shorter) is below the threshold. Checked before the steady test: a bed at rest is steady
+      // too, but it is not a steady flow.
+      const double stopWindow = std::min(kStoppedWindowTau, spec.trendWindowTau);
+      if (t >= stopWindow) {
+        double um = 0.0;
+        int n = 0;
+        for (std::size_t k = r.t.size(); k-- > p.firstAtTheta && r.t[k] >= t - stopWindow;) { um += r.useries[k]; ++n; }
+        if (n && std::fabs(um / n) < spec.stoppedU) {
+          r.status = SteadyStatus::Stopped;
+          return false;
+        }
+      }
+      if (t < spec.trendWindowTau) return true;
+      const auto tt = atTheta(r.t);
+      if (isSteady(trailingTrend(tt, atTheta(r.useries), spec.trendWindowTau), spec.tolerance) &&
+          isSteady(trailingTrend(tt, atTheta(r.hseries), spec.trendWindowTau), spec.tolerance)) {
+        r.status = SteadyStatus::Steady;
+        r.tSteady = t;
+        // The averaging window starts here; its layers reach well above the surface.
+        r.averageStart = t;
+        p.firstAveraged = r.t.size();
+        p.wallAtSteady = wall();
+        p.profileTop = 1.5 * std::max(p.settledH, r.hseries.back()) + 4.0;
+        enter(SteadyPhase::Average);
         return false;
       }
+      return true;
+    });
+    if (p.phase != SteadyPhase::Average) {
+      if (r.status != SteadyStatus::Stopped) r.status = SteadyStatus::NotSteady;
+      r.steps = e.steps() - p.stepsAtStart;
+      r.wallSeconds = wall();
+      return r;
     }
-    if (t < spec.trendWindowTau) return true;
-    const auto tt = atTheta(r.t);
-    if (isSteady(trailingTrend(tt, atTheta(r.useries), spec.trendWindowTau), spec.tolerance) &&
-        isSteady(trailingTrend(tt, atTheta(r.hseries), spec.trendWindowTau), spec.tolerance)) {
-      r.status = SteadyStatus::Steady;
-      r.tSteady = t;
-      return false;
-    }
-    return true;
-  });
-  if (r.status != SteadyStatus::Steady) {
-    if (r.status != SteadyStatus::Stopped) r.status = SteadyStatus::NotSteady;
-    r.steps = e.steps();
-    r.wallSeconds = wall();
-    return r;
   }
   // Averaging window.
   std::optional<LayerProfiles> profiles;
-  OrientationSample orientations;
   const bool orient = spec.orientation && e.bodies();
   const ProfileSpec& observe = spec.profiles ? *spec.profiles : spec.observation;
   long observeEvery = 0;
   if (spec.profiles) {
     e.setRecordContactForces(true);
-    const double zTop = 1.5 * std::max(bed.H, r.hseries.back()) + 4.0;
-    profiles.emplace(spec.profiles->layerD, zTop, chute.box.Lx, chute.box.Ly, chute.baseCount);
+    profiles.emplace(spec.profiles->layerD, p.profileTop, chute.box.Lx, chute.box.Ly, chute.baseCount);
+    if (!p.profileSums.empty()) profiles->restoreSums(p.profileSums);
   }
-  if (spec.profiles || orient) observeEvery = std::max(1L, stepsFor(observe.intervalTau, s.dt) / every);
-  const double wallAtSteady = wall();
-  r.averageStart = r.tSteady;
-  std::vector<double> u, h, ta;
-  long chunk = 0;
-  const int checkpoints = 8;
-  int nextCheckpoint = 1;
-  runFor(e, spec.averageTau, every, "average", hook, [&] {
-    const double t = e.time() - t0;
+  if (spec.profiles || orient) observeEvery = std::max(1L, stepsFor(observe.intervalTau, dt) / every);
+  auto window = [&](const std::vector<double>& v) { return std::vector<double>(v.begin() + static_cast<long>(p.firstAveraged), v.end()); };
+  const int marks = 8;
+  runPhase(spec.averageTau, "average", [&] {
+    const double t = e.time() - p.t0;
     record(t);
-    ta.push_back(t);
-    u.push_back(r.useries.back());
-    h.push_back(r.hseries.back());
-    if (observeEvery > 0 && ++chunk % observeEvery == 0) {
-      if (profiles) profiles->sample(e);
+    if (observeEvery > 0 && ++p.observations % observeEvery == 0) {
+      if (profiles) {
+        profiles->sample(e);
+        p.profileSums = profiles->sums();
+      }
       // Orientation of the rods outside the excluded zones (the h of this snapshot).
-      if (orient) orientations.sample(e, observe.excludeD, r.hseries.back() - observe.excludeD);
+      if (orient) p.orientations.sample(e, observe.excludeD, r.hseries.back() - observe.excludeD);
     }
-    if (t - r.averageStart >= spec.averageTau * nextCheckpoint / checkpoints - 1e-9) {
-      const BlockEstimate bu = blockAverage(u), bh = blockAverage(h);
-      r.errorVsTime.push_back({t - r.averageStart, wall() - wallAtSteady, bu.mean, bu.stdError, bh.mean, bh.stdError});
-      ++nextCheckpoint;
+    if (t - r.averageStart >= spec.averageTau * p.nextErrorMark / marks - 1e-9) {
+      const BlockEstimate bu = blockAverage(window(r.useries)), bh = blockAverage(window(r.hseries));
+      r.errorVsTime.push_back({t - r.averageStart, wall() - p.wallAtSteady, bu.mean, bu.stdError, bh.mean, bh.stdError});
+      ++p.nextErrorMark;
     }
     return true;
   });
-  if (nextCheckpoint <= checkpoints && !u.empty()) {  // the window's end fell just short of the last mark
+  const auto ta = window(r.t), u = window(r.useries), h = window(r.hseries);
+  if (p.nextErrorMark <= marks && !u.empty()) {  // the window's end fell just short of the last mark
     const BlockEstimate bu = blockAverage(u), bh = blockAverage(h);
-    r.errorVsTime.push_back({ta.back() - r.averageStart, wall() - wallAtSteady, bu.mean, bu.stdError, bh.mean, bh.stdError});
+    r.errorVsTime.push_back({ta.back() - r.averageStart, wall() - p.wallAtSteady, bu.mean, bu.stdError, bh.mean, bh.stdError});
   }
-  r.averageEnd = e.time() - t0;
+  r.averageEnd = e.time() - p.t0;
   r.u = blockAverage(u);
   r.h = blockAverage(h);
   const auto trend = trailingTrend(ta, u, spec.averageTau);
@@ -256,8 +303,8 @@ SteadyResult runSteady(const Chute& chute, const SettledBed& bed, const DemSetti
     r.froudeErr = std::fabs(r.froude) * std::sqrt(ru * ru + rh * rh);
   }
   if (profiles) r.profile = profiles->result(r.h.mean, spec.profiles->excludeD);
-  if (orient) r.orientation = summarize(orientations);
-  r.steps = e.steps();
+  if (orient) r.orientation = summarize(p.orientations);
+  r.steps = e.steps() - p.stepsAtStart;
   r.wallSeconds = wall();
   return r;
 }

@@ -1,6 +1,8 @@
 #include "granflow/dem/LayerProfiles.hpp"
 
 #include <algorithm>
+#include <array>
+#include <string>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -21,9 +23,26 @@ double slabVolume(double zc, double r, double a, double b) {
 LayerProfiles::LayerProfiles(double dz, double zTop, double Lx, double Ly, std::size_t baseCount)
     : dz_(dz), area_(Lx * Ly), layers_(static_cast<std::size_t>(std::max(1.0, std::ceil(zTop / dz)))), base_(baseCount) {
   if (!(dz > 0.0 && zTop > 0.0 && Lx > 0.0 && Ly > 0.0)) throw std::invalid_argument("layer profiles: need dz, zTop, Lx, Ly > 0");
-  for (auto* v : {&mass_, &mu_, &mv_, &spin_, &count_, &volume_, &temperature_, &temperatureSamples_, &kxx_, &kyy_, &kzz_, &kxz_,
-                  &cxx_, &cyy_, &czz_, &cxz_})
-    v->assign(layers_, 0.0);
+  for (auto* v : accumulatorsOf(*this)) v->assign(layers_, 0.0);
+}
+
+std::vector<double> LayerProfiles::sums() const {
+  std::vector<double> out{static_cast<double>(samples_)};
+  for (const auto* v : accumulatorsOf(*this)) out.insert(out.end(), v->begin(), v->end());
+  return out;
+}
+
+void LayerProfiles::restoreSums(const std::vector<double>& sums) {
+  auto acc = accumulatorsOf(*this);
+  if (sums.size() != 1 + acc.size() * layers_)
+    throw DemError("layer profiles: " + std::to_string(sums.size()) + " saved sums for " + std::to_string(layers_) +
+                   " layers (expected " + std::to_string(1 + acc.size() * layers_) + ")");
+  samples_ = static_cast<int>(sums[0]);
+  auto from = sums.begin() + 1;
+  for (auto* v : acc) {
+    std::copy(from, from + static_cast<long>(layers_), v->begin());
+    from += static_cast<long>(layers_);
+  }
 }
 
 std::size_t LayerProfiles::layerOf(double z) const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/InputError.hpp"
@@ -126,43 +127,62 @@ DemSnapshot takeSnapshot(const dem::DemEngine& engine) {
   return s;
 }
 
-fs::path writeDemCheckpoint(const fs::path& dir, const dem::EngineState& st, const DemRunProgress& pr, const RunRecord& record,
-                            int keep) {
+void writeEngineState(Hdf5Writer& h5, const dem::EngineState& st) {
+  for (const auto& [name, field] : kParticleFields) h5.dataset(std::string("/engine/particles/") + name, st.particles.*field);
+  const std::size_t np = st.pairs.size();
+  std::vector<double> i(np), j(np), meff(np), root(np), xi(3 * np), touching(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    const auto& q = st.pairs[k];
+    i[k] = q.i;
+    j[k] = q.j;
+    meff[k] = q.mEff;
+    root[k] = q.sqrtMEff;
+    std::copy(q.xi.begin(), q.xi.end(), xi.begin() + static_cast<long>(3 * k));
+    touching[k] = q.touching ? 1.0 : 0.0;
+  }
+  h5.dataset("/engine/pairs/i", i);
+  h5.dataset("/engine/pairs/j", j);
+  h5.dataset("/engine/pairs/m_eff", meff);
+  h5.dataset("/engine/pairs/sqrt_m_eff", root);
+  h5.dataset("/engine/pairs/xi", xi, {np, 3});
+  h5.dataset("/engine/pairs/touching", touching);
+  h5.dataset("/engine/list/x0", st.listX0);
+  h5.dataset("/engine/list/y0", st.listY0);
+  h5.dataset("/engine/list/z0", st.listZ0);
+  h5.dataset("/engine/wall_xi", flatten(st.wallXi), {st.wallXi.size(), 3});
+  if (!st.particles.body.empty())
+    h5.dataset("/engine/particles/body", std::vector<double>(st.particles.body.begin(), st.particles.body.end()));
+  if (st.bodies) writeBodies(h5, *st.bodies);
+  h5.dataset("/engine/clock", {st.time, st.maxOverlapSeen, static_cast<double>(st.steps), static_cast<double>(st.collisions),
+                               static_cast<double>(st.listRebuilds)});
+}
+
+fs::path writeCheckpointFile(const fs::path& dir, long steps, const RunRecord& record, const std::string& protocol,
+                             const std::function<void(Hdf5Writer&)>& writeRun, int keep) {
   fs::create_directories(dir);
-  const fs::path final = dir / ("checkpoint_" + std::to_string(st.steps) + ".h5");
-  const fs::path temp = dir / (".checkpoint_" + std::to_string(st.steps) + ".h5.tmp");
+  const fs::path final = dir / ("checkpoint_" + std::to_string(steps) + ".h5");
+  const fs::path temp = dir / (".checkpoint_" + std::to_string(steps) + ".h5.tmp");
   {
     Hdf5Writer h5(temp);
     record.write(h5, "/");
     h5.attribute("/", "format", std::string("granflow-dem-checkpoint"));
     h5.attribute("/", "format_version", static_cast<double>(kDemCheckpointVersion));
-    for (const auto& [name, field] : kParticleFields) h5.dataset(std::string("/engine/particles/") + name, st.particles.*field);
-    const std::size_t np = st.pairs.size();
-    std::vector<double> i(np), j(np), meff(np), root(np), xi(3 * np), touching(np);
-    for (std::size_t k = 0; k < np; ++k) {
-      const auto& q = st.pairs[k];
-      i[k] = q.i;
-      j[k] = q.j;
-      meff[k] = q.mEff;
-      root[k] = q.sqrtMEff;
-      std::copy(q.xi.begin(), q.xi.end(), xi.begin() + static_cast<long>(3 * k));
-      touching[k] = q.touching ? 1.0 : 0.0;
-    }
-    h5.dataset("/engine/pairs/i", i);
-    h5.dataset("/engine/pairs/j", j);
-    h5.dataset("/engine/pairs/m_eff", meff);
-    h5.dataset("/engine/pairs/sqrt_m_eff", root);
-    h5.dataset("/engine/pairs/xi", xi, {np, 3});
-    h5.dataset("/engine/pairs/touching", touching);
-    h5.dataset("/engine/list/x0", st.listX0);
-    h5.dataset("/engine/list/y0", st.listY0);
-    h5.dataset("/engine/list/z0", st.listZ0);
-    h5.dataset("/engine/wall_xi", flatten(st.wallXi), {st.wallXi.size(), 3});
-    if (!st.particles.body.empty())
-      h5.dataset("/engine/particles/body", std::vector<double>(st.particles.body.begin(), st.particles.body.end()));
-    if (st.bodies) writeBodies(h5, *st.bodies);
-    h5.dataset("/engine/clock", {st.time, st.maxOverlapSeen, static_cast<double>(st.steps), static_cast<double>(st.collisions),
-                                 static_cast<double>(st.listRebuilds)});
+    h5.attribute("/", "protocol", protocol);
+    writeRun(h5);
+    h5.dataset("/end_marker", {1.0});  // last: a file without it was cut short
+    h5.close();
+  }
+  fs::rename(temp, final);
+  // Keep the newest `keep`.
+  const auto all = checkpointsNewestFirst(dir);
+  for (std::size_t k = static_cast<std::size_t>(std::max(keep, 1)); k < all.size(); ++k) fs::remove(all[k]);
+  return final;
+}
+
+fs::path writeDemCheckpoint(const fs::path& dir, const dem::EngineState& st, const DemRunProgress& pr, const RunRecord& record,
+                            int keep) {
+  return writeCheckpointFile(dir, st.steps, record, "dem", [&](Hdf5Writer& h5) {
+    writeEngineState(h5, st);
     h5.dataset("/run/progress", {static_cast<double>(pr.phase), static_cast<double>(pr.stepInPhase), static_cast<double>(pr.quiet),
                                  pr.settledH});
     h5.dataset("/run/series/t", pr.t);
@@ -180,33 +200,40 @@ fs::path writeDemCheckpoint(const fs::path& dir, const dem::EngineState& st, con
     h5.dataset("/run/snapshots/omega", stacked(pr.snapshots, &DemSnapshot::omega), {ns, n, 3});
     if (ns > 0 && !pr.snapshots.front().orientation.empty())
       h5.dataset("/run/snapshots/orientation", stacked(pr.snapshots, &DemSnapshot::orientation), {ns, n, 4});
-    h5.dataset("/end_marker", {1.0});  // last: a file without it was cut short
-    h5.close();
-  }
-  fs::rename(temp, final);
-  // Keep the newest `keep`.
-  std::vector<std::pair<long, fs::path>> all;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (auto s = stepOf(e.path())) all.emplace_back(*s, e.path());
-  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-  for (std::size_t k = static_cast<std::size_t>(std::max(keep, 1)); k < all.size(); ++k) fs::remove(all[k].second);
-  return final;
+  }, keep);
 }
 
-DemCheckpoint readDemCheckpoint(const fs::path& file) {
+CheckpointFile openCheckpoint(const fs::path& file) {
   if (fs::exists(file) && fs::file_size(file) == 0) throw InputError(file.string() + ": empty checkpoint (zero length)");
   const Hdf5Reader h5(file);
-  if (!h5.exists("/end_marker")) throw InputError(file.string() + ": no end marker (the write was cut short)");
-  const std::string format = h5.stringAttribute("/", "format");
+  const std::string format = h5.hasAttribute("/", "format") ? h5.stringAttribute("/", "format") : "";
+  if (format.empty() && !h5.exists("/end_marker"))
+    throw InputError(file.string() + ": not a granflow checkpoint (no format attribute, no end marker; checkpoints are "
+                     "<output.dir>/checkpoints/checkpoint_<step>.h5)");
   if (format != "granflow-dem-checkpoint") throw InputError(file.string() + ": not a granflow DEM checkpoint (format '" + format + "')");
+  if (!h5.exists("/end_marker")) throw InputError(file.string() + ": no end marker (the write was cut short)");
   const double version = h5.realAttribute("/", "format_version");
   if (version != kDemCheckpointVersion)
     throw InputError(file.string() + ": checkpoint format version " + std::to_string(static_cast<int>(version)) + ", this granflow reads version " +
                      std::to_string(kDemCheckpointVersion));
-  DemCheckpoint c;
+  CheckpointFile c;
   c.file = file;
   c.scene = h5.stringAttribute("/", "scene");
-  auto& st = c.state;
+  c.protocol = h5.hasAttribute("/", "protocol") ? h5.stringAttribute("/", "protocol") : "dem";
+  if (c.protocol != "dem" && c.protocol != "steady") throw InputError(file.string() + ": unknown protocol '" + c.protocol + "'");
+  // The settled H is the 4th progress value of a dem checkpoint, the 3rd of a steady one.
+  const auto progress = h5.dataset("/run/progress");
+  const std::size_t at = c.protocol == "dem" ? 3 : 2;
+  if (progress.size() <= at) throw InputError(file.string() + ": run progress of the wrong length");
+  c.settledH = progress[at];
+  c.state = readEngineState(h5);
+  return c;
+}
+
+dem::EngineState readEngineState(const Hdf5Reader& h5) {
+  const fs::path& file = h5.file();
+  dem::EngineState state;
+  auto& st = state;
   for (const auto& [name, field] : kParticleFields) st.particles.*field = h5.dataset(std::string("/engine/particles/") + name);
   const std::size_t n = st.particles.x.size();
   for (const auto& [name, field] : kParticleFields)
@@ -251,6 +278,19 @@ DemCheckpoint readDemCheckpoint(const fs::path& file) {
     for (double v : body) st.particles.body.push_back(static_cast<std::int32_t>(v));
   }
   if (h5.exists("/engine/bodies")) st.bodies = readBodies(h5, n);
+  return state;
+}
+
+DemCheckpoint readDemCheckpoint(const fs::path& file) {
+  CheckpointFile f = openCheckpoint(file);
+  if (f.protocol != "dem")
+    throw InputError(file.string() + ": a checkpoint of granflow " + f.protocol + ", not of granflow dem (use it with granflow " + f.protocol + " --resume)");
+  DemCheckpoint c;
+  c.file = file;
+  c.scene = f.scene;
+  c.state = std::move(f.state);
+  const std::size_t n = c.state.particles.size();
+  const Hdf5Reader h5(file);
   const auto prog = h5.dataset("/run/progress");
   if (prog.size() != 4) throw InputError(file.string() + ": run progress of the wrong length");
   auto& pr = c.progress;
@@ -286,20 +326,19 @@ DemCheckpoint readDemCheckpoint(const fs::path& file) {
   return c;
 }
 
-std::optional<DemCheckpoint> loadNewestDemCheckpoint(const fs::path& dir, std::ostream& messages) {
-  if (!fs::is_directory(dir)) return std::nullopt;
+std::vector<fs::path> checkpointsNewestFirst(const fs::path& dir) {
   std::vector<std::pair<long, fs::path>> all;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (auto s = stepOf(e.path())) all.emplace_back(*s, e.path());
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir))
+      if (auto s = stepOf(e.path())) all.emplace_back(*s, e.path());
   std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-  for (const auto& [step, path] : all) {
-    try {
-      return readDemCheckpoint(path);
-    } catch (const InputError& e) {
-      messages << "checkpoint " << path.string() << " is unusable (" << e.what() << "); trying the previous one\n";
-    }
-  }
-  return std::nullopt;
+  std::vector<fs::path> out;
+  for (auto& [step, path] : all) out.push_back(std::move(path));
+  return out;
+}
+
+std::optional<DemCheckpoint> loadNewestDemCheckpoint(const fs::path& dir, std::ostream& messages) {
+  return loadNewest<DemCheckpoint>(dir, messages, readDemCheckpoint);
 }
 
 }  // namespace granflow::app

@@ -151,6 +151,10 @@ std::vector<double> Hdf5Reader::dataset(const std::string& path,
   return out;
 }
 
+bool Hdf5Reader::hasAttribute(const std::string& object, const std::string& name) const {
+  return exists(object) && H5Aexists_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+}
+
 std::string Hdf5Reader::stringAttribute(const std::string& object, const std::string& name) const {
   const hid_t f = static_cast<hid_t>(id_);
   if (H5Aexists_by_name(f, object.c_str(), name.c_str(), H5P_DEFAULT) <= 0)

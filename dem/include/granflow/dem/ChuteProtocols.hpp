@@ -132,4 +132,44 @@ struct SteadyResult {
 SteadyResult runSteady(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const SteadySpec& spec,
                        const ProgressHook& hook = {});
 
+enum class SteadyPhase { Acceleration = 0, Approach = 1, Average = 2 };
+
+/// Where a steady run is, beyond its engine: with the engine's state, enough to continue it
+/// bit for bit (a checkpoint holds both). A fresh run starts from startSteady().
+struct SteadyProgress {
+  SteadyPhase phase = SteadyPhase::Approach;
+  long stepInPhase = 0;       ///< steps done in the current phase
+  double settledH = 0.0;      ///< H = 2<z> of the settled bed the run started from
+  long stepsAtStart = 0;      ///< engine steps when the protocol began (a warm start carries earlier ones)
+  double t0 = 0.0;            ///< engine time when the run at theta began
+  std::size_t firstAtTheta = 0;   ///< index of the first sample at theta in the series
+  std::size_t firstAveraged = 0;  ///< index of the first sample of the averaging window
+  double wallSeconds = 0.0;   ///< wall time spent so far, by this process and the ones before it
+  double wallAtSteady = 0.0;  ///< wallSeconds when the averaging began
+  int nextErrorMark = 1;      ///< next of the 8 error-against-time marks in the window
+  long observations = 0;      ///< samples in the window so far (profiles/orientation every few)
+  SteadyResult result;        ///< series, status, tSteady, averageStart and error marks so far
+  double profileTop = 0.0;    ///< top of the profile layers (fixed when the averaging began)
+  std::vector<double> profileSums;  ///< LayerProfiles::sums() so far
+  OrientationSample orientations;
+};
+
+/// The progress of a run that has not begun: its first phase (acceleration if the spec asks for
+/// one), the settled H, and the engine's step count at the start.
+SteadyProgress startSteady(const SteadySpec& spec, double settledH, long engineSteps);
+
+/// The gravity of the progress's phase: an engine built for runSteady with it starts bit for bit
+/// where the run left off (setting another one shifts the last forces by round-off).
+std::array<double, 3> steadyGravity(const SteadySpec& spec, const SteadyProgress& progress);
+
+/// Called after every time-series sample with the engine and the progress so far (e.g. to write
+/// a checkpoint); it may throw to abandon the run.
+using SteadySampleHook = std::function<void(const DemEngine& engine, const SteadyProgress& progress)>;
+
+/// Runs (or continues) the steady protocol on `engine` from `progress`; the engine's gravity is
+/// set for the current phase. A run continued from a saved (state, progress) pair gives the
+/// same result, bit for bit, as one never interrupted (apart from wall times).
+SteadyResult runSteady(const Chute& chute, DemEngine& engine, const SteadySpec& spec, SteadyProgress progress,
+                       const ProgressHook& hook = {}, const SteadySampleHook& onSample = {});
+
 }  // namespace granflow::dem

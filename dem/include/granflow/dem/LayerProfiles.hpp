@@ -15,6 +15,7 @@
 // and sigma_zz(z) = the weight of the material above per unit area times cos theta.
 // The summaries (k_omega, mean mu) exclude layers within `exclude` of the base (z = 0) and of
 // the free surface h; they are NaN when no layer is left (a layer thinner than 2 exclude + dz).
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -45,9 +46,19 @@ class LayerProfiles {
   /// The time average over the samples so far, with the summaries for a surface at h.
   LayerProfile result(double h, double exclude) const;
   int samples() const { return samples_; }
+  /// Everything accumulated so far as one flat array (for checkpoints), and its restoration
+  /// into a LayerProfiles built with the same layers; throws DemError on a size mismatch.
+  std::vector<double> sums() const;
+  void restoreSums(const std::vector<double>& sums);
 
  private:
   std::size_t layerOf(double z) const;  // layers_ when outside
+  // Every per-layer sum, for the constructor and the checkpoint pair (const or not).
+  template <class Self>
+  static auto accumulatorsOf(Self& s) {
+    return std::array{&s.mass_, &s.mu_, &s.mv_, &s.spin_, &s.count_, &s.volume_, &s.temperature_, &s.temperatureSamples_,
+                      &s.kxx_, &s.kyy_, &s.kzz_, &s.kxz_, &s.cxx_, &s.cyy_, &s.czz_, &s.cxz_};
+  }
   double dz_, area_;
   std::size_t layers_, base_;
   int samples_ = 0;

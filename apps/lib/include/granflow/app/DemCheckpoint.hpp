@@ -6,16 +6,20 @@
 // version and an end marker. Written to a temporary name and renamed; the last `keep` kept.
 // Layout: docs/dem-output.md.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "granflow/app/InputError.hpp"
 #include "granflow/dem/DemEngine.hpp"
 
 namespace granflow::app {
 
 class RunRecord;
+class Hdf5Writer;
+class Hdf5Reader;
 
 inline constexpr int kDemCheckpointVersion = 1;
 
@@ -43,6 +47,45 @@ struct DemCheckpoint {
   DemRunProgress progress;
   std::string scene;  ///< the resolved scene TOML of the run that wrote it
 };
+
+/// What every checkpoint holds, whichever command wrote it ("protocol": dem or steady).
+struct CheckpointFile {
+  std::filesystem::path file;
+  std::string scene;     ///< the resolved scene TOML of the run that wrote it
+  std::string protocol;  ///< the command that wrote it
+  double settledH = 0.0; ///< H = 2<z> of the settled bed the run started from (0: still settling)
+  dem::EngineState state;
+};
+
+/// Opens any granflow checkpoint and reads its engine state; throws InputError naming the file
+/// and what is wrong (not HDF5, truncated, no end marker, wrong format or version, inconsistent sizes).
+CheckpointFile openCheckpoint(const std::filesystem::path& file);
+void writeEngineState(Hdf5Writer& h5, const dem::EngineState& state);
+dem::EngineState readEngineState(const Hdf5Reader& h5);
+
+/// Writes dir/checkpoint_<steps>.h5 atomically (temporary name, then rename): the run record,
+/// format, version and protocol, then whatever `writeRun` writes (the engine state and the
+/// run's own progress), then the end marker; removes all but the newest `keep`.
+std::filesystem::path writeCheckpointFile(const std::filesystem::path& dir, long steps, const RunRecord& record,
+                                          const std::string& protocol, const std::function<void(Hdf5Writer&)>& writeRun,
+                                          int keep = 2);
+
+/// checkpoint_<steps>.h5 files in dir, the newest (most steps) first; empty when dir is not a directory.
+std::vector<std::filesystem::path> checkpointsNewestFirst(const std::filesystem::path& dir);
+
+/// The newest checkpoint in dir that `read` accepts; each unusable newer one is reported on
+/// `messages` with the reason. Empty when there is none.
+template <class C, class Read>
+std::optional<C> loadNewest(const std::filesystem::path& dir, std::ostream& messages, Read read) {
+  for (const auto& path : checkpointsNewestFirst(dir)) {
+    try {
+      return read(path);
+    } catch (const InputError& e) {
+      messages << "checkpoint " << path.string() << " is unusable (" << e.what() << "); trying the previous one\n";
+    }
+  }
+  return std::nullopt;
+}
 
 DemSnapshot takeSnapshot(const dem::DemEngine& engine);
 /// One field of every snapshot, stacked [S, N, 3].

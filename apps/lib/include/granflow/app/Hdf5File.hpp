@@ -39,6 +39,7 @@ class Hdf5Reader {
   bool exists(const std::string& path) const;
   std::vector<double> dataset(const std::string& path,
                               std::vector<unsigned long long>* dims = nullptr) const;
+  bool hasAttribute(const std::string& object, const std::string& name) const;
   std::string stringAttribute(const std::string& object, const std::string& name) const;
   double realAttribute(const std::string& object, const std::string& name) const;
   const std::filesystem::path& file() const { return file_; }
