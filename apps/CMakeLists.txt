@@ -7,6 +7,7 @@ add_library(granflow_app STATIC
   lib/src/CsvTable.cpp
   lib/src/DemCheckpoint.cpp
   lib/src/SteadyCheckpoint.cpp
+  lib/src/HstopCheckpoint.cpp
   lib/src/DemScene.cpp
   lib/src/DemSnapshots.cpp
   lib/src/Figures.cpp

@@ -23,7 +23,7 @@ add_executable(granflow_tests
   test_shallow_extreme.cpp
   test_shallow_rest.cpp
   test_statistics.cpp
-  test_steady_checkpoint.cpp)
+  test_protocol_checkpoints.cpp)
 target_link_libraries(granflow_tests PRIVATE granflow_app granflow::dem granflow::shallow granflow::flowrule Catch2::Catch2WithMain granflow_warnings)
 target_include_directories(granflow_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(granflow_tests PRIVATE

@@ -118,9 +118,13 @@ int runSteady(const SteadyOptions& o) {
       warmStart = ckpt->file.string();
       progress = dem::startSteady(spec, ckpt->settledH, ckpt->state.steps);
       settings.gravity = dem::steadyGravity(spec, progress);
-      engine = std::make_unique<dem::DemEngine>(ckpt->state, settings);
-      std::cout << "warm start from " << warmStart << " (granflow " << ckpt->protocol << ", t = " << engine->time()
-                << " tau, settled H = " << ckpt->settledH << " d): its particles, velocities and contacts; the steady test starts anew\n";
+      if (ckpt->bedOnly)  // an h_stop checkpoint's settled bed: a new engine on its particles
+        engine = dem::startEngine(ckpt->state.particles, ckpt->state.bodies, settings);
+      else
+        engine = std::make_unique<dem::DemEngine>(ckpt->state, settings);
+      std::cout << "warm start from " << warmStart << " (granflow " << ckpt->protocol << ", t = " << ckpt->state.time
+                << " tau, settled H = " << ckpt->settledH << " d): "
+                << (ckpt->bedOnly ? "its settled bed" : "its particles, velocities and contacts") << "; the steady test starts anew\n";
     } else {
       const dem::SettledBed bed = dem::pluviate(chute, settings, scene.real("chute", "settle_max_tau"), 1e-6, app::phaseProgress(""));
       std::cout << "settled: H = " << bed.H << " d after " << bed.tau << " tau\n";

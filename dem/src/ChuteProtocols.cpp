@@ -60,86 +60,164 @@ SettledBed pluviate(const Chute& chute, const DemSettings& settings, double maxT
   return bed;
 }
 
-HstopTrial classifyAt(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const HstopSpec& spec,
-                      double thetaDeg, long* steps, const ProgressHook& hook) {
-  DemSettings s = settings;
-  s.gravity = tiltedGravity(spec.accelerateAngleDeg);
-  auto engine = startEngine(bed.particles, bed.bodies, s);
-  DemEngine& e = *engine;
-  const long every = stepsFor(0.25, s.dt);
-  if (spec.accelerateTau > 0.0) runFor(e, spec.accelerateTau, every, "acceleration", hook, [] { return true; });
-  e.setGravity(tiltedGravity(thetaDeg));
-  const double t0 = e.time();
-  std::vector<double> t, u, ke;
+namespace {
+
+// Runs the trial under way in p on e (built for its phase) to its decision: accelerate, then
+// theta until stopped, flowing, or observeTau.
+HstopTrial runTrial(const Chute& chute, DemEngine& e, const HstopSpec& spec, HstopProgress& p, const ProgressHook& hook,
+                    const HstopSampleHook& onSample, const std::function<double()>& wall) {
+  const double dt = e.settings().dt;
+  const long every = stepsFor(0.25, dt);
+  auto runPhase = [&](double tau, const char* name, auto each) {
+    const long total = stepsFor(tau, dt);
+    while (p.stepInPhase < total) {
+      const long n = std::min(every, total - p.stepInPhase);
+      e.run(n);
+      p.stepInPhase += n;
+      if (hook) hook(name, static_cast<double>(p.stepInPhase) * dt, tau);
+      const bool more = each();
+      p.wallSeconds = wall();
+      if (onSample) onSample(&e, p);
+      if (!more) return;
+    }
+  };
+  if (p.phase == 0) {
+    if (spec.accelerateTau > 0.0) runPhase(spec.accelerateTau, "acceleration", [] { return true; });
+    e.setGravity(tiltedGravity(p.thetaDeg));
+    p.phase = 1;
+    p.stepInPhase = 0;
+    p.t0 = e.time();
+  }
   HstopTrial trial;
-  trial.thetaDeg = thetaDeg;
+  trial.thetaDeg = p.thetaDeg;
+  const auto& t = p.t;
   auto windowMean = [&](const std::vector<double>& v) {
     double sum = 0.0;
     int n = 0;
     for (std::size_t k = t.size(); k-- > 0 && t[k] >= t.back() - spec.windowTau;) { sum += v[k]; ++n; }
     return n ? sum / n : 0.0;
   };
+  // A trial resumed after its decision's sample (the hook saw it) decides again on the same series.
   bool decided = false;
-  runFor(e, spec.observeTau, every, "theta", hook, [&] {
-    t.push_back(e.time() - t0);
-    u.push_back(meanVelocity(chute, e));
-    ke.push_back(kePerParticle(e, chute));
-    if (t.back() < spec.windowTau) return true;
+  auto decide = [&] {
+    if (t.empty() || t.back() < spec.windowTau) return false;
     // Stopped: the mean velocity over a full window is below the threshold (the bed may still
     // rattle, but it no longer flows; it cannot restart below its start angle).
-    if (std::fabs(windowMean(u)) < spec.stoppedU) {
+    if (std::fabs(windowMean(p.u)) < spec.stoppedU) {
       trial.flowing = false;
-      decided = true;
-      return false;
+      return decided = true;
     }
     // Flowing: after two windows, the mean velocity is clearly above the threshold (10x) and
     // no longer falling (steady or accelerating). A layer still decelerating is watched until
     // observeTau.
-    if (t.back() >= 2.0 * spec.windowTau && windowMean(u) > 10.0 * spec.stoppedU) {
-      const TrendEstimate trend = trailingTrend(t, u, spec.windowTau);
+    if (t.back() >= 2.0 * spec.windowTau && windowMean(p.u) > 10.0 * spec.stoppedU) {
+      const TrendEstimate trend = trailingTrend(t, p.u, spec.windowTau);
       if (trend.change >= -spec.decelerationTolerance * trend.mean) {
         trial.flowing = true;
-        decided = true;
-        return false;
+        return decided = true;
       }
     }
-    return true;
-  });
-  trial.kePerParticle = windowMean(ke);
-  trial.uWindow = windowMean(u);
+    return false;
+  };
+  if (!decide())
+    runPhase(spec.observeTau, "theta", [&] {
+      p.t.push_back(e.time() - p.t0);
+      p.u.push_back(meanVelocity(chute, e));
+      p.ke.push_back(kePerParticle(e, chute));
+      return !decide();
+    });
+  trial.kePerParticle = windowMean(p.ke);
+  trial.uWindow = windowMean(p.u);
   if (!decided) trial.flowing = !(std::fabs(trial.uWindow) < spec.stoppedU);
   trial.stillDecelerating = !decided && trial.flowing;
   trial.u = meanVelocity(chute, e);
   trial.h = layerThickness(chute, e);
-  trial.tau = e.time() - t0;
-  if (steps) *steps += e.steps();
+  trial.tau = e.time() - p.t0;
   return trial;
+}
+
+}  // namespace
+
+HstopTrial classifyAt(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const HstopSpec& spec,
+                      double thetaDeg, long* steps, const ProgressHook& hook) {
+  DemSettings s = settings;
+  s.gravity = tiltedGravity(spec.accelerateAngleDeg);
+  auto engine = startEngine(bed.particles, bed.bodies, s);
+  HstopProgress p;
+  p.underway = true;
+  p.thetaDeg = thetaDeg;
+  const HstopTrial trial = runTrial(chute, *engine, spec, p, hook, {}, [] { return 0.0; });
+  if (steps) *steps += engine->steps();
+  return trial;
+}
+
+std::optional<double> nextHstopTheta(const HstopSpec& spec, const std::vector<HstopTrial>& trials) {
+  if (trials.empty()) return spec.thetaLowDeg;
+  if (trials.size() == 1) return spec.thetaHighDeg;
+  if (trials[0].flowing || !trials[1].flowing) return std::nullopt;  // not bracketed
+  double lo = spec.thetaLowDeg, hi = spec.thetaHighDeg;
+  for (std::size_t k = 2; k < trials.size(); ++k) (trials[k].flowing ? hi : lo) = 0.5 * (lo + hi);
+  if (hi - lo > spec.resolutionDeg) return 0.5 * (lo + hi);
+  return std::nullopt;
 }
 
 HstopResult runHstop(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const HstopSpec& spec,
                      const ProgressHook& hook) {
-  HstopResult r;
-  r.H = bed.H;
-  auto trial = [&](double theta) {
+  return runHstop(chute, bed, settings, spec, HstopProgress{}, std::nullopt, hook);
+}
+
+HstopResult runHstop(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const HstopSpec& spec,
+                     HstopProgress p, const std::optional<EngineState>& underwayState, const ProgressHook& hook,
+                     const HstopSampleHook& onSample) {
+  const auto start = std::chrono::steady_clock::now();
+  const double wallBefore = p.wallSeconds;
+  const std::function<double()> wall = [&] {
+    return wallBefore + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  while (const auto theta = nextHstopTheta(spec, p.trials)) {
     // Phases named "trial N at theta: acceleration" / "...: theta".
     ProgressHook named;
     if (hook) {
       std::ostringstream label;
-      label << "trial " << r.trials.size() + 1 << " at " << theta << " deg: ";
+      label << "trial " << p.trials.size() + 1 << " at " << *theta << " deg: ";
       named = [&hook, prefix = label.str()](const std::string& phase, double t, double tEnd) { hook(prefix + phase, t, tEnd); };
     }
-    r.trials.push_back(classifyAt(chute, bed, settings, spec, theta, &r.steps, named));
-    return r.trials.back().flowing;
-  };
-  double lo = spec.thetaLowDeg, hi = spec.thetaHighDeg;
-  const bool loFlows = trial(lo);
-  const bool hiFlows = trial(hi);
-  r.bracketed = !loFlows && hiFlows;
-  if (!r.bracketed) return r;
-  while (hi - lo > spec.resolutionDeg) {
-    const double mid = 0.5 * (lo + hi);
-    (trial(mid) ? hi : lo) = mid;
+    DemSettings s = settings;
+    std::unique_ptr<DemEngine> engine;
+    if (p.underway) {
+      if (!underwayState) throw DemError("h_stop: the trial under way has no saved engine state");
+      if (p.thetaDeg != *theta)
+        throw DemError("h_stop: the trial under way (theta = " + std::to_string(p.thetaDeg) + " deg) is not the bisection's next (" +
+                       std::to_string(*theta) + " deg)");
+      s.gravity = tiltedGravity(p.phase == 0 ? spec.accelerateAngleDeg : p.thetaDeg);
+      engine = std::make_unique<DemEngine>(*underwayState, s);
+    } else {
+      p.underway = true;
+      p.thetaDeg = *theta;
+      p.phase = 0;
+      p.stepInPhase = 0;
+      s.gravity = tiltedGravity(spec.accelerateAngleDeg);
+      engine = startEngine(bed.particles, bed.bodies, s);
+    }
+    const HstopTrial trial = runTrial(chute, *engine, spec, p, named, onSample, wall);
+    p.trials.push_back(trial);
+    p.steps += engine->steps();
+    p.underway = false;
+    p.t.clear();
+    p.u.clear();
+    p.ke.clear();
+    p.wallSeconds = wall();
+    if (onSample) onSample(nullptr, p);
   }
+  HstopResult r;
+  r.H = bed.H;
+  r.trials = p.trials;
+  r.steps = p.steps;
+  r.wallSeconds = wall();
+  r.bracketed = r.trials.size() >= 2 && !r.trials[0].flowing && r.trials[1].flowing;
+  if (!r.bracketed) return r;
+  double lo = spec.thetaLowDeg, hi = spec.thetaHighDeg;
+  for (std::size_t k = 2; k < r.trials.size(); ++k) (r.trials[k].flowing ? hi : lo) = r.trials[k].thetaDeg;
   r.largestStoppingDeg = lo;
   r.smallestFlowingDeg = hi;
   r.thetaStopDeg = 0.5 * (lo + hi);

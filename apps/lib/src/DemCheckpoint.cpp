@@ -47,41 +47,41 @@ std::vector<std::array<double, K>> unflat(const std::vector<double>& v, std::siz
   return out;
 }
 
-void writeBodies(Hdf5Writer& h5, const dem::Bodies& b) {
+void writeBodies(Hdf5Writer& h5, const dem::Bodies& b, const std::string& root) {
   const std::size_t n = b.size();
   const std::pair<const char*, const std::vector<double>*> scalars[] = {
       {"x", &b.x}, {"y", &b.y}, {"z", &b.z}, {"vx", &b.vx}, {"vy", &b.vy}, {"vz", &b.vz},
       {"fx", &b.fx}, {"fy", &b.fy}, {"fz", &b.fz}, {"mass", &b.mass}, {"inv_mass", &b.invMass}};
-  for (const auto& [name, v] : scalars) h5.dataset(std::string("/engine/bodies/") + name, *v);
-  h5.dataset("/engine/bodies/q", flat(b.q), {n, 4});
-  h5.dataset("/engine/bodies/L", flat(b.L), {n, 3});
-  h5.dataset("/engine/bodies/torque", flat(b.torque), {n, 3});
-  h5.dataset("/engine/bodies/inertia", flat(b.inertia), {n, 3});
-  h5.dataset("/engine/bodies/offset", flat(b.offset), {b.offset.size(), 3});
-  h5.dataset("/engine/bodies/first", std::vector<double>(b.first.begin(), b.first.end()));
-  h5.dataset("/engine/bodies/count", std::vector<double>(b.count.begin(), b.count.end()));
-  h5.dataset("/engine/bodies/first_particle", {static_cast<double>(b.firstParticle)});
+  for (const auto& [name, v] : scalars) h5.dataset((root + "/bodies/") + name, *v);
+  h5.dataset(root + "/bodies/q", flat(b.q), {n, 4});
+  h5.dataset(root + "/bodies/L", flat(b.L), {n, 3});
+  h5.dataset(root + "/bodies/torque", flat(b.torque), {n, 3});
+  h5.dataset(root + "/bodies/inertia", flat(b.inertia), {n, 3});
+  h5.dataset(root + "/bodies/offset", flat(b.offset), {b.offset.size(), 3});
+  h5.dataset(root + "/bodies/first", std::vector<double>(b.first.begin(), b.first.end()));
+  h5.dataset(root + "/bodies/count", std::vector<double>(b.count.begin(), b.count.end()));
+  h5.dataset(root + "/bodies/first_particle", {static_cast<double>(b.firstParticle)});
 }
 
-dem::Bodies readBodies(const Hdf5Reader& h5, std::size_t particles) {
+dem::Bodies readBodies(const Hdf5Reader& h5, std::size_t particles, const std::string& root) {
   const fs::path& file = h5.file();
   dem::Bodies b;
   const std::pair<const char*, std::vector<double>*> scalars[] = {
       {"x", &b.x}, {"y", &b.y}, {"z", &b.z}, {"vx", &b.vx}, {"vy", &b.vy}, {"vz", &b.vz},
       {"fx", &b.fx}, {"fy", &b.fy}, {"fz", &b.fz}, {"mass", &b.mass}, {"inv_mass", &b.invMass}};
-  for (const auto& [name, v] : scalars) *v = h5.dataset(std::string("/engine/bodies/") + name);
+  for (const auto& [name, v] : scalars) *v = h5.dataset((root + "/bodies/") + name);
   const std::size_t n = b.x.size();
   for (const auto& [name, v] : scalars)
     if (v->size() != n) throw InputError(file.string() + ": body array " + name + " of the wrong length");
-  b.q = unflat<4>(h5.dataset("/engine/bodies/q"), n, file, "body orientations");
-  b.L = unflat<3>(h5.dataset("/engine/bodies/L"), n, file, "body angular momenta");
-  b.torque = unflat<3>(h5.dataset("/engine/bodies/torque"), n, file, "body torques");
-  b.inertia = unflat<3>(h5.dataset("/engine/bodies/inertia"), n, file, "body inertias");
-  const auto first = h5.dataset("/engine/bodies/first"), count = h5.dataset("/engine/bodies/count");
+  b.q = unflat<4>(h5.dataset(root + "/bodies/q"), n, file, "body orientations");
+  b.L = unflat<3>(h5.dataset(root + "/bodies/L"), n, file, "body angular momenta");
+  b.torque = unflat<3>(h5.dataset(root + "/bodies/torque"), n, file, "body torques");
+  b.inertia = unflat<3>(h5.dataset(root + "/bodies/inertia"), n, file, "body inertias");
+  const auto first = h5.dataset(root + "/bodies/first"), count = h5.dataset(root + "/bodies/count");
   if (first.size() != n || count.size() != n) throw InputError(file.string() + ": body sphere ranges of the wrong length");
-  const auto offset = h5.dataset("/engine/bodies/offset");
+  const auto offset = h5.dataset(root + "/bodies/offset");
   b.offset = unflat<3>(offset, offset.size() / 3, file, "sphere offsets");
-  b.firstParticle = static_cast<std::size_t>(h5.dataset("/engine/bodies/first_particle").at(0));
+  b.firstParticle = static_cast<std::size_t>(h5.dataset(root + "/bodies/first_particle").at(0));
   for (std::size_t k = 0; k < n; ++k) {
     b.first.push_back(static_cast<std::uint32_t>(first[k]));
     b.count.push_back(static_cast<std::uint32_t>(count[k]));
@@ -127,33 +127,33 @@ DemSnapshot takeSnapshot(const dem::DemEngine& engine) {
   return s;
 }
 
-void writeEngineState(Hdf5Writer& h5, const dem::EngineState& st) {
-  for (const auto& [name, field] : kParticleFields) h5.dataset(std::string("/engine/particles/") + name, st.particles.*field);
+void writeEngineState(Hdf5Writer& h5, const dem::EngineState& st, const std::string& root) {
+  for (const auto& [name, field] : kParticleFields) h5.dataset((root + "/particles/") + name, st.particles.*field);
   const std::size_t np = st.pairs.size();
-  std::vector<double> i(np), j(np), meff(np), root(np), xi(3 * np), touching(np);
+  std::vector<double> i(np), j(np), meff(np), sqrtMeff(np), xi(3 * np), touching(np);
   for (std::size_t k = 0; k < np; ++k) {
     const auto& q = st.pairs[k];
     i[k] = q.i;
     j[k] = q.j;
     meff[k] = q.mEff;
-    root[k] = q.sqrtMEff;
+    sqrtMeff[k] = q.sqrtMEff;
     std::copy(q.xi.begin(), q.xi.end(), xi.begin() + static_cast<long>(3 * k));
     touching[k] = q.touching ? 1.0 : 0.0;
   }
-  h5.dataset("/engine/pairs/i", i);
-  h5.dataset("/engine/pairs/j", j);
-  h5.dataset("/engine/pairs/m_eff", meff);
-  h5.dataset("/engine/pairs/sqrt_m_eff", root);
-  h5.dataset("/engine/pairs/xi", xi, {np, 3});
-  h5.dataset("/engine/pairs/touching", touching);
-  h5.dataset("/engine/list/x0", st.listX0);
-  h5.dataset("/engine/list/y0", st.listY0);
-  h5.dataset("/engine/list/z0", st.listZ0);
-  h5.dataset("/engine/wall_xi", flatten(st.wallXi), {st.wallXi.size(), 3});
+  h5.dataset(root + "/pairs/i", i);
+  h5.dataset(root + "/pairs/j", j);
+  h5.dataset(root + "/pairs/m_eff", meff);
+  h5.dataset(root + "/pairs/sqrt_m_eff", sqrtMeff);
+  h5.dataset(root + "/pairs/xi", xi, {np, 3});
+  h5.dataset(root + "/pairs/touching", touching);
+  h5.dataset(root + "/list/x0", st.listX0);
+  h5.dataset(root + "/list/y0", st.listY0);
+  h5.dataset(root + "/list/z0", st.listZ0);
+  h5.dataset(root + "/wall_xi", flatten(st.wallXi), {st.wallXi.size(), 3});
   if (!st.particles.body.empty())
-    h5.dataset("/engine/particles/body", std::vector<double>(st.particles.body.begin(), st.particles.body.end()));
-  if (st.bodies) writeBodies(h5, *st.bodies);
-  h5.dataset("/engine/clock", {st.time, st.maxOverlapSeen, static_cast<double>(st.steps), static_cast<double>(st.collisions),
+    h5.dataset(root + "/particles/body", std::vector<double>(st.particles.body.begin(), st.particles.body.end()));
+  if (st.bodies) writeBodies(h5, *st.bodies, root);
+  h5.dataset(root + "/clock", {st.time, st.maxOverlapSeen, static_cast<double>(st.steps), static_cast<double>(st.collisions),
                                static_cast<double>(st.listRebuilds)});
 }
 
@@ -220,29 +220,32 @@ CheckpointFile openCheckpoint(const fs::path& file) {
   c.file = file;
   c.scene = h5.stringAttribute("/", "scene");
   c.protocol = h5.hasAttribute("/", "protocol") ? h5.stringAttribute("/", "protocol") : "dem";
-  if (c.protocol != "dem" && c.protocol != "steady") throw InputError(file.string() + ": unknown protocol '" + c.protocol + "'");
-  // The settled H is the 4th progress value of a dem checkpoint, the 3rd of a steady one.
+  if (c.protocol != "dem" && c.protocol != "steady" && c.protocol != "hstop")
+    throw InputError(file.string() + ": unknown protocol '" + c.protocol + "'");
+  // The settled H is the 4th progress value of a dem checkpoint, the 3rd of a steady one, the
+  // 1st of an h_stop one, whose state is the settled bed itself (every trial starts from it).
   const auto progress = h5.dataset("/run/progress");
-  const std::size_t at = c.protocol == "dem" ? 3 : 2;
+  const std::size_t at = c.protocol == "dem" ? 3 : c.protocol == "steady" ? 2 : 0;
   if (progress.size() <= at) throw InputError(file.string() + ": run progress of the wrong length");
   c.settledH = progress[at];
-  c.state = readEngineState(h5);
+  c.bedOnly = c.protocol == "hstop";
+  c.state = readEngineState(h5, c.bedOnly ? "/bed" : "/engine");
   return c;
 }
 
-dem::EngineState readEngineState(const Hdf5Reader& h5) {
+dem::EngineState readEngineState(const Hdf5Reader& h5, const std::string& root) {
   const fs::path& file = h5.file();
   dem::EngineState state;
   auto& st = state;
-  for (const auto& [name, field] : kParticleFields) st.particles.*field = h5.dataset(std::string("/engine/particles/") + name);
+  for (const auto& [name, field] : kParticleFields) st.particles.*field = h5.dataset((root + "/particles/") + name);
   const std::size_t n = st.particles.x.size();
   for (const auto& [name, field] : kParticleFields)
     if ((st.particles.*field).size() != n) throw InputError(file.string() + ": particle array " + name + " has the wrong length");
-  const auto i = h5.dataset("/engine/pairs/i"), j = h5.dataset("/engine/pairs/j"), meff = h5.dataset("/engine/pairs/m_eff"),
-             root = h5.dataset("/engine/pairs/sqrt_m_eff"), xi = h5.dataset("/engine/pairs/xi"),
-             touching = h5.dataset("/engine/pairs/touching");
+  const auto i = h5.dataset(root + "/pairs/i"), j = h5.dataset(root + "/pairs/j"), meff = h5.dataset(root + "/pairs/m_eff"),
+             sqrtMeff = h5.dataset(root + "/pairs/sqrt_m_eff"), xi = h5.dataset(root + "/pairs/xi"),
+             touching = h5.dataset(root + "/pairs/touching");
   const std::size_t np = i.size();
-  if (j.size() != np || meff.size() != np || root.size() != np || touching.size() != np || xi.size() != 3 * np)
+  if (j.size() != np || meff.size() != np || sqrtMeff.size() != np || touching.size() != np || xi.size() != 3 * np)
     throw InputError(file.string() + ": pair arrays of different lengths");
   st.pairs.resize(np);
   for (std::size_t k = 0; k < np; ++k) {
@@ -251,33 +254,33 @@ dem::EngineState readEngineState(const Hdf5Reader& h5) {
     q.i = static_cast<std::uint32_t>(i[k]);
     q.j = static_cast<std::uint32_t>(j[k]);
     q.mEff = meff[k];
-    q.sqrtMEff = root[k];
+    q.sqrtMEff = sqrtMeff[k];
     q.xi = {xi[3 * k], xi[3 * k + 1], xi[3 * k + 2]};
     q.touching = touching[k] != 0.0;
   }
-  st.listX0 = h5.dataset("/engine/list/x0");
-  st.listY0 = h5.dataset("/engine/list/y0");
-  st.listZ0 = h5.dataset("/engine/list/z0");
+  st.listX0 = h5.dataset(root + "/list/x0");
+  st.listY0 = h5.dataset(root + "/list/y0");
+  st.listZ0 = h5.dataset(root + "/list/z0");
   if (st.listX0.size() != n || st.listY0.size() != n || st.listZ0.size() != n)
     throw InputError(file.string() + ": Verlet reference positions of the wrong length");
-  const auto wall = h5.dataset("/engine/wall_xi");
+  const auto wall = h5.dataset(root + "/wall_xi");
   if (wall.size() != 3 * n) throw InputError(file.string() + ": wall springs of the wrong length");
   st.wallXi.resize(n);
   for (std::size_t k = 0; k < n; ++k) st.wallXi[k] = {wall[3 * k], wall[3 * k + 1], wall[3 * k + 2]};
-  const auto clock = h5.dataset("/engine/clock");
+  const auto clock = h5.dataset(root + "/clock");
   if (clock.size() != 5) throw InputError(file.string() + ": clock of the wrong length");
   st.time = clock[0];
   st.maxOverlapSeen = clock[1];
   st.steps = static_cast<long>(clock[2]);
   st.collisions = static_cast<long>(clock[3]);
   st.listRebuilds = static_cast<long>(clock[4]);
-  if (h5.exists("/engine/particles/body")) {
-    const auto body = h5.dataset("/engine/particles/body");
+  if (h5.exists(root + "/particles/body")) {
+    const auto body = h5.dataset(root + "/particles/body");
     if (body.size() != n) throw InputError(file.string() + ": body ids of the wrong length");
     st.particles.body.clear();
     for (double v : body) st.particles.body.push_back(static_cast<std::int32_t>(v));
   }
-  if (h5.exists("/engine/bodies")) st.bodies = readBodies(h5, n);
+  if (h5.exists(root + "/bodies")) st.bodies = readBodies(h5, n, root);
   return state;
 }
 

@@ -74,6 +74,7 @@ struct HstopResult {
   bool bracketed = false;  ///< the low end stopped and the high end flowed
   std::vector<HstopTrial> trials;
   long steps = 0;
+  double wallSeconds = 0.0;  ///< of the whole bisection, processes before a resume included
 };
 
 HstopResult runHstop(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const HstopSpec& spec,
@@ -82,6 +83,35 @@ HstopResult runHstop(const Chute& chute, const SettledBed& bed, const DemSetting
 /// One decision of the h_stop protocol: from the settled bed, accelerate, then theta.
 HstopTrial classifyAt(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const HstopSpec& spec,
                       double thetaDeg, long* steps, const ProgressHook& hook = {});
+
+/// Where an h_stop bisection is: the finished trials and, when one is under way, its phase,
+/// step in phase and series (its engine state is kept beside this, e.g. in a checkpoint).
+struct HstopProgress {
+  std::vector<HstopTrial> trials;  ///< finished, in the order they ran
+  long steps = 0;                  ///< engine steps of the finished trials
+  double wallSeconds = 0.0;        ///< wall time so far, this process and the ones before it
+  bool underway = false;           ///< a trial has begun and not ended
+  double thetaDeg = 0.0;           ///< its angle
+  int phase = 0;                   ///< 0 acceleration, 1 at theta
+  long stepInPhase = 0;
+  double t0 = 0.0;                 ///< engine time when theta began
+  std::vector<double> t, u, ke;    ///< its samples at theta
+};
+
+/// The angle of the next trial after `trials` (low end, high end, then midpoints of the bracket),
+/// or none when the bisection is over or the ends do not bracket.
+std::optional<double> nextHstopTheta(const HstopSpec& spec, const std::vector<HstopTrial>& trials);
+
+/// Called after every sample of a trial with its engine, and after every finished trial with
+/// none (the progress then has underway = false); it may throw to abandon the run.
+using HstopSampleHook = std::function<void(const DemEngine* engine, const HstopProgress& progress)>;
+
+/// Runs (or continues) the bisection from `progress`; `underwayState` is the engine state of the
+/// trial under way (required when progress.underway). A continued run gives the uninterrupted
+/// one's trials bit for bit.
+HstopResult runHstop(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const HstopSpec& spec,
+                     HstopProgress progress, const std::optional<EngineState>& underwayState, const ProgressHook& hook = {},
+                     const HstopSampleHook& onSample = {});
 
 struct ProfileSpec {
   double layerD = 2.0;        ///< layer thickness

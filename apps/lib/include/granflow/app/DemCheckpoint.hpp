@@ -54,14 +54,18 @@ struct CheckpointFile {
   std::string scene;     ///< the resolved scene TOML of the run that wrote it
   std::string protocol;  ///< the command that wrote it
   double settledH = 0.0; ///< H = 2<z> of the settled bed the run started from (0: still settling)
+  /// The engine state, or for an h_stop checkpoint the settled bed at rest that every trial
+  /// starts from: its particles and bodies only, no contacts (start a new engine from them).
   dem::EngineState state;
+  bool bedOnly = false;
 };
 
 /// Opens any granflow checkpoint and reads its engine state; throws InputError naming the file
 /// and what is wrong (not HDF5, truncated, no end marker, wrong format or version, inconsistent sizes).
 CheckpointFile openCheckpoint(const std::filesystem::path& file);
-void writeEngineState(Hdf5Writer& h5, const dem::EngineState& state);
-dem::EngineState readEngineState(const Hdf5Reader& h5);
+/// The engine state under the group `root` (layout: docs/dem-output.md).
+void writeEngineState(Hdf5Writer& h5, const dem::EngineState& state, const std::string& root = "/engine");
+dem::EngineState readEngineState(const Hdf5Reader& h5, const std::string& root = "/engine");
 
 /// Writes dir/checkpoint_<steps>.h5 atomically (temporary name, then rename): the run record,
 /// format, version and protocol, then whatever `writeRun` writes (the engine state and the

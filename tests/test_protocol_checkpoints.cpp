@@ -1,15 +1,18 @@
-// Checkpoints, resume and warm starts of the steady protocol (DESIGN section 6): a steady run
+// Checkpoints, resume and warm starts of the protocols (DESIGN section 6): a steady run
 // interrupted in any phase (acceleration, approach, averaging with profiles or rod orientations)
-// and continued from its saved engine state and progress, in memory or through a checkpoint
-// file, gives the uninterrupted run's result bit for bit; `granflow steady --resume` continues a
-// run, `--from` starts one from a `granflow dem` checkpoint of the same chute and refuses another.
+// and an h_stop bisection interrupted within or between trials, continued from their saved
+// engine state and progress, in memory or through a checkpoint file, give the uninterrupted
+// run's result bit for bit; `granflow steady/hstop --resume` continue a run, `steady --from`
+// starts one from a `granflow dem` or `hstop` checkpoint of the same chute and refuses another.
 #include <catch2/catch.hpp>
 #include <fstream>
+#include <iostream>
 
 #include "TestSupport.hpp"
 #include "granflow/app/ContractTables.hpp"
 #include "granflow/app/DemCheckpoint.hpp"
 #include "granflow/app/Hdf5File.hpp"
+#include "granflow/app/HstopCheckpoint.hpp"
 #include "granflow/app/RunRecord.hpp"
 #include "granflow/app/SteadyCheckpoint.hpp"
 #include "granflow/dem/ChuteProtocols.hpp"
@@ -169,7 +172,7 @@ TEST_CASE("A steady run continued from any phase equals the uninterrupted one bi
     }
 }
 
-TEST_CASE("granflow steady --resume continues a run; --from warm-starts from a dem checkpoint of the same chute", "[cli][protocols][checkpoint]") {
+TEST_CASE("granflow steady --resume continues a run, --from warm-starts from a dem checkpoint of the same chute", "[cli][protocols][checkpoint]") {
   TempDir d;
   const std::string chute =
       " --set contact.preset=smoke --set chute.length_d=10 --set chute.width_d=4 --set chute.thickness_d=8"
@@ -242,4 +245,112 @@ TEST_CASE("granflow steady --resume continues a run; --from warm-starts from a d
     CHECK_THAT(notCkpt.output, Catch::Contains("not a granflow checkpoint"));
     CHECK(isEmptyDir(d / "x"));
   }
+}
+
+namespace {
+
+/// The bisection stopped after `stopAt` hook calls (samples within trials and trial ends), kept
+/// through a checkpoint file, continued.
+dem::HstopResult interruptedBisection(const Case& c, const dem::HstopSpec& spec, long stopAt, const fs::path& dir, bool* underway) {
+  long calls = 0;
+  try {
+    dem::runHstop(c.chute, c.bed, c.settings, spec, {}, std::nullopt, {}, [&](const dem::DemEngine* e, const dem::HstopProgress& p) {
+      if (++calls < stopAt) return;
+      const app::RunRecord record("test", "");
+      app::writeHstopCheckpoint(dir, c.bed, p, e, record);
+      throw Interrupted{};
+    });
+    FAIL("the bisection ended before call " << stopAt);
+  } catch (const Interrupted&) {
+  }
+  auto back = app::loadNewestHstopCheckpoint(dir, std::cerr);
+  REQUIRE(back.has_value());
+  *underway = back->progress.underway;
+  REQUIRE(back->bed.H == c.bed.H);
+  return dem::runHstop(c.chute, back->bed, c.settings, spec, back->progress, back->underway);
+}
+
+}  // namespace
+
+TEST_CASE("An h_stop bisection continued within or between trials equals the uninterrupted one", "[dem][protocols][checkpoint]") {
+  TempDir d;
+  Case c = spheres();
+  dem::HstopSpec spec;
+  spec.accelerateTau = 1.0;
+  spec.thetaLowDeg = 12.0;
+  spec.thetaHighDeg = 36.0;
+  spec.resolutionDeg = 3.0;
+  spec.observeTau = 10.0;
+  spec.windowTau = 1.0;
+  long calls = 0;
+  std::vector<long> trialEnds;
+  const dem::HstopResult whole = dem::runHstop(c.chute, c.bed, c.settings, spec, {}, std::nullopt, {},
+                                               [&](const dem::DemEngine* e, const dem::HstopProgress&) {
+                                                 ++calls;
+                                                 if (!e) trialEnds.push_back(calls);
+                                               });
+  REQUIRE(whole.bracketed);
+  REQUIRE(whole.trials.size() >= 4);
+  REQUIRE(trialEnds.size() == whole.trials.size());
+  // In the first trial's acceleration, at the end of the second trial, and late in the third trial at theta.
+  const std::vector<std::pair<long, bool>> stops = {{2, true}, {trialEnds[1], false}, {trialEnds[2] - 2, true}};
+  for (const auto& [stopAt, underwayExpected] : stops) {
+    INFO("stopped at hook call " << stopAt << " of " << calls);
+    bool underway = false;
+    const auto resumed = interruptedBisection(c, spec, stopAt, d / ("h" + std::to_string(stopAt)), &underway);
+    CHECK(underway == underwayExpected);
+    REQUIRE(resumed.trials.size() == whole.trials.size());
+    for (std::size_t k = 0; k < whole.trials.size(); ++k) {
+      CHECK(resumed.trials[k].thetaDeg == whole.trials[k].thetaDeg);
+      CHECK(resumed.trials[k].flowing == whole.trials[k].flowing);
+      CHECK(resumed.trials[k].uWindow == whole.trials[k].uWindow);
+      CHECK(resumed.trials[k].u == whole.trials[k].u);
+      CHECK(resumed.trials[k].tau == whole.trials[k].tau);
+    }
+    CHECK(resumed.thetaStopDeg == whole.thetaStopDeg);
+    CHECK(resumed.steps == whole.steps);
+  }
+}
+
+TEST_CASE("granflow hstop --resume continues the trial under way, steady --from its bed equals a fresh steady run", "[cli][protocols][checkpoint]") {
+  TempDir d;
+  const std::string chute =
+      " --set contact.preset=smoke --set chute.length_d=10 --set chute.width_d=4 --set chute.thickness_d=6"
+      " --set chute.settle_max_tau=40 --set output.figures=false";
+  const std::string hstop = "hstop" + chute + " --set hstop.theta_low_deg=12 --set hstop.theta_high_deg=36 --set hstop.resolution_deg=3"
+                            " --set chute.checkpoint_interval_tau=2 --set output.dir=" + (d / "h").string();
+  const auto first = runGranflow(hstop);
+  INFO(first.output);
+  REQUIRE(first.status == 0);
+  auto rows = [](const fs::path& f) {
+    std::ifstream in(f);
+    std::string line, out;
+    while (std::getline(in, line))
+      if (!line.empty() && line[0] != '#') out += line + "\n";
+    return out;
+  };
+  const auto point = rows(d / "h" / "hstop.csv"), trials = rows(d / "h" / "hstop_trials.csv");
+  const auto ckpts = app::checkpointsNewestFirst(d / "h" / "checkpoints");
+  REQUIRE(ckpts.size() == 2);
+  {
+    // Steady from the h_stop bed and steady from its own pluviation start from the same bed.
+    const std::string steady = "steady" + chute + " --set chute.theta_deg=26";
+    const auto warm = runGranflow(steady + " --set output.dir=" + (d / "w").string() + " --from " + ckpts[0].string());
+    const auto fresh = runGranflow(steady + " --set output.dir=" + (d / "f").string());
+    INFO(warm.output);
+    REQUIRE(warm.status == 0);
+    REQUIRE(fresh.status == 0);
+    CHECK_THAT(warm.output, Catch::Contains("its settled bed"));
+    CHECK(rows(d / "w" / "steady_timeseries.csv") == rows(d / "f" / "steady_timeseries.csv"));
+  }
+  fs::remove(ckpts[0]);  // the newest follows the last trial; the one before is within it
+  const auto r = runGranflow(hstop + " --resume");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("resuming from " + ckpts[1].string()) && Catch::Contains("under way"));
+  CHECK(rows(d / "h" / "hstop.csv") == point);
+  CHECK(rows(d / "h" / "hstop_trials.csv") == trials);
+  const auto dem = runGranflow("dem" + chute + " --set output.dir=" + (d / "h").string() + " --resume");
+  CHECK(dem.status == 2);
+  CHECK_THAT(dem.output, Catch::Contains("not of granflow dem"));
 }

@@ -1,0 +1,37 @@
+#pragma once
+// Checkpoints of `granflow hstop` (DESIGN section 6): the settled bed every trial starts from
+// (under /bed, in the engine-state layout), the finished trials, and the trial under way with
+// its engine state (/engine), phase, step in phase and series. Same file format as the dem and
+// steady checkpoints (DemCheckpoint.hpp), protocol "hstop". Layout: docs/dem-output.md.
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "granflow/dem/ChuteProtocols.hpp"
+#include "granflow/dem/DemEngine.hpp"
+
+namespace granflow::app {
+
+class RunRecord;
+
+struct HstopCheckpoint {
+  std::filesystem::path file;
+  std::string scene;  ///< the resolved scene TOML of the run that wrote it
+  dem::SettledBed bed;
+  dem::HstopProgress progress;
+  std::optional<dem::EngineState> underway;  ///< the engine of the trial under way, if one is
+};
+
+/// Writes dir/checkpoint_<steps>.h5 atomically (steps: of all trials so far) and keeps the newest `keep`.
+std::filesystem::path writeHstopCheckpoint(const std::filesystem::path& dir, const dem::SettledBed& bed,
+                                           const dem::HstopProgress& progress, const dem::DemEngine* underway,
+                                           const RunRecord& record, int keep = 2);
+
+/// Reads one; throws InputError naming the file and what is wrong (also when another command wrote it).
+HstopCheckpoint readHstopCheckpoint(const std::filesystem::path& file);
+
+/// The newest h_stop checkpoint in dir that reads cleanly (unusable newer ones reported on `messages`).
+std::optional<HstopCheckpoint> loadNewestHstopCheckpoint(const std::filesystem::path& dir, std::ostream& messages);
+
+}  // namespace granflow::app

@@ -1,0 +1,102 @@
+#include "granflow/app/HstopCheckpoint.hpp"
+
+#include "granflow/app/DemCheckpoint.hpp"
+#include "granflow/app/Hdf5File.hpp"
+#include "granflow/app/InputError.hpp"
+#include "granflow/app/RunRecord.hpp"
+
+namespace granflow::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::size_t kScalars = 10;      // /run/progress: see writeHstopCheckpoint
+constexpr std::size_t kTrialColumns = 8;  // /run/trials
+
+/// The bed in the engine-state layout: its particles and bodies exactly, no contacts yet.
+dem::EngineState bedState(const dem::SettledBed& bed) {
+  dem::EngineState st;
+  st.particles = bed.particles;
+  st.bodies = bed.bodies;
+  st.listX0 = bed.particles.x;
+  st.listY0 = bed.particles.y;
+  st.listZ0 = bed.particles.z;
+  st.wallXi.assign(bed.particles.size(), {0.0, 0.0, 0.0});
+  st.time = bed.tau;
+  return st;
+}
+
+}  // namespace
+
+fs::path writeHstopCheckpoint(const fs::path& dir, const dem::SettledBed& bed, const dem::HstopProgress& p, const dem::DemEngine* underway,
+                              const RunRecord& record, int keep) {
+  const long steps = p.steps + (underway ? underway->steps() : 0);
+  return writeCheckpointFile(dir, steps, record, "hstop", [&](Hdf5Writer& h5) {
+    writeEngineState(h5, bedState(bed), "/bed");
+    if (underway) writeEngineState(h5, underway->state());
+    h5.dataset("/run/progress", {bed.H, bed.tau, bed.atRest ? 1.0 : 0.0, static_cast<double>(p.steps), p.underway ? 1.0 : 0.0,
+                                 static_cast<double>(p.phase), static_cast<double>(p.stepInPhase), p.thetaDeg, p.t0, p.wallSeconds});
+    std::vector<double> trials;
+    for (const auto& t : p.trials)
+      trials.insert(trials.end(), {t.thetaDeg, t.flowing ? 1.0 : 0.0, t.stillDecelerating ? 1.0 : 0.0, t.kePerParticle, t.uWindow, t.u, t.h, t.tau});
+    h5.dataset("/run/trials", trials, {p.trials.size(), kTrialColumns});
+    h5.dataset("/run/trial_series/t", p.t);
+    h5.dataset("/run/trial_series/u", p.u);
+    h5.dataset("/run/trial_series/kinetic_energy", p.ke);
+  }, keep);
+}
+
+HstopCheckpoint readHstopCheckpoint(const fs::path& file) {
+  CheckpointFile f = openCheckpoint(file);
+  if (f.protocol != "hstop")
+    throw InputError(file.string() + ": a checkpoint of granflow " + f.protocol + ", not of granflow hstop");
+  HstopCheckpoint c;
+  c.file = file;
+  c.scene = std::move(f.scene);
+  const Hdf5Reader h5(file);
+  const auto v = h5.dataset("/run/progress");
+  if (v.size() != kScalars) throw InputError(file.string() + ": h_stop progress of the wrong length");
+  c.bed.particles = std::move(f.state.particles);
+  c.bed.bodies = std::move(f.state.bodies);
+  c.bed.H = v[0];
+  c.bed.tau = v[1];
+  c.bed.atRest = v[2] != 0.0;
+  dem::HstopProgress& p = c.progress;
+  p.steps = static_cast<long>(v[3]);
+  p.underway = v[4] != 0.0;
+  p.phase = static_cast<int>(v[5]);
+  p.stepInPhase = static_cast<long>(v[6]);
+  p.thetaDeg = v[7];
+  p.t0 = v[8];
+  p.wallSeconds = v[9];
+  if (p.phase != 0 && p.phase != 1) throw InputError(file.string() + ": unknown h_stop trial phase");
+  const auto trials = h5.dataset("/run/trials");
+  if (trials.size() % kTrialColumns != 0) throw InputError(file.string() + ": trials of the wrong shape");
+  for (std::size_t k = 0; k < trials.size(); k += kTrialColumns) {
+    dem::HstopTrial t;
+    t.thetaDeg = trials[k];
+    t.flowing = trials[k + 1] != 0.0;
+    t.stillDecelerating = trials[k + 2] != 0.0;
+    t.kePerParticle = trials[k + 3];
+    t.uWindow = trials[k + 4];
+    t.u = trials[k + 5];
+    t.h = trials[k + 6];
+    t.tau = trials[k + 7];
+    p.trials.push_back(t);
+  }
+  p.t = h5.dataset("/run/trial_series/t");
+  p.u = h5.dataset("/run/trial_series/u");
+  p.ke = h5.dataset("/run/trial_series/kinetic_energy");
+  if (p.u.size() != p.t.size() || p.ke.size() != p.t.size()) throw InputError(file.string() + ": trial series of different lengths");
+  if (p.underway) {
+    if (!h5.exists("/engine")) throw InputError(file.string() + ": a trial under way without its engine state");
+    c.underway = readEngineState(h5);
+  }
+  return c;
+}
+
+std::optional<HstopCheckpoint> loadNewestHstopCheckpoint(const fs::path& dir, std::ostream& messages) {
+  return loadNewest<HstopCheckpoint>(dir, messages, readHstopCheckpoint);
+}
+
+}  // namespace granflow::app
