@@ -191,7 +191,7 @@ std::vector<SectionSpec> build() {
                 real("snapshot_interval_tau", "10.0", 0.0, 1e8, "tau",
                      "granflow dem: time between particle snapshots in dem.h5 (0: the final state only)"),
                 real("checkpoint_interval_tau", "25.0", 0.0, 1e8, "tau",
-                     "granflow dem, steady: time between checkpoints in <output.dir>/checkpoints (the last two kept; 0: none)"),
+                     "granflow dem, steady, hstop: time between checkpoints in <output.dir>/checkpoints (the last two kept; 0: none)"),
                 real("sample_interval_tau", "0.5", 0.0, 1e6, "tau", "time between time-series samples (granflow steady: at most average_tau / 64)", true)}});
   s.push_back({"hstop",
                "`granflow hstop`: for the chute's H, accelerate (accelerate_tau, the preset's unless set here) at "
