@@ -263,7 +263,7 @@ dem::HstopResult interruptedBisection(const Case& c, const dem::HstopSpec& spec,
     FAIL("the bisection ended before call " << stopAt);
   } catch (const Interrupted&) {
   }
-  auto back = app::loadNewestHstopCheckpoint(dir, std::cerr);
+  auto back = app::loadNewest<app::HstopCheckpoint>(dir, std::cerr, app::readHstopCheckpoint);
   REQUIRE(back.has_value());
   *underway = back->progress.underway;
   REQUIRE(back->bed.H == c.bed.H);

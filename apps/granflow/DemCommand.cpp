@@ -59,17 +59,11 @@ int runDem(const DemOptions& o) {
   app::DemRunProgress run;
   std::unique_ptr<dem::DemEngine> engine;
   if (o.resume) {
-    auto ckpt = app::loadNewestDemCheckpoint(checkpointDir, std::cerr);
-    if (!ckpt)
-      throw app::InputError("--resume: no usable checkpoint in " + checkpointDir.string() +
-                            " (run without --resume to start, with [chute] checkpoint_interval_tau > 0)");
-    if (ckpt->scene != scene.resolvedToml())
-      throw app::InputError("--resume: the scene differs from the one that wrote " + ckpt->file.string() +
-                            " (a resumed run must use the same scene and --set values)");
-    run = std::move(ckpt->progress);
+    auto ckpt = app::checkpointToResume<app::DemCheckpoint>(checkpointDir, scene.resolvedToml(), std::cerr, app::readDemCheckpoint);
+    run = std::move(ckpt.progress);
     settings.gravity = phases[static_cast<std::size_t>(run.phase)].gravity;
-    engine = std::make_unique<dem::DemEngine>(ckpt->state, settings);
-    std::cout << "resuming from " << ckpt->file.string() << ": " << phases[static_cast<std::size_t>(run.phase)].label << ", t = "
+    engine = std::make_unique<dem::DemEngine>(ckpt.state, settings);
+    std::cout << "resuming from " << ckpt.file.string() << ": " << phases[static_cast<std::size_t>(run.phase)].label << ", t = "
               << engine->time() << " tau, step " << engine->steps() << "\n";
   } else {
     settings.gravity = phases[0].gravity;

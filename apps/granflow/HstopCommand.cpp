@@ -43,17 +43,11 @@ int runHstop(const HstopOptions& o) {
   dem::HstopResult r;
   try {
     if (o.resume) {
-      auto ckpt = app::loadNewestHstopCheckpoint(checkpointDir, std::cerr);
-      if (!ckpt)
-        throw app::InputError("--resume: no usable h_stop checkpoint in " + checkpointDir.string() +
-                              " (run without --resume to start, with [chute] checkpoint_interval_tau > 0)");
-      if (ckpt->scene != scene.resolvedToml())
-        throw app::InputError("--resume: the scene differs from the one that wrote " + ckpt->file.string() +
-                              " (a resumed run must use the same scene and --set values)");
-      bed = std::move(ckpt->bed);
-      progress = std::move(ckpt->progress);
-      underway = std::move(ckpt->underway);
-      std::cout << "resuming from " << ckpt->file.string() << ": " << progress.trials.size() << " trials done"
+      auto ckpt = app::checkpointToResume<app::HstopCheckpoint>(checkpointDir, scene.resolvedToml(), std::cerr, app::readHstopCheckpoint);
+      bed = std::move(ckpt.bed);
+      progress = std::move(ckpt.progress);
+      underway = std::move(ckpt.underway);
+      std::cout << "resuming from " << ckpt.file.string() << ": " << progress.trials.size() << " trials done"
                 << (progress.underway ? ", trial at " + std::to_string(progress.thetaDeg) + " deg under way" : std::string()) << "\n";
     } else {
       bed = dem::pluviate(chute, settings, scene.real("chute", "settle_max_tau"), 1e-6, app::phaseProgress(""));

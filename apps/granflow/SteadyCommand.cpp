@@ -92,18 +92,13 @@ int runSteady(const SteadyOptions& o) {
   std::string warmStart, resumedFrom;
   try {
     if (o.resume) {
-      auto ckpt = app::loadNewestSteadyCheckpoint(checkpointDir, std::cerr);
-      if (!ckpt)
-        throw app::InputError("--resume: no usable steady checkpoint in " + checkpointDir.string() +
-                              " (run without --resume to start, with [chute] checkpoint_interval_tau > 0)");
-      if (ckpt->scene != scene.resolvedToml())
-        throw app::InputError("--resume: the scene differs from the one that wrote " + ckpt->file.string() +
-                              " (a resumed run must use the same scene and --set values; to start anew from its state, use --from)");
-      progress = std::move(ckpt->progress);
-      warmStart = ckpt->warmStart;
-      resumedFrom = ckpt->file.string();
+      auto ckpt = app::checkpointToResume<app::SteadyCheckpoint>(checkpointDir, scene.resolvedToml(), std::cerr, app::readSteadyCheckpoint,
+                                                                 "; to start anew from its state, use --from");
+      progress = std::move(ckpt.progress);
+      warmStart = ckpt.warmStart;
+      resumedFrom = ckpt.file.string();
       settings.gravity = dem::steadyGravity(spec, progress);
-      engine = std::make_unique<dem::DemEngine>(ckpt->state, settings);
+      engine = std::make_unique<dem::DemEngine>(ckpt.state, settings);
       std::cout << "resuming from " << resumedFrom << ": t = " << engine->time() << " tau, step " << engine->steps() << "\n";
     } else if (!o.from.empty()) {
       const std::filesystem::path from(o.from);

@@ -19,17 +19,29 @@ double kePerParticle(const DemEngine& e, const Chute& c) {
   return e.kineticEnergy() / static_cast<double>(std::max<std::size_t>(1, c.flowing()));
 }
 
+// Runs a phase `tau` long on from stepInPhase in chunks of `every` steps; after each chunk the
+// progress hook, then `each` (it samples; return false to end the phase), then `after` (e.g.
+// the protocol's sample hook, which may checkpoint what `each` recorded).
+template <class Each, class After>
+void runPhaseFrom(DemEngine& e, long& stepInPhase, double tau, long every, const std::string& phase, const ProgressHook& hook,
+                  Each each, After after) {
+  const long total = stepsFor(tau, e.settings().dt);
+  while (stepInPhase < total) {
+    const long n = std::min(every, total - stepInPhase);
+    e.run(n);
+    stepInPhase += n;
+    if (hook) hook(phase, static_cast<double>(stepInPhase) * e.settings().dt, tau);
+    const bool more = each();
+    after();
+    if (!more) return;
+  }
+}
+
 // Runs `tau` in chunks of `every` steps, calling `each` after every chunk (return false to stop).
 template <class F>
 void runFor(DemEngine& e, double tau, long every, const std::string& phase, const ProgressHook& hook, F each) {
-  const long total = stepsFor(tau, e.settings().dt);
-  for (long k = 0; k < total;) {
-    const long n = std::min(every, total - k);
-    e.run(n);
-    k += n;
-    if (hook) hook(phase, static_cast<double>(k) * e.settings().dt, tau);
-    if (!each()) return;
-  }
+  long k = 0;
+  runPhaseFrom(e, k, tau, every, phase, hook, each, [] {});
 }
 
 }  // namespace
@@ -66,20 +78,12 @@ namespace {
 // theta until stopped, flowing, or observeTau.
 HstopTrial runTrial(const Chute& chute, DemEngine& e, const HstopSpec& spec, HstopProgress& p, const ProgressHook& hook,
                     const HstopSampleHook& onSample, const std::function<double()>& wall) {
-  const double dt = e.settings().dt;
-  const long every = stepsFor(0.25, dt);
+  const long every = stepsFor(0.25, e.settings().dt);
   auto runPhase = [&](double tau, const char* name, auto each) {
-    const long total = stepsFor(tau, dt);
-    while (p.stepInPhase < total) {
-      const long n = std::min(every, total - p.stepInPhase);
-      e.run(n);
-      p.stepInPhase += n;
-      if (hook) hook(name, static_cast<double>(p.stepInPhase) * dt, tau);
-      const bool more = each();
+    runPhaseFrom(e, p.stepInPhase, tau, every, name, hook, each, [&] {
       p.wallSeconds = wall();
       if (onSample) onSample(&e, p);
-      if (!more) return;
-    }
+    });
   };
   if (p.phase == 0) {
     if (spec.accelerateTau > 0.0) runPhase(spec.accelerateTau, "acceleration", [] { return true; });
@@ -260,20 +264,12 @@ SteadyResult runSteady(const Chute& chute, DemEngine& e, const SteadySpec& spec,
     r.hseries.push_back(layerThickness(chute, e));
     r.ke.push_back(kePerParticle(e, chute));
   };
-  // Runs the current phase (tau long) on from p.stepInPhase in chunks of `every` steps; after
-  // each chunk `each` samples (return false to end the phase), then the sample hook sees it all.
+  // The current phase on from p.stepInPhase; the sample hook sees each sample.
   auto runPhase = [&](double tau, const char* name, auto each) {
-    const long total = stepsFor(tau, dt);
-    while (p.stepInPhase < total) {
-      const long n = std::min(every, total - p.stepInPhase);
-      e.run(n);
-      p.stepInPhase += n;
-      if (hook) hook(name, static_cast<double>(p.stepInPhase) * dt, tau);
-      const bool more = each();
+    runPhaseFrom(e, p.stepInPhase, tau, every, name, hook, each, [&] {
       p.wallSeconds = wall();
       if (onSample) onSample(e, p);
-      if (!more) return;
-    }
+    });
   };
   auto enter = [&](SteadyPhase phase) {
     p.phase = phase;

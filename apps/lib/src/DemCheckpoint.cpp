@@ -340,8 +340,4 @@ std::vector<fs::path> checkpointsNewestFirst(const fs::path& dir) {
   return out;
 }
 
-std::optional<DemCheckpoint> loadNewestDemCheckpoint(const fs::path& dir, std::ostream& messages) {
-  return loadNewest<DemCheckpoint>(dir, messages, readDemCheckpoint);
-}
-
 }  // namespace granflow::app

@@ -95,8 +95,4 @@ HstopCheckpoint readHstopCheckpoint(const fs::path& file) {
   return c;
 }
 
-std::optional<HstopCheckpoint> loadNewestHstopCheckpoint(const fs::path& dir, std::ostream& messages) {
-  return loadNewest<HstopCheckpoint>(dir, messages, readHstopCheckpoint);
-}
-
 }  // namespace granflow::app

@@ -90,8 +90,4 @@ SteadyCheckpoint readSteadyCheckpoint(const fs::path& file) {
   return c;
 }
 
-std::optional<SteadyCheckpoint> loadNewestSteadyCheckpoint(const fs::path& dir, std::ostream& messages) {
-  return loadNewest<SteadyCheckpoint>(dir, messages, readSteadyCheckpoint);
-}
-
 }  // namespace granflow::app

@@ -91,6 +91,22 @@ std::optional<C> loadNewest(const std::filesystem::path& dir, std::ostream& mess
   return std::nullopt;
 }
 
+/// For `--resume`: the newest checkpoint in dir that `read` accepts, written with this resolved
+/// scene; InputError when there is none (what to run instead) or the scene differs (`hint` says
+/// what else to do).
+template <class C, class Read>
+C checkpointToResume(const std::filesystem::path& dir, const std::string& sceneToml, std::ostream& messages, Read read,
+                     const std::string& hint = "") {
+  std::optional<C> c = loadNewest<C>(dir, messages, read);
+  if (!c)
+    throw InputError("--resume: no usable checkpoint of this command in " + dir.string() +
+                     " (run without --resume to start, with [chute] checkpoint_interval_tau > 0)");
+  if (c->scene != sceneToml)
+    throw InputError("--resume: the scene differs from the one that wrote " + c->file.string() +
+                     " (a resumed run must use the same scene and --set values" + hint + ")");
+  return std::move(*c);
+}
+
 DemSnapshot takeSnapshot(const dem::DemEngine& engine);
 /// One field of every snapshot, stacked [S, N, 3].
 std::vector<double> stacked(const std::vector<DemSnapshot>& snapshots, std::vector<double> DemSnapshot::*field);
@@ -102,9 +118,5 @@ std::filesystem::path writeDemCheckpoint(const std::filesystem::path& dir, const
 /// Reads one checkpoint; throws InputError naming the file and what is wrong (not HDF5,
 /// truncated, no end marker, wrong format or version, inconsistent sizes).
 DemCheckpoint readDemCheckpoint(const std::filesystem::path& file);
-
-/// The newest checkpoint in dir that reads cleanly; each unusable newer one is reported on
-/// `messages` with the reason. Empty when there is none.
-std::optional<DemCheckpoint> loadNewestDemCheckpoint(const std::filesystem::path& dir, std::ostream& messages);
 
 }  // namespace granflow::app

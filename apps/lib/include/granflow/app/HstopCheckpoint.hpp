@@ -31,7 +31,4 @@ std::filesystem::path writeHstopCheckpoint(const std::filesystem::path& dir, con
 /// Reads one; throws InputError naming the file and what is wrong (also when another command wrote it).
 HstopCheckpoint readHstopCheckpoint(const std::filesystem::path& file);
 
-/// The newest h_stop checkpoint in dir that reads cleanly (unusable newer ones reported on `messages`).
-std::optional<HstopCheckpoint> loadNewestHstopCheckpoint(const std::filesystem::path& dir, std::ostream& messages);
-
 }  // namespace granflow::app

@@ -32,7 +32,4 @@ std::filesystem::path writeSteadyCheckpoint(const std::filesystem::path& dir, co
 /// Reads one; throws InputError naming the file and what is wrong (also when another command wrote it).
 SteadyCheckpoint readSteadyCheckpoint(const std::filesystem::path& file);
 
-/// The newest steady checkpoint in dir that reads cleanly (unusable newer ones reported on `messages`).
-std::optional<SteadyCheckpoint> loadNewestSteadyCheckpoint(const std::filesystem::path& dir, std::ostream& messages);
-
 }  // namespace granflow::app
