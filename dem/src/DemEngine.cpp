@@ -84,7 +84,14 @@ DemEngine::DemEngine(const EngineState& st, const DemSettings& settings)
   collisions_ = st.collisions;
 }
 
+void DemEngine::syncSpheres() const {
+  if (!spheresBehind_) return;
+  for (std::size_t b = 0; b < bodies_->size(); ++b) bodies_->placeSpheres(b, p_, settings_.box.Lx, settings_.box.Ly);
+  spheresBehind_ = false;
+}
+
 EngineState DemEngine::state() const {
+  syncSpheres();
   EngineState st;
   st.particles = p_;
   st.pairs = list_.pairs();
@@ -382,10 +389,10 @@ void DemEngine::stepBodies() {
     const double im = B.invMass[b];
     B.vx[b] += h * B.fx[b] * im; B.vy[b] += h * B.fy[b] * im; B.vz[b] += h * B.fz[b] * im;
     for (int k = 0; k < 3; ++k) B.L[b][static_cast<std::size_t>(k)] += h * B.torque[b][static_cast<std::size_t>(k)];
-    B.placeSpheres(b, p_, Lx, Ly);  // sphere velocities at the full step, for observers
     const double probe = B.x[b] + B.z[b] + B.vx[b] + B.vz[b] + B.L[b][1];
     bad |= B.z[b] < settings_.lossBelowZ || !(std::fabs(probe) < 1e300);
   }
+  spheresBehind_ = true;  // their full-step velocities are placed when observed (syncSpheres)
   time_ += dt;
   ++steps_;
   if (bad || maxOverlapSeen_ > settings_.maxOverlap) check();
@@ -410,6 +417,7 @@ void DemEngine::gatherToBodies() {
 }
 
 void DemEngine::check() const {
+  syncSpheres();
   if (maxOverlapSeen_ > settings_.maxOverlap) {
     std::ostringstream s;
     s << "overlap of " << maxOverlapSeen_ << " diameters exceeds the limit " << settings_.maxOverlap

@@ -67,10 +67,19 @@ class DemEngine {
   void step();
   void run(long steps) { for (long k = 0; k < steps; ++k) step(); }
 
-  const Particles& particles() const { return p_; }
+  /// The particles. For clumps the spheres' velocities at the end of a step are placed from
+  /// their bodies only here, when someone looks (the next step places the spheres anew
+  /// before it needs them): the same values, without a second placement per step.
+  const Particles& particles() const {
+    syncSpheres();
+    return p_;
+  }
   /// The clumps (nullptr for a scene of spheres).
   const Bodies* bodies() const { return bodies_ ? &*bodies_ : nullptr; }
-  Particles& particles() { return p_; }
+  Particles& particles() {
+    syncSpheres();
+    return p_;
+  }
   double time() const { return time_; }
   long steps() const { return steps_; }
   const NeighborList& neighbors() const { return list_; }
@@ -114,7 +123,11 @@ class DemEngine {
   void checkTimeStep();
   void stepBodies();
   void gatherToBodies();
-  Particles p_;
+  void syncSpheres() const;
+  // Mutable for syncSpheres alone: placing the spheres from their bodies changes no state
+  // that the dynamics reads before the next placement.
+  mutable Particles p_;
+  mutable bool spheresBehind_ = false;  // clumps: the spheres' velocities are a half step old
   DemSettings settings_;
   NeighborList list_;
   std::vector<std::array<double, 3>> wallXi_;
