@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "TestSupport.hpp"
 #include "granflow/app/ContractTables.hpp"
@@ -353,4 +354,33 @@ TEST_CASE("granflow hstop --resume continues the trial under way, steady --from 
   const auto dem = runGranflow("dem" + chute + " --set output.dir=" + (d / "h").string() + " --resume");
   CHECK(dem.status == 2);
   CHECK_THAT(dem.output, Catch::Contains("not of granflow dem"));
+}
+
+TEST_CASE("A steady run that stopped is still stopped, with the same series, when resumed from its last checkpoint", "[cli][protocols][checkpoint]") {
+  TempDir d;
+  const std::string steady =
+      "steady --set contact.preset=smoke --set chute.length_d=10 --set chute.width_d=4 --set chute.thickness_d=6"
+      " --set chute.settle_max_tau=40 --set output.figures=false --set chute.theta_deg=8 --set chute.checkpoint_interval_tau=0.5"
+      " --set output.dir=" + (d / "s").string();
+  const auto first = runGranflow(steady);
+  INFO(first.output);
+  REQUIRE(first.status == 0);
+  REQUIRE_THAT(first.output, Catch::Contains("the flow stopped"));
+  std::ifstream in(d / "s" / "steady_timeseries.csv");
+  const std::string before((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto again = runGranflow(steady + " --resume");
+  INFO(again.output);
+  REQUIRE(again.status == 0);
+  CHECK_THAT(again.output, Catch::Contains("the flow stopped"));
+  std::ifstream in2(d / "s" / "steady_timeseries.csv");
+  std::string after((std::istreambuf_iterator<char>(in2)), std::istreambuf_iterator<char>());
+  // The data rows agree; the header's run record (command line, wall time) may not.
+  auto rows = [](const std::string& text) {
+    std::string out, line;
+    std::istringstream s(text);
+    while (std::getline(s, line))
+      if (!line.empty() && line[0] != '#') out += line + "\n";
+    return out;
+  };
+  CHECK(rows(after) == rows(before));
 }

@@ -291,7 +291,8 @@ SteadyResult runSteady(const Chute& chute, DemEngine& e, const SteadySpec& spec,
       p.t0 = e.time();
       p.firstAtTheta = r.t.size();
     }
-    runPhase(spec.maxTau, "approach", [&] {
+    // (A run saved after the sample that found it stopped is not run on.)
+    if (r.status != SteadyStatus::Stopped) runPhase(spec.maxTau, "approach", [&] {
       const double t = e.time() - p.t0;
       record(t);
       // Stopped: the mean velocity over the last kStoppedWindowTau (or the trend window, if
