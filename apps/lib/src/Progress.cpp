@@ -12,13 +12,21 @@ Progress::Progress(std::string label, double total, std::string unit, std::FILE*
 void Progress::update(double done, const std::string& extra) {
   if (!interactive_) return;
   const auto now = std::chrono::steady_clock::now();
+  // The rate counts from the first report: a resumed run starts part way through.
+  if (!first_) {
+    first_ = done;
+    start_ = now;
+  }
   if (now - last_ < std::chrono::milliseconds(250)) return;
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double rate = elapsed > 0.0 ? done / elapsed : 0.0;
-  const double eta = rate > 0.0 ? (total_ - done) / rate : 0.0;
-  std::fprintf(stream_, "\r%s %5.1f%%  %.3g %s/s  ETA %.0f s  %s\033[K", label_.c_str(),
-               total_ > 0.0 ? 100.0 * done / total_ : 0.0, rate, unit_.c_str(), eta, extra.c_str());
+  const double rate = elapsed > 0.0 ? (done - *first_) / elapsed : 0.0;
+  const double percent = total_ > 0.0 ? 100.0 * done / total_ : 0.0;
+  if (rate > 0.0)
+    std::fprintf(stream_, "\r%s %5.1f%%  %.3g %s/s  ETA %.0f s  %s\033[K", label_.c_str(), percent, rate, unit_.c_str(),
+                 (total_ - done) / rate, extra.c_str());
+  else
+    std::fprintf(stream_, "\r%s %5.1f%%  %s\033[K", label_.c_str(), percent, extra.c_str());
   std::fflush(stream_);
 }
 

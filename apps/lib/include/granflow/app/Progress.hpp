@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace granflow::app {
@@ -25,6 +26,7 @@ class Progress {
   std::FILE* stream_;
   bool interactive_;
   std::chrono::steady_clock::time_point start_, last_;
+  std::optional<double> first_;  // `done` at the first report, when the rate's clock starts
 };
 
 /// A progress hook for runs made of named phases (the dem protocols' ProgressHook): a new
