@@ -161,8 +161,9 @@ int runSteady(const SteadyOptions& o) {
     std::cout << "  orientation (" << r.orientation->count << " rod samples): alpha_xz mean " << r.orientation->meanXz << " deg, mode "
               << r.orientation->preferredXz << " deg, S_xz = " << r.orientation->orderXz << "; alpha_xy mean " << r.orientation->meanXy
               << " deg, S_xy = " << r.orientation->orderXy << "\n";
-  std::cout << "cost: " << r.steps << " steps, " << r.wallSeconds << " s wall"
-            << (resumedFrom.empty() ? "" : " (with the processes before the resume; this one " + std::to_string(record.wallSeconds()) + " s)") << "\n";
+  std::cout << "cost: " << r.steps << " steps, " << r.wallSeconds << " s wall";
+  if (!resumedFrom.empty()) std::cout << " (with the processes before the resume; this one " << record.wallSeconds() << " s)";
+  std::cout << "\n";
 
   app::OutputStage stage(dir);
   if (r.status == dem::SteadyStatus::Steady) {
