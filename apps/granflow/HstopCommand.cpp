@@ -53,6 +53,7 @@ int runHstop(const HstopOptions& o) {
       bed = dem::pluviate(chute, settings, scene.real("chute", "settle_max_tau"), 1e-6, app::phaseProgress(""));
       std::cout << "settled: H = " << bed.H << " d (target " << scene.real("chute", "thickness_d") << ") after " << bed.tau << " tau"
                 << (bed.atRest ? "" : " (not at rest by settle_max_tau)") << "\n";
+      progress.wallSeconds = record.wallSeconds();  // the cost includes the pluviation
       // The first checkpoint holds the settled bed: a resumed run never rains again.
       if (checkpointEvery > 0) app::writeHstopCheckpoint(checkpointDir, bed, progress, nullptr, record);
     }

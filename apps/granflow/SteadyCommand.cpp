@@ -124,6 +124,7 @@ int runSteady(const SteadyOptions& o) {
       const dem::SettledBed bed = dem::pluviate(chute, settings, scene.real("chute", "settle_max_tau"), 1e-6, app::phaseProgress(""));
       std::cout << "settled: H = " << bed.H << " d after " << bed.tau << " tau\n";
       progress = dem::startSteady(spec, bed.H, 0);
+      progress.wallSeconds = record.wallSeconds();  // the cost includes the pluviation
       settings.gravity = dem::steadyGravity(spec, progress);
       engine = dem::startEngine(bed.particles, bed.bodies, settings);
       // The first checkpoint holds the settled bed: a run stopped later never settles again.
