@@ -2,6 +2,7 @@
 // Each subcommand registers its options on the CLI11 app and sets `run` when chosen.
 // Commands throw (InputError, FlowruleError); main() turns that into a message and exit 2.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -26,6 +27,11 @@ void addFrictionCommand(CLI::App& app, Runner& run);
 void addKeysCommand(CLI::App& app, Runner& run);
 void addRunoutCommand(CLI::App& app, Runner& run);
 void addSynthCommand(CLI::App& app, Runner& run);
+
+/// Whole DEM steps in `tau` (rounded).
+inline long stepsFor(double tau, double dt) { return static_cast<long>(std::llround(tau / dt)); }
+/// Every `every` steps counted from the run's start: due when a multiple was crossed (never for every <= 0).
+inline bool due(long stepsBefore, long stepsAfter, long every) { return every > 0 && stepsAfter / every > stepsBefore / every; }
 
 /// Options every scene-driven command takes: SCENE (optional) and repeated --set.
 struct SceneOptions {

@@ -36,9 +36,6 @@ struct Phase {
   bool untilAtRest;
 };
 
-long stepsFor(double tau, double dt) { return static_cast<long>(std::llround(tau / dt)); }
-/// Every `every` steps counted from the run's start: due when a multiple was crossed.
-bool due(long stepsBefore, long stepsAfter, long every) { return every > 0 && stepsAfter / every > stepsBefore / every; }
 
 int runDem(const DemOptions& o) {
   const app::Scene scene = app::Scene::load(o.scene, {"chute", "contact", "output"}, o.overrides);

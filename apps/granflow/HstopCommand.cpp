@@ -34,7 +34,7 @@ int runHstop(const HstopOptions& o) {
   const dem::HstopSpec spec = app::hstopSpecFromScene(scene);
   const std::filesystem::path checkpointDir = std::filesystem::path(scene.text("output", "dir")) / "checkpoints";
   const bool outputDirWasAbsent = !std::filesystem::exists(checkpointDir.parent_path());
-  const long checkpointEvery = static_cast<long>(std::llround(scene.real("chute", "checkpoint_interval_tau") / settings.dt));
+  const long checkpointEvery = stepsFor(scene.real("chute", "checkpoint_interval_tau"), settings.dt);
   std::cout << std::setprecision(4) << "hstop: " << chute.flowing() << " " << app::particleLabel(chute) << ", preset " << app::demPreset(scene)
             << ", bracket [" << spec.thetaLowDeg << ", " << spec.thetaHighDeg << "] deg to " << spec.resolutionDeg << " deg\n";
   dem::SettledBed bed;
@@ -62,7 +62,7 @@ int runHstop(const HstopOptions& o) {
       if (checkpointEvery <= 0) return;
       const long steps = p.steps + (e ? e->steps() : 0);
       // After every trial, and within one every checkpoint_interval_tau.
-      if (!e || steps / checkpointEvery > lastCheckpoint / checkpointEvery) {
+      if (!e || due(lastCheckpoint, steps, checkpointEvery)) {
         app::writeHstopCheckpoint(checkpointDir, bed, p, e, record);
         lastCheckpoint = steps;
       }

@@ -54,8 +54,6 @@ struct SteadyOptions : SceneOptions {
   std::string from;
 };
 
-long stepsFor(double tau, double dt) { return static_cast<long>(std::llround(tau / dt)); }
-
 /// A warm start must carry the particles this scene builds: same count, radii and base.
 void requireSameChute(const app::CheckpointFile& c, const dem::Chute& chute) {
   const auto& p = c.state.particles;
@@ -137,7 +135,7 @@ int runSteady(const SteadyOptions& o) {
   dem::SteadyResult r;
   long lastCheckpoint = engine->steps();
   const dem::SteadySampleHook checkpoint = [&](const dem::DemEngine& e, const dem::SteadyProgress& p) {
-    if (checkpointEvery > 0 && e.steps() / checkpointEvery > lastCheckpoint / checkpointEvery) {
+    if (due(lastCheckpoint, e.steps(), checkpointEvery)) {
       app::writeSteadyCheckpoint(checkpointDir, e.state(), p, record, warmStart);
       lastCheckpoint = e.steps();
     }
