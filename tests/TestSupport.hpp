@@ -1,6 +1,8 @@
 #pragma once
 // Helpers shared by the Catch2 tests: seeded noise and coverage counting.
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <random>
 #include <stdexcept>
 #include <sys/wait.h>
@@ -85,6 +87,15 @@ inline CommandResult runGranflow(const std::string& args, const std::string& pre
 /// status is then not 0.
 inline CommandResult runGranflowKilledAfter(const std::string& args, double seconds) {
   return runGranflow(args, "timeout -s KILL " + std::to_string(seconds) + " ");
+}
+
+/// The data rows of a text output (its '#' comment lines, which carry the run record, dropped).
+inline std::string dataRows(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') out += line + "\n";
+  return out;
 }
 
 inline bool isEmptyDir(const std::filesystem::path& p) {

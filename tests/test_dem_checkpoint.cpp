@@ -52,13 +52,6 @@ int finishedCheckpoints(const fs::path& dir) {
   return n;
 }
 
-std::string dataRows(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::string line, out;
-  while (std::getline(in, line))
-    if (!line.empty() && line[0] != '#') out += line + "\n";
-  return out;
-}
 
 const std::string kRun =
     "dem --set chute.length_d=8 --set chute.width_d=4 --set chute.thickness_d=4 --set contact.preset=smoke"

@@ -5,9 +5,7 @@
 // run's result bit for bit; `granflow steady/hstop --resume` continue a run, `steady --from`
 // starts one from a `granflow dem` or `hstop` checkpoint of the same chute and refuses another.
 #include <catch2/catch.hpp>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "TestSupport.hpp"
 #include "granflow/app/ContractTables.hpp"
@@ -183,14 +181,7 @@ TEST_CASE("granflow steady --resume continues a run, --from warm-starts from a d
   const auto first = runGranflow(steady);
   INFO(first.output);
   REQUIRE(first.status == 0);
-  auto read = [](const fs::path& f) {
-    std::ifstream in(f);
-    std::string line, out;
-    while (std::getline(in, line))
-      if (!line.empty() && line[0] != '#') out += line + "\n";
-    return out;
-  };
-  const auto row = read(d / "s" / "steady.csv"), profiles = read(d / "s" / "profiles.csv"), series = read(d / "s" / "steady_timeseries.csv");
+  const auto row = dataRows(d / "s" / "steady.csv"), profiles = dataRows(d / "s" / "profiles.csv"), series = dataRows(d / "s" / "steady_timeseries.csv");
   const auto ckpts = app::checkpointsNewestFirst(d / "s" / "checkpoints");
   REQUIRE(ckpts.size() == 2);
   const double wallFirst = app::Hdf5Reader(d / "s" / "steady.h5").realAttribute("/", "wall_time_all_processes_s");
@@ -201,9 +192,9 @@ TEST_CASE("granflow steady --resume continues a run, --from warm-starts from a d
     INFO(r.output);
     REQUIRE(r.status == 0);
     CHECK_THAT(r.output, Catch::Contains("resuming from " + ckpts[1].string()));
-    CHECK(read(d / "s" / "steady.csv") == row);
-    CHECK(read(d / "s" / "profiles.csv") == profiles);
-    CHECK(read(d / "s" / "steady_timeseries.csv") == series);
+    CHECK(dataRows(d / "s" / "steady.csv") == row);
+    CHECK(dataRows(d / "s" / "profiles.csv") == profiles);
+    CHECK(dataRows(d / "s" / "steady_timeseries.csv") == series);
     const app::Hdf5Reader h5(d / "s" / "steady.h5");
     CHECK(h5.stringAttribute("/", "resumed_from") == ckpts[1].string());
     CHECK(h5.realAttribute("/", "wall_time_all_processes_s") > 0.0);
@@ -323,14 +314,7 @@ TEST_CASE("granflow hstop --resume continues the trial under way, steady --from 
   const auto first = runGranflow(hstop);
   INFO(first.output);
   REQUIRE(first.status == 0);
-  auto rows = [](const fs::path& f) {
-    std::ifstream in(f);
-    std::string line, out;
-    while (std::getline(in, line))
-      if (!line.empty() && line[0] != '#') out += line + "\n";
-    return out;
-  };
-  const auto point = rows(d / "h" / "hstop.csv"), trials = rows(d / "h" / "hstop_trials.csv");
+  const auto point = dataRows(d / "h" / "hstop.csv"), trials = dataRows(d / "h" / "hstop_trials.csv");
   const auto ckpts = app::checkpointsNewestFirst(d / "h" / "checkpoints");
   REQUIRE(ckpts.size() == 2);
   {
@@ -342,15 +326,15 @@ TEST_CASE("granflow hstop --resume continues the trial under way, steady --from 
     REQUIRE(warm.status == 0);
     REQUIRE(fresh.status == 0);
     CHECK_THAT(warm.output, Catch::Contains("its settled bed"));
-    CHECK(rows(d / "w" / "steady_timeseries.csv") == rows(d / "f" / "steady_timeseries.csv"));
+    CHECK(dataRows(d / "w" / "steady_timeseries.csv") == dataRows(d / "f" / "steady_timeseries.csv"));
   }
   fs::remove(ckpts[0]);  // the newest follows the last trial; the one before is within it
   const auto r = runGranflow(hstop + " --resume");
   INFO(r.output);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.output, Catch::Contains("resuming from " + ckpts[1].string()) && Catch::Contains("under way"));
-  CHECK(rows(d / "h" / "hstop.csv") == point);
-  CHECK(rows(d / "h" / "hstop_trials.csv") == trials);
+  CHECK(dataRows(d / "h" / "hstop.csv") == point);
+  CHECK(dataRows(d / "h" / "hstop_trials.csv") == trials);
   const auto dem = runGranflow("dem" + chute + " --set output.dir=" + (d / "h").string() + " --resume");
   CHECK(dem.status == 2);
   CHECK_THAT(dem.output, Catch::Contains("not of granflow dem"));
@@ -366,21 +350,11 @@ TEST_CASE("A steady run that stopped is still stopped, with the same series, whe
   INFO(first.output);
   REQUIRE(first.status == 0);
   REQUIRE_THAT(first.output, Catch::Contains("the flow stopped"));
-  std::ifstream in(d / "s" / "steady_timeseries.csv");
-  const std::string before((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // The data rows agree; the header's run record (command line, wall time) may not.
+  const std::string before = dataRows(d / "s" / "steady_timeseries.csv");
   const auto again = runGranflow(steady + " --resume");
   INFO(again.output);
   REQUIRE(again.status == 0);
   CHECK_THAT(again.output, Catch::Contains("the flow stopped"));
-  std::ifstream in2(d / "s" / "steady_timeseries.csv");
-  std::string after((std::istreambuf_iterator<char>(in2)), std::istreambuf_iterator<char>());
-  // The data rows agree; the header's run record (command line, wall time) may not.
-  auto rows = [](const std::string& text) {
-    std::string out, line;
-    std::istringstream s(text);
-    while (std::getline(s, line))
-      if (!line.empty() && line[0] != '#') out += line + "\n";
-    return out;
-  };
-  CHECK(rows(after) == rows(before));
+  CHECK(dataRows(d / "s" / "steady_timeseries.csv") == before);
 }
