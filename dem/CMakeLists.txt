@@ -4,6 +4,7 @@ add_library(granflow_dem
   src/Bodies.cpp
   src/Chute.cpp
   src/ChuteProtocols.cpp
+  src/ChuteRun.cpp
   src/DemEngine.cpp
   src/LayerProfiles.cpp
   src/NeighborList.cpp

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "PhaseRunner.hpp"
 #include "granflow/dem/SteadyStateTest.hpp"
 
 namespace granflow::dem {
@@ -12,37 +13,6 @@ namespace {
 
 // A steady run has stopped when its mean velocity, averaged over this window, is below stoppedU.
 constexpr double kStoppedWindowTau = 5.0;
-
-long stepsFor(double tau, double dt) { return std::max(1L, static_cast<long>(std::llround(tau / dt))); }
-
-double kePerParticle(const DemEngine& e, const Chute& c) {
-  return e.kineticEnergy() / static_cast<double>(std::max<std::size_t>(1, c.flowing()));
-}
-
-// Runs a phase `tau` long on from stepInPhase in chunks of `every` steps; after each chunk the
-// progress hook, then `each` (it samples; return false to end the phase), then `after` (e.g.
-// the protocol's sample hook, which may checkpoint what `each` recorded).
-template <class Each, class After>
-void runPhaseFrom(DemEngine& e, long& stepInPhase, double tau, long every, const std::string& phase, const ProgressHook& hook,
-                  Each each, After after) {
-  const long total = stepsFor(tau, e.settings().dt);
-  while (stepInPhase < total) {
-    const long n = std::min(every, total - stepInPhase);
-    e.run(n);
-    stepInPhase += n;
-    if (hook) hook(phase, static_cast<double>(stepInPhase) * e.settings().dt, tau);
-    const bool more = each();
-    after();
-    if (!more) return;
-  }
-}
-
-// Runs `tau` in chunks of `every` steps, calling `each` after every chunk (return false to stop).
-template <class F>
-void runFor(DemEngine& e, double tau, long every, const std::string& phase, const ProgressHook& hook, F each) {
-  long k = 0;
-  runPhaseFrom(e, k, tau, every, phase, hook, each, [] {});
-}
 
 }  // namespace
 
@@ -53,11 +23,11 @@ SettledBed pluviate(const Chute& chute, const DemSettings& settings, double maxT
   DemEngine& e = *engine;
   int quiet = 0;
   SettledBed bed;
-  runFor(e, maxTau, stepsFor(0.5, s.dt), "pluviation", hook, [&] {
-    quiet = kePerParticle(e, chute) < restKe ? quiet + 1 : 0;
-    return quiet < 3;
+  runFor(e, maxTau, phaseSteps(kRestCheckTau, s.dt), "pluviation", hook, [&] {
+    quiet = kePerParticle(e, chute) < restKe ? quiet + 1 : 0;  // restTest() with this threshold
+    return quiet < kRestChecks;
   });
-  bed.atRest = quiet >= 3;
+  bed.atRest = quiet >= kRestChecks;
   bed.particles = e.particles();
   // Start the next phase from rest: what is left is the settling's residual jiggle.
   for (auto* v : {&bed.particles.vx, &bed.particles.vy, &bed.particles.vz, &bed.particles.wx, &bed.particles.wy, &bed.particles.wz})
@@ -78,7 +48,7 @@ namespace {
 // theta until stopped, flowing, or observeTau.
 HstopTrial runTrial(const Chute& chute, DemEngine& e, const HstopSpec& spec, HstopProgress& p, const ProgressHook& hook,
                     const HstopSampleHook& onSample, const std::function<double()>& wall) {
-  const long every = stepsFor(0.25, e.settings().dt);
+  const long every = phaseSteps(0.25, e.settings().dt);
   auto runPhase = [&](double tau, const char* name, auto each) {
     runPhaseFrom(e, p.stepInPhase, tau, every, name, hook, each, [&] {
       p.wallSeconds = wall();
@@ -252,12 +222,17 @@ std::array<double, 3> steadyGravity(const SteadySpec& spec, const SteadyProgress
 
 SteadyResult runSteady(const Chute& chute, DemEngine& e, const SteadySpec& spec, SteadyProgress p, const ProgressHook& hook,
                        const SteadySampleHook& onSample) {
+  return continueSteady(chute, e, spec, p, hook, onSample);
+}
+
+SteadyResult continueSteady(const Chute& chute, DemEngine& e, const SteadySpec& spec, SteadyProgress& p, const ProgressHook& hook,
+                            const SteadySampleHook& onSample) {
   const auto start = std::chrono::steady_clock::now();
   const double wallBefore = p.wallSeconds;
   auto wall = [&] { return wallBefore + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   SteadyResult& r = p.result;
   const double dt = e.settings().dt;
-  const long every = stepsFor(spec.sampleIntervalTau, dt);
+  const long every = phaseSteps(spec.sampleIntervalTau, dt);
   auto record = [&](double t) {
     r.t.push_back(t);
     r.useries.push_back(meanVelocity(chute, e));
@@ -341,7 +316,7 @@ SteadyResult runSteady(const Chute& chute, DemEngine& e, const SteadySpec& spec,
     profiles.emplace(spec.profiles->layerD, p.profileTop, chute.box.Lx, chute.box.Ly, chute.baseCount);
     if (!p.profileSums.empty()) profiles->restoreSums(p.profileSums);
   }
-  if (spec.profiles || orient) observeEvery = std::max(1L, stepsFor(observe.intervalTau, dt) / every);
+  if (spec.profiles || orient) observeEvery = std::max(1L, phaseSteps(observe.intervalTau, dt) / every);
   auto window = [&](const std::vector<double>& v) { return std::vector<double>(v.begin() + static_cast<long>(p.firstAveraged), v.end()); };
   const int marks = 8;
   runPhase(spec.averageTau, "average", [&] {

@@ -32,6 +32,13 @@ using ProgressHook = std::function<void(const std::string& phase, double t, doub
 /// < 1e-4 while its particles may still rattle, so kinetic energy is the worse criterion).
 inline constexpr double kDefaultStoppedU = 5e-3;
 
+/// The one rest test of every protocol's pluviation (granflow dem, hstop, steady and the
+/// campaign): the kinetic energy per flowing particle is below this (m g d) at three checks
+/// 0.5 tau apart in a row.
+inline constexpr double kRestKePerParticle = 1e-6;
+inline constexpr double kRestCheckTau = 0.5;
+inline constexpr int kRestChecks = 3;
+
 struct SettledBed {
   Particles particles;
   std::optional<Bodies> bodies;  ///< rods only
@@ -41,8 +48,9 @@ struct SettledBed {
 };
 
 /// Pluviation at theta = 0 from the chute's loose column; at rest when KE per flowing particle
-/// stays below restKe for three checks 0.5 tau apart.
-SettledBed pluviate(const Chute& chute, const DemSettings& settings, double maxTau, double restKe,
+/// stays below restKe for kRestChecks checks kRestCheckTau apart (every protocol uses the
+/// default; the DEM bench keeps its own looser threshold for its fixed yardstick state).
+SettledBed pluviate(const Chute& chute, const DemSettings& settings, double maxTau, double restKe = kRestKePerParticle,
                     const ProgressHook& hook = {});
 
 struct HstopSpec {
@@ -201,5 +209,9 @@ using SteadySampleHook = std::function<void(const DemEngine& engine, const Stead
 /// same result, bit for bit, as one never interrupted (apart from wall times).
 SteadyResult runSteady(const Chute& chute, DemEngine& engine, const SteadySpec& spec, SteadyProgress progress,
                        const ProgressHook& hook = {}, const SteadySampleHook& onSample = {});
+/// The same, continuing `progress` in place: when it returns, `progress` is where the run ended
+/// (with the engine's state, a warm start for a neighbouring run, or a final checkpoint).
+SteadyResult continueSteady(const Chute& chute, DemEngine& engine, const SteadySpec& spec, SteadyProgress& progress,
+                            const ProgressHook& hook = {}, const SteadySampleHook& onSample = {});
 
 }  // namespace granflow::dem
