@@ -7,6 +7,12 @@ add_library(granflow_app STATIC
   lib/src/CsvTable.cpp
   lib/src/DemCheckpoint.cpp
   lib/src/SteadyCheckpoint.cpp
+  lib/src/SteadyRun.cpp
+  lib/src/HstopRun.cpp
+  lib/src/DemRun.cpp
+  lib/src/FitReport.cpp
+  lib/src/CampaignPlan.cpp
+  lib/src/Campaign.cpp
   lib/src/HstopCheckpoint.cpp
   lib/src/DemScene.cpp
   lib/src/DemSnapshots.cpp
@@ -37,6 +43,7 @@ add_executable(granflow
   granflow/BenchShallow.cpp
   granflow/BenchSteady.cpp
   granflow/CalibrationCommand.cpp
+  granflow/CampaignCommand.cpp
   granflow/CompareCommand.cpp
   granflow/DemCommand.cpp
   granflow/FitCommand.cpp

@@ -4,6 +4,7 @@ add_executable(granflow_tests
   test_calibration.cpp
   test_calibration_io.cpp
   test_calibration_sampler.cpp
+  test_campaign.cpp
   test_cli.cpp
   test_compare_cli.cpp
   test_contract_tables.cpp

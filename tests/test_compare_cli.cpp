@@ -53,6 +53,8 @@ TEST_CASE("Every example scene runs (shortened)", "[cli][examples]") {
       {"hstop", "chute_hstop.toml", " --set contact.preset=smoke --set chute.length_d=8 --set chute.width_d=4 --set chute.thickness_d=4"
                                     " --set chute.settle_max_tau=20 --set hstop.theta_low_deg=10 --set hstop.theta_high_deg=40"
                                     " --set hstop.resolution_deg=10"},
+      // Run end to end by its own test (test_campaign.cpp); here its plan.
+      {"campaign plan", "campaign_smoke.toml", ""},
   };
   int scenes = 0;
   for (const auto& entry : std::filesystem::directory_iterator(ex))

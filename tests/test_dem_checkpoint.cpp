@@ -87,11 +87,15 @@ TEST_CASE("An engine continued from its state (and from a checkpoint file) is bi
     TempDir d;
     const app::RunRecord record("test", "scene");
     app::DemRunProgress progress;
-    progress.t = {1.0, 2.0};
-    progress.ke = progress.u = progress.h = progress.phaseOf = {0.5, 0.25};
+    progress.chute.t = {1.0, 2.0};
+    progress.chute.ke = progress.chute.u = progress.chute.h = progress.chute.phaseOf = {0.5, 0.25};
+    progress.chute.phase = dem::ChutePhase::Flow;
+    progress.chute.settledH = 3.5;
     const auto file = app::writeDemCheckpoint(d / "c", first.state(), progress, record);
     const auto ckpt = app::readDemCheckpoint(file);
-    CHECK(ckpt.progress.t == progress.t);
+    CHECK(ckpt.progress.chute.t == progress.chute.t);
+    CHECK(ckpt.progress.chute.phase == dem::ChutePhase::Flow);
+    CHECK(ckpt.progress.chute.settledH == 3.5);
     CHECK(ckpt.scene == "scene");
     dem::DemEngine resumed(ckpt.state, tilted);
     resumed.run(total - k);

@@ -52,7 +52,7 @@ int runBenchSteady(const std::string& out, bool quick) {
     PresetRun run;
     run.preset = preset;
     const auto start = std::chrono::steady_clock::now();
-    const dem::SettledBed bed = dem::pluviate(chute, s, quick ? 20.0 : 200.0, 1e-6, app::phaseProgress(preset + ": "));
+    const dem::SettledBed bed = dem::pluviate(chute, s, quick ? 20.0 : 200.0, dem::kRestKePerParticle, app::phaseProgress(preset + ": "));
     run.result = dem::runSteady(chute, bed, s, steady, app::phaseProgress(preset + ": "));
     run.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const auto& r = run.result;

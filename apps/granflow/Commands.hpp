@@ -18,6 +18,7 @@ void addBenchCommand(CLI::App& app, Runner& run);
 void addBenchDem(CLI::App& bench, Runner& run);
 void addBenchSteady(CLI::App& bench, Runner& run);
 void addCalibrationCommand(CLI::App& app, Runner& run);
+void addCampaignCommand(CLI::App& app, Runner& run);
 void addCompareCommand(CLI::App& app, Runner& run);
 void addDemCommand(CLI::App& app, Runner& run);
 void addFitCommand(CLI::App& app, Runner& run);

@@ -1,23 +1,12 @@
 // granflow hstop: one point of the h_stop curve (DESIGN section 2). Fill the chute to H by
 // pluviation, then for each trial angle accelerate at 60 deg, drop to theta and classify
 // flowing / stopped; bisect. Writes a row of the h_stop contract (hstop.csv, hstop.h5) that
-// `granflow fit` reads, and every trial.
-#include <algorithm>
-#include <cmath>
-#include <iomanip>
+// `granflow fit` reads, and every trial. The run itself is app::runHstopScene.
 #include <iostream>
 
 #include "Commands.hpp"
-#include "granflow/app/ContractTables.hpp"
-#include "granflow/app/CsvTable.hpp"
-#include "granflow/app/DemCheckpoint.hpp"
-#include "granflow/app/DemScene.hpp"
-#include "granflow/app/Hdf5File.hpp"
-#include "granflow/app/HstopCheckpoint.hpp"
-#include "granflow/app/InputError.hpp"
-#include "granflow/app/OutputStage.hpp"
+#include "granflow/app/HstopRun.hpp"
 #include "granflow/app/Progress.hpp"
-#include "granflow/app/RunRecord.hpp"
 
 namespace granflow::cli {
 namespace {
@@ -27,95 +16,8 @@ struct HstopOptions : SceneOptions {
 };
 
 int runHstop(const HstopOptions& o) {
-  const app::Scene scene = app::Scene::load(o.scene, {"chute", "contact", "hstop", "output"}, o.overrides);
-  const app::RunRecord record(commandLine(), scene.resolvedToml());
-  const dem::Chute chute = dem::buildChute(app::chuteSpecFromScene(scene));
-  const dem::DemSettings settings = app::checkedSettings(scene, chute);
-  const dem::HstopSpec spec = app::hstopSpecFromScene(scene);
-  const std::filesystem::path checkpointDir = std::filesystem::path(scene.text("output", "dir")) / "checkpoints";
-  const bool outputDirWasAbsent = !std::filesystem::exists(checkpointDir.parent_path());
-  const long checkpointEvery = stepsFor(scene.real("chute", "checkpoint_interval_tau"), settings.dt);
-  std::cout << std::setprecision(4) << "hstop: " << chute.flowing() << " " << app::particleLabel(chute) << ", preset " << app::demPreset(scene)
-            << ", bracket [" << spec.thetaLowDeg << ", " << spec.thetaHighDeg << "] deg to " << spec.resolutionDeg << " deg\n";
-  dem::SettledBed bed;
-  dem::HstopProgress progress;
-  std::optional<dem::EngineState> underway;
-  dem::HstopResult r;
-  try {
-    if (o.resume) {
-      auto ckpt = app::checkpointToResume<app::HstopCheckpoint>(checkpointDir, scene.resolvedToml(), std::cerr, app::readHstopCheckpoint);
-      bed = std::move(ckpt.bed);
-      progress = std::move(ckpt.progress);
-      underway = std::move(ckpt.underway);
-      std::cout << "resuming from " << ckpt.file.string() << ": " << progress.trials.size() << " trials done"
-                << (progress.underway ? ", trial at " + std::to_string(progress.thetaDeg) + " deg under way" : std::string()) << "\n";
-    } else {
-      bed = dem::pluviate(chute, settings, scene.real("chute", "settle_max_tau"), 1e-6, app::phaseProgress(""));
-      std::cout << "settled: H = " << bed.H << " d (target " << scene.real("chute", "thickness_d") << ") after " << bed.tau << " tau"
-                << (bed.atRest ? "" : " (not at rest by settle_max_tau)") << "\n";
-      progress.wallSeconds = record.wallSeconds();  // the cost includes the pluviation
-      // The first checkpoint holds the settled bed: a resumed run never rains again.
-      if (checkpointEvery > 0) app::writeHstopCheckpoint(checkpointDir, bed, progress, nullptr, record);
-    }
-    long lastCheckpoint = progress.steps;
-    const dem::HstopSampleHook checkpoint = [&](const dem::DemEngine* e, const dem::HstopProgress& p) {
-      if (checkpointEvery <= 0) return;
-      const long steps = p.steps + (e ? e->steps() : 0);
-      // After every trial, and within one every checkpoint_interval_tau.
-      if (!e || due(lastCheckpoint, steps, checkpointEvery)) {
-        app::writeHstopCheckpoint(checkpointDir, bed, p, e, record);
-        lastCheckpoint = steps;
-      }
-    };
-    r = dem::runHstop(chute, bed, settings, spec, std::move(progress), underway, app::phaseProgress(""), checkpoint);
-  } catch (const dem::DemError& e) {
-    throw app::InputError(std::string("hstop run stopped: ") + e.what());
-  }
-  for (const auto& t : r.trials)
-    std::cout << "  theta = " << std::setw(7) << t.thetaDeg << " deg: "
-              << (t.flowing ? (t.stillDecelerating ? "flowing (still decelerating at observe_tau)" : "flowing") : "stopped")
-              << " (window means u = " << t.uWindow << " sqrt(gd), KE/n = " << t.kePerParticle << " m g d; after " << t.tau << " tau)\n";
-  if (!r.bracketed) {
-    // The checkpoints hold a bisection that cannot go on (the scene must change): remove them,
-    // so a failed run leaves nothing behind.
-    for (const auto& f : app::checkpointsNewestFirst(checkpointDir)) std::filesystem::remove(f);
-    std::error_code ec;
-    std::filesystem::remove(checkpointDir, ec);  // only if empty
-    if (outputDirWasAbsent) std::filesystem::remove(checkpointDir.parent_path(), ec);
-    const bool lowFlows = r.trials[0].flowing;
-    scene.fail("hstop", lowFlows ? "theta_low_deg" : "theta_high_deg",
-               lowFlows ? "the layer flows at the low end of the bracket: lower theta_low_deg"
-                        : "the layer stops at the high end of the bracket: raise theta_high_deg");
-  }
-  std::cout << "theta_stop = " << r.thetaStopDeg << " +- " << r.thetaStopErr << " deg at H = " << r.H << " d ("
-            << r.trials.size() << " trials, " << r.steps << " steps, " << r.wallSeconds << " s"
-            << (o.resume ? " with the processes before the resume" : "") << ")\n";
-
-  const flowrule::HstopPoint point{scene.real("chute", "ar"), r.H, r.thetaStopDeg, r.thetaStopErr};
-  app::OutputStage stage(scene.text("output", "dir"));
-  stage.writeText("hstop.csv", app::hstopTableCsv({point}, "granflow hstop, preset " + app::demPreset(scene)));
-  app::CsvWriter trials({"theta_deg", "flowing", "still_decelerating", "ke_per_particle", "u", "h", "tau"});
-  record.write(trials);
-  trials.comment("one row per trial: flowing 1/0; still_decelerating 1: classified at observe_tau; KE per flowing particle (m g d) averaged over the last window_tau; u (sqrt(g d)) and h (d) at the decision; tau at theta");
-  for (const auto& t : r.trials)
-    trials.row({t.thetaDeg, t.flowing ? 1.0 : 0.0, t.stillDecelerating ? 1.0 : 0.0, t.kePerParticle, t.u, t.h, t.tau});
-  stage.writeText("hstop_trials.csv", trials.str());
-  {
-    app::Hdf5Writer h5(stage.stage("hstop.h5"));
-    record.write(h5, "/");
-    h5.attribute("/", "steps", static_cast<double>(r.steps));
-    h5.attribute("/", "particles", static_cast<double>(chute.flowing()));
-    h5.attribute("/", "settling_tau", bed.tau);
-    h5.attribute("/", "wall_time_all_processes_s", r.wallSeconds);
-    app::writeHstopTable(h5, {point});
-    std::vector<double> th, fl, ke;
-    for (const auto& t : r.trials) { th.push_back(t.thetaDeg); fl.push_back(t.flowing ? 1.0 : 0.0); ke.push_back(t.kePerParticle); }
-    h5.dataset("/trials/theta_deg", th);
-    h5.dataset("/trials/flowing", fl);
-    h5.dataset("/trials/ke_per_particle", ke);
-    h5.close();
-  }
-  for (const auto& f : stage.commit()) std::cout << "wrote " << f.string() << "\n";
+  const app::Scene scene = app::Scene::load(o.scene, app::hstopSections(), o.overrides);
+  app::runHstopScene(scene, o.resume, app::RunIo{std::cout, std::cerr, app::phaseProgress(""), commandLine()});
   return 0;
 }
 

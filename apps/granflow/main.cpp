@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   cli::Runner run;
   cli::addBenchCommand(app, run);
   cli::addCalibrationCommand(app, run);
+  cli::addCampaignCommand(app, run);
   cli::addCompareCommand(app, run);
   cli::addDemCommand(app, run);
   cli::addFitCommand(app, run);

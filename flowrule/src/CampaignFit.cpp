@@ -9,7 +9,7 @@
 namespace granflow::flowrule {
 
 CampaignFit fitCampaign(const std::vector<SteadyPoint>& steady, const std::vector<HstopPoint>& hstop,
-                        bool withGamma) {
+                        bool withGamma, const std::string& source) {
   std::vector<double> ars;
   auto known = [&](double ar) {
     return std::any_of(ars.begin(), ars.end(), [&](double a) { return std::fabs(a - ar) < 1e-9; });
@@ -64,7 +64,7 @@ CampaignFit fitCampaign(const std::vector<SteadyPoint>& steady, const std::vecto
   }
   result.calibration.emplace(rows, result.sigmoid ? std::optional<BetaSigmoid>(result.sigmoid->sigmoid)
                                                   : std::nullopt,
-                             "fit of a DEM campaign");
+                             source);
   return result;
 }
 

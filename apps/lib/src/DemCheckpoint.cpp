@@ -157,7 +157,27 @@ void writeEngineState(Hdf5Writer& h5, const dem::EngineState& st, const std::str
                                static_cast<double>(st.listRebuilds)});
 }
 
-fs::path writeCheckpointFile(const fs::path& dir, long steps, const RunRecord& record, const std::string& protocol,
+void writeRunAttributes(Hdf5Writer& h5, const std::vector<std::pair<std::string, double>>& values) {
+  h5.group("/run");
+  for (const auto& [name, v] : values) h5.attribute("/run", name, v);
+}
+
+double runAttribute(const Hdf5Reader& h5, const std::string& name) {
+  if (!h5.hasAttribute("/run", name)) throw InputError(h5.file().string() + ": the run's progress has no '" + name + "'");
+  const double v = h5.realAttribute("/run", name);
+  if (!std::isfinite(v)) throw InputError(h5.file().string() + ": the run's progress '" + name + "' is not finite");
+  return v;
+}
+
+long runCount(const Hdf5Reader& h5, const std::string& name, double lo, double hi) {
+  const double v = runAttribute(h5, name);
+  if (v != std::floor(v) || v < lo || v > hi)
+    throw InputError(h5.file().string() + ": the run's progress '" + name + "' = " + std::to_string(v) + " is not a whole number in [" +
+                     std::to_string(static_cast<long long>(lo)) + ", " + std::to_string(static_cast<long long>(hi)) + "]");
+  return static_cast<long>(v);
+}
+
+fs::path writeCheckpointFile(const fs::path& dir, long steps, const RunRecord& record, const std::string& protocol, double settledH,
                              const std::function<void(Hdf5Writer&)>& writeRun, int keep) {
   fs::create_directories(dir);
   const fs::path final = dir / ("checkpoint_" + std::to_string(steps) + ".h5");
@@ -168,6 +188,7 @@ fs::path writeCheckpointFile(const fs::path& dir, long steps, const RunRecord& r
     h5.attribute("/", "format", std::string("granflow-dem-checkpoint"));
     h5.attribute("/", "format_version", static_cast<double>(kDemCheckpointVersion));
     h5.attribute("/", "protocol", protocol);
+    h5.attribute("/", "settled_H", settledH);
     writeRun(h5);
     h5.dataset("/end_marker", {1.0});  // last: a file without it was cut short
     h5.close();
@@ -181,15 +202,16 @@ fs::path writeCheckpointFile(const fs::path& dir, long steps, const RunRecord& r
 
 fs::path writeDemCheckpoint(const fs::path& dir, const dem::EngineState& st, const DemRunProgress& pr, const RunRecord& record,
                             int keep) {
-  return writeCheckpointFile(dir, st.steps, record, "dem", [&](Hdf5Writer& h5) {
+  const dem::ChuteRunProgress& c = pr.chute;
+  return writeCheckpointFile(dir, st.steps, record, "dem", c.settledH, [&](Hdf5Writer& h5) {
     writeEngineState(h5, st);
-    h5.dataset("/run/progress", {static_cast<double>(pr.phase), static_cast<double>(pr.stepInPhase), static_cast<double>(pr.quiet),
-                                 pr.settledH});
-    h5.dataset("/run/series/t", pr.t);
-    h5.dataset("/run/series/kinetic_energy", pr.ke);
-    h5.dataset("/run/series/u", pr.u);
-    h5.dataset("/run/series/h", pr.h);
-    h5.dataset("/run/series/phase", pr.phaseOf);
+    writeRunAttributes(h5, {{"phase", static_cast<double>(c.phase)}, {"step_in_phase", static_cast<double>(c.stepInPhase)},
+                            {"quiet_checks", static_cast<double>(c.quiet)}});
+    h5.dataset("/run/series/t", c.t);
+    h5.dataset("/run/series/kinetic_energy", c.ke);
+    h5.dataset("/run/series/u", c.u);
+    h5.dataset("/run/series/h", c.h);
+    h5.dataset("/run/series/phase", c.phaseOf);
     const std::size_t ns = pr.snapshots.size(), n = st.particles.size();
     std::vector<double> times, steps;
     for (const auto& s : pr.snapshots) { times.push_back(s.time); steps.push_back(static_cast<double>(s.step)); }
@@ -213,6 +235,10 @@ CheckpointFile openCheckpoint(const fs::path& file) {
   if (format != "granflow-dem-checkpoint") throw InputError(file.string() + ": not a granflow DEM checkpoint (format '" + format + "')");
   if (!h5.exists("/end_marker")) throw InputError(file.string() + ": no end marker (the write was cut short)");
   const double version = h5.realAttribute("/", "format_version");
+  if (version == 1)
+    throw InputError(file.string() + ": checkpoint format version 1, of a granflow before the campaign release (its progress "
+                     "is a positional array, and granflow dem now samples the pluviation at the rest test's cadence, so such a run "
+                     "would not continue bit for bit): start the run anew, or finish it with the granflow that wrote it");
   if (version != kDemCheckpointVersion)
     throw InputError(file.string() + ": checkpoint format version " + std::to_string(static_cast<int>(version)) + ", this granflow reads version " +
                      std::to_string(kDemCheckpointVersion));
@@ -222,12 +248,9 @@ CheckpointFile openCheckpoint(const fs::path& file) {
   c.protocol = h5.hasAttribute("/", "protocol") ? h5.stringAttribute("/", "protocol") : "dem";
   if (c.protocol != "dem" && c.protocol != "steady" && c.protocol != "hstop")
     throw InputError(file.string() + ": unknown protocol '" + c.protocol + "'");
-  // The settled H is the 4th progress value of a dem checkpoint, the 3rd of a steady one, the
-  // 1st of an h_stop one, whose state is the settled bed itself (every trial starts from it).
-  const auto progress = h5.dataset("/run/progress");
-  const std::size_t at = c.protocol == "dem" ? 3 : c.protocol == "steady" ? 2 : 0;
-  if (progress.size() <= at) throw InputError(file.string() + ": run progress of the wrong length");
-  c.settledH = progress[at];
+  c.settledH = h5.realAttribute("/", "settled_H");
+  if (!std::isfinite(c.settledH) || c.settledH < 0.0) throw InputError(file.string() + ": settled_H is not a thickness");
+  // An h_stop checkpoint's state is the settled bed itself (every trial starts from it).
   c.bedOnly = c.protocol == "hstop";
   c.state = readEngineState(h5, c.bedOnly ? "/bed" : "/engine");
   return c;
@@ -294,18 +317,20 @@ DemCheckpoint readDemCheckpoint(const fs::path& file) {
   c.state = std::move(f.state);
   const std::size_t n = c.state.particles.size();
   const Hdf5Reader h5(file);
-  const auto prog = h5.dataset("/run/progress");
-  if (prog.size() != 4) throw InputError(file.string() + ": run progress of the wrong length");
   auto& pr = c.progress;
-  pr.phase = static_cast<int>(prog[0]);
-  pr.stepInPhase = static_cast<long>(prog[1]);
-  pr.quiet = static_cast<int>(prog[2]);
-  pr.settledH = prog[3];
-  pr.t = h5.dataset("/run/series/t");
-  pr.ke = h5.dataset("/run/series/kinetic_energy");
-  pr.u = h5.dataset("/run/series/u");
-  pr.h = h5.dataset("/run/series/h");
-  pr.phaseOf = h5.dataset("/run/series/phase");
+  auto& ch = pr.chute;
+  ch.phase = static_cast<dem::ChutePhase>(runCount(h5, "phase", 0, 2));
+  ch.stepInPhase = runCount(h5, "step_in_phase", 0, 1e17);
+  ch.quiet = static_cast<int>(runCount(h5, "quiet_checks", 0, dem::kRestChecks));
+  ch.settledH = f.settledH;
+  ch.t = h5.dataset("/run/series/t");
+  ch.ke = h5.dataset("/run/series/kinetic_energy");
+  ch.u = h5.dataset("/run/series/u");
+  ch.h = h5.dataset("/run/series/h");
+  ch.phaseOf = h5.dataset("/run/series/phase");
+  const std::size_t ns0 = ch.t.size();
+  if (ch.ke.size() != ns0 || ch.u.size() != ns0 || ch.h.size() != ns0 || ch.phaseOf.size() != ns0)
+    throw InputError(file.string() + ": time series of different lengths");
   const auto times = h5.dataset("/run/snapshots/time"), steps = h5.dataset("/run/snapshots/step");
   const auto pos = h5.dataset("/run/snapshots/position"), vel = h5.dataset("/run/snapshots/velocity"),
              om = h5.dataset("/run/snapshots/omega");

@@ -2,6 +2,8 @@
 
 #include <hdf5.h>
 
+#include <cstdio>
+
 #include "granflow/app/InputError.hpp"
 
 namespace granflow::app {
@@ -184,6 +186,55 @@ double Hdf5Reader::realAttribute(const std::string& object, const std::string& n
   if (attr >= 0) H5Aclose(attr);
   if (st < 0) throw InputError(errorOf(file_, "cannot read attribute " + object + "@" + name));
   return value;
+}
+
+namespace {
+
+herr_t collectLink(hid_t group, const char* name, const H5L_info_t*, void* data) {
+  auto* out = static_cast<std::vector<Hdf5Reader::Object>*>(data);
+  const hid_t obj = H5Oopen(group, name, H5P_DEFAULT);
+  if (obj < 0) return 0;  // a dangling link: not an object
+  out->push_back({std::string("/") + name, H5Iget_type(obj) == H5I_DATASET});
+  H5Oclose(obj);
+  return 0;
+}
+
+herr_t collectAttribute(hid_t, const char* name, const H5A_info_t*, void* data) {
+  static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+  return 0;
+}
+
+}  // namespace
+
+std::vector<Hdf5Reader::Object> Hdf5Reader::objects() const {
+  std::vector<Object> out;
+  if (H5Lvisit(static_cast<hid_t>(id_), H5_INDEX_NAME, H5_ITER_INC, collectLink, &out) < 0)
+    throw InputError(errorOf(file_, "cannot list the file's objects"));
+  return out;
+}
+
+std::vector<std::string> Hdf5Reader::attributeNames(const std::string& object) const {
+  std::vector<std::string> out;
+  const hid_t obj = H5Oopen(static_cast<hid_t>(id_), object.c_str(), H5P_DEFAULT);
+  if (obj < 0) throw InputError(errorOf(file_, "no object " + object));
+  hsize_t at = 0;
+  const herr_t st = H5Aiterate2(obj, H5_INDEX_NAME, H5_ITER_INC, &at, collectAttribute, &out);
+  H5Oclose(obj);
+  if (st < 0) throw InputError(errorOf(file_, "cannot list the attributes of " + object));
+  return out;
+}
+
+std::string Hdf5Reader::attributeText(const std::string& object, const std::string& name) const {
+  const hid_t attr = H5Aopen_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  if (attr < 0) throw InputError(errorOf(file_, "missing attribute " + object + "@" + name));
+  const hid_t type = H5Aget_type(attr);
+  const bool text = H5Tget_class(type) == H5T_STRING;
+  H5Tclose(type);
+  H5Aclose(attr);
+  if (text) return stringAttribute(object, name);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", realAttribute(object, name));
+  return buf;
 }
 
 }  // namespace granflow::app

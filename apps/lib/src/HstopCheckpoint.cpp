@@ -10,7 +10,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::size_t kScalars = 10;      // /run/progress: see writeHstopCheckpoint
 constexpr std::size_t kTrialColumns = 8;  // /run/trials
 
 /// The bed in the engine-state layout: its particles and bodies exactly, no contacts yet.
@@ -31,11 +30,18 @@ dem::EngineState bedState(const dem::SettledBed& bed) {
 fs::path writeHstopCheckpoint(const fs::path& dir, const dem::SettledBed& bed, const dem::HstopProgress& p, const dem::DemEngine* underway,
                               const RunRecord& record, int keep) {
   const long steps = p.steps + (underway ? underway->steps() : 0);
-  return writeCheckpointFile(dir, steps, record, "hstop", [&](Hdf5Writer& h5) {
+  return writeCheckpointFile(dir, steps, record, "hstop", bed.H, [&](Hdf5Writer& h5) {
     writeEngineState(h5, bedState(bed), "/bed");
     if (underway) writeEngineState(h5, underway->state());
-    h5.dataset("/run/progress", {bed.H, bed.tau, bed.atRest ? 1.0 : 0.0, static_cast<double>(p.steps), p.underway ? 1.0 : 0.0,
-                                 static_cast<double>(p.phase), static_cast<double>(p.stepInPhase), p.thetaDeg, p.t0, p.wallSeconds});
+    writeRunAttributes(h5, {{"bed_settling_tau", bed.tau},
+                            {"bed_at_rest", bed.atRest ? 1.0 : 0.0},
+                            {"steps_of_finished_trials", static_cast<double>(p.steps)},
+                            {"trial_underway", p.underway ? 1.0 : 0.0},
+                            {"trial_phase", static_cast<double>(p.phase)},
+                            {"step_in_phase", static_cast<double>(p.stepInPhase)},
+                            {"trial_theta_deg", p.thetaDeg},
+                            {"trial_t0_tau", p.t0},
+                            {"wall_s", p.wallSeconds}});
     std::vector<double> trials;
     for (const auto& t : p.trials)
       trials.insert(trials.end(), {t.thetaDeg, t.flowing ? 1.0 : 0.0, t.stillDecelerating ? 1.0 : 0.0, t.kePerParticle, t.uWindow, t.u, t.h, t.tau});
@@ -54,22 +60,19 @@ HstopCheckpoint readHstopCheckpoint(const fs::path& file) {
   c.file = file;
   c.scene = std::move(f.scene);
   const Hdf5Reader h5(file);
-  const auto v = h5.dataset("/run/progress");
-  if (v.size() != kScalars) throw InputError(file.string() + ": h_stop progress of the wrong length");
   c.bed.particles = std::move(f.state.particles);
   c.bed.bodies = std::move(f.state.bodies);
-  c.bed.H = v[0];
-  c.bed.tau = v[1];
-  c.bed.atRest = v[2] != 0.0;
+  c.bed.H = f.settledH;
+  c.bed.tau = runAttribute(h5, "bed_settling_tau");
+  c.bed.atRest = runCount(h5, "bed_at_rest", 0, 1) != 0;
   dem::HstopProgress& p = c.progress;
-  p.steps = static_cast<long>(v[3]);
-  p.underway = v[4] != 0.0;
-  p.phase = static_cast<int>(v[5]);
-  p.stepInPhase = static_cast<long>(v[6]);
-  p.thetaDeg = v[7];
-  p.t0 = v[8];
-  p.wallSeconds = v[9];
-  if (p.phase != 0 && p.phase != 1) throw InputError(file.string() + ": unknown h_stop trial phase");
+  p.steps = runCount(h5, "steps_of_finished_trials", 0, 1e17);
+  p.underway = runCount(h5, "trial_underway", 0, 1) != 0;
+  p.phase = static_cast<int>(runCount(h5, "trial_phase", 0, 1));
+  p.stepInPhase = runCount(h5, "step_in_phase", 0, 1e17);
+  p.thetaDeg = runAttribute(h5, "trial_theta_deg");
+  p.t0 = runAttribute(h5, "trial_t0_tau");
+  p.wallSeconds = runAttribute(h5, "wall_s");
   const auto trials = h5.dataset("/run/trials");
   if (trials.size() % kTrialColumns != 0) throw InputError(file.string() + ": trials of the wrong shape");
   for (std::size_t k = 0; k < trials.size(); k += kTrialColumns) {

@@ -161,6 +161,7 @@ Scene Scene::load(const std::filesystem::path& file, const std::vector<std::stri
   scene.file_ = file;
   scene.sections_ = sections;
   std::map<std::string, Entry, std::less<>> all;
+  std::map<std::string, std::size_t, std::less<>> counts;  // arrays of tables in the file
 
   auto knownSections = [] {
     std::string s;
@@ -180,25 +181,44 @@ Scene Scene::load(const std::filesystem::path& file, const std::vector<std::stri
     for (auto&& [secKey, secNode] : root) {
       const std::string secName(secKey.str());
       const SectionSpec* spec = findSection(secName);
-      if (!spec)
+      if (!spec || spec->repeated)
         throw InputError(lineOf(file, secKey.source()) + ": unknown section [" + secName +
                          "] (known: " + knownSections() + ")");
       const toml::table* tbl = secNode.as_table();
       if (!tbl)
         throw InputError(lineOf(file, secKey.source()) + ": '" + secName + "' must be a section [" +
                          secName + "]");
-      for (auto&& [key, node] : *tbl) {
-        const std::string keyName(key.str());
-        const std::string qualified = secName + "." + keyName;
-        const KeySpec* k = spec->find(keyName);
-        if (!k) {
-          std::string known;
-          for (const auto& kk : spec->keys) known += (known.empty() ? "" : ", ") + kk.name;
-          throw InputError(lineOf(file, key.source()) + ": unknown key '" + keyName + "' in [" +
-                           secName + "] (known: " + known + ")");
+      // One table's keys against its spec, stored as "<prefix>.<key>".
+      auto readTable = [&](const toml::table& t, const SectionSpec& sp, const std::string& prefix,
+                           const std::string& shown) {
+        for (auto&& [key, node] : t) {
+          const std::string keyName(key.str());
+          if (const SectionSpec* r = findSection(prefix + "." + keyName); r && r->repeated) continue;  // read below
+          const std::string qualified = prefix + "." + keyName;
+          const KeySpec* k = sp.find(keyName);
+          if (!k) {
+            std::string known;
+            for (const auto& kk : sp.keys) known += (known.empty() ? "" : ", ") + kk.name;
+            throw InputError(lineOf(file, key.source()) + ": unknown key '" + keyName + "' in " + shown +
+                             " (known: " + known + ")");
+          }
+          const std::string where = lineOf(file, node.source());
+          all[qualified] = Entry{convert(node, *k, where, qualified), where};
         }
-        const std::string where = lineOf(file, node.source());
-        all[qualified] = Entry{convert(node, *k, where, qualified), where};
+      };
+      readTable(*tbl, *spec, secName, "[" + secName + "]");
+      for (auto&& [key, node] : *tbl) {
+        const std::string arrayName = secName + "." + std::string(key.str());
+        const SectionSpec* repeated = findSection(arrayName);
+        if (!repeated || !repeated->repeated) continue;
+        const toml::array* arr = node.as_array();
+        if (!arr || !arr->is_array_of_tables())
+          throw InputError(lineOf(file, key.source()) + ": '" + arrayName + "' must be an array of tables [[" +
+                           arrayName + "]]");
+        for (std::size_t e = 0; e < arr->size(); ++e)
+          readTable(*arr->get(e)->as_table(), *repeated, element(arrayName, e),
+                    "[[" + arrayName + "]] (entry " + std::to_string(e + 1) + ")");
+        counts[arrayName] = arr->size();
       }
     }
   }
@@ -209,14 +229,41 @@ Scene Scene::load(const std::filesystem::path& file, const std::vector<std::stri
     const std::string where = "--set " + o;
     if (eq == std::string::npos || dot == std::string::npos || dot > eq)
       throw InputError(where + ": expected section.key=value");
-    const std::string secName = o.substr(0, dot);
-    const std::string keyName = o.substr(dot + 1, eq - dot - 1);
+    std::string secName = o.substr(0, dot);
+    std::string keyName = o.substr(dot + 1, eq - dot - 1);
     const std::string text = o.substr(eq + 1);
+    std::string stored = secName;  // the section part of the stored name
+    if (const auto inner = keyName.find('.'); inner != std::string::npos && keyName.find('[') == std::string::npos) {
+      const std::string arrayName = secName + "." + keyName.substr(0, inner);
+      if (const SectionSpec* rep = findSection(arrayName); rep && rep->repeated)
+        throw InputError(where + ": [[" + arrayName + "]] is an array of tables: name the entry, e.g. --set " + arrayName + "[0]." +
+                         keyName.substr(inner + 1) + "=...");
+    }
+    // An element of an array of tables: --set campaign.ar[1].key=value (the entry must exist).
+    if (const auto open = keyName.find('['); open != std::string::npos) {
+      const auto close = keyName.find("].", open);
+      const std::string arrayName = secName + "." + keyName.substr(0, open);
+      const SectionSpec* rep = findSection(arrayName);
+      if (!rep || !rep->repeated || close == std::string::npos)
+        throw InputError(where + ": expected section.key=value, or array.name[index].key=value for an array of tables");
+      const std::string index = keyName.substr(open + 1, close - open - 1);
+      const auto have = counts.count(arrayName) ? counts[arrayName] : 0;
+      if (index.empty() || index.size() > 6 || !std::all_of(index.begin(), index.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
+          std::stoul(index) >= have)
+        throw InputError(where + ": [[" + arrayName + "]] has " + std::to_string(have) + " entries in the scene; index '" + index +
+                         "' must be one of 0.." + (have ? std::to_string(have - 1) : std::string("(none)")) +
+                         " (--set changes an entry's key; it cannot add entries)");
+      stored = element(arrayName, std::stoul(index));
+      secName = arrayName;
+      keyName = keyName.substr(close + 2);
+    }
     const SectionSpec* spec = findSection(secName);
     if (!spec) throw InputError(where + ": unknown section [" + secName + "] (known: " + knownSections() + ")");
+    if (spec->repeated && stored == secName)
+      throw InputError(where + ": [[" + secName + "]] is an array of tables: name the entry, e.g. --set " + secName + "[0]." + keyName + "=...");
     const KeySpec* k = spec->find(keyName);
     if (!k) throw InputError(where + ": unknown key '" + keyName + "' in [" + secName + "]");
-    const std::string qualified = secName + "." + keyName;
+    const std::string qualified = stored + "." + keyName;
     SceneValue value;
     toml::table parsed;
     bool ok = true;
@@ -238,8 +285,20 @@ Scene Scene::load(const std::filesystem::path& file, const std::vector<std::stri
     all[qualified] = Entry{std::move(value), where};
   }
 
+  // Each kept section's keys, or for an array of tables each entry's.
+  std::vector<std::pair<std::string, const SectionSpec*>> kept;
   for (const auto& secName : sections) {
     const SectionSpec& spec = sectionSpec(secName);
+    if (!spec.repeated) {
+      kept.emplace_back(secName, &spec);
+      continue;
+    }
+    const std::size_t n = counts.count(secName) ? counts[secName] : 0;
+    scene.counts_[secName] = n;
+    for (std::size_t e = 0; e < n; ++e) kept.emplace_back(element(secName, e), &spec);
+  }
+  for (const auto& [secName, specPtr] : kept) {
+    const SectionSpec& spec = *specPtr;
     for (const auto& k : spec.keys) {
       const std::string qualified = secName + "." + k.name;
       auto it = all.find(qualified);
@@ -259,13 +318,24 @@ const Scene::Entry& Scene::entry(std::string_view section, std::string_view key)
   const std::string qualified = std::string(section) + "." + std::string(key);
   auto it = values_.find(qualified);
   if (it == values_.end()) {
-    if (std::find(sections_.begin(), sections_.end(), section) == sections_.end())
+    const std::string_view base = section.substr(0, section.find('['));
+    if (std::find(sections_.begin(), sections_.end(), base) == sections_.end())
       throw InputError("internal: section [" + std::string(section) + "] was not loaded");
     throw InputError((file_.empty() ? std::string("scene") : file_.string()) + ": [" +
                      std::string(section) + "] " + std::string(key) +
                      " must be set (it has no default)");
   }
   return it->second;
+}
+
+std::size_t Scene::count(std::string_view section) const {
+  const auto it = counts_.find(section);
+  if (it == counts_.end()) throw InputError("internal: array of tables [[" + std::string(section) + "]] was not loaded");
+  return it->second;
+}
+
+std::string Scene::element(std::string_view section, std::size_t k) {
+  return std::string(section) + "[" + std::to_string(k) + "]";
 }
 
 bool Scene::has(std::string_view section, std::string_view key) const {
@@ -301,13 +371,24 @@ void Scene::fail(std::string_view s, std::string_view k, const std::string& mess
 
 std::string Scene::resolvedToml() const {
   std::ostringstream out;
-  for (const auto& secName : sections_) {
-    out << "[" << secName << "]\n";
-    for (const auto& k : sectionSpec(secName).keys) {
-      const auto it = values_.find(secName + "." + k.name);
+  auto keys = [&](const std::string& stored, const SectionSpec& spec) {
+    for (const auto& k : spec.keys) {
+      const auto it = values_.find(stored + "." + k.name);
       if (it != values_.end()) out << k.name << " = " << valueToToml(it->second.value) << "\n";
     }
     out << "\n";
+  };
+  for (const auto& secName : sections_) {
+    const SectionSpec& spec = sectionSpec(secName);
+    if (!spec.repeated) {
+      out << "[" << secName << "]\n";
+      keys(secName, spec);
+      continue;
+    }
+    for (std::size_t e = 0; e < count(secName); ++e) {
+      out << "[[" << secName << "]]\n";
+      keys(element(secName, e), spec);
+    }
   }
   return out.str();
 }
@@ -317,8 +398,9 @@ std::string describeSchema(bool markdown, const std::vector<std::string>& sectio
   for (const auto& sec : sceneSchema()) {
     if (!sections.empty() && std::find(sections.begin(), sections.end(), sec.name) == sections.end())
       continue;
+    const std::string heading = sec.repeated ? "[[" + sec.name + "]]" : "[" + sec.name + "]";
     if (markdown) {
-      out << "### [" << sec.name << "]\n\n" << sec.doc << "\n\n"
+      out << "### " << heading << "\n\n" << sec.doc << "\n\n"
           << "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
       for (const auto& k : sec.keys)
         out << "| `" << k.name << "` | " << kindName(k) << " | " << (k.unit.empty() ? "-" : k.unit)
@@ -326,7 +408,7 @@ std::string describeSchema(bool markdown, const std::vector<std::string>& sectio
             << rangeText(k) << " | " << k.doc << " |\n";
       out << "\n";
     } else {
-      out << "[" << sec.name << "]  " << sec.doc << "\n";
+      out << heading << "  " << sec.doc << "\n";
       for (const auto& k : sec.keys) {
         out << "  " << std::left << std::setw(22) << k.name << " "
             << std::setw(14) << (k.defaultValue.empty() ? "(unset)" : k.defaultValue) << " "

@@ -249,6 +249,37 @@ std::vector<SectionSpec> build() {
                        "restitution: c_n = 2 zeta sqrt(m_eff k_n) from e; gamma: c_n = m_eff gamma_n (LAMMPS gran/hooke/history)"),
                 real("gamma_n", "0.0", 0.0, 1e9, "1/tau", "normal damping rate for damping = \"gamma\""),
                 real("dt_tau", "", 0.0, 1.0, "tau", "time step (unset: the preset's); refused above t_c/20", true)}});
+  s.push_back({"campaign",
+               "`granflow campaign`: a plan of h_stop and steady runs (the chute, contact and protocol sections are "
+               "those of `granflow hstop` and `granflow steady`; each [[campaign.ar]] entry names one aspect ratio's "
+               "runs), run to a calibration. Runs go to <output.dir>/runs/<id>/, the tables and the fit to <output.dir>.",
+               {integer("replicas", "1", 1, 100,
+                        "seeds per steady (theta, H) point: [chute] seed, seed + 1, ... (an h_stop H listed twice gets the next seed)"),
+                integer("threads_per_run", "1", 1, 1024, "OpenMP threads of each run (recorded in the plan; results do not depend on the worker)"),
+                flag("warm_start", false,
+                     "per (AR, H, seed), a chain of steady runs in descending theta, each starting from the previous run's "
+                     "final state (no pluviation, a shorter approach); cold: every run rains its own bed"),
+                flag("fit", true,
+                     "fit the flow rule when every run has finished (needs per AR >= 4 h_stop and >= 3 steady points; checked "
+                     "by the plan)"),
+                flag("fit_gamma", false, "fit the intercept: Fr = beta h/h_stop - gamma"),
+                real("rate_sphere_steps_per_s", "", 0.0, 1e12, "1/s",
+                     "cost model: sphere-steps per second of one thread (unset: measured from the campaign's finished runs, "
+                     "else granflow's reference rate for this machine)", true)}});
+  {
+    SectionSpec ar{"campaign.ar",
+                   "One aspect ratio's runs in a campaign (an array of tables: one [[campaign.ar]] entry per AR; the paper's "
+                   "Table 1 lists theta and H per AR). --set campaign.ar[k].key=value changes entry k (from 0).",
+                   {real("ar", "", 1.0, 3.0, "", "aspect ratio of this entry's runs ([chute] ar)"),
+                    list("hstop_thickness_d", "[]", 0.0, 1e3, "d",
+                         "settled thicknesses H of the h_stop runs (targets; a value listed twice is a second seed)"),
+                    real("hstop_theta_low_deg", "", 0.0, 89.0, "deg", "low end of the bracket (unset: [hstop] theta_low_deg)", true),
+                    real("hstop_theta_high_deg", "", 0.0, 89.0, "deg", "high end of the bracket (unset: [hstop] theta_high_deg)", true),
+                    list("steady_theta_deg", "[]", 0.0, 89.0, "deg", "slope angles of the steady runs (grid with steady_thickness_d)"),
+                    list("steady_thickness_d", "[]", 0.0, 1e3, "d", "thicknesses H of the steady runs (grid with steady_theta_deg)")}};
+    ar.repeated = true;
+    s.push_back(std::move(ar));
+  }
   s.push_back({"output",
                "Where results go.",
                {text("dir", "out", "output directory (created; files are written to temporary "

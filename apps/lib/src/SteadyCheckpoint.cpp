@@ -10,21 +10,29 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::size_t kScalars = 15;  // /run/progress: see writeSteadyCheckpoint
 constexpr std::size_t kErrorColumns = 6;
 
 }  // namespace
 
 fs::path writeSteadyCheckpoint(const fs::path& dir, const dem::EngineState& st, const dem::SteadyProgress& p, const RunRecord& record,
                                const std::string& warmStart, int keep) {
-  return writeCheckpointFile(dir, st.steps, record, "steady", [&](Hdf5Writer& h5) {
+  return writeCheckpointFile(dir, st.steps, record, "steady", p.settledH, [&](Hdf5Writer& h5) {
     writeEngineState(h5, st);
     const dem::SteadyResult& r = p.result;
-    h5.dataset("/run/progress", {static_cast<double>(p.phase), static_cast<double>(p.stepInPhase), p.settledH,
-                                 static_cast<double>(p.stepsAtStart), p.t0, static_cast<double>(p.firstAtTheta),
-                                 static_cast<double>(p.firstAveraged), p.wallSeconds, p.wallAtSteady,
-                                 static_cast<double>(p.nextErrorMark), static_cast<double>(p.observations),
-                                 static_cast<double>(r.status), r.tSteady, r.averageStart, p.profileTop});
+    writeRunAttributes(h5, {{"phase", static_cast<double>(p.phase)},
+                            {"step_in_phase", static_cast<double>(p.stepInPhase)},
+                            {"steps_at_start", static_cast<double>(p.stepsAtStart)},
+                            {"t0_tau", p.t0},
+                            {"first_at_theta", static_cast<double>(p.firstAtTheta)},
+                            {"first_averaged", static_cast<double>(p.firstAveraged)},
+                            {"wall_s", p.wallSeconds},
+                            {"wall_at_steady_s", p.wallAtSteady},
+                            {"next_error_mark", static_cast<double>(p.nextErrorMark)},
+                            {"observations", static_cast<double>(p.observations)},
+                            {"status", static_cast<double>(r.status)},
+                            {"t_steady_tau", r.tSteady},
+                            {"average_start_tau", r.averageStart},
+                            {"profile_top_d", p.profileTop}});
     h5.attribute("/run", "warm_start", warmStart);
     h5.dataset("/run/series/t", r.t);
     h5.dataset("/run/series/u", r.useries);
@@ -50,27 +58,23 @@ SteadyCheckpoint readSteadyCheckpoint(const fs::path& file) {
   c.state = std::move(f.state);
   const Hdf5Reader h5(file);
   c.warmStart = h5.stringAttribute("/run", "warm_start");
-  const auto v = h5.dataset("/run/progress");
-  if (v.size() != kScalars) throw InputError(file.string() + ": steady progress of the wrong length");
   dem::SteadyProgress& p = c.progress;
   dem::SteadyResult& r = p.result;
-  if (!(v[0] >= 0 && v[0] <= 2)) throw InputError(file.string() + ": unknown steady phase");
-  if (!(v[11] >= 0 && v[11] <= 2)) throw InputError(file.string() + ": unknown steady status");
-  p.phase = static_cast<dem::SteadyPhase>(static_cast<int>(v[0]));
-  p.stepInPhase = static_cast<long>(v[1]);
-  p.settledH = v[2];
-  p.stepsAtStart = static_cast<long>(v[3]);
-  p.t0 = v[4];
-  p.firstAtTheta = static_cast<std::size_t>(v[5]);
-  p.firstAveraged = static_cast<std::size_t>(v[6]);
-  p.wallSeconds = v[7];
-  p.wallAtSteady = v[8];
-  p.nextErrorMark = static_cast<int>(v[9]);
-  p.observations = static_cast<long>(v[10]);
-  r.status = static_cast<dem::SteadyStatus>(static_cast<int>(v[11]));
-  r.tSteady = v[12];
-  r.averageStart = v[13];
-  p.profileTop = v[14];
+  p.phase = static_cast<dem::SteadyPhase>(runCount(h5, "phase", 0, 2));
+  p.stepInPhase = runCount(h5, "step_in_phase", 0, 1e17);
+  p.settledH = f.settledH;
+  p.stepsAtStart = runCount(h5, "steps_at_start", 0, 1e17);
+  p.t0 = runAttribute(h5, "t0_tau");
+  p.firstAtTheta = static_cast<std::size_t>(runCount(h5, "first_at_theta", 0, 1e15));
+  p.firstAveraged = static_cast<std::size_t>(runCount(h5, "first_averaged", 0, 1e15));
+  p.wallSeconds = runAttribute(h5, "wall_s");
+  p.wallAtSteady = runAttribute(h5, "wall_at_steady_s");
+  p.nextErrorMark = static_cast<int>(runCount(h5, "next_error_mark", 0, 1000));
+  p.observations = runCount(h5, "observations", 0, 1e17);
+  r.status = static_cast<dem::SteadyStatus>(runCount(h5, "status", 0, 2));
+  r.tSteady = runAttribute(h5, "t_steady_tau");
+  r.averageStart = runAttribute(h5, "average_start_tau");
+  p.profileTop = runAttribute(h5, "profile_top_d");
   r.t = h5.dataset("/run/series/t");
   r.useries = h5.dataset("/run/series/u");
   r.hseries = h5.dataset("/run/series/h");

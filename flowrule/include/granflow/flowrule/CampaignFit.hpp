@@ -3,6 +3,7 @@
 // per AR an Eq. 1 fit of the stopping points, an Eq. 2 fit (and Eq. 9) of the steady flows
 // against that curve, then the Eq. 4 sigmoid across AR where there are >= 5 of them.
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "granflow/flowrule/BetaSigmoid.hpp"
@@ -30,7 +31,9 @@ struct CampaignFit {
 
 /// Groups points by AR (equal within 1e-9) and fits. Throws FlowruleError, naming the AR,
 /// when an AR has steady rows but no stopping points (or the reverse) or too few to fit.
+/// `source` names where the points came from (the calibration's source text).
 CampaignFit fitCampaign(const std::vector<SteadyPoint>& steady,
-                        const std::vector<HstopPoint>& hstop, bool withGamma);
+                        const std::vector<HstopPoint>& hstop, bool withGamma,
+                        const std::string& source = "fit of a DEM campaign");
 
 }  // namespace granflow::flowrule

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "granflow/app/InputError.hpp"
+#include "granflow/dem/ChuteRun.hpp"
 #include "granflow/dem/DemEngine.hpp"
 
 namespace granflow::app {
@@ -21,7 +22,10 @@ class RunRecord;
 class Hdf5Writer;
 class Hdf5Reader;
 
-inline constexpr int kDemCheckpointVersion = 1;
+/// 2: the run's progress as named attributes of /run and the settled H at the root (1: positional
+/// arrays; refused, because granflow dem's pluviation now samples at the rest test's cadence and
+/// would not continue such a run bit for bit).
+inline constexpr int kDemCheckpointVersion = 2;
 
 /// One particle snapshot (H5MD-like layout in dem.h5: /particles/all/<field>/value [S, N, 3]).
 struct DemSnapshot {
@@ -31,13 +35,9 @@ struct DemSnapshot {
   std::vector<double> orientation;                 ///< N x 4 (w, x, y, z) of each sphere's body; rods only
 };
 
-/// Where a `granflow dem` run is, beyond the engine.
+/// Where a `granflow dem` run is, beyond the engine: the chute sequence's progress and the snapshots.
 struct DemRunProgress {
-  int phase = 0;            ///< 0 pluviation, 1 acceleration, 2 flow at theta
-  long stepInPhase = 0;
-  int quiet = 0;            ///< consecutive at-rest checks in the pluviation
-  double settledH = 0.0;    ///< measured H once the pluviation is over
-  std::vector<double> t, ke, u, h, phaseOf;  ///< time series so far
+  dem::ChuteRunProgress chute;
   std::vector<DemSnapshot> snapshots;
 };
 
@@ -68,11 +68,18 @@ void writeEngineState(Hdf5Writer& h5, const dem::EngineState& state, const std::
 dem::EngineState readEngineState(const Hdf5Reader& h5, const std::string& root = "/engine");
 
 /// Writes dir/checkpoint_<steps>.h5 atomically (temporary name, then rename): the run record,
-/// format, version and protocol, then whatever `writeRun` writes (the engine state and the
-/// run's own progress), then the end marker; removes all but the newest `keep`.
+/// format, version, protocol and settled H, then whatever `writeRun` writes (the engine state
+/// and the run's own progress), then the end marker; removes all but the newest `keep`.
 std::filesystem::path writeCheckpointFile(const std::filesystem::path& dir, long steps, const RunRecord& record,
-                                          const std::string& protocol, const std::function<void(Hdf5Writer&)>& writeRun,
-                                          int keep = 2);
+                                          const std::string& protocol, double settledH,
+                                          const std::function<void(Hdf5Writer&)>& writeRun, int keep = 2);
+
+/// The run's progress scalars as named attributes of /run (format 2).
+void writeRunAttributes(Hdf5Writer& h5, const std::vector<std::pair<std::string, double>>& values);
+/// One of them; InputError naming the file when it is missing or not finite.
+double runAttribute(const Hdf5Reader& h5, const std::string& name);
+/// The same, required to be a whole number in [lo, hi].
+long runCount(const Hdf5Reader& h5, const std::string& name, double lo, double hi);
 
 /// checkpoint_<steps>.h5 files in dir, the newest (most steps) first; empty when dir is not a directory.
 std::vector<std::filesystem::path> checkpointsNewestFirst(const std::filesystem::path& dir);

@@ -42,6 +42,16 @@ class Hdf5Reader {
   bool hasAttribute(const std::string& object, const std::string& name) const;
   std::string stringAttribute(const std::string& object, const std::string& name) const;
   double realAttribute(const std::string& object, const std::string& name) const;
+  /// Every group and dataset below the root ("/a", "/a/b"), in name order, datasets flagged.
+  struct Object {
+    std::string path;
+    bool dataset = false;
+  };
+  std::vector<Object> objects() const;
+  /// The names of an object's attributes, in name order.
+  std::vector<std::string> attributeNames(const std::string& object) const;
+  /// An attribute as text: strings as they are, numbers to 17 digits.
+  std::string attributeText(const std::string& object, const std::string& name) const;
   const std::filesystem::path& file() const { return file_; }
 
  private:

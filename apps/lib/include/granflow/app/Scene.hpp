@@ -36,6 +36,9 @@ struct SectionSpec {
   std::string name;
   std::string doc;
   std::vector<KeySpec> keys;
+  /// An array of tables ([[campaign.ar]]): name is "parent.key", each element is its own
+  /// section "parent.key[k]" (k from 0) with these keys and defaults.
+  bool repeated = false;
   const KeySpec* find(std::string_view key) const;
 };
 
@@ -60,6 +63,9 @@ class Scene {
   const std::vector<double>& reals(std::string_view section, std::string_view key) const;
   /// False for an optional key with no default that the scene does not set.
   bool has(std::string_view section, std::string_view key) const;
+  /// Elements of an array of tables ("campaign.ar"); each is the section element(name, k).
+  std::size_t count(std::string_view repeatedSection) const;
+  static std::string element(std::string_view repeatedSection, std::size_t k);
   std::optional<double> optionalReal(std::string_view section, std::string_view key) const;
 
   /// Where a value came from: "scene.toml:12", "--set material.mu=0.3" or "default".
@@ -81,6 +87,7 @@ class Scene {
   std::filesystem::path file_;
   std::vector<std::string> sections_;
   std::map<std::string, Entry, std::less<>> values_;  // "section.key"
+  std::map<std::string, std::size_t, std::less<>> counts_;  // elements of each loaded array of tables
 };
 
 /// `granflow keys`: the schema as a plain-text or Markdown table.

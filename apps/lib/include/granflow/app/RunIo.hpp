@@ -1,0 +1,18 @@
+#pragma once
+// Where a run's messages go. A command prints to the terminal; a campaign worker sends each
+// run's report to that run's log and keeps the terminal for its own progress lines.
+#include <functional>
+#include <ostream>
+#include <string>
+
+namespace granflow::app {
+
+struct RunIo {
+  std::ostream& out;  ///< the report: what is run, the results, the files written
+  std::ostream& err;  ///< warnings and unusable checkpoints
+  /// Phase progress (dem::ProgressHook's signature); empty: none.
+  std::function<void(const std::string& phase, double t, double tEnd)> progress;
+  std::string command;  ///< recorded in every output as the command that made it
+};
+
+}  // namespace granflow::app

@@ -1,0 +1,528 @@
+#include "granflow/app/Campaign.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <toml++/toml.h>
+
+#include "granflow/app/ContractTables.hpp"
+#include "granflow/app/CsvTable.hpp"
+#include "granflow/app/DemCheckpoint.hpp"
+#include "granflow/app/FitReport.hpp"
+#include "granflow/app/HstopRun.hpp"
+#include "granflow/app/InputError.hpp"
+#include "granflow/app/OutputStage.hpp"
+#include "granflow/app/RunRecord.hpp"
+#include "granflow/app/SteadyRun.hpp"
+#include "granflow/app/Version.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace granflow::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kindName(RunKind k) { return k == RunKind::Hstop ? "hstop" : "steady"; }
+
+std::string nowUtc() {
+  const std::time_t now = std::time(nullptr);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return buf;
+}
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A run's scene without its [output] dir line: what an imported run must share with ours.
+std::string withoutOutputDir(const std::string& toml) {
+  std::istringstream in(toml);
+  std::string line, out, section;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] == '[') section = line;
+    if (section == "[output]" && line.rfind("dir = ", 0) == 0) continue;
+    out += line + "\n";
+  }
+  return out;
+}
+
+std::string quoted(const std::string& s) {
+  std::ostringstream o;
+  o << toml::value<std::string>(s);
+  return o.str();
+}
+
+void writeOutcome(const fs::path& dir, const RunOutcome& o) {
+  std::ostringstream s;
+  s << std::setprecision(12) << "# granflow campaign: this run has finished (" << nowUtc() << ", granflow " << codeVersion() << ")\n"
+    << "status = " << quoted(o.status) << "\nresult = " << quoted(o.result) << "\nreason = " << quoted(o.reason)
+    << "\nwall_s = " << o.wallSeconds << "\nsteps = " << o.steps << "\nspheres = " << o.spheres << "\nthreads = " << o.threads
+    << "\ncpu_hours = " << o.cpuHours() << "\n";
+  writeFileAtomic(dir / "outcome.toml", s.str());
+}
+
+// The campaign's lock: flock on <dir>/campaign.lock, released by the kernel when the process dies.
+class CampaignLock {
+ public:
+  CampaignLock(const fs::path& dir, int jobs) {
+    const fs::path file = dir / "campaign.lock";
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError(file.string() + ": cannot open the campaign lock");
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw InputError(dir.string() + ": another granflow campaign process is running in this directory (" + readText(file) +
+                       "); wait for it, or stop it and run again");
+    }
+    const std::string text = "pid " + std::to_string(::getpid()) + ", " + std::to_string(jobs) + " jobs, since " + nowUtc();
+    if (::ftruncate(fd_, 0) != 0 || ::write(fd_, text.data(), text.size()) < 0) { /* the lock holds; the note is optional */ }
+  }
+  ~CampaignLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  CampaignLock(const CampaignLock&) = delete;
+  CampaignLock& operator=(const CampaignLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+/// Is a campaign process running in dir (its lock held)? Its note, if so.
+std::optional<std::string> campaignRunning(const fs::path& dir) {
+  const fs::path file = dir / "campaign.lock";
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0;
+  ::close(fd);
+  if (!held) return std::nullopt;
+  return readText(file);
+}
+
+double estimatedCpuHours(const CampaignPlan& plan, const CampaignRun& r) {
+  return r.estimatedSteps * static_cast<double>(r.spheres) / planRate(plan, r.rods) / 3600.0;
+}
+
+const char* const kPlanColumns = "id,kind,AR,theta_deg,H,seed,parent,particles,spheres,dt_tau,estimated_steps,maximum_steps,estimated_cpu_hours";
+
+std::string planCsv(const CampaignPlan& plan) {
+  std::ostringstream csv;
+  csv << "# granflow campaign plan of " << plan.sceneFile.string() << " (granflow " << codeVersion() << ", " << nowUtc() << "); "
+      << plan.threadsPerRun << " threads per run\n"
+      << "# theta_deg: steady runs only (deg); H: target settled thickness (d); parent: the run whose final state it starts from; "
+         "particles: spheres or rods; spheres: moving spheres; dt in tau; cost at the plan's rate (granflow campaign plan)\n"
+      << kPlanColumns << "\n";
+  for (const auto& r : plan.runs)
+    csv << std::setprecision(10) << r.id << "," << kindName(r.kind) << "," << r.ar << "," << (r.kind == RunKind::Steady ? r.thetaDeg : 0.0)
+        << "," << r.H << "," << r.seed << "," << r.parent << "," << r.particles << "," << r.spheres << "," << r.dt << ","
+        << r.estimatedSteps << "," << r.maximumSteps << "," << estimatedCpuHours(plan, r) * plan.threadsPerRun << "\n";
+  return csv.str();
+}
+
+// plan.csv as rows of named text cells.
+std::vector<std::map<std::string, std::string>> readPlanCsv(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::stringstream ss(l);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    if (!l.empty() && l.back() == ',') cells.emplace_back();
+    return cells;
+  };
+  int lineNo = 0;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    if (line.empty() || line[0] == '#') continue;
+    if (header.empty()) {
+      if (line != kPlanColumns) throw InputError(file.string() + ":" + std::to_string(lineNo) + ": not a granflow campaign plan header");
+      header = split(line);
+      continue;
+    }
+    const auto cells = split(line);
+    if (cells.size() != header.size())
+      throw InputError(file.string() + ":" + std::to_string(lineNo) + ": " + std::to_string(cells.size()) + " cells, the header has " +
+                       std::to_string(header.size()));
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < cells.size(); ++k) row[header[k]] = cells[k];
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+// Copies a finished run of an earlier campaign (outcome, scene, results; never checkpoints).
+bool importRun(const fs::path& from, const fs::path& to, const Scene& scene) {
+  if (!readOutcome(from) || !fs::exists(from / "scene.toml")) return false;
+  if (withoutOutputDir(readText(from / "scene.toml")) != withoutOutputDir(scene.resolvedToml())) return false;
+  fs::create_directories(to);
+  for (const auto& e : fs::directory_iterator(from)) {
+    if (!e.is_regular_file()) continue;  // checkpoints/, final/
+    const std::string name = e.path().filename().string();
+    if (name == "outcome.toml" || name == "scene.toml" || name == "running") continue;
+    fs::copy_file(e.path(), to / name, fs::copy_options::overwrite_existing);
+  }
+  writeFileAtomic(to / "scene.toml", scene.resolvedToml());
+  fs::copy_file(from / "outcome.toml", to / "outcome.toml", fs::copy_options::overwrite_existing);  // last: the run is finished
+  return true;
+}
+
+struct Scheduler {
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::vector<const CampaignRun*> pending;  // plan order
+  std::map<std::string, bool> finished;     // id -> has an outcome
+  std::size_t done = 0, total = 0;
+  std::ostream* out = nullptr;
+
+  // The first pending run whose parent has finished; nullptr when none is left.
+  const CampaignRun* take() {
+    std::unique_lock<std::mutex> lock(mutex);
+    for (;;) {
+      if (pending.empty()) return nullptr;
+      for (auto it = pending.begin(); it != pending.end(); ++it)
+        if ((*it)->parent.empty() || finished[(*it)->parent]) {
+          const CampaignRun* r = *it;
+          pending.erase(it);
+          return r;
+        }
+      changed.wait(lock);
+    }
+  }
+  void finish(const CampaignRun& r) {
+    std::lock_guard<std::mutex> lock(mutex);
+    finished[r.id] = true;
+    ++done;
+    changed.notify_all();
+  }
+  void say(const std::string& line) {
+    std::lock_guard<std::mutex> lock(mutex);
+    *out << line << std::flush;
+  }
+};
+
+RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const CampaignOptions& options) {
+  const fs::path dir = runDir(plan, run);
+  fs::create_directories(dir);
+  const Scene scene = runScene(plan, run);
+  writeFileAtomic(dir / "scene.toml", scene.resolvedToml());
+  writeFileAtomic(dir / "running", "pid " + std::to_string(::getpid()) + " since " + nowUtc() + "\n");
+  std::ofstream log(dir / "log.txt", std::ios::app);
+  log << "== " << nowUtc() << " granflow " << codeVersion() << ": campaign run " << run.id << " of " << plan.sceneFile.string() << "\n";
+  const bool resume = !checkpointsNewestFirst(dir / "checkpoints").empty();
+  (void)options;
+#ifdef _OPENMP
+  omp_set_num_threads(plan.threadsPerRun);
+#endif
+  const RunIo io{log, log, {}, "granflow campaign run " + plan.sceneFile.string() + " (run " + run.id + ")"};
+  RunOutcome o;
+  o.threads = plan.threadsPerRun;
+  o.spheres = static_cast<double>(run.spheres);
+  try {
+    if (run.kind == RunKind::Hstop) {
+      const HstopRunSummary s = runHstopScene(scene, resume, io);
+      o.result = "bracketed";
+      o.wallSeconds = s.result.wallSeconds;
+      o.steps = static_cast<double>(s.result.steps);
+    } else {
+      SteadyRunOptions so;
+      so.resume = resume;
+      if (!resume && !run.parent.empty()) {
+        const fs::path parentFinal = plan.dir / "runs" / run.parent / "final";
+        if (!checkpointsNewestFirst(parentFinal).empty()) so.from = parentFinal.string();
+        else log << "the warm-start parent " << run.parent << " left no final state: a fresh start\n";
+      }
+      const bool hasChildren = std::any_of(plan.runs.begin(), plan.runs.end(), [&](const CampaignRun& c) { return c.parent == run.id; });
+      if (hasChildren) so.finalStateDir = dir / "final";
+      const SteadyRunSummary s = runSteadyScene(scene, so, io);
+      o.result = steadyStatusName(s.result.status);
+      o.wallSeconds = s.result.wallSeconds;
+      o.steps = static_cast<double>(s.result.steps);
+    }
+    o.status = o.result == "steady" || o.result == "bracketed" ? "done" : "failed";
+    if (o.result == "stopped") o.reason = "the flow stopped (below h_stop at this angle?)";
+    if (o.result == "not_steady") o.reason = "not steady by max_tau";
+  } catch (const std::exception& e) {
+    o.status = "failed";
+    o.result = "error";
+    o.reason = e.what();
+    log << "failed: " << e.what() << "\n";
+  }
+  writeOutcome(dir, o);
+  std::error_code ec;
+  fs::remove_all(dir / "checkpoints", ec);  // finished: its result files are what is kept
+  fs::remove(dir / "running", ec);
+  return o;
+}
+
+// Removes the final states no unfinished child needs any more.
+void pruneFinalStates(const CampaignPlan& plan) {
+  for (const auto& r : plan.runs) {
+    const fs::path final = runDir(plan, r) / "final";
+    if (!fs::exists(final)) continue;
+    const bool needed = std::any_of(plan.runs.begin(), plan.runs.end(), [&](const CampaignRun& c) {
+      return c.parent == r.id && !readOutcome(runDir(plan, c));
+    });
+    std::error_code ec;
+    if (!needed) fs::remove_all(final, ec);
+  }
+}
+
+std::string formatHours(double h) {
+  std::ostringstream s;
+  if (h < 1.0 / 60.0) s << std::setprecision(3) << h * 3600.0 << " s";
+  else if (h < 1.0) s << std::setprecision(3) << h * 60.0 << " min";
+  else s << std::setprecision(3) << h << " h";
+  return s.str();
+}
+
+// Greedy list schedule of the runs' estimated wall times onto `jobs` workers, parents first.
+double scheduledWallHours(const CampaignPlan& plan, const std::vector<const CampaignRun*>& runs, int jobs) {
+  std::vector<double> workers(static_cast<std::size_t>(std::max(1, jobs)), 0.0);
+  std::map<std::string, double> end;
+  for (const CampaignRun* r : runs) {
+    auto w = std::min_element(workers.begin(), workers.end());
+    const double start = std::max(*w, r->parent.empty() || !end.count(r->parent) ? 0.0 : end[r->parent]);
+    *w = start + estimatedCpuHours(plan, *r);
+    end[r->id] = *w;
+  }
+  return *std::max_element(workers.begin(), workers.end());
+}
+
+void collectAndFit(const CampaignPlan& plan, std::ostream& out, std::ostream& err) {
+  std::vector<flowrule::SteadyPoint> steady;
+  std::vector<flowrule::HstopPoint> hstop;
+  for (const auto& r : plan.runs) {
+    const auto o = readOutcome(runDir(plan, r));
+    if (!o || o->status != "done") continue;
+    if (r.kind == RunKind::Steady) {
+      const auto t = readSteadyTable(runDir(plan, r) / "steady.csv");
+      steady.insert(steady.end(), t.points.begin(), t.points.end());
+    } else {
+      const auto t = readHstopTable(runDir(plan, r) / "hstop.csv");
+      hstop.insert(hstop.end(), t.points.begin(), t.points.end());
+    }
+  }
+  const std::string origin = "granflow campaign of " + plan.sceneFile.string();
+  {
+    OutputStage stage(plan.dir);
+    stage.writeText("steady.csv", steadyTableCsv(steady, origin + ": the steady runs' rows, in plan order"));
+    stage.writeText("hstop.csv", hstopTableCsv(hstop, origin + ": the h_stop runs' rows, in plan order"));
+    stage.commit();
+  }
+  out << "tables: " << steady.size() << " steady-flow rows in " << (plan.dir / "steady.csv").string() << ", " << hstop.size()
+      << " h_stop rows in " << (plan.dir / "hstop.csv").string() << "\n";
+  if (!plan.fit) return;
+  FitRequest req;
+  req.gamma = plan.fitGamma;
+  req.figures = plan.figures;
+  req.origin = origin;
+  const RunRecord record("granflow campaign run " + plan.sceneFile.string(), plan.resolvedToml);
+  fitAndWrite(readSteadyTable(plan.dir / "steady.csv"), readHstopTable(plan.dir / "hstop.csv"), plan.dir, req, record, out, err);
+}
+
+}  // namespace
+
+double RunOutcome::sphereSteps() const { return steps * spheres; }
+
+std::optional<RunOutcome> readOutcome(const fs::path& dir) {
+  const fs::path file = dir / "outcome.toml";
+  if (!fs::is_regular_file(file)) return std::nullopt;
+  try {
+    const toml::table t = toml::parse_file(file.string());
+    RunOutcome o;
+    o.status = t["status"].value_or(std::string());
+    o.result = t["result"].value_or(std::string());
+    o.reason = t["reason"].value_or(std::string());
+    o.wallSeconds = t["wall_s"].value_or(0.0);
+    o.steps = t["steps"].value_or(0.0);
+    o.spheres = t["spheres"].value_or(0.0);
+    o.threads = static_cast<int>(t["threads"].value_or(1LL));
+    if (o.status != "done" && o.status != "failed") return std::nullopt;
+    return o;
+  } catch (const toml::parse_error&) {
+    return std::nullopt;  // a damaged outcome: the run is not finished
+  }
+}
+
+double planRate(const CampaignPlan& plan, bool rods, std::string* source) {
+  if (plan.rate) {
+    if (source) *source = "[campaign] rate_sphere_steps_per_s";
+    return *plan.rate;
+  }
+  double sphereSteps = 0.0, threadSeconds = 0.0;
+  int n = 0;
+  for (const auto& r : plan.runs) {
+    if (r.rods != rods) continue;
+    const auto o = readOutcome(runDir(plan, r));
+    if (!o || o->wallSeconds <= 0.0 || o->steps <= 0.0) continue;
+    sphereSteps += o->sphereSteps();
+    threadSeconds += o->wallSeconds * o->threads;
+    ++n;
+  }
+  if (n > 0 && threadSeconds > 0.0) {
+    if (source) *source = "measured over " + std::to_string(n) + " finished runs of this campaign";
+    return sphereSteps / threadSeconds;
+  }
+  if (source) *source = "granflow's reference rate (README, Campaigns)";
+  return referenceRate(rods);
+}
+
+void printPlan(const CampaignPlan& plan, int jobs, std::ostream& out) {
+  std::string sourceSpheres, sourceRods;
+  const double rateS = planRate(plan, false, &sourceSpheres), rateR = planRate(plan, true, &sourceRods);
+  out << "campaign " << plan.sceneFile.string() << ": " << plan.runs.size() << " runs into " << plan.dir.string() << ", "
+      << plan.threadsPerRun << " threads per run" << (plan.warmStart ? ", warm-start chains in descending theta" : "") << "\n";
+  out << std::left << std::setw(44) << "run" << std::setw(10) << "particles" << std::setw(9) << "spheres" << std::setw(12)
+      << "est. steps" << std::setw(12) << "CPU-h" << "warm start from\n";
+  double cpu = 0.0, cpuMax = 0.0;
+  std::vector<const CampaignRun*> all;
+  for (const auto& r : plan.runs) {
+    const double h = estimatedCpuHours(plan, r) * plan.threadsPerRun;
+    cpu += h;
+    cpuMax += r.maximumSteps * static_cast<double>(r.spheres) / planRate(plan, r.rods) / 3600.0 * plan.threadsPerRun;
+    out << std::left << std::setw(44) << r.id << std::setw(10) << r.particles << std::setw(9) << r.spheres << std::setw(12)
+        << std::setprecision(3) << r.estimatedSteps << std::setw(12) << h << (r.parent.empty() ? "-" : r.parent) << "\n";
+    all.push_back(&r);
+  }
+  out << std::setprecision(3) << "estimated cost: " << cpu << " CPU-hours (at most " << cpuMax << " if every run takes its longest protocol)"
+      << "; wall time with " << jobs << " job" << (jobs > 1 ? "s" : "") << " of " << plan.threadsPerRun << " thread"
+      << (plan.threadsPerRun > 1 ? "s" : "") << ": " << formatHours(scheduledWallHours(plan, all, jobs)) << "\n"
+      << "rates: spheres " << rateS << " sphere-steps/s per thread (" << sourceSpheres << "), rods " << rateR << " (" << sourceRods << ")\n";
+}
+
+int runCampaign(const CampaignPlan& plan, const CampaignOptions& options, std::ostream& out, std::ostream& err) {
+  fs::create_directories(plan.dir);
+  const CampaignLock lock(plan.dir, options.jobs);
+  const fs::path recorded = plan.dir / "campaign.toml";
+  if (fs::exists(recorded) && readText(recorded) != plan.resolvedToml)
+    throw InputError(recorded.string() + ": this directory holds a campaign of another scene (or other --set values); "
+                     "run it with the scene that started it, or choose another [output] dir");
+  writeFileAtomic(recorded, plan.resolvedToml);
+  writeFileAtomic(plan.dir / "plan.csv", planCsv(plan));
+
+  std::size_t imported = 0;
+  for (const auto& from : options.imports) {
+    if (!fs::is_directory(from / "runs")) throw InputError("--import " + from.string() + ": not a campaign directory (no runs/)");
+    for (const auto& r : plan.runs)
+      if (!readOutcome(runDir(plan, r)) && importRun(from / "runs" / r.id, runDir(plan, r), runScene(plan, r))) ++imported;
+  }
+  if (!options.imports.empty()) out << "imported " << imported << " finished runs\n";
+
+  Scheduler sched;
+  sched.out = &out;
+  for (const auto& r : plan.runs) {
+    if (readOutcome(runDir(plan, r))) sched.finished[r.id] = true;
+    else sched.pending.push_back(&r);
+  }
+  sched.total = sched.pending.size();
+  out << "campaign " << plan.sceneFile.string() << ": " << plan.runs.size() << " runs, " << plan.runs.size() - sched.total
+      << " finished, " << sched.total << " to run on " << options.jobs << " job(s) of " << plan.threadsPerRun << " thread(s)\n"
+      << std::flush;
+  const auto start = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    while (const CampaignRun* r = sched.take()) {
+      const bool resuming = !checkpointsNewestFirst(runDir(plan, *r) / "checkpoints").empty();
+      sched.say("  start " + r->id + (resuming ? " (resuming)" : "") + "\n");
+      const RunOutcome o = executeRun(plan, *r, options);
+      sched.finish(*r);
+      std::ostringstream line;
+      line << std::setprecision(4) << "  [" << sched.done << "/" << sched.total << "] " << r->id << ": " << o.result;
+      if (!o.reason.empty() && o.result == "error") line << " (" << o.reason << ")";
+      line << ", " << o.wallSeconds << " s\n";
+      sched.say(line.str());
+      pruneFinalStates(plan);
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int k = 0; k < options.jobs; ++k) workers.emplace_back(worker);
+  for (auto& w : workers) w.join();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  int failed = 0;
+  double cpu = 0.0;
+  for (const auto& r : plan.runs) {
+    const auto o = readOutcome(runDir(plan, r));
+    if (!o) continue;
+    cpu += o->cpuHours();
+    if (o->status == "failed") {
+      ++failed;
+      err << "warning: run " << r.id << " failed: " << o->reason << "\n";
+    }
+  }
+  out << std::setprecision(4) << "runs finished: " << plan.runs.size() - static_cast<std::size_t>(failed) << " done, " << failed
+      << " failed; this process " << wall << " s, all runs " << formatHours(cpu) << " of CPU time\n";
+  collectAndFit(plan, out, err);
+  return 0;
+}
+
+void printStatus(const fs::path& dir, std::ostream& out) {
+  const fs::path planFile = dir / "plan.csv";
+  if (!fs::is_regular_file(planFile))
+    throw InputError(dir.string() + ": not a campaign directory (no plan.csv; `granflow campaign run SCENE` writes it)");
+  const auto plan = readPlanCsv(planFile);
+  const auto running = campaignRunning(dir);
+  std::map<std::string, int> count;
+  double spent = 0.0, estimatedDone = 0.0, remaining = 0.0;
+  std::vector<std::string> lines;
+  for (const auto& row : plan) {
+    const std::string& id = row.at("id");
+    const fs::path rd = dir / "runs" / id;
+    double est = 0.0;
+    try {
+      est = std::stod(row.at("estimated_cpu_hours"));
+    } catch (const std::exception&) {
+      throw InputError(planFile.string() + ": run " + id + ": estimated_cpu_hours is not a number");
+    }
+    std::string state;
+    if (const auto o = readOutcome(rd)) {
+      state = o->status;
+      spent += o->cpuHours();
+      estimatedDone += est;
+      if (o->status == "failed") lines.push_back("  failed  " + id + ": " + o->reason);
+    } else {
+      remaining += est;
+      const bool started = !checkpointsNewestFirst(rd / "checkpoints").empty();
+      if (fs::exists(rd / "running") && running) {
+        state = "running";
+        lines.push_back("  running " + id + (started ? " (checkpointed)" : ""));
+      } else {
+        state = started ? "interrupted" : "pending";
+        if (started) lines.push_back("  interrupted " + id + " (resumes from its checkpoints)");
+      }
+    }
+    ++count[state];
+  }
+  out << "campaign " << dir.string() << ": " << plan.size() << " runs: " << count["done"] << " done, " << count["running"]
+      << " running, " << count["interrupted"] << " interrupted, " << count["pending"] << " pending, " << count["failed"] << " failed\n";
+  out << (running ? "a campaign process is running: " + *running : std::string("no campaign process is running")) << "\n";
+  for (const auto& l : lines) out << l << "\n";
+  out << std::setprecision(3) << "CPU time of the finished runs: " << formatHours(spent);
+  if (estimatedDone > 0.0) out << " (the plan estimated " << formatHours(estimatedDone) << ")";
+  out << "\n";
+  if (remaining > 0.0) {
+    const double scale = estimatedDone > 0.0 && spent > 0.0 ? spent / estimatedDone : 1.0;
+    out << "left: " << formatHours(remaining * scale) << " of CPU time"
+        << (estimatedDone > 0.0 ? " (the plan's estimate scaled by what the finished runs cost)" : " (the plan's estimate)") << "\n";
+  }
+}
+
+}  // namespace granflow::app
