@@ -183,11 +183,11 @@ steady_thickness_d = [5.0]
   CHECK(plan.find("hstop_ar1.50_H4.00_seed1"));
   CHECK(std::count(twice->overrides.begin(), twice->overrides.end(), "hstop.theta_low_deg=20.0") == 1);
   // A chain per (H, seed) in descending theta: 32 -> 31 -> 30.
-  const auto* r31 = plan.find("steady_ar1.50_theta31.00_H5.00_seed2");
+  const auto* r31 = plan.find("steady_ar1.50_theta31.00_H5.00_seed2_warm");
   REQUIRE(r31);
   CHECK(r31->parent == "steady_ar1.50_theta32.00_H5.00_seed2");
   CHECK(plan.find("steady_ar1.50_theta32.00_H5.00_seed2")->parent.empty());
-  CHECK(plan.find("steady_ar1.50_theta30.00_H5.00_seed1")->parent == "steady_ar1.50_theta31.00_H5.00_seed1");
+  CHECK(plan.find("steady_ar1.50_theta30.00_H5.00_seed1_warm")->parent == "steady_ar1.50_theta31.00_H5.00_seed1_warm");
   // Each run's scene is the campaign's chute with its own AR, H, seed and angle.
   const app::Scene s = app::runScene(plan, *r31);
   CHECK(s.real("chute", "ar") == 1.5);
@@ -212,7 +212,7 @@ steady_thickness_d = [5.0]
   fails("[[campaign.ar]]\nar = 1.0\nhstop_thickness_d = [5.0]\n", {}, "two [[campaign.ar]] entries");
   fails("", {"campaign.fit=true"}, "campaign.ar[0].hstop_thickness_d");
   fails("[[campaign.ar]]\nar = 2.0\nsteady_theta_deg = [30.0]\n", {}, "steady_thickness_d");
-  fails("", {"campaign.ar[0].steady_theta_deg=[24.0, 24.001]"}, "two runs of the plan are both");
+  fails("", {"campaign.warm_start=false", "campaign.ar[0].steady_theta_deg=[24.0, 24.001]"}, "two runs of the plan are both");
   fails("", {"campaign.ar[3].ar=1.2"}, "has 1 entries");
   fails("", {"campaign.ar.ar=1.2"}, "name the entry");
 }
@@ -227,7 +227,7 @@ TEST_CASE("A micro campaign gives the same results serially, on 2 jobs, after SI
   REQUIRE(a.status == 0);
   CHECK_THAT(a.output, Catch::Contains("3 to run"));
   // The chain: the 24 deg run started from the 27 deg run's final state; finished runs keep no checkpoints.
-  CHECK_THAT(slurp(serial / "runs" / "steady_ar1.00_theta24.00_H4.00_seed1" / "log.txt"),
+  CHECK_THAT(slurp(serial / "runs" / "steady_ar1.00_theta24.00_H4.00_seed1_warm" / "log.txt"),
              Catch::Contains("warm start from") && Catch::Contains("steady_ar1.00_theta27.00_H4.00_seed1/final"));
   for (const auto& run : fs::directory_iterator(serial / "runs")) {
     CHECK_FALSE(fs::exists(run.path() / "checkpoints"));

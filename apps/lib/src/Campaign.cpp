@@ -226,13 +226,22 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
   writeFileAtomic(dir / "scene.toml", scene.resolvedToml());
   writeFileAtomic(dir / "running", "pid " + std::to_string(::getpid()) + " since " + nowUtc() + "\n");
   std::ofstream log(dir / "log.txt", std::ios::app);
+  log << std::unitbuf;  // a batch user reads it while the run goes on
   log << "== " << nowUtc() << " granflow " << codeVersion() << ": campaign run " << run.id << " of " << plan.sceneFile.string() << "\n";
   const bool resume = !checkpointsNewestFirst(dir / "checkpoints").empty();
   (void)options;
 #ifdef _OPENMP
   omp_set_num_threads(plan.threadsPerRun);
 #endif
-  const RunIo io{log, log, {}, "granflow campaign run " + plan.sceneFile.string() + " (run " + run.id + ")"};
+  // A line in the log every 30 s of wall time: the phase, its simulated time and its planned end.
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  auto progress = [&log, last](const std::string& phase, double t, double tEnd) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - *last < std::chrono::seconds(30)) return;
+    *last = now;
+    log << nowUtc() << " " << phase << ": t = " << std::setprecision(5) << t << " of at most " << tEnd << " tau\n";
+  };
+  const RunIo io{log, log, progress, "granflow campaign run " + plan.sceneFile.string() + " (run " + run.id + ")"};
   RunOutcome o;
   o.threads = plan.threadsPerRun;
   o.spheres = static_cast<double>(run.spheres);
@@ -241,7 +250,7 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
       const HstopRunSummary s = runHstopScene(scene, resume, io);
       o.result = "bracketed";
       o.wallSeconds = s.result.wallSeconds;
-      o.steps = static_cast<double>(s.result.steps);
+      o.steps = static_cast<double>(s.costSteps);
     } else {
       SteadyRunOptions so;
       so.resume = resume;
@@ -255,7 +264,7 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
       const SteadyRunSummary s = runSteadyScene(scene, so, io);
       o.result = steadyStatusName(s.result.status);
       o.wallSeconds = s.result.wallSeconds;
-      o.steps = static_cast<double>(s.result.steps);
+      o.steps = static_cast<double>(s.costSteps);
     }
     o.status = o.result == "steady" || o.result == "bracketed" ? "done" : "failed";
     if (o.result == "stopped") o.reason = "the flow stopped (below h_stop at this angle?)";

@@ -15,12 +15,17 @@
 namespace granflow::app {
 namespace {
 
-// Cost model (fractions of the protocol's longest times a run is expected to use; measured on
-// the smoke and AR 1 campaigns, README > Campaigns).
-constexpr double kSettleFraction = 0.5;     // of settle_max_tau: pluviation until at rest
-constexpr double kApproachFraction = 0.5;   // of max_tau: the approach to steady state
-constexpr double kWarmApproachFraction = 0.35;  // the same from a neighbouring angle's state
-constexpr double kDecideFraction = 0.5;     // of observe_tau: an h_stop trial's time at theta
+// Cost model: a run's expected length in tau, from the protocol's windows (fitted to the smoke
+// campaign and to granflow's AR 1 paper-preset runs, README > Campaigns):
+//  - pluviation until at rest: about 12 + H tau (15-22 tau measured at H = 3-9 d),
+//  - an h_stop trial: the acceleration, then the decision after max(2 windows, 0.3 observe_tau)
+//    (7 tau at smoke size; 77 tau at AR 1, H = 9.2 d, paper windows),
+//  - the approach to steady state: the trend window and a quarter of the rest of max_tau
+//    (4-6 tau at smoke size; 406 tau at AR 1, 25 deg, H = 19 d), less from a warm start.
+double settleTau(double H, double settleMax) { return std::min(settleMax, 12.0 + H); }
+constexpr double kDecideFraction = 0.3;
+constexpr double kApproachFraction = 0.25;
+constexpr double kWarmApproachFraction = 0.15;
 
 std::string number(double v) {
   char buf[64];
@@ -141,6 +146,9 @@ CampaignPlan planCampaign(const std::filesystem::path& file, const std::vector<s
           r.overrides = {"chute.ar=" + number(ar), "chute.thickness_d=" + number(h), "chute.seed=" + std::to_string(r.seed),
                          "chute.theta_deg=" + number(t)};
           if (plan.warmStart) r.parent = previous;
+          // A warm-started run is another run than the cold one of the same scene (its id says so,
+          // so neither is ever imported as the other).
+          if (!r.parent.empty()) r.id += "_warm";
           previous = r.id;
           plan.runs.push_back(std::move(r));
         }
@@ -170,14 +178,16 @@ CampaignPlan planCampaign(const std::filesystem::path& file, const std::vector<s
     if (r.kind == RunKind::Hstop) {
       const dem::HstopSpec h = hstopSpecFromScene(s);
       const double trials = 2.0 + std::max(0.0, std::ceil(std::log2((h.thetaHighDeg - h.thetaLowDeg) / h.resolutionDeg)));
-      r.estimatedSteps = (kSettleFraction * settleMax + trials * (h.accelerateTau + kDecideFraction * h.observeTau)) / r.dt;
+      const double decide = std::min(h.observeTau, std::max(2.0 * h.windowTau, kDecideFraction * h.observeTau));
+      r.estimatedSteps = (settleTau(r.H, settleMax) + trials * (h.accelerateTau + decide)) / r.dt;
       r.maximumSteps = (settleMax + trials * (h.accelerateTau + h.observeTau)) / r.dt;
     } else {
       const dem::SteadySpec st = steadySpecFromScene(s);
       const double accel = st.accelerate ? st.accelerateTau : 0.0;
       const bool warm = !r.parent.empty();
-      const double approach = std::max(st.trendWindowTau, (warm ? kWarmApproachFraction : kApproachFraction) * st.maxTau);
-      r.estimatedSteps = ((warm ? 0.0 : kSettleFraction * settleMax) + accel + approach + st.averageTau) / r.dt;
+      const double approach =
+          st.trendWindowTau + (warm ? kWarmApproachFraction : kApproachFraction) * (st.maxTau - st.trendWindowTau);
+      r.estimatedSteps = ((warm ? 0.0 : settleTau(r.H, settleMax)) + accel + approach + st.averageTau) / r.dt;
       r.maximumSteps = ((warm ? 0.0 : settleMax) + accel + st.maxTau + st.averageTau) / r.dt;
     }
   }

@@ -67,6 +67,7 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
   } catch (const dem::DemError& e) {
     throw InputError(std::string("hstop run stopped: ") + e.what());
   }
+  summary.costSteps = r.steps + std::llround(bed.tau / settings.dt);
   for (const auto& t : r.trials)
     out << "  theta = " << std::setw(7) << t.thetaDeg << " deg: "
         << (t.flowing ? (t.stillDecelerating ? "flowing (still decelerating at observe_tau)" : "flowing") : "stopped")

@@ -22,6 +22,7 @@ fs::path writeSteadyCheckpoint(const fs::path& dir, const dem::EngineState& st, 
     writeRunAttributes(h5, {{"phase", static_cast<double>(p.phase)},
                             {"step_in_phase", static_cast<double>(p.stepInPhase)},
                             {"steps_at_start", static_cast<double>(p.stepsAtStart)},
+                            {"settle_steps", static_cast<double>(p.settleSteps)},
                             {"t0_tau", p.t0},
                             {"first_at_theta", static_cast<double>(p.firstAtTheta)},
                             {"first_averaged", static_cast<double>(p.firstAveraged)},
@@ -64,6 +65,7 @@ SteadyCheckpoint readSteadyCheckpoint(const fs::path& file) {
   p.stepInPhase = runCount(h5, "step_in_phase", 0, 1e17);
   p.settledH = f.settledH;
   p.stepsAtStart = runCount(h5, "steps_at_start", 0, 1e17);
+  p.settleSteps = runCount(h5, "settle_steps", 0, 1e17);
   p.t0 = runAttribute(h5, "t0_tau");
   p.firstAtTheta = static_cast<std::size_t>(runCount(h5, "first_at_theta", 0, 1e15));
   p.firstAveraged = static_cast<std::size_t>(runCount(h5, "first_averaged", 0, 1e15));

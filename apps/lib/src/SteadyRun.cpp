@@ -156,6 +156,7 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
       out << "settled: H = " << bed.H << " d after " << bed.tau << " tau\n";
       progress = dem::startSteady(spec, bed.H, 0);
       progress.wallSeconds = record.wallSeconds();  // the cost includes the pluviation
+      progress.settleSteps = std::llround(bed.tau / settings.dt);
       settings.gravity = dem::steadyGravity(spec, progress);
       engine = dem::startEngine(bed.particles, bed.bodies, settings);
       // The first checkpoint holds the settled bed: a run stopped later never settles again.
@@ -179,6 +180,7 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
     throw InputError(std::string("steady run stopped: ") + e.what());
   }
   const dem::SteadyResult& r = summary.result;
+  summary.costSteps = r.steps + progress.settleSteps;
   report(out, r, spec);
   out << "cost: " << r.steps << " steps, " << r.wallSeconds << " s wall";
   if (!resumedFrom.empty()) out << " (with the processes before the resume; this one " << record.wallSeconds() << " s)";
@@ -206,6 +208,7 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
     record.write(h5, "/");
     h5.attribute("/", "status", std::string(steadyStatusName(r.status)));
     h5.attribute("/", "steps", static_cast<double>(r.steps));
+    h5.attribute("/", "pluviation_steps", static_cast<double>(progress.settleSteps));
     h5.attribute("/", "particles", static_cast<double>(chute.flowing()));
     h5.attribute("/", "H", settledH);
     h5.attribute("/", "t_steady_tau", r.tSteady);

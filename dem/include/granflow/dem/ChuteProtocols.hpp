@@ -179,6 +179,7 @@ struct SteadyProgress {
   long stepInPhase = 0;       ///< steps done in the current phase
   double settledH = 0.0;      ///< H = 2<z> of the settled bed the run started from
   long stepsAtStart = 0;      ///< engine steps when the protocol began (a warm start carries earlier ones)
+  long settleSteps = 0;       ///< steps of the pluviation this run paid for (0 for a warm start): its cost, not its series
   double t0 = 0.0;            ///< engine time when the run at theta began
   std::size_t firstAtTheta = 0;   ///< index of the first sample at theta in the series
   std::size_t firstAveraged = 0;  ///< index of the first sample of the averaging window

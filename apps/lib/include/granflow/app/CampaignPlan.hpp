@@ -18,7 +18,7 @@ namespace granflow::app {
 enum class RunKind { Hstop, Steady };
 
 struct CampaignRun {
-  std::string id;  ///< e.g. steady_ar1.50_theta30.00_H20.00_seed1 (also its directory name)
+  std::string id;  ///< e.g. steady_ar1.50_theta30.00_H20.00_seed1, "_warm" appended when it has a parent (its directory name)
   RunKind kind = RunKind::Steady;
   double ar = 1.0, thetaDeg = 0.0, H = 0.0;  ///< theta: steady runs only; H the target thickness (d)
   long long seed = 1;

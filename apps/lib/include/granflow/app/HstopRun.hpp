@@ -18,6 +18,7 @@ const std::vector<std::string>& hstopSections();
 struct HstopRunSummary {
   dem::HstopResult result;
   std::size_t particles = 0;
+  long costSteps = 0;  ///< engine steps this run paid for: the trials' and the pluviation's
 };
 
 /// Runs it and writes its outputs. Throws InputError for bad input, for a run the engine

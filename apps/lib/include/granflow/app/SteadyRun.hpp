@@ -31,6 +31,7 @@ struct SteadyRunSummary {
   dem::SteadyResult result;
   double settledH = 0.0;
   std::size_t particles = 0;
+  long costSteps = 0;     ///< engine steps this run paid for: the protocol's and its pluviation's
   std::string warmStart;  ///< the checkpoint it started from ("" for a fresh start)
 };
 
