@@ -17,6 +17,7 @@
 #include "granflow/app/Campaign.hpp"
 #include "granflow/app/CampaignPlan.hpp"
 #include "granflow/app/ContractTables.hpp"
+#include "granflow/app/DemCheckpoint.hpp"
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/InputError.hpp"
 
@@ -230,7 +231,8 @@ TEST_CASE("A micro campaign gives the same results serially, on 2 jobs, after SI
   CHECK_THAT(slurp(serial / "runs" / "steady_ar1.00_theta24.00_H4.00_seed1_warm" / "log.txt"),
              Catch::Contains("warm start from") && Catch::Contains("steady_ar1.00_theta27.00_H4.00_seed1/final"));
   for (const auto& run : fs::directory_iterator(serial / "runs")) {
-    CHECK_FALSE(fs::exists(run.path() / "checkpoints"));
+    // Only a run that was not steady keeps its checkpoints (for --extend).
+    CHECK(fs::exists(run.path() / "checkpoints") == (app::readOutcome(run.path())->result == "not_steady"));
     CHECK_FALSE(fs::exists(run.path() / "final"));  // no unfinished child needs it
   }
   const auto steady = app::readSteadyTable(serial / "steady.csv");
@@ -336,6 +338,18 @@ TEST_CASE("The smoke campaign runs end to end to a calibration that runout accep
     std::sort(pts.begin(), pts.end());
     CHECK(pts.front().second > pts.back().second);
   }
+  // The figures in the style of the paper's Figs. 2 and 3 (drawn here when matplotlib is there).
+  REQUIRE(fs::exists(dir / "table2_reference.csv"));
+  const std::string python = GRANFLOW_PYTHON;
+  if (std::system((python + " -c 'import matplotlib, numpy' > /dev/null 2>&1").c_str()) == 0) {
+    const std::string draw = python + " " + GRANFLOW_SOURCE_DIR + "/scripts/figures/campaign_figures.py " + dir.string();
+    CHECK(std::system(draw.c_str()) == 0);
+    CHECK(fs::exists(dir / "campaign_fig3.png"));
+    CHECK(fs::exists(dir / "campaign_fig2_ar1.00.png"));
+    CHECK(fs::exists(dir / "campaign_fig2_ar1.50.png"));
+  } else {
+    WARN("python3-matplotlib missing: the campaign figures are not drawn");
+  }
   // The calibration feeds a runout at its AR; another AR is refused by name.
   const std::string runout = "runout " + std::string(GRANFLOW_EXAMPLES_DIR) + "/runout_lab.toml --set numerics.cells=200 "
                              "--set output.figures=false --set calibration.source=" + (dir / "calibration.h5").string();
@@ -345,4 +359,35 @@ TEST_CASE("The smoke campaign runs end to end to a calibration that runout accep
   const auto bad = runGranflow(runout + " --set material.ar=2.0 --set output.dir=" + (d / "b").string());
   CHECK(bad.status == 2);
   CHECK_THAT(bad.output, Catch::Contains("material.ar"));
+}
+
+TEST_CASE("campaign run --extend continues a run that was not steady by max_tau from its checkpoints", "[campaign][cli]") {
+  TempDir d;
+  const auto scene = d.write("e.toml", kMicro);
+  const fs::path dir = d / "o";
+  const std::string base = campaign("run", scene, dir, " --set campaign.ar[0].hstop_thickness_d=[] --set campaign.ar[0].steady_theta_deg=[27.0]");
+  // 3.2 tau at theta cannot pass a 3 tau trend window test after the approach: not steady.
+  const auto first = runGranflow(base + " --set steady.max_tau=3.2");
+  INFO(first.output);
+  REQUIRE(first.status == 0);
+  const fs::path run = dir / "runs" / "steady_ar1.00_theta27.00_H4.00_seed1";
+  const auto before = app::readOutcome(run);
+  REQUIRE(before);
+  REQUIRE(before->result == "not_steady");
+  CHECK_FALSE(app::checkpointsNewestFirst(run / "checkpoints").empty());  // kept for --extend
+  // A longer max_tau without --extend is refused with the hint; with it, the run goes on.
+  const auto refused = runGranflow(base + " --set steady.max_tau=12");
+  CHECK(refused.status == 2);
+  CHECK_THAT(refused.output, Catch::Contains("add --extend"));
+  const auto more = runGranflow(base + " --set steady.max_tau=12 --extend");
+  INFO(more.output);
+  REQUIRE(more.status == 0);
+  CHECK_THAT(more.output, Catch::Contains("--extend: 1 run(s) that were not steady continue"));
+  const auto after = app::readOutcome(run);
+  REQUIRE(after);
+  CHECK(after->steps > before->steps);
+  CHECK_THAT(slurp(run / "log.txt"), Catch::Contains("resuming from"));
+  // Only max_tau may change: another key with --extend is still another scene.
+  const auto other = runGranflow(base + " --set steady.max_tau=20 --set steady.tolerance=0.3 --extend");
+  CHECK(other.status == 2);
 }

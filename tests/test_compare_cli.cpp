@@ -55,6 +55,8 @@ TEST_CASE("Every example scene runs (shortened)", "[cli][examples]") {
                                     " --set hstop.resolution_deg=10"},
       // Run end to end by its own test (test_campaign.cpp); here its plan.
       {"campaign plan", "campaign_smoke.toml", ""},
+      {"campaign plan", "campaign_ar1.toml", ""},
+      {"campaign plan", "campaign_paper.toml", ""},
   };
   int scenes = 0;
   for (const auto& entry : std::filesystem::directory_iterator(ex))

@@ -32,6 +32,9 @@ void addCampaignCommand(CLI::App& app, Runner& run) {
                      "take finished runs (their small result files, never checkpoints) of the same scene from another campaign "
                      "directory, e.g. a committed docs/validation/... (repeatable)")
       ->check(CLI::ExistingDirectory);
+  runCmd->add_flag("--extend", o->run.extend,
+                   "continue the runs that were not steady by max_tau from their checkpoints: give the same scene with a longer "
+                   "--set steady.max_tau=...; their warm-start children start again from the new final states");
   runCmd->callback([&run, o] {
     run = [o] {
       app::CampaignOptions opts = o->run;

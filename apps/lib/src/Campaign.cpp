@@ -16,9 +16,11 @@
 #include <thread>
 #include <toml++/toml.h>
 
+#include "granflow/app/CalibrationIO.hpp"
 #include "granflow/app/ContractTables.hpp"
 #include "granflow/app/CsvTable.hpp"
 #include "granflow/app/DemCheckpoint.hpp"
+#include "granflow/app/Figures.hpp"
 #include "granflow/app/FitReport.hpp"
 #include "granflow/app/HstopRun.hpp"
 #include "granflow/app/InputError.hpp"
@@ -229,7 +231,6 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
   log << std::unitbuf;  // a batch user reads it while the run goes on
   log << "== " << nowUtc() << " granflow " << codeVersion() << ": campaign run " << run.id << " of " << plan.sceneFile.string() << "\n";
   const bool resume = !checkpointsNewestFirst(dir / "checkpoints").empty();
-  (void)options;
 #ifdef _OPENMP
   omp_set_num_threads(plan.threadsPerRun);
 #endif
@@ -254,6 +255,7 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
     } else {
       SteadyRunOptions so;
       so.resume = resume;
+      so.extend = options.extend;
       if (!resume && !run.parent.empty()) {
         const fs::path parentFinal = plan.dir / "runs" / run.parent / "final";
         if (!checkpointsNewestFirst(parentFinal).empty()) so.from = parentFinal.string();
@@ -268,7 +270,7 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
     }
     o.status = o.result == "steady" || o.result == "bracketed" ? "done" : "failed";
     if (o.result == "stopped") o.reason = "the flow stopped (below h_stop at this angle?)";
-    if (o.result == "not_steady") o.reason = "not steady by max_tau";
+    if (o.result == "not_steady") o.reason = "not steady by max_tau (its checkpoints are kept: --extend with a longer max_tau continues it)";
   } catch (const std::exception& e) {
     o.status = "failed";
     o.result = "error";
@@ -277,7 +279,9 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
   }
   writeOutcome(dir, o);
   std::error_code ec;
-  fs::remove_all(dir / "checkpoints", ec);  // finished: its result files are what is kept
+  // Finished: its result files are what is kept; a run that was not steady by max_tau keeps its
+  // checkpoints, so that `--extend` can continue it.
+  if (o.result != "not_steady") fs::remove_all(dir / "checkpoints", ec);
   fs::remove(dir / "running", ec);
   return o;
 }
@@ -346,6 +350,11 @@ void collectAndFit(const CampaignPlan& plan, std::ostream& out, std::ostream& er
   req.origin = origin;
   const RunRecord record("granflow campaign run " + plan.sceneFile.string(), plan.resolvedToml);
   fitAndWrite(readSteadyTable(plan.dir / "steady.csv"), readHstopTable(plan.dir / "hstop.csv"), plan.dir, req, record, out, err);
+  // The paper's Table 2 beside the campaign's fit (figures in the style of its Figs. 2 and 3).
+  writeFileAtomic(plan.dir / "table2_reference.csv",
+                  calibrationCsv(flowrule::embeddedCalibration(), "the paper's Table 2 (granflow's embedded calibration), for comparison"));
+  if (plan.figures && drawFigure("campaign_figures.py", {plan.dir.string()}, err))
+    out << "figures: " << (plan.dir / "campaign_fig3.png").string() << " and campaign_fig2_ar<AR>.png (paper Figs. 2 and 3, Table 2 dashed)\n";
 }
 
 }  // namespace
@@ -422,9 +431,34 @@ int runCampaign(const CampaignPlan& plan, const CampaignOptions& options, std::o
   fs::create_directories(plan.dir);
   const CampaignLock lock(plan.dir, options.jobs);
   const fs::path recorded = plan.dir / "campaign.toml";
-  if (fs::exists(recorded) && readText(recorded) != plan.resolvedToml)
+  const bool longer = fs::exists(recorded) && differsOnlyByLongerMaxTau(readText(recorded), plan.resolvedToml);
+  if (fs::exists(recorded) && readText(recorded) != plan.resolvedToml && !(options.extend && longer))
     throw InputError(recorded.string() + ": this directory holds a campaign of another scene (or other --set values); "
-                     "run it with the scene that started it, or choose another [output] dir");
+                     "run it with the scene that started it, or choose another [output] dir" +
+                     (longer ? std::string(" (to continue the runs that were not steady with this longer max_tau, add --extend)") : ""));
+  if (options.extend) {
+    // Runs that were not steady by max_tau go on from their checkpoints; the warm-start
+    // children of an extended run start again from its new final state.
+    std::size_t extended = 0, reset = 0;
+    std::vector<std::string> redo;
+    for (const auto& r : plan.runs) {
+      const auto o = readOutcome(runDir(plan, r));
+      if (o && o->result == "not_steady" && !checkpointsNewestFirst(runDir(plan, r) / "checkpoints").empty()) {
+        fs::remove(runDir(plan, r) / "outcome.toml");
+        redo.push_back(r.id);
+        ++extended;
+      }
+    }
+    for (const auto& r : plan.runs)  // plan order: a parent comes before its children
+      if (!r.parent.empty() && std::find(redo.begin(), redo.end(), r.parent) != redo.end() &&
+          std::find(redo.begin(), redo.end(), r.id) == redo.end()) {
+        std::error_code ec;
+        fs::remove_all(runDir(plan, r), ec);
+        redo.push_back(r.id);
+        ++reset;
+      }
+    out << "--extend: " << extended << " run(s) that were not steady continue, " << reset << " warm-start child run(s) start again\n";
+  }
   writeFileAtomic(recorded, plan.resolvedToml);
   writeFileAtomic(plan.dir / "plan.csv", planCsv(plan));
 

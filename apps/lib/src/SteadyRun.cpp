@@ -123,8 +123,11 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
   std::string resumedFrom;
   try {
     if (o.resume) {
-      auto ckpt = checkpointToResume<SteadyCheckpoint>(checkpointDir, scene.resolvedToml(), io.err, readSteadyCheckpoint,
-                                                       "; to start anew from its state, use --from");
+      const std::string now = scene.resolvedToml();
+      std::function<bool(const std::string&)> same;
+      if (o.extend) same = [&now](const std::string& saved) { return saved == now || differsOnlyByLongerMaxTau(saved, now); };
+      auto ckpt = checkpointToResume<SteadyCheckpoint>(checkpointDir, now, io.err, readSteadyCheckpoint,
+                                                       "; to start anew from its state, use --from", same);
       progress = std::move(ckpt.progress);
       summary.warmStart = ckpt.warmStart;
       resumedFrom = ckpt.file.string();

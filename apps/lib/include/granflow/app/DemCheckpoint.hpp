@@ -103,16 +103,20 @@ std::optional<C> loadNewest(const std::filesystem::path& dir, std::ostream& mess
 /// what else to do).
 template <class C, class Read>
 C checkpointToResume(const std::filesystem::path& dir, const std::string& sceneToml, std::ostream& messages, Read read,
-                     const std::string& hint = "") {
+                     const std::string& hint = "", const std::function<bool(const std::string& saved)>& sameScene = {}) {
   std::optional<C> c = loadNewest<C>(dir, messages, read);
   if (!c)
     throw InputError("--resume: no usable checkpoint of this command in " + dir.string() +
                      " (run without --resume to start, with [chute] checkpoint_interval_tau > 0)");
-  if (c->scene != sceneToml)
+  if (sameScene ? !sameScene(c->scene) : c->scene != sceneToml)
     throw InputError("--resume: the scene differs from the one that wrote " + c->file.string() +
                      " (a resumed run must use the same scene and --set values" + hint + ")");
   return std::move(*c);
 }
+
+/// For extending a run that was not steady by max_tau: do the two resolved scenes differ only in
+/// [steady] max_tau, and is the new one (in `now`) the longer?
+bool differsOnlyByLongerMaxTau(const std::string& saved, const std::string& now);
 
 DemSnapshot takeSnapshot(const dem::DemEngine& engine);
 /// One field of every snapshot, stacked [S, N, 3].

@@ -22,6 +22,9 @@ const std::vector<std::string>& steadySections();
 
 struct SteadyRunOptions {
   bool resume = false;  ///< continue from the newest usable checkpoint in <dir>/checkpoints
+  /// With resume: the checkpoints may be of the same scene with a shorter [steady] max_tau (a run
+  /// that was not steady by then goes on).
+  bool extend = false;
   std::string from;     ///< warm start: a checkpoint file, or a directory for its newest
   /// When set, the final state is written there as a checkpoint (a later run's warm start).
   std::filesystem::path finalStateDir;
