@@ -1,5 +1,7 @@
 #include "granflow/flowrule/CalibrationSampler.hpp"
 
+#include <sstream>
+
 #include <cmath>
 #include <numbers>
 
@@ -63,7 +65,14 @@ Calibration CalibrationSampler::draw(std::mt19937_64& rng) const {
     auto& r = rows[k];
     const auto& base = calibration_.rows()[k];
     for (int attempt = 0;; ++attempt) {
-      if (attempt > 1000) throw FlowruleError("calibration sampling: cannot draw a valid row (errors too large?)");
+      if (attempt > 1000) {
+        std::ostringstream why;
+        why << "calibration sampling: 1000 draws of the AR " << base.AR << " row (theta1 = " << base.theta1Deg << " +- " << base.theta1Err
+            << ", theta2 = " << base.theta2Deg << " +- " << base.theta2Err << " deg, A = " << base.A << " +- " << base.AErr
+            << ") all left 0 < theta1 < theta2 < 90 deg, A > 0: its errors are too large to sample (a fit the data could not "
+               "constrain); set [compare] calibration_uncertainty = false, or calibrate with more h_stop points";
+        throw FlowruleError(why.str());
+      }
       const Eigen::Vector3d z(unit(rng), unit(rng), unit(rng));
       const Eigen::Vector3d x = Eigen::Vector3d(base.theta1Deg, base.theta2Deg, base.A) + factors_[k] * z;
       const double beta = base.beta + base.betaErr * unit(rng);

@@ -400,8 +400,8 @@ double planRate(const CampaignPlan& plan, bool rods, std::string* source) {
     if (source) *source = "measured over " + std::to_string(n) + " finished runs of this campaign";
     return sphereSteps / threadSeconds;
   }
-  if (source) *source = "granflow's reference rate (README, Campaigns)";
-  return referenceRate(rods);
+  if (source) *source = "granflow's reference rate for the " + plan.preset + " preset, README > Campaigns";
+  return referenceRate(rods, plan.preset);
 }
 
 void printPlan(const CampaignPlan& plan, int jobs, std::ostream& out) {

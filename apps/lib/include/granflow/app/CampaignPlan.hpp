@@ -38,6 +38,7 @@ struct CampaignPlan {
   int threadsPerRun = 1;
   bool fit = true, fitGamma = false, warmStart = false, figures = true;
   std::optional<double> rate;  ///< [campaign] rate_sphere_steps_per_s
+  std::string preset;          ///< [contact] preset (the reference rate depends on it)
   std::string resolvedToml;    ///< the campaign scene, resolved
   std::vector<CampaignRun> runs;
   const CampaignRun* find(const std::string& id) const;
@@ -54,8 +55,8 @@ CampaignPlan planCampaign(const std::filesystem::path& scene, const std::vector<
 Scene runScene(const CampaignPlan& plan, const CampaignRun& run);
 std::filesystem::path runDir(const CampaignPlan& plan, const CampaignRun& run);
 
-/// Sphere-steps per second of one thread granflow assumes when nothing better is known,
-/// measured on the development machine (README, Campaigns): spheres and rods.
-double referenceRate(bool rods);
+/// Sphere-steps per second of one thread granflow assumes when nothing better is known, measured
+/// on the development machine (2 vCPU, README > Campaigns) for spheres or rods at a preset.
+double referenceRate(bool rods, const std::string& preset);
 
 }  // namespace granflow::app

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Copies the finished runs of a campaign directory (those with an outcome.toml) into another
+# directory, e.g. one committed under docs/validation/, without checkpoints, final states or
+# figures, so that `granflow campaign run SCENE --import DEST` on a fresh machine takes them.
+#   scripts/save-campaign-results.sh out/campaign_ar1 docs/validation/campaign_ar1
+set -euo pipefail
+src=${1:?campaign directory}
+dest=${2:?destination}
+n=0
+for run in "$src"/runs/*/; do
+  [ -f "$run/outcome.toml" ] || continue
+  id=$(basename "$run")
+  mkdir -p "$dest/runs/$id"
+  find "$run" -maxdepth 1 -type f ! -name '*.png' ! -name running -exec cp {} "$dest/runs/$id/" \;
+  n=$((n + 1))
+done
+for f in plan.csv campaign.toml; do [ -f "$src/$f" ] && cp "$src/$f" "$dest/"; done
+echo "saved $n finished runs of $src in $dest"
