@@ -29,10 +29,6 @@ void addKeysCommand(CLI::App& app, Runner& run);
 void addRunoutCommand(CLI::App& app, Runner& run);
 void addSynthCommand(CLI::App& app, Runner& run);
 
-/// Whole DEM steps in `tau` (rounded).
-inline long stepsFor(double tau, double dt) { return static_cast<long>(std::llround(tau / dt)); }
-/// Every `every` steps counted from the run's start: due when a multiple was crossed (never for every <= 0).
-inline bool due(long stepsBefore, long stepsAfter, long every) { return every > 0 && stepsAfter / every > stepsBefore / every; }
 
 /// Options every scene-driven command takes: SCENE (optional) and repeated --set.
 struct SceneOptions {

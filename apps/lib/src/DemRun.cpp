@@ -21,10 +21,6 @@
 namespace granflow::app {
 namespace {
 
-// Whole steps in tau; 0 (an interval that is off) stays 0.
-long stepsEvery(double tau, double dt) { return static_cast<long>(std::llround(tau / dt)); }
-bool isDue(long before, long after, long every) { return every > 0 && after / every > before / every; }
-
 const char* phaseName(dem::ChutePhase p) {
   return p == dem::ChutePhase::Pluviation ? "pluviation" : p == dem::ChutePhase::Acceleration ? "acceleration" : "flow";
 }
@@ -74,8 +70,8 @@ void runDemScene(const Scene& scene, bool resume, const RunIo& io) {
       << (chute.bodies ? " (" + std::to_string(cspec.L).substr(0, 5) + " x " + std::to_string(cspec.W).substr(0, 5) + " rod lengths)" : std::string())
       << ", k_n = " << settings.contact.kn << " m g/d, dt = " << settings.dt << " tau\n";
 
-  const long snapshotEvery = stepsEvery(scene.real("chute", "snapshot_interval_tau"), settings.dt);
-  const long checkpointEvery = stepsEvery(scene.real("chute", "checkpoint_interval_tau"), settings.dt);
+  const long snapshotEvery = intervalSteps(scene.real("chute", "snapshot_interval_tau"), settings.dt);
+  const long checkpointEvery = intervalSteps(scene.real("chute", "checkpoint_interval_tau"), settings.dt);
   const auto start = std::chrono::steady_clock::now();
   const long startSteps = engine->steps();
   long lastSample = startSteps;
@@ -86,8 +82,8 @@ void runDemScene(const Scene& scene, bool resume, const RunIo& io) {
       out << "settled: H = " << std::setprecision(4) << p.settledH << " d (target " << cspec.H << ")"
           << (p.quiet >= dem::kRestChecks ? "" : " (not at rest by settle_max_tau)") << "\n";
     }
-    if (isDue(lastSample, e.steps(), snapshotEvery)) run.snapshots.push_back(takeSnapshot(e));
-    if (isDue(lastSample, e.steps(), checkpointEvery)) {
+    if (due(lastSample, e.steps(), snapshotEvery)) run.snapshots.push_back(takeSnapshot(e));
+    if (due(lastSample, e.steps(), checkpointEvery)) {
       run.chute = p;  // the series so far
       writeDemCheckpoint(checkpointDir, e.state(), run, record);
     }

@@ -28,7 +28,7 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
   const dem::HstopSpec spec = hstopSpecFromScene(scene);
   const std::filesystem::path checkpointDir = std::filesystem::path(scene.text("output", "dir")) / "checkpoints";
   const bool outputDirWasAbsent = !std::filesystem::exists(checkpointDir.parent_path());
-  const long checkpointEvery = static_cast<long>(std::llround(scene.real("chute", "checkpoint_interval_tau") / settings.dt));
+  const long checkpointEvery = intervalSteps(scene.real("chute", "checkpoint_interval_tau"), settings.dt);
   out << std::setprecision(4) << "hstop: " << chute.flowing() << " " << particleLabel(chute) << ", preset " << demPreset(scene)
       << ", bracket [" << spec.thetaLowDeg << ", " << spec.thetaHighDeg << "] deg to " << spec.resolutionDeg << " deg\n";
   dem::SettledBed bed;
@@ -58,7 +58,7 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
       if (checkpointEvery <= 0) return;
       const long steps = p.steps + (e ? e->steps() : 0);
       // After every trial, and within one every checkpoint_interval_tau.
-      if (!e || steps / checkpointEvery > lastCheckpoint / checkpointEvery) {
+      if (!e || due(lastCheckpoint, steps, checkpointEvery)) {
         writeHstopCheckpoint(checkpointDir, bed, p, e, record);
         lastCheckpoint = steps;
       }

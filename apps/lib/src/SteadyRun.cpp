@@ -18,9 +18,6 @@
 namespace granflow::app {
 namespace {
 
-long stepsEvery(double tau, double dt) { return static_cast<long>(std::llround(tau / dt)); }
-bool isDue(long before, long after, long every) { return every > 0 && after / every > before / every; }
-
 void writeProfiles(OutputStage& stage, Hdf5Writer& h5, const RunRecord& record, const dem::LayerProfile& p) {
   CsvWriter csv({"z", "u", "omega_y", "gamma_dot", "phi", "temperature", "sxx", "syy", "szz", "sxz", "szz_kinetic",
                  "sxz_kinetic", "mu", "I", "included"});
@@ -113,7 +110,7 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
   const dem::SteadySpec spec = steadySpecFromScene(scene);
   const std::string dir = scene.text("output", "dir");
   const std::filesystem::path checkpointDir = std::filesystem::path(dir) / "checkpoints";
-  const long checkpointEvery = stepsEvery(scene.real("chute", "checkpoint_interval_tau"), settings.dt);
+  const long checkpointEvery = intervalSteps(scene.real("chute", "checkpoint_interval_tau"), settings.dt);
   out << std::setprecision(4) << "steady: " << chute.flowing() << " " << particleLabel(chute) << ", theta = " << spec.thetaDeg
       << " deg, preset " << demPreset(scene) << "; steady when u and h change < " << spec.tolerance * 100 << " % over "
       << spec.trendWindowTau << " tau (at most " << spec.maxTau << " tau), then " << spec.averageTau << " tau averaged\n";
@@ -172,7 +169,7 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
   summary.particles = chute.flowing();
   long lastCheckpoint = engine->steps();
   const dem::SteadySampleHook checkpoint = [&](const dem::DemEngine& e, const dem::SteadyProgress& p) {
-    if (isDue(lastCheckpoint, e.steps(), checkpointEvery)) {
+    if (due(lastCheckpoint, e.steps(), checkpointEvery)) {
       writeSteadyCheckpoint(checkpointDir, e.state(), p, record, summary.warmStart);
       lastCheckpoint = e.steps();
     }

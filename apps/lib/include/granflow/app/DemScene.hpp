@@ -8,6 +8,7 @@
 //   fast   k_n = k_t = 2e5 (Silbert et al. 2001), dt scaled by sqrt(7.5e5/2e5) to 1.21e-4 tau;
 //   smoke  k_n = k_t = 2e4, dt = 3.83e-4 tau and short protocol windows: seconds, for tests
 //          and for checking a scene; its numbers are not physics.
+#include <cmath>
 #include <string>
 
 #include "granflow/app/Scene.hpp"
@@ -16,6 +17,12 @@
 #include "granflow/dem/DemEngine.hpp"
 
 namespace granflow::app {
+
+/// Whole DEM steps in an optional interval of `tau` (rounded; 0 stays 0: "never"). The
+/// protocols' phases, which always have a length, use dem's phaseSteps instead.
+inline long intervalSteps(double tau, double dt) { return static_cast<long>(std::llround(tau / dt)); }
+/// Every `every` steps counted from step 0: due when a multiple was crossed (never for every <= 0).
+inline bool due(long stepsBefore, long stepsAfter, long every) { return every > 0 && stepsAfter / every > stepsBefore / every; }
 
 /// The contact law and dt of a preset alone (scene keys not applied).
 dem::DemSettings presetSettings(const std::string& preset);
