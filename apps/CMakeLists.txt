@@ -2,6 +2,7 @@
 # scenes, file formats, progress and figures that every subcommand and test shares.
 add_library(granflow_app STATIC
   lib/src/CalibrationIO.cpp
+  lib/src/CalibrationReport.cpp
   lib/src/CompareStudy.cpp
   lib/src/ContractTables.cpp
   lib/src/CsvTable.cpp

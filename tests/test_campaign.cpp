@@ -359,6 +359,20 @@ TEST_CASE("The smoke campaign runs end to end to a calibration that runout accep
   const auto bad = runGranflow(runout + " --set material.ar=2.0 --set output.dir=" + (d / "b").string());
   CHECK(bad.status == 2);
   CHECK_THAT(bad.output, Catch::Contains("material.ar"));
+  // One AR row (a campaign of one AR): accepted at that AR only.
+  std::istringstream cal(slurp(dir / "calibration.csv"));
+  std::string line, one;
+  while (std::getline(cal, line))
+    if (line.rfind("1.5,", 0) != 0) one += line + "\n";
+  const auto single = d.write("one_row.csv", one);
+  const std::string runout1 = "runout " + std::string(GRANFLOW_EXAMPLES_DIR) + "/runout_lab.toml --set numerics.cells=200 "
+                              "--set output.figures=false --set calibration.source=" + single.string();
+  const auto okOne = runGranflow(runout1 + " --set material.ar=1.0 --set output.dir=" + (d / "r1").string());
+  INFO(okOne.output);
+  CHECK(okOne.status == 0);
+  const auto badOne = runGranflow(runout1 + " --set material.ar=1.2 --set output.dir=" + (d / "b1").string());
+  CHECK(badOne.status == 2);
+  CHECK_THAT(badOne.output, Catch::Contains("material.ar") && Catch::Contains("outside the calibrated range [1, 1]"));
 }
 
 TEST_CASE("campaign run --extend continues a run that was not steady by max_tau from its checkpoints", "[campaign][cli]") {
