@@ -14,5 +14,4 @@ for run in "$src"/runs/*/; do
   find "$run" -maxdepth 1 -type f ! -name '*.png' ! -name running -exec cp {} "$dest/runs/$id/" \;
   n=$((n + 1))
 done
-for f in plan.csv campaign.toml; do [ -f "$src/$f" ] && cp "$src/$f" "$dest/"; done
 echo "saved $n finished runs of $src in $dest"
