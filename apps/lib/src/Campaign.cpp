@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <condition_variable>
 #include <fstream>
 #include <iomanip>
@@ -564,7 +565,15 @@ void printStatus(const fs::path& dir, std::ostream& out) {
   if (remaining > 0.0) {
     const double scale = estimatedDone > 0.0 && spent > 0.0 ? spent / estimatedDone : 1.0;
     out << "left: " << formatHours(remaining * scale) << " of CPU time"
-        << (estimatedDone > 0.0 ? " (the plan's estimate scaled by what the finished runs cost)" : " (the plan's estimate)") << "\n";
+        << (estimatedDone > 0.0 ? " (the plan's estimate scaled by what the finished runs cost)" : " (the plan's estimate)");
+    // The running process's jobs (its lock note: "pid P, J jobs, since ..."): an ETA.
+    int jobs = 0;
+    if (running) {
+      const auto comma = running->find(", ");
+      if (comma != std::string::npos) jobs = std::atoi(running->c_str() + comma + 2);
+    }
+    if (jobs > 0) out << "; ETA about " << formatHours(remaining * scale / jobs) << " at its " << jobs << " job(s)";
+    out << "\n";
   }
 }
 
