@@ -41,30 +41,11 @@ namespace fs = std::filesystem;
 
 const char* kindName(RunKind k) { return k == RunKind::Hstop ? "hstop" : "steady"; }
 
-std::string nowUtc() {
-  const std::time_t now = std::time(nullptr);
-  char buf[64];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return buf;
-}
-
 std::string readText(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-// A run's scene without its [output] dir line: what an imported run must share with ours.
-std::string withoutOutputDir(const std::string& toml) {
-  std::istringstream in(toml);
-  std::string line, out, section;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line[0] == '[') section = line;
-    if (section == "[output]" && line.rfind("dir = ", 0) == 0) continue;
-    out += line + "\n";
-  }
-  return out;
 }
 
 std::string quoted(const std::string& s) {
@@ -75,7 +56,7 @@ std::string quoted(const std::string& s) {
 
 void writeOutcome(const fs::path& dir, const RunOutcome& o) {
   std::ostringstream s;
-  s << std::setprecision(12) << "# granflow campaign: this run has finished (" << nowUtc() << ", granflow " << codeVersion() << ")\n"
+  s << std::setprecision(12) << "# granflow campaign: this run has finished (" << utcTimestamp() << ", granflow " << codeVersion() << ")\n"
     << "status = " << quoted(o.status) << "\nresult = " << quoted(o.result) << "\nreason = " << quoted(o.reason)
     << "\nwall_s = " << o.wallSeconds << "\nsteps = " << o.steps << "\nspheres = " << o.spheres << "\nthreads = " << o.threads
     << "\ncpu_hours = " << o.cpuHours() << "\n";
@@ -94,7 +75,7 @@ class CampaignLock {
       throw InputError(dir.string() + ": another granflow campaign process is running in this directory (" + readText(file) +
                        "); wait for it, or stop it and run again");
     }
-    const std::string text = "pid " + std::to_string(::getpid()) + ", " + std::to_string(jobs) + " jobs, since " + nowUtc();
+    const std::string text = "pid " + std::to_string(::getpid()) + ", " + std::to_string(jobs) + " jobs, since " + utcTimestamp();
     if (::ftruncate(fd_, 0) != 0 || ::write(fd_, text.data(), text.size()) < 0) { /* the lock holds; the note is optional */ }
   }
   ~CampaignLock() {
@@ -118,15 +99,17 @@ std::optional<std::string> campaignRunning(const fs::path& dir) {
   return readText(file);
 }
 
-double estimatedCpuHours(const CampaignPlan& plan, const CampaignRun& r) {
-  return r.estimatedSteps * static_cast<double>(r.spheres) / planRate(plan, r.rods) / 3600.0;
+// One thread's hours for `steps` of the run (its expected or its longest).
+double cpuHours(const CampaignRun& r, double steps, const PlanRates& rates) {
+  return steps * static_cast<double>(r.spheres) / rates.of(r.rods) / 3600.0;
 }
 
 const char* const kPlanColumns = "id,kind,AR,theta_deg,H,seed,parent,particles,spheres,dt_tau,estimated_steps,maximum_steps,estimated_cpu_hours";
 
 std::string planCsv(const CampaignPlan& plan) {
+  const PlanRates rates = planRates(plan);
   std::ostringstream csv;
-  csv << "# granflow campaign plan of " << plan.sceneFile.string() << " (granflow " << codeVersion() << ", " << nowUtc() << "); "
+  csv << "# granflow campaign plan of " << plan.sceneFile.string() << " (granflow " << codeVersion() << ", " << utcTimestamp() << "); "
       << plan.threadsPerRun << " threads per run\n"
       << "# theta_deg: steady runs only (deg); H: target settled thickness (d); parent: the run whose final state it starts from; "
          "particles: spheres or rods; spheres: moving spheres; dt in tau; cost at the plan's rate (granflow campaign plan)\n"
@@ -134,7 +117,7 @@ std::string planCsv(const CampaignPlan& plan) {
   for (const auto& r : plan.runs)
     csv << std::setprecision(10) << r.id << "," << kindName(r.kind) << "," << r.ar << "," << (r.kind == RunKind::Steady ? r.thetaDeg : 0.0)
         << "," << r.H << "," << r.seed << "," << r.parent << "," << r.particles << "," << r.spheres << "," << r.dt << ","
-        << r.estimatedSteps << "," << r.maximumSteps << "," << estimatedCpuHours(plan, r) * plan.threadsPerRun << "\n";
+        << r.estimatedSteps << "," << r.maximumSteps << "," << cpuHours(r, r.estimatedSteps, rates) * plan.threadsPerRun << "\n";
   return csv.str();
 }
 
@@ -175,7 +158,9 @@ std::vector<std::map<std::string, std::string>> readPlanCsv(const fs::path& file
 // Copies a finished run of an earlier campaign (outcome, scene, results; never checkpoints).
 bool importRun(const fs::path& from, const fs::path& to, const Scene& scene) {
   if (!readOutcome(from) || !fs::exists(from / "scene.toml")) return false;
-  if (withoutOutputDir(readText(from / "scene.toml")) != withoutOutputDir(scene.resolvedToml())) return false;
+  // The same run: its scene but for the directory it was made in.
+  if (resolvedWithout(readText(from / "scene.toml"), "output", "dir") != resolvedWithout(scene.resolvedToml(), "output", "dir"))
+    return false;
   fs::create_directories(to);
   for (const auto& e : fs::directory_iterator(from)) {
     if (!e.is_regular_file()) continue;  // checkpoints/, final/
@@ -227,10 +212,10 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
   fs::create_directories(dir);
   const Scene scene = runScene(plan, run);
   writeFileAtomic(dir / "scene.toml", scene.resolvedToml());
-  writeFileAtomic(dir / "running", "pid " + std::to_string(::getpid()) + " since " + nowUtc() + "\n");
+  writeFileAtomic(dir / "running", "pid " + std::to_string(::getpid()) + " since " + utcTimestamp() + "\n");
   std::ofstream log(dir / "log.txt", std::ios::app);
   log << std::unitbuf;  // a batch user reads it while the run goes on
-  log << "== " << nowUtc() << " granflow " << codeVersion() << ": campaign run " << run.id << " of " << plan.sceneFile.string() << "\n";
+  log << "== " << utcTimestamp() << " granflow " << codeVersion() << ": campaign run " << run.id << " of " << plan.sceneFile.string() << "\n";
   const bool resume = !checkpointsNewestFirst(dir / "checkpoints").empty();
 #ifdef _OPENMP
   omp_set_num_threads(plan.threadsPerRun);
@@ -241,7 +226,7 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
     const auto now = std::chrono::steady_clock::now();
     if (now - *last < std::chrono::seconds(30)) return;
     *last = now;
-    log << nowUtc() << " " << phase << ": t = " << std::setprecision(5) << t << " of at most " << tEnd << " tau\n";
+    log << utcTimestamp() << " " << phase << ": t = " << std::setprecision(5) << t << " of at most " << tEnd << " tau\n";
   };
   const RunIo io{log, log, progress, "granflow campaign run " + plan.sceneFile.string() + " (run " + run.id + ")"};
   RunOutcome o;
@@ -309,13 +294,13 @@ std::string formatHours(double h) {
 }
 
 // Greedy list schedule of the runs' estimated wall times onto `jobs` workers, parents first.
-double scheduledWallHours(const CampaignPlan& plan, const std::vector<const CampaignRun*>& runs, int jobs) {
+double scheduledWallHours(const std::vector<const CampaignRun*>& runs, const PlanRates& rates, int jobs) {
   std::vector<double> workers(static_cast<std::size_t>(std::max(1, jobs)), 0.0);
   std::map<std::string, double> end;
   for (const CampaignRun* r : runs) {
     auto w = std::min_element(workers.begin(), workers.end());
     const double start = std::max(*w, r->parent.empty() || !end.count(r->parent) ? 0.0 : end[r->parent]);
-    *w = start + estimatedCpuHours(plan, *r);
+    *w = start + cpuHours(*r, r->estimatedSteps, rates);
     end[r->id] = *w;
   }
   return *std::max_element(workers.begin(), workers.end());
@@ -382,32 +367,38 @@ std::optional<RunOutcome> readOutcome(const fs::path& dir) {
   }
 }
 
-double planRate(const CampaignPlan& plan, bool rods, std::string* source) {
-  if (plan.rate) {
-    if (source) *source = "[campaign] rate_sphere_steps_per_s";
-    return *plan.rate;
+PlanRates planRates(const CampaignPlan& plan) {
+  PlanRates rates;
+  // Measured: sphere-steps over thread-seconds of the finished runs of each kind.
+  double sphereSteps[2] = {0.0, 0.0}, threadSeconds[2] = {0.0, 0.0};
+  int finished[2] = {0, 0};
+  if (!plan.rate)
+    for (const auto& r : plan.runs) {
+      const auto o = readOutcome(runDir(plan, r));
+      if (!o || o->wallSeconds <= 0.0 || o->steps <= 0.0) continue;
+      sphereSteps[r.rods] += o->sphereSteps();
+      threadSeconds[r.rods] += o->wallSeconds * o->threads;
+      ++finished[r.rods];
+    }
+  for (const bool rods : {false, true}) {
+    double& rate = rods ? rates.rods : rates.spheres;
+    std::string& source = rods ? rates.rodsSource : rates.spheresSource;
+    if (plan.rate) {
+      rate = *plan.rate;
+      source = "[campaign] rate_sphere_steps_per_s";
+    } else if (finished[rods] > 0 && threadSeconds[rods] > 0.0) {
+      rate = sphereSteps[rods] / threadSeconds[rods];
+      source = "measured over " + std::to_string(finished[rods]) + " finished runs of this campaign";
+    } else {
+      rate = referenceRate(rods, plan.preset);
+      source = "granflow's reference rate for the " + plan.preset + " preset, README > Campaigns";
+    }
   }
-  double sphereSteps = 0.0, threadSeconds = 0.0;
-  int n = 0;
-  for (const auto& r : plan.runs) {
-    if (r.rods != rods) continue;
-    const auto o = readOutcome(runDir(plan, r));
-    if (!o || o->wallSeconds <= 0.0 || o->steps <= 0.0) continue;
-    sphereSteps += o->sphereSteps();
-    threadSeconds += o->wallSeconds * o->threads;
-    ++n;
-  }
-  if (n > 0 && threadSeconds > 0.0) {
-    if (source) *source = "measured over " + std::to_string(n) + " finished runs of this campaign";
-    return sphereSteps / threadSeconds;
-  }
-  if (source) *source = "granflow's reference rate for the " + plan.preset + " preset, README > Campaigns";
-  return referenceRate(rods, plan.preset);
+  return rates;
 }
 
 void printPlan(const CampaignPlan& plan, int jobs, std::ostream& out) {
-  std::string sourceSpheres, sourceRods;
-  const double rateS = planRate(plan, false, &sourceSpheres), rateR = planRate(plan, true, &sourceRods);
+  const PlanRates rates = planRates(plan);
   out << "campaign " << plan.sceneFile.string() << ": " << plan.runs.size() << " runs into " << plan.dir.string() << ", "
       << plan.threadsPerRun << " threads per run" << (plan.warmStart ? ", warm-start chains in descending theta" : "") << "\n";
   out << std::left << std::setw(44) << "run" << std::setw(10) << "particles" << std::setw(9) << "spheres" << std::setw(12)
@@ -415,17 +406,18 @@ void printPlan(const CampaignPlan& plan, int jobs, std::ostream& out) {
   double cpu = 0.0, cpuMax = 0.0;
   std::vector<const CampaignRun*> all;
   for (const auto& r : plan.runs) {
-    const double h = estimatedCpuHours(plan, r) * plan.threadsPerRun;
+    const double h = cpuHours(r, r.estimatedSteps, rates) * plan.threadsPerRun;
     cpu += h;
-    cpuMax += r.maximumSteps * static_cast<double>(r.spheres) / planRate(plan, r.rods) / 3600.0 * plan.threadsPerRun;
+    cpuMax += cpuHours(r, r.maximumSteps, rates) * plan.threadsPerRun;
     out << std::left << std::setw(44) << r.id << std::setw(10) << r.particles << std::setw(9) << r.spheres << std::setw(12)
         << std::setprecision(3) << r.estimatedSteps << std::setw(12) << h << (r.parent.empty() ? "-" : r.parent) << "\n";
     all.push_back(&r);
   }
   out << std::setprecision(3) << "estimated cost: " << cpu << " CPU-hours (at most " << cpuMax << " if every run takes its longest protocol)"
       << "; wall time with " << jobs << " job" << (jobs > 1 ? "s" : "") << " of " << plan.threadsPerRun << " thread"
-      << (plan.threadsPerRun > 1 ? "s" : "") << ": " << formatHours(scheduledWallHours(plan, all, jobs)) << "\n"
-      << "rates: spheres " << rateS << " sphere-steps/s per thread (" << sourceSpheres << "), rods " << rateR << " (" << sourceRods << ")\n";
+      << (plan.threadsPerRun > 1 ? "s" : "") << ": " << formatHours(scheduledWallHours(all, rates, jobs)) << "\n"
+      << "rates: spheres " << rates.spheres << " sphere-steps/s per thread (" << rates.spheresSource << "), rods " << rates.rods << " ("
+      << rates.rodsSource << ")\n";
 }
 
 int runCampaign(const CampaignPlan& plan, const CampaignOptions& options, std::ostream& out, std::ostream& err) {

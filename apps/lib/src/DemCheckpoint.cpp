@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <sstream>
 
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/InputError.hpp"
 #include "granflow/app/RunRecord.hpp"
+#include "granflow/app/Scene.hpp"
 
 namespace granflow::app {
 namespace {
@@ -105,33 +105,14 @@ std::optional<long> stepOf(const fs::path& p) {
 }  // namespace
 
 bool differsOnlyByLongerMaxTau(const std::string& saved, const std::string& now) {
-  // The scenes line by line; only the [steady] max_tau line may differ, and grow.
-  auto lines = [](const std::string& t) {
-    std::vector<std::pair<std::string, std::string>> out;  // (section, line)
-    std::string section, line;
-    std::istringstream in(t);
-    while (std::getline(in, line)) {
-      if (!line.empty() && line[0] == '[') section = line;
-      out.emplace_back(section, line);
-    }
-    return out;
-  };
-  const auto a = lines(saved), b = lines(now);
-  if (a.size() != b.size()) return false;
-  bool longer = false;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    if (a[k] == b[k]) continue;
-    const std::string key = "max_tau = ";
-    if (a[k].first != "[steady]" || b[k].first != "[steady]" || a[k].second.rfind(key, 0) != 0 || b[k].second.rfind(key, 0) != 0)
-      return false;
-    try {
-      if (!(std::stod(b[k].second.substr(key.size())) > std::stod(a[k].second.substr(key.size())))) return false;
-    } catch (const std::exception&) {
-      return false;
-    }
-    longer = true;
+  if (resolvedWithout(saved, "steady", "max_tau") != resolvedWithout(now, "steady", "max_tau")) return false;
+  const auto before = resolvedValue(saved, "steady", "max_tau"), after = resolvedValue(now, "steady", "max_tau");
+  if (!before || !after) return false;
+  try {
+    return std::stod(*after) > std::stod(*before);
+  } catch (const std::exception&) {
+    return false;
   }
-  return longer;
 }
 
 std::vector<double> stacked(const std::vector<DemSnapshot>& snaps, std::vector<double> DemSnapshot::*field) {

@@ -21,13 +21,15 @@ int threadCount() {
 #endif
 }
 
-RunRecord::RunRecord(std::string command, std::string sceneToml)
-    : command_(std::move(command)), scene_(std::move(sceneToml)), start_(std::chrono::steady_clock::now()) {
+std::string utcTimestamp() {
   const std::time_t now = std::time(nullptr);
   char buf[64];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  created_ = buf;
+  return buf;
 }
+
+RunRecord::RunRecord(std::string command, std::string sceneToml)
+    : command_(std::move(command)), scene_(std::move(sceneToml)), created_(utcTimestamp()), start_(std::chrono::steady_clock::now()) {}
 
 double RunRecord::wallSeconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

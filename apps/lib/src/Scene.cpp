@@ -259,8 +259,6 @@ Scene Scene::load(const std::filesystem::path& file, const std::vector<std::stri
     }
     const SectionSpec* spec = findSection(secName);
     if (!spec) throw InputError(where + ": unknown section [" + secName + "] (known: " + knownSections() + ")");
-    if (spec->repeated && stored == secName)
-      throw InputError(where + ": [[" + secName + "]] is an array of tables: name the entry, e.g. --set " + secName + "[0]." + keyName + "=...");
     const KeySpec* k = spec->find(keyName);
     if (!k) throw InputError(where + ": unknown key '" + keyName + "' in [" + secName + "]");
     const std::string qualified = stored + "." + keyName;
@@ -391,6 +389,36 @@ std::string Scene::resolvedToml() const {
     }
   }
   return out.str();
+}
+
+namespace {
+// Walks a resolved scene's lines; `each(line, isKey)` sees every line, isKey true for the key's.
+template <class F>
+void resolvedLines(const std::string& resolved, std::string_view section, std::string_view key, F each) {
+  const std::string header = "[" + std::string(section) + "]", prefix = std::string(key) + " = ";
+  std::istringstream in(resolved);
+  std::string line, current;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] == '[') current = line;
+    each(line, current == header && line.rfind(prefix, 0) == 0);
+  }
+}
+}  // namespace
+
+std::string resolvedWithout(const std::string& resolved, std::string_view section, std::string_view key) {
+  std::string out;
+  resolvedLines(resolved, section, key, [&](const std::string& line, bool isKey) {
+    if (!isKey) out += line + "\n";
+  });
+  return out;
+}
+
+std::optional<std::string> resolvedValue(const std::string& resolved, std::string_view section, std::string_view key) {
+  std::optional<std::string> value;
+  resolvedLines(resolved, section, key, [&](const std::string& line, bool isKey) {
+    if (isKey) value = line.substr(key.size() + 3);
+  });
+  return value;
 }
 
 std::string describeSchema(bool markdown, const std::vector<std::string>& sections) {

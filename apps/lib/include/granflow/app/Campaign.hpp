@@ -54,8 +54,14 @@ void printPlan(const CampaignPlan& plan, int jobs, std::ostream& out);
 /// `granflow campaign status DIR`: done / running / pending / failed with reasons, CPU-hours and an ETA.
 void printStatus(const std::filesystem::path& dir, std::ostream& out);
 
-/// The cost model's rate (sphere-steps per second of one thread) for spheres or rods: the
-/// scene's, else that of the campaign's finished runs, else referenceRate().
-double planRate(const CampaignPlan& plan, bool rods, std::string* source = nullptr);
+/// The cost model's rates (sphere-steps per second of one thread) for spheres and for rods, each
+/// the scene's, else that of the campaign's finished runs of its kind, else referenceRate(),
+/// with where it came from. Read once per report: it reads every run's outcome.
+struct PlanRates {
+  double spheres = 0.0, rods = 0.0;
+  std::string spheresSource, rodsSource;
+  double of(bool rodRun) const { return rodRun ? rods : spheres; }
+};
+PlanRates planRates(const CampaignPlan& plan);
 
 }  // namespace granflow::app

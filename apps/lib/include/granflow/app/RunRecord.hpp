@@ -8,6 +8,8 @@ namespace granflow::app {
 
 /// OpenMP threads a parallel region would use now (1 without OpenMP).
 int threadCount();
+/// The current time in UTC, ISO 8601 ("2026-12-16T15:46:21Z"), as every output records it.
+std::string utcTimestamp();
 
 class CsvWriter;
 class Hdf5Writer;

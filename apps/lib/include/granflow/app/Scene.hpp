@@ -90,6 +90,11 @@ class Scene {
   std::map<std::string, std::size_t, std::less<>> counts_;  // elements of each loaded array of tables
 };
 
+/// A resolved scene's text (Scene::resolvedToml) without the line of one key, e.g. to compare two
+/// runs' scenes but for their output directories; and that key's value as written there.
+std::string resolvedWithout(const std::string& resolved, std::string_view section, std::string_view key);
+std::optional<std::string> resolvedValue(const std::string& resolved, std::string_view section, std::string_view key);
+
 /// `granflow keys`: the schema as a plain-text or Markdown table.
 std::string describeSchema(bool markdown, const std::vector<std::string>& sections = {});
 
