@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Copies the finished runs of a campaign directory (those with an outcome.toml) into another
-# directory, e.g. one committed under docs/validation/, without checkpoints, final states or
-# figures, so that `granflow campaign run SCENE --import DEST` on a fresh machine takes them.
+# directory, e.g. one committed under docs/validation/, without checkpoints or figures (with the
+# final state a run keeps while a warm-start child still needs it), so that `granflow campaign
+# run SCENE --import DEST` on a fresh machine takes them and continues the chains.
 #   scripts/save-campaign-results.sh out/campaign_ar1 docs/validation/campaign_ar1
 set -euo pipefail
 src=${1:?campaign directory}
@@ -12,6 +13,7 @@ for run in "$src"/runs/*/; do
   id=$(basename "$run")
   mkdir -p "$dest/runs/$id"
   find "$run" -maxdepth 1 -type f ! -name '*.png' ! -name running -exec cp {} "$dest/runs/$id/" \;
+  if [ -d "$run/final" ]; then rm -rf "$dest/runs/$id/final"; cp -r "$run/final" "$dest/runs/$id/final"; fi
   n=$((n + 1))
 done
 echo "saved $n finished runs of $src in $dest"

@@ -162,8 +162,10 @@ bool importRun(const fs::path& from, const fs::path& to, const Scene& scene) {
   if (resolvedWithout(readText(from / "scene.toml"), "output", "dir") != resolvedWithout(scene.resolvedToml(), "output", "dir"))
     return false;
   fs::create_directories(to);
+  // A final state an unfinished warm-start child still needs comes along (never checkpoints).
+  if (fs::is_directory(from / "final")) fs::copy(from / "final", to / "final", fs::copy_options::recursive | fs::copy_options::overwrite_existing);
   for (const auto& e : fs::directory_iterator(from)) {
-    if (!e.is_regular_file()) continue;  // checkpoints/, final/
+    if (!e.is_regular_file()) continue;  // checkpoints/
     const std::string name = e.path().filename().string();
     if (name == "outcome.toml" || name == "scene.toml" || name == "running") continue;
     fs::copy_file(e.path(), to / name, fs::copy_options::overwrite_existing);
