@@ -1,5 +1,5 @@
 # apps/: the shell around the libraries. granflow_app is the one internal library for
-# scenes, file formats, progress and figures that every subcommand and test shares.
+# scenes, file formats, progress, MPI and figures that every subcommand and test shares.
 add_library(granflow_app STATIC
   lib/src/CalibrationIO.cpp
   lib/src/CalibrationReport.cpp
@@ -14,6 +14,8 @@ add_library(granflow_app STATIC
   lib/src/FitReport.cpp
   lib/src/CampaignPlan.cpp
   lib/src/Campaign.cpp
+  lib/src/CampaignExecution.cpp
+  lib/src/MpiWorld.cpp
   lib/src/HstopCheckpoint.cpp
   lib/src/DemScene.cpp
   lib/src/DemSnapshots.cpp
@@ -37,6 +39,12 @@ target_compile_definitions(granflow_app PRIVATE
 target_link_libraries(granflow_app
   PUBLIC granflow::flowrule granflow::shallow granflow::dem tomlplusplus::tomlplusplus
   PRIVATE ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX granflow_warnings)
+
+if(GRANFLOW_HAVE_MPI)
+  # Only MpiWorld.cpp calls MPI; the rest of granflow does not see mpi.h.
+  set_source_files_properties(lib/src/MpiWorld.cpp PROPERTIES COMPILE_DEFINITIONS GRANFLOW_HAVE_MPI)
+  target_link_libraries(granflow_app PRIVATE MPI::MPI_C)
+endif()
 
 add_executable(granflow
   granflow/main.cpp

@@ -22,3 +22,20 @@ find_program(GRANFLOW_PYTHON_EXECUTABLE NAMES python3 HINTS /usr/bin NO_DEFAULT_
 if(NOT GRANFLOW_PYTHON_EXECUTABLE)
   find_program(GRANFLOW_PYTHON_EXECUTABLE NAMES python3)
 endif()
+
+# MPI (OpenMPI from libopenmpi-dev) runs a campaign on many ranks; granflow builds and runs
+# without it. AUTO: use it when found; ON: require it; OFF: never.
+set(GRANFLOW_MPI AUTO CACHE STRING "Build the MPI campaign scheduler (AUTO, ON, OFF)")
+set_property(CACHE GRANFLOW_MPI PROPERTY STRINGS AUTO ON OFF)
+set(GRANFLOW_HAVE_MPI OFF)
+if(GRANFLOW_MPI STREQUAL "ON")
+  find_package(MPI REQUIRED COMPONENTS C)
+  set(GRANFLOW_HAVE_MPI ON)
+elseif(GRANFLOW_MPI STREQUAL "AUTO")
+  find_package(MPI QUIET COMPONENTS C)
+  set(GRANFLOW_HAVE_MPI ${MPI_C_FOUND})
+elseif(NOT GRANFLOW_MPI STREQUAL "OFF")
+  message(FATAL_ERROR "GRANFLOW_MPI must be AUTO, ON or OFF, not '${GRANFLOW_MPI}'")
+endif()
+find_program(GRANFLOW_MPIRUN_EXECUTABLE NAMES mpirun mpiexec)
+message(STATUS "granflow: MPI campaigns ${GRANFLOW_HAVE_MPI}")

@@ -32,6 +32,9 @@ target_compile_definitions(granflow_tests PRIVATE
   GRANFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRANFLOW_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
   GRANFLOW_PYTHON="${GRANFLOW_PYTHON_EXECUTABLE}")
+if(GRANFLOW_HAVE_MPI AND GRANFLOW_MPIRUN_EXECUTABLE)
+  target_compile_definitions(granflow_tests PRIVATE GRANFLOW_TEST_MPIRUN="${GRANFLOW_MPIRUN_EXECUTABLE}")
+endif()
 add_dependencies(granflow_tests granflow)
 include(Catch)
 catch_discover_tests(granflow_tests)

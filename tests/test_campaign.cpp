@@ -319,6 +319,27 @@ hstop_theta_high_deg = 45.0
   CHECK_THAT(runGranflow(args).output, Catch::Contains("2 finished, 0 to run"));
 }
 
+TEST_CASE("A warm-start run whose parent left no final state fails with the reason instead of starting cold", "[campaign][cli]") {
+  TempDir d;
+  const auto scene = d.write("w.toml", kMicro);
+  const fs::path dir = d / "o";
+  const std::string args = campaign("run", scene, dir, " --set campaign.ar[0].hstop_thickness_d=[]");
+  REQUIRE(runGranflow(args).status == 0);
+  // Finished: the parent's final state was pruned. Rerunning the child alone has nothing to start from.
+  const fs::path child = dir / "runs" / "steady_ar1.00_theta24.00_H4.00_seed1_warm";
+  REQUIRE(app::readOutcome(child));
+  fs::remove_all(child);
+  const auto r = runGranflow(args);
+  INFO(r.output);
+  CHECK(r.status == 0);
+  const auto o = app::readOutcome(child);
+  REQUIRE(o);
+  CHECK(o->status == "failed");
+  CHECK_THAT(o->reason, Catch::Contains("warm-start parent steady_ar1.00_theta27.00_H4.00_seed1 left no final state") &&
+                            Catch::Contains("it done: steady"));
+  CHECK_FALSE(fs::exists(child / "steady_timeseries.csv"));  // nothing ran
+}
+
 TEST_CASE("The smoke campaign runs end to end to a calibration that runout accepts for its AR", "[campaign][cli][examples]") {
   TempDir d;
   const fs::path dir = d / "smoke";
@@ -405,3 +426,37 @@ TEST_CASE("campaign run --extend continues a run that was not steady by max_tau 
   const auto other = runGranflow(base + " --set steady.max_tau=20 --set steady.tolerance=0.3 --extend");
   CHECK(other.status == 2);
 }
+
+#ifdef GRANFLOW_TEST_MPIRUN
+TEST_CASE("Under mpirun, 2 ranks give the local campaign's results, and a job killed at its time limit completes", "[campaign][cli][mpi]") {
+  TempDir d;
+  const auto scene = d.write("micro.toml", kMicro);
+  const fs::path local = d / "local", ranks = d / "ranks", killed = d / "killed";
+  // CI runs as root, and a 2-core machine has 2 slots; each rank runs one run on one thread.
+  const std::string mpirun = std::string(GRANFLOW_TEST_MPIRUN) + " -n 2 --allow-run-as-root --oversubscribe --bind-to none ";
+  const auto a = runGranflow(campaign("run", scene, local));
+  REQUIRE(a.status == 0);
+  const auto b = runGranflow(campaign("run", scene, ranks), mpirun);
+  INFO(b.output);
+  REQUIRE(b.status == 0);
+  CHECK_THAT(b.output, Catch::Contains("(2 MPI ranks of 1 job(s) each)") && Catch::Contains(" on rank 1"));
+  // One report: rank 0 writes the tables, the other rank only runs.
+  CHECK(std::count(b.output.begin(), b.output.end(), '\n') < 20);
+  requireSameRuns(local, ranks);
+  CHECK(dataRows(local / "steady.csv") == dataRows(ranks / "steady.csv"));
+  CHECK(dataRows(local / "hstop.csv") == dataRows(ranks / "hstop.csv"));
+
+  // SIGTERM to mpirun (what a batch system sends at the time limit) at growing times: the same
+  // command completes the campaign, with the same results.
+  int kills = 0;
+  for (double t = 0.4;; t *= 1.6) {
+    const auto k = runGranflow(campaign("run", scene, killed), "timeout -s TERM " + std::to_string(t) + " " + mpirun);
+    if (k.status == 0) break;
+    ++kills;
+    REQUIRE(t < 200.0);
+  }
+  CHECK(kills >= 1);
+  requireSameRuns(local, killed);
+  CHECK(dataRows(local / "steady.csv") == dataRows(killed / "steady.csv"));
+}
+#endif

@@ -26,7 +26,8 @@ void addCampaignCommand(CLI::App& app, Runner& run) {
   auto* runCmd = cmd->add_subcommand("run", "run every unfinished run (resuming interrupted ones), collect steady.csv and "
                                             "hstop.csv, fit calibration.h5; the same command continues a killed campaign");
   o->add(*runCmd);
-  runCmd->add_option("--jobs", o->run.jobs, "local workers, each running one run with [campaign] threads_per_run threads")
+  runCmd->add_option("--jobs", o->run.jobs, "workers of this process (of each MPI rank under mpirun), each running one run with [campaign] "
+                                          "threads_per_run threads")
       ->check(CLI::Range(1, 1024));
   runCmd->add_option("--import", o->imports,
                      "take finished runs (their small result files, never checkpoints) of the same scene from another campaign "
@@ -39,7 +40,7 @@ void addCampaignCommand(CLI::App& app, Runner& run) {
     run = [o] {
       app::CampaignOptions opts = o->run;
       for (const auto& d : o->imports) opts.imports.emplace_back(d);
-      return app::runCampaign(app::planCampaign(o->scene, o->overrides), opts, std::cout, std::cerr);
+      return app::runCampaignCommand(o->scene, o->overrides, opts, std::cout, std::cerr);
     };
   });
   auto* planCmd = cmd->add_subcommand("plan", "list every run with its particles and estimated cost (CPU-hours; wall time "

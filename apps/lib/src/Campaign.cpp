@@ -1,5 +1,7 @@
 #include "granflow/app/Campaign.hpp"
 
+#include "CampaignExecution.hpp"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -25,6 +27,7 @@
 #include "granflow/app/FitReport.hpp"
 #include "granflow/app/HstopRun.hpp"
 #include "granflow/app/InputError.hpp"
+#include "granflow/app/MpiWorld.hpp"
 #include "granflow/app/OutputStage.hpp"
 #include "granflow/app/RunRecord.hpp"
 #include "granflow/app/SteadyRun.hpp"
@@ -46,21 +49,6 @@ std::string readText(const fs::path& p) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-std::string quoted(const std::string& s) {
-  std::ostringstream o;
-  o << toml::value<std::string>(s);
-  return o.str();
-}
-
-void writeOutcome(const fs::path& dir, const RunOutcome& o) {
-  std::ostringstream s;
-  s << std::setprecision(12) << "# granflow campaign: this run has finished (" << utcTimestamp() << ", granflow " << codeVersion() << ")\n"
-    << "status = " << quoted(o.status) << "\nresult = " << quoted(o.result) << "\nreason = " << quoted(o.reason)
-    << "\nwall_s = " << o.wallSeconds << "\nsteps = " << o.steps << "\nspheres = " << o.spheres << "\nthreads = " << o.threads
-    << "\ncpu_hours = " << o.cpuHours() << "\n";
-  writeFileAtomic(dir / "outcome.toml", s.str());
 }
 
 // The campaign's lock: flock on <dir>/campaign.lock, released by the kernel when the process dies.
@@ -173,118 +161,6 @@ bool importRun(const fs::path& from, const fs::path& to, const Scene& scene) {
   writeFileAtomic(to / "scene.toml", scene.resolvedToml());
   fs::copy_file(from / "outcome.toml", to / "outcome.toml", fs::copy_options::overwrite_existing);  // last: the run is finished
   return true;
-}
-
-struct Scheduler {
-  std::mutex mutex;
-  std::condition_variable changed;
-  std::vector<const CampaignRun*> pending;  // plan order
-  std::map<std::string, bool> finished;     // id -> has an outcome
-  std::size_t done = 0, total = 0;
-  std::ostream* out = nullptr;
-
-  // The first pending run whose parent has finished; nullptr when none is left.
-  const CampaignRun* take() {
-    std::unique_lock<std::mutex> lock(mutex);
-    for (;;) {
-      if (pending.empty()) return nullptr;
-      for (auto it = pending.begin(); it != pending.end(); ++it)
-        if ((*it)->parent.empty() || finished[(*it)->parent]) {
-          const CampaignRun* r = *it;
-          pending.erase(it);
-          return r;
-        }
-      changed.wait(lock);
-    }
-  }
-  void finish(const CampaignRun& r) {
-    std::lock_guard<std::mutex> lock(mutex);
-    finished[r.id] = true;
-    ++done;
-    changed.notify_all();
-  }
-  void say(const std::string& line) {
-    std::lock_guard<std::mutex> lock(mutex);
-    *out << line << std::flush;
-  }
-};
-
-RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const CampaignOptions& options) {
-  const fs::path dir = runDir(plan, run);
-  fs::create_directories(dir);
-  const Scene scene = runScene(plan, run);
-  writeFileAtomic(dir / "scene.toml", scene.resolvedToml());
-  writeFileAtomic(dir / "running", "pid " + std::to_string(::getpid()) + " since " + utcTimestamp() + "\n");
-  std::ofstream log(dir / "log.txt", std::ios::app);
-  log << std::unitbuf;  // a batch user reads it while the run goes on
-  log << "== " << utcTimestamp() << " granflow " << codeVersion() << ": campaign run " << run.id << " of " << plan.sceneFile.string() << "\n";
-  const bool resume = !checkpointsNewestFirst(dir / "checkpoints").empty();
-#ifdef _OPENMP
-  omp_set_num_threads(plan.threadsPerRun);
-#endif
-  // A line in the log every 30 s of wall time: the phase, its simulated time and its planned end.
-  auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
-  auto progress = [&log, last](const std::string& phase, double t, double tEnd) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - *last < std::chrono::seconds(30)) return;
-    *last = now;
-    log << utcTimestamp() << " " << phase << ": t = " << std::setprecision(5) << t << " of at most " << tEnd << " tau\n";
-  };
-  const RunIo io{log, log, progress, "granflow campaign run " + plan.sceneFile.string() + " (run " + run.id + ")"};
-  RunOutcome o;
-  o.threads = plan.threadsPerRun;
-  o.spheres = static_cast<double>(run.spheres);
-  try {
-    if (run.kind == RunKind::Hstop) {
-      const HstopRunSummary s = runHstopScene(scene, resume, io);
-      o.result = "bracketed";
-      o.wallSeconds = s.result.wallSeconds;
-      o.steps = static_cast<double>(s.costSteps);
-    } else {
-      SteadyRunOptions so;
-      so.resume = resume;
-      so.extend = options.extend;
-      if (!resume && !run.parent.empty()) {
-        const fs::path parentFinal = plan.dir / "runs" / run.parent / "final";
-        if (!checkpointsNewestFirst(parentFinal).empty()) so.from = parentFinal.string();
-        else log << "the warm-start parent " << run.parent << " left no final state: a fresh start\n";
-      }
-      const bool hasChildren = std::any_of(plan.runs.begin(), plan.runs.end(), [&](const CampaignRun& c) { return c.parent == run.id; });
-      if (hasChildren) so.finalStateDir = dir / "final";
-      const SteadyRunSummary s = runSteadyScene(scene, so, io);
-      o.result = steadyStatusName(s.result.status);
-      o.wallSeconds = s.result.wallSeconds;
-      o.steps = static_cast<double>(s.costSteps);
-    }
-    o.status = o.result == "steady" || o.result == "bracketed" ? "done" : "failed";
-    if (o.result == "stopped") o.reason = "the flow stopped (below h_stop at this angle?)";
-    if (o.result == "not_steady") o.reason = "not steady by max_tau (its checkpoints are kept: --extend with a longer max_tau continues it)";
-  } catch (const std::exception& e) {
-    o.status = "failed";
-    o.result = "error";
-    o.reason = e.what();
-    log << "failed: " << e.what() << "\n";
-  }
-  writeOutcome(dir, o);
-  std::error_code ec;
-  // Finished: its result files are what is kept; a run that was not steady by max_tau keeps its
-  // checkpoints, so that `--extend` can continue it.
-  if (o.result != "not_steady") fs::remove_all(dir / "checkpoints", ec);
-  fs::remove(dir / "running", ec);
-  return o;
-}
-
-// Removes the final states no unfinished child needs any more.
-void pruneFinalStates(const CampaignPlan& plan) {
-  for (const auto& r : plan.runs) {
-    const fs::path final = runDir(plan, r) / "final";
-    if (!fs::exists(final)) continue;
-    const bool needed = std::any_of(plan.runs.begin(), plan.runs.end(), [&](const CampaignRun& c) {
-      return c.parent == r.id && !readOutcome(runDir(plan, c));
-    });
-    std::error_code ec;
-    if (!needed) fs::remove_all(final, ec);
-  }
 }
 
 std::string formatHours(double h) {
@@ -422,9 +298,47 @@ void printPlan(const CampaignPlan& plan, int jobs, std::ostream& out) {
       << rates.rodsSource << ")\n";
 }
 
+namespace {
+
+// Tells the other ranks to stop, once: when the runs are done, or on the way out of an error.
+struct ReleaseRanks {
+  const MpiWorld* world = nullptr;
+  void release() {
+    if (world && world->distributed()) detail::releaseRanks(*world);
+    world = nullptr;
+  }
+  ~ReleaseRanks() { release(); }
+};
+
+}  // namespace
+
+int runCampaignCommand(const fs::path& scene, const std::vector<std::string>& overrides, CampaignOptions options, std::ostream& out,
+                       std::ostream& err) {
+  const MpiWorld world;
+  options.world = &world;
+  std::optional<CampaignPlan> plan;
+  try {
+    plan = planCampaign(scene, overrides);
+  } catch (...) {
+    detail::reportPlanFailure(world);
+    throw;
+  }
+  return runCampaign(*plan, options, out, err);
+}
+
 int runCampaign(const CampaignPlan& plan, const CampaignOptions& options, std::ostream& out, std::ostream& err) {
+  const MpiWorld* world = options.world;
+  if (world && world->rank() > 0) {
+    detail::serveRuns(plan, options);
+    return 0;
+  }
+  // Rank 0 of a distributed campaign: every other rank has read the plan, and is told to stop
+  // however this ends (an error here, before any run, included).
+  if (world && world->distributed()) detail::awaitRanks(*world);
+  ReleaseRanks stopRanks{world};
+  const int workers = options.jobs * (world ? world->size() : 1);
   fs::create_directories(plan.dir);
-  const CampaignLock lock(plan.dir, options.jobs);
+  const CampaignLock lock(plan.dir, workers);
   const fs::path recorded = plan.dir / "campaign.toml";
   const bool longer = fs::exists(recorded) && differsOnlyByLongerMaxTau(readText(recorded), plan.resolvedToml);
   if (fs::exists(recorded) && readText(recorded) != plan.resolvedToml && !(options.extend && longer))
@@ -465,34 +379,19 @@ int runCampaign(const CampaignPlan& plan, const CampaignOptions& options, std::o
   }
   if (!options.imports.empty()) out << "imported " << imported << " finished runs\n";
 
-  Scheduler sched;
-  sched.out = &out;
+  std::map<std::string, bool> finished;
+  std::vector<const CampaignRun*> pending;
   for (const auto& r : plan.runs) {
-    if (readOutcome(runDir(plan, r))) sched.finished[r.id] = true;
-    else sched.pending.push_back(&r);
+    if (readOutcome(runDir(plan, r))) finished[r.id] = true;
+    else pending.push_back(&r);
   }
-  sched.total = sched.pending.size();
-  out << "campaign " << plan.sceneFile.string() << ": " << plan.runs.size() << " runs, " << plan.runs.size() - sched.total
-      << " finished, " << sched.total << " to run on " << options.jobs << " job(s) of " << plan.threadsPerRun << " thread(s)\n"
-      << std::flush;
+  out << "campaign " << plan.sceneFile.string() << ": " << plan.runs.size() << " runs, " << plan.runs.size() - pending.size()
+      << " finished, " << pending.size() << " to run on " << workers << " job(s) of " << plan.threadsPerRun << " thread(s)";
+  if (world && world->distributed()) out << " (" << world->size() << " MPI ranks of " << options.jobs << " job(s) each)";
+  out << "\n" << std::flush;
   const auto start = std::chrono::steady_clock::now();
-  auto worker = [&] {
-    while (const CampaignRun* r = sched.take()) {
-      const bool resuming = !checkpointsNewestFirst(runDir(plan, *r) / "checkpoints").empty();
-      sched.say("  start " + r->id + (resuming ? " (resuming)" : "") + "\n");
-      const RunOutcome o = executeRun(plan, *r, options);
-      sched.finish(*r);
-      std::ostringstream line;
-      line << std::setprecision(4) << "  [" << sched.done << "/" << sched.total << "] " << r->id << ": " << o.result;
-      if (!o.reason.empty() && o.result == "error") line << " (" << o.reason << ")";
-      line << ", " << o.wallSeconds << " s\n";
-      sched.say(line.str());
-      pruneFinalStates(plan);
-    }
-  };
-  std::vector<std::thread> workers;
-  for (int k = 0; k < options.jobs; ++k) workers.emplace_back(worker);
-  for (auto& w : workers) w.join();
+  detail::executeRuns(plan, pending, finished, options, out);
+  stopRanks.release();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   int failed = 0;

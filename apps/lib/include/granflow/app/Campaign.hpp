@@ -10,7 +10,8 @@
 //   <dir>/steady.csv, hstop.csv, calibration.h5 (+ the fit's other files and figures)
 //
 // A run's result depends only on its scene (and its threads and build), never on the schedule:
-// workers take runs in plan order as their warm-start parents finish. Killed at any moment, the
+// workers (threads of this process, and under mpirun those of every rank) take runs in plan
+// order as their warm-start parents finish. Killed at any moment, the
 // same command continues: finished runs are kept, unfinished ones resume from their checkpoints.
 #include <filesystem>
 #include <optional>
@@ -37,11 +38,19 @@ struct RunOutcome {
 
 std::optional<RunOutcome> readOutcome(const std::filesystem::path& runDir);
 
+class MpiWorld;
+
 struct CampaignOptions {
-  int jobs = 1;                       ///< local workers
+  int jobs = 1;                       ///< workers per process (per MPI rank)
   std::vector<std::filesystem::path> imports;  ///< directories of an earlier campaign whose finished runs to take
   bool extend = false;                ///< not-steady runs continue from their checkpoints (a larger max_tau)
+  const MpiWorld* world = nullptr;    ///< the MPI job (rank 0 schedules, the others run); nullptr: this process alone
 };
+
+/// `granflow campaign run`: joins the MPI job when started by mpirun (MpiWorld), plans on every
+/// rank, then runCampaign. Rank 0 writes the campaign's tables; every rank runs runs.
+int runCampaignCommand(const std::filesystem::path& scene, const std::vector<std::string>& overrides, CampaignOptions options,
+                       std::ostream& out, std::ostream& err);
 
 /// Runs every run without an outcome, then collects the tables and fits. Returns the exit code
 /// (0: every run finished and, if asked, the fit written). Throws InputError for bad input,
