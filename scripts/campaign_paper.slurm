@@ -1,0 +1,23 @@
+#!/bin/bash
+# The paper's Table 1 campaign (examples/campaign_paper.toml) on a SLURM cluster, one run per
+# MPI rank. `granflow campaign plan examples/campaign_paper.toml --jobs 64` gives 387 runs,
+# 1.95e3 CPU-hours (at most 5e3), 178 h of wall time on 64 workers: the longest warm-start
+# chain (AR 3, H = 40 d, five angles one after another) sets it, so more ranks help little
+# (147 h on 128). At a 48 h limit that is four jobs: submit this script again, e.g.
+#   sbatch --dependency=afterany:<previous job id> scripts/campaign_paper.slurm
+# until `granflow campaign status out/campaign_paper` shows every run done. Each job continues
+# where the last stopped: finished runs are kept, the others resume from their checkpoints
+# (every 10 tau), so a job killed at its limit loses at most 10 tau per running run.
+#SBATCH --job-name=granflow-table1
+#SBATCH --ntasks=64
+#SBATCH --cpus-per-task=1
+#SBATCH --time=48:00:00
+#SBATCH --output=campaign_paper_%j.log
+set -euo pipefail
+cd "${SLURM_SUBMIT_DIR:-.}"
+# Rank 0 holds out/campaign_paper/campaign.lock and writes the tables; every rank runs runs in
+# its own runs/<id>/ (the directory must be on a file system all nodes share). With
+# [campaign] threads_per_run = T, ask --cpus-per-task=T and give each rank its T cores:
+#   mpirun --map-by slot:PE=T --bind-to core granflow campaign run ...
+mpirun --bind-to core granflow campaign run examples/campaign_paper.toml
+granflow campaign status out/campaign_paper
