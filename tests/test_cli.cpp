@@ -1,6 +1,7 @@
 // End-to-end runs of the granflow binary: exit codes, messages, and that a failed run writes
 // nothing.
 #include <catch2/catch.hpp>
+#include <regex>
 
 #include "TestSupport.hpp"
 
@@ -96,4 +97,33 @@ TEST_CASE("granflow dem runs a smoke-size chute end to end", "[cli][dem]") {
   CHECK(bad.status == 2);
   CHECK_THAT(bad.output, Catch::Contains("contact.dt_tau") && Catch::Contains("use dt <="));
   CHECK(isEmptyDir(d / "p"));
+}
+
+TEST_CASE("Long runs print a time-stamped progress line at the set interval when not on a terminal", "[cli][progress]") {
+  TempDir d;
+  auto lines = [](const std::string& text, const std::regex& line) {
+    return std::distance(std::sregex_iterator(text.begin(), text.end(), line), std::sregex_iterator());
+  };
+  const std::string stamp = "\\d{4}-\\d\\d-\\d\\dT\\d\\d:\\d\\d:\\d\\dZ ";
+  const std::string runout = "runout " + std::string(GRANFLOW_EXAMPLES_DIR) + "/runout_lab.toml --set numerics.cells=3000 --set output.figures=false";
+  const auto r = runGranflow("--progress-interval 0.05 " + runout + " --set output.dir=" + (d / "r").string());
+  REQUIRE(r.status == 0);
+  const std::regex runoutLine(stamp + "runout: [0-9.e+-]+ of 60 sim s \\([0-9.]+ %\\), [0-9.e+-]+ sim s/s, ETA [0-9]+ s; front s = [0-9.e+-]+ m, "
+                              "volume [0-9.e+-]+ % of the release");
+  CHECK(lines(r.output, runoutLine) >= 2);
+  // At the default 30 s this run of a second or two prints none, and its report is unchanged.
+  const auto quiet = runGranflow(runout + " --set output.dir=" + (d / "q").string());
+  REQUIRE(quiet.status == 0);
+  CHECK(lines(quiet.output, runoutLine) == 0);
+  // DEM phases report u, h and KE.
+  const auto dem = runGranflow("--progress-interval 0.05 dem --set chute.length_d=6 --set chute.width_d=4 --set chute.thickness_d=3"
+                               " --set contact.preset=smoke --set chute.t_end_tau=10 --set output.figures=false --set output.dir=" +
+                               (d / "o").string());
+  REQUIRE(dem.status == 0);
+  CHECK(lines(dem.output, std::regex(stamp + "(pluviation|acceleration|flow): [0-9.e+-]+ of [0-9.e+-]+ tau .*; u = [0-9.e+-]+ sqrt\\(gd\\), "
+                                             "h = [0-9.e+-]+ d, KE = [0-9.e+-]+ m g d per particle")) >= 2);
+  const auto bad = runGranflow("--progress-interval 0 " + runout + " --set output.dir=" + (d / "b").string());
+  CHECK(bad.status == 2);
+  CHECK_THAT(bad.output, Catch::Contains("--progress-interval"));
+  CHECK(isEmptyDir(d / "b"));
 }

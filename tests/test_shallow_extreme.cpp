@@ -36,7 +36,7 @@ CleanRun runClean(const Topography& topo, const flowrule::FrictionLaw& law, cons
   o.coveredDepth = 1e-3 * release.maxDepth();
   o.stopKineticFraction = stopFraction;
   CleanRun r;
-  r.record = runRunout(*integ, o, [&](double) {
+  r.record = runRunout(*integ, o, [&](double, const FlowDiagnostics&) {
     for (int i = 0; i < cells; ++i) r.minDepth = std::min(r.minDepth, integ->state()[i]);
   });
   r.volumeError = std::fabs(r.record.final.volume + r.record.final.outflow - r.record.initial.volume) /

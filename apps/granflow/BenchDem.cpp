@@ -23,6 +23,7 @@
 #include "granflow/app/CsvTable.hpp"
 #include "granflow/app/InputError.hpp"
 #include "granflow/app/LammpsDeck.hpp"
+#include "granflow/app/Progress.hpp"
 #include "granflow/app/OutputStage.hpp"
 #include "granflow/app/RunRecord.hpp"
 #include "granflow/app/Subprocess.hpp"
@@ -174,6 +175,9 @@ std::vector<DemBenchRow> benchChute(const BenchBed& b, double flowTau, long time
   e.run(static_cast<long>(flowTau / paper.dt));
   std::vector<DemBenchRow> rows;
   const int saved = omp_get_max_threads();
+  std::ostringstream label;
+  label << "bench dem AR " << ar << ", H = " << H << " d";
+  app::Progress progress(label.str(), static_cast<double>(maxThreads * repeats), "timed repeats");
   for (int threads = 1; threads <= maxThreads; ++threads) {
     omp_set_num_threads(threads);
     e.setParallelPairThreshold(threads == 1 ? std::numeric_limits<long>::max() : 0);
@@ -181,9 +185,9 @@ std::vector<DemBenchRow> benchChute(const BenchBed& b, double flowTau, long time
     // repeats is the number to quote, the best one the machine's capability.
     std::optional<LammpsRunner> reference;
     if (lammps && threads == 1) {
-      std::ostringstream label;
-      label << "ar" << ar << "-H" << H;
-      reference.emplace(e, timedSteps, label.str());
+      std::ostringstream tag;
+      tag << "ar" << ar << "-H" << H;
+      reference.emplace(e, timedSteps, tag.str());
       *lammps = reference->deck();
     }
     std::vector<double> walls, lammpsRates;
@@ -192,6 +196,10 @@ std::vector<DemBenchRow> benchChute(const BenchBed& b, double flowTau, long time
       e.run(timedSteps);
       walls.push_back(seconds(start));
       if (reference) lammpsRates.push_back(reference->run());
+      std::ostringstream now;
+      now << threads << " thread(s): " << std::setprecision(3) << static_cast<double>(e.particles().size()) * static_cast<double>(timedSteps) / walls.back()
+          << " sphere-steps/s";
+      progress.update(static_cast<double>((threads - 1) * repeats + r + 1), now.str());
     }
     const double work = static_cast<double>(e.particles().size()) * static_cast<double>(timedSteps);
     std::vector<double> ratios;

@@ -3,6 +3,7 @@
 
 #include "Commands.hpp"
 #include "granflow/app/InputError.hpp"
+#include "granflow/app/Progress.hpp"
 #include "granflow/app/Version.hpp"
 #include "granflow/flowrule/Error.hpp"
 
@@ -33,6 +34,12 @@ int main(int argc, char** argv) {
                "degrees, unless an option says otherwise."};
   app.set_version_flag("--version", std::string("granflow ") + app::codeVersion());
   app.require_subcommand(1);
+  double progressSeconds = app::progressInterval();
+  app.add_option("--progress-interval", progressSeconds,
+                 "seconds of wall time between progress lines when standard error is not a terminal (a batch log); "
+                 "on a terminal the line is redrawn in place")
+      ->check(CLI::Range(0.01, 1e6))
+      ->capture_default_str();
   cli::Runner run;
   cli::addBenchCommand(app, run);
   cli::addCalibrationCommand(app, run);
@@ -52,6 +59,7 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : app::kExitInputError;
   }
+  app::setProgressInterval(progressSeconds);
   try {
     return run ? run() : 0;
   } catch (const app::InputError& e) {

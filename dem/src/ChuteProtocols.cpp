@@ -23,7 +23,7 @@ SettledBed pluviate(const Chute& chute, const DemSettings& settings, double maxT
   DemEngine& e = *engine;
   int quiet = 0;
   SettledBed bed;
-  runFor(e, maxTau, phaseSteps(kRestCheckTau, s.dt), "pluviation", hook, [&] {
+  runFor(chute, e, maxTau, phaseSteps(kRestCheckTau, s.dt), "pluviation", hook, [&] {
     quiet = kePerParticle(e, chute) < restKe ? quiet + 1 : 0;  // restTest() with this threshold
     return quiet < kRestChecks;
   });
@@ -50,7 +50,7 @@ HstopTrial runTrial(const Chute& chute, DemEngine& e, const HstopSpec& spec, Hst
                     const HstopSampleHook& onSample, const std::function<double()>& wall) {
   const long every = phaseSteps(0.25, e.settings().dt);
   auto runPhase = [&](double tau, const char* name, auto each) {
-    runPhaseFrom(e, p.stepInPhase, tau, every, name, hook, each, [&] {
+    runPhaseFrom(chute, e, p.stepInPhase, tau, every, name, hook, each, [&] {
       p.wallSeconds = wall();
       if (onSample) onSample(&e, p);
     });
@@ -154,7 +154,10 @@ HstopResult runHstop(const Chute& chute, const SettledBed& bed, const DemSetting
     if (hook) {
       std::ostringstream label;
       label << "trial " << p.trials.size() + 1 << " at " << *theta << " deg: ";
-      named = [&hook, prefix = label.str()](const std::string& phase, double t, double tEnd) { hook(prefix + phase, t, tEnd); };
+      named = [&hook, prefix = label.str()](const PhaseReport& r) {
+        const std::string phase = prefix + r.phase;
+        hook(PhaseReport{phase, r.t, r.tEnd, r.u, r.h, r.kePerParticle});
+      };
     }
     DemSettings s = settings;
     std::unique_ptr<DemEngine> engine;
@@ -241,7 +244,7 @@ SteadyResult continueSteady(const Chute& chute, DemEngine& e, const SteadySpec& 
   };
   // The current phase on from p.stepInPhase; the sample hook sees each sample.
   auto runPhase = [&](double tau, const char* name, auto each) {
-    runPhaseFrom(e, p.stepInPhase, tau, every, name, hook, each, [&] {
+    runPhaseFrom(chute, e, p.stepInPhase, tau, every, name, hook, each, [&] {
       p.wallSeconds = wall();
       if (onSample) onSample(e, p);
     });

@@ -34,7 +34,7 @@ void runChute(const Chute& chute, DemEngine& e, const ChuteRunSpec& spec, ChuteR
   if (p.phase == ChutePhase::Pluviation) {
     // A run saved on the sample that found the bed at rest does not rain on.
     if (p.quiet < kRestChecks)
-      runPhaseFrom(e, p.stepInPhase, spec.settleMaxTau, phaseSteps(kRestCheckTau, dt), "pluviation", hook, [&] {
+      runPhaseFrom(chute, e, p.stepInPhase, spec.settleMaxTau, phaseSteps(kRestCheckTau, dt), "pluviation", hook, [&] {
         sample();
         return !restTest(p.quiet, p.ke.back());
       }, after);
@@ -43,13 +43,13 @@ void runChute(const Chute& chute, DemEngine& e, const ChuteRunSpec& spec, ChuteR
   }
   const long every = phaseSteps(spec.sampleIntervalTau, dt);
   if (p.phase == ChutePhase::Acceleration) {
-    runPhaseFrom(e, p.stepInPhase, spec.accelerateTau, every, "acceleration", hook, [&] {
+    runPhaseFrom(chute, e, p.stepInPhase, spec.accelerateTau, every, "acceleration", hook, [&] {
       sample();
       return true;
     }, after);
     enter(ChutePhase::Flow);
   }
-  runPhaseFrom(e, p.stepInPhase, spec.flowTau, every, "flow", hook, [&] {
+  runPhaseFrom(chute, e, p.stepInPhase, spec.flowTau, every, "flow", hook, [&] {
     sample();
     return true;
   }, after);

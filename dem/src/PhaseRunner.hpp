@@ -31,14 +31,16 @@ inline bool restTest(int& quiet, double kePerParticleNow) {
 /// progress hook, then `each` (it samples; return false to end the phase), then `after` (e.g.
 /// the protocol's sample hook, which may checkpoint what `each` recorded).
 template <class Each, class After>
-void runPhaseFrom(DemEngine& e, long& stepInPhase, double tau, long every, const std::string& phase, const ProgressHook& hook,
-                  Each each, After after) {
+void runPhaseFrom(const Chute& chute, DemEngine& e, long& stepInPhase, double tau, long every, const std::string& phase,
+                  const ProgressHook& hook, Each each, After after) {
   const long total = phaseSteps(tau, e.settings().dt);
   while (stepInPhase < total) {
     const long n = std::min(every, total - stepInPhase);
     e.run(n);
     stepInPhase += n;
-    if (hook) hook(phase, static_cast<double>(stepInPhase) * e.settings().dt, tau);
+    if (hook)
+      hook(PhaseReport{phase, static_cast<double>(stepInPhase) * e.settings().dt, tau, meanVelocity(chute, e), layerThickness(chute, e),
+                       kePerParticle(e, chute)});
     const bool more = each();
     after();
     if (!more) return;
@@ -47,9 +49,9 @@ void runPhaseFrom(DemEngine& e, long& stepInPhase, double tau, long every, const
 
 /// Runs `tau` in chunks of `every` steps, calling `each` after every chunk (return false to stop).
 template <class F>
-void runFor(DemEngine& e, double tau, long every, const std::string& phase, const ProgressHook& hook, F each) {
+void runFor(const Chute& chute, DemEngine& e, double tau, long every, const std::string& phase, const ProgressHook& hook, F each) {
   long k = 0;
-  runPhaseFrom(e, k, tau, every, phase, hook, each, [] {});
+  runPhaseFrom(chute, e, k, tau, every, phase, hook, each, [] {});
 }
 
 }  // namespace granflow::dem

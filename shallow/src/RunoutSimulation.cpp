@@ -7,7 +7,8 @@
 
 namespace granflow::shallow {
 
-RunoutRecord runRunout(TimeIntegrator& integ, const RunoutOptions& o, const std::function<void(double)>& progress) {
+RunoutRecord runRunout(TimeIntegrator& integ, const RunoutOptions& o,
+                       const std::function<void(double, const FlowDiagnostics&)>& progress) {
   if (!(o.endTime > integ.time())) throw ShallowError("runout: end time must lie after the start");
   if (!(o.outputInterval > 0.0)) throw ShallowError("runout: output interval must be > 0");
   const ShallowModel& model = integ.model();
@@ -71,7 +72,7 @@ RunoutRecord runRunout(TimeIntegrator& integ, const RunoutOptions& o, const std:
       snapshot(integ.state());
       nextSnapshot += o.outputInterval;
     }
-    if (progress) progress(integ.time());
+    if (progress) progress(integ.time(), d);
     peakKE = std::max(peakKE, d.kineticEnergy);
     if (d.staticEquilibrium) { r.stopReason = "static equilibrium"; break; }
     if (o.stopKineticFraction > 0.0 && peakKE > 0.0 && d.kineticEnergy < o.stopKineticFraction * peakKE &&

@@ -18,6 +18,7 @@
 #include "granflow/app/InputError.hpp"
 #include "granflow/app/MpiWorld.hpp"
 #include "granflow/app/OutputStage.hpp"
+#include "granflow/app/Progress.hpp"
 #include "granflow/app/RunRecord.hpp"
 #include "granflow/app/SteadyRun.hpp"
 #include "granflow/app/Version.hpp"
@@ -133,14 +134,8 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
 #ifdef _OPENMP
   omp_set_num_threads(plan.threadsPerRun);
 #endif
-  // A line in the log every 30 s of wall time: the phase, its simulated time and its planned end.
-  auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
-  auto progress = [&log, last](const std::string& phase, double t, double tEnd) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - *last < std::chrono::seconds(30)) return;
-    *last = now;
-    log << utcTimestamp() << " " << phase << ": t = " << std::setprecision(5) << t << " of at most " << tEnd << " tau\n";
-  };
+  // A line in the log every progressInterval() of wall time (30 s): phase, time, rate, ETA, u, h, KE.
+  const auto progress = phaseProgress("", log, false);
   const RunIo io{log, log, progress, "granflow campaign run " + plan.sceneFile.string() + " (run " + run.id + ")"};
   RunOutcome o;
   o.threads = plan.threadsPerRun;

@@ -2,43 +2,84 @@
 
 #include <unistd.h>
 
-namespace granflow::app {
+#include <atomic>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
 
-Progress::Progress(std::string label, double total, std::string unit, std::FILE* stream)
-    : label_(std::move(label)), unit_(std::move(unit)), total_(total), stream_(stream),
-      interactive_(::isatty(::fileno(stream)) == 1),
-      start_(std::chrono::steady_clock::now()), last_(start_ - std::chrono::seconds(1)) {}
+#include "granflow/app/RunRecord.hpp"
+
+namespace granflow::app {
+namespace {
+
+std::atomic<double> g_interval{30.0};
+
+std::string duration(double seconds) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(0);
+  if (seconds < 120.0) s << seconds << " s";
+  else if (seconds < 7200.0) s << seconds / 60.0 << " min";
+  else s << std::setprecision(1) << seconds / 3600.0 << " h";
+  return s.str();
+}
+
+}  // namespace
+
+double progressInterval() { return g_interval.load(); }
+void setProgressInterval(double seconds) { g_interval.store(seconds); }
+bool stderrIsTerminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+Progress::Progress(std::string label, double total, std::string unit, std::ostream& stream, bool interactive)
+    : label_(std::move(label)), unit_(std::move(unit)), total_(total), stream_(stream), interactive_(interactive),
+      start_(std::chrono::steady_clock::now()), last_(interactive ? start_ - std::chrono::seconds(1) : start_) {}
+
+Progress::Progress(std::string label, double total, std::string unit)
+    : Progress(std::move(label), total, std::move(unit), std::cerr, stderrIsTerminal()) {}
 
 void Progress::update(double done, const std::string& extra) {
-  if (!interactive_) return;
   const auto now = std::chrono::steady_clock::now();
   // The rate counts from the first report: a resumed run starts part way through.
   if (!first_) {
     first_ = done;
     start_ = now;
   }
-  if (now - last_ < std::chrono::milliseconds(250)) return;
+  const auto every = interactive_ ? std::chrono::duration<double>(0.25) : std::chrono::duration<double>(progressInterval());
+  if (now - last_ < every) return;
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double rate = elapsed > 0.0 ? (done - *first_) / elapsed : 0.0;
   const double percent = total_ > 0.0 ? 100.0 * done / total_ : 0.0;
-  if (rate > 0.0)
-    std::fprintf(stream_, "\r%s %5.1f%%  %.3g %s/s  ETA %.0f s  %s\033[K", label_.c_str(), percent, rate, unit_.c_str(),
-                 (total_ - done) / rate, extra.c_str());
-  else
-    std::fprintf(stream_, "\r%s %5.1f%%  %s\033[K", label_.c_str(), percent, extra.c_str());
-  std::fflush(stream_);
+  std::ostringstream line;
+  line << std::setprecision(4);
+  if (interactive_) {
+    line << "\r" << label_ << " " << std::fixed << std::setprecision(1) << std::setw(5) << percent << "%" << std::defaultfloat
+         << std::setprecision(3);
+    if (rate > 0.0) line << "  " << rate << " " << unit_ << "/s  ETA " << duration((total_ - done) / rate);
+    if (!extra.empty()) line << "  " << extra;
+    line << "\033[K";
+  } else {
+    line << utcTimestamp() << " " << label_ << ": " << done << " of " << total_ << " " << unit_ << " (" << std::fixed
+         << std::setprecision(1) << percent << " %)" << std::defaultfloat << std::setprecision(3);
+    if (rate > 0.0) line << ", " << rate << " " << unit_ << "/s, ETA " << duration((total_ - done) / rate);
+    if (!extra.empty()) line << "; " << extra;
+    line << "\n";
+  }
+  stream_ << line.str() << std::flush;
 }
 
 void Progress::finish() {
-  if (!interactive_) return;
-  std::fprintf(stream_, "\r\033[K");
-  std::fflush(stream_);
+  if (interactive_) stream_ << "\r\033[K" << std::flush;
 }
 
-std::function<void(const std::string&, double, double)> phaseProgress(std::string prefix) {
+dem::ProgressHook phaseProgress(std::string prefix) { return phaseProgress(std::move(prefix), std::cerr, stderrIsTerminal()); }
+
+dem::ProgressHook phaseProgress(std::string prefix, std::ostream& stream, bool interactive) {
   struct State {
     std::string prefix, phase;
+    std::ostream* stream = nullptr;
+    bool interactive = false;
     std::unique_ptr<Progress> line;
     double last = -1.0;
     ~State() {
@@ -47,14 +88,19 @@ std::function<void(const std::string&, double, double)> phaseProgress(std::strin
   };
   auto st = std::make_shared<State>();
   st->prefix = std::move(prefix);
-  return [st](const std::string& phase, double t, double tEnd) {
-    if (!st->line || phase != st->phase || t < st->last) {
+  st->stream = &stream;
+  st->interactive = interactive;
+  return [st](const dem::PhaseReport& r) {
+    if (!st->line || r.phase != st->phase || r.t < st->last) {
       if (st->line) st->line->finish();
-      st->phase = phase;
-      st->line = std::make_unique<Progress>(st->prefix + phase, tEnd, "tau");
+      st->phase = r.phase;
+      st->line = std::make_unique<Progress>(st->prefix + r.phase, r.tEnd, "tau", *st->stream, st->interactive);
     }
-    st->last = t;
-    st->line->update(t);
+    st->last = r.t;
+    std::ostringstream extra;
+    extra << std::setprecision(4) << "u = " << r.u << " sqrt(gd), h = " << r.h << " d, KE = " << std::setprecision(3) << r.kePerParticle
+          << " m g d per particle";
+    st->line->update(r.t, extra.str());
   };
 }
 

@@ -115,8 +115,14 @@ RunoutResult runScenario(const RunoutScenario& sc, bool showProgress) {
   shallow::TimeIntegrator& integ = *integrator;
   Progress progress("runout", sc.run.endTime, "sim s");
   RunoutResult r;
-  r.record = shallow::runRunout(integ, sc.run, [&](double t) {
-    if (showProgress) progress.update(t);
+  const double v0 = shallow::diagnose(model, U0.data(), sc.run.coveredDepth, sc.run.edgeVolumeFraction).volume;
+  r.record = shallow::runRunout(integ, sc.run, [&](double t, const shallow::FlowDiagnostics& d) {
+    if (!showProgress) return;
+    std::ostringstream now;
+    now << std::setprecision(4) << "front s = " << d.front << " m, volume " << d.volume / v0 * 100.0 << " % of the release";
+    if (d.outflow > 0.0) now << " (" << d.outflow / v0 * 100.0 << " % out)";
+    now << ", max speed " << d.maxSpeed << " m/s";
+    progress.update(t, now.str());
   });
   progress.finish();
   r.initialDepth.assign(U0.begin(), U0.begin() + sc.mesh.cells);

@@ -24,8 +24,16 @@
 
 namespace granflow::dem {
 
-/// Called now and then with the phase name, the phase's simulated time and its planned end (tau).
-using ProgressHook = std::function<void(const std::string& phase, double t, double tEnd)>;
+/// What a protocol reports now and then (after each sample chunk): the phase, its simulated
+/// time and planned end (tau), and the layer's state.
+struct PhaseReport {
+  const std::string& phase;
+  double t = 0.0, tEnd = 0.0;  ///< tau since the phase began; its planned length
+  double u = 0.0;              ///< mean velocity along the slope of the flowing particles, sqrt(g d)
+  double h = 0.0;              ///< layer thickness 2<z>, d
+  double kePerParticle = 0.0;  ///< m g d
+};
+using ProgressHook = std::function<void(const PhaseReport&)>;
 
 /// Stopped: the mean velocity along the slope, averaged over a window, is below this
 /// (sqrt(g d); a flow near its stopping angle moves at 0.1-0.5, a bed at rest creeps at

@@ -35,9 +35,10 @@ struct RunoutRecord {
   IntegratorStatistics statistics;
 };
 
-/// Runs the integrator from its current state. `progress(t)` is called after every step.
+/// Runs the integrator from its current state. `progress(t, now)` is called after every step
+/// with the state's diagnostics.
 RunoutRecord runRunout(TimeIntegrator& integrator, const RunoutOptions& options,
-                       const std::function<void(double t)>& progress = {});
+                       const std::function<void(double t, const FlowDiagnostics& now)>& progress = {});
 
 }  // namespace granflow::shallow
 

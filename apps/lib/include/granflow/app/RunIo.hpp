@@ -5,13 +5,15 @@
 #include <ostream>
 #include <string>
 
+#include "granflow/dem/ChuteProtocols.hpp"
+
 namespace granflow::app {
 
 struct RunIo {
   std::ostream& out;  ///< the report: what is run, the results, the files written
   std::ostream& err;  ///< warnings and unusable checkpoints
-  /// Phase progress (dem::ProgressHook's signature); empty: none.
-  std::function<void(const std::string& phase, double t, double tEnd)> progress;
+  /// Phase progress (Progress.hpp's phaseProgress); empty: none.
+  dem::ProgressHook progress;
   std::string command;  ///< recorded in every output as the command that made it
 };
 
