@@ -3,6 +3,7 @@
 
 #include "Commands.hpp"
 #include "granflow/app/InputError.hpp"
+#include "granflow/app/Interrupt.hpp"
 #include "granflow/app/Progress.hpp"
 #include "granflow/app/Version.hpp"
 #include "granflow/flowrule/Error.hpp"
@@ -60,8 +61,12 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : app::kExitInputError;
   }
   app::setProgressInterval(progressSeconds);
+  app::installInterruptHandlers();
   try {
     return run ? run() : 0;
+  } catch (const app::Interrupted& e) {
+    std::cerr << "granflow: " << e.what() << "\n";
+    return app::kExitInterrupted;
   } catch (const app::InputError& e) {
     std::cerr << "granflow: error: " << e.what() << "\n";
   } catch (const flowrule::FlowruleError& e) {

@@ -27,6 +27,7 @@
 #include "granflow/app/FitReport.hpp"
 #include "granflow/app/HstopRun.hpp"
 #include "granflow/app/InputError.hpp"
+#include "granflow/app/Interrupt.hpp"
 #include "granflow/app/MpiWorld.hpp"
 #include "granflow/app/OutputStage.hpp"
 #include "granflow/app/RunRecord.hpp"
@@ -392,6 +393,13 @@ int runCampaign(const CampaignPlan& plan, const CampaignOptions& options, std::o
   const auto start = std::chrono::steady_clock::now();
   detail::executeRuns(plan, pending, finished, options, out);
   stopRanks.release();
+  if (interruptSignal()) {
+    std::size_t left = 0;
+    for (const auto& r : plan.runs) left += readOutcome(runDir(plan, r)) ? 0 : 1;
+    throwIfInterrupted("the campaign stopped with " + std::to_string(plan.runs.size() - left) + " of " + std::to_string(plan.runs.size()) +
+                       " runs finished; the runs under way wrote checkpoints. Run the same command to continue (tables and fit "
+                       "are written when every run has finished)");
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   int failed = 0;

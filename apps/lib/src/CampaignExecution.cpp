@@ -16,6 +16,7 @@
 #include "granflow/app/DemCheckpoint.hpp"
 #include "granflow/app/HstopRun.hpp"
 #include "granflow/app/InputError.hpp"
+#include "granflow/app/Interrupt.hpp"
 #include "granflow/app/MpiWorld.hpp"
 #include "granflow/app/OutputStage.hpp"
 #include "granflow/app/Progress.hpp"
@@ -33,7 +34,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // The messages between ranks; each carries one integer (a run's index in the plan, or 0).
-enum Tag : int { kReady = 1, kPlanFailed = 2, kRun = 3, kDone = 4, kStop = 5 };
+enum Tag : int { kReady = 1, kPlanFailed = 2, kRun = 3, kDone = 4, kStop = 5, kInterrupt = 6 };
 
 // How often a waiting rank looks for a message: runs last minutes to hours.
 constexpr auto kPollInterval = std::chrono::milliseconds(20);
@@ -61,19 +62,20 @@ struct Scheduler {
   std::size_t done = 0, total = 0;
   std::ostream* out = nullptr;
 
-  // The first pending run whose parent has finished; nullptr when none is left.
+  // The first pending run whose parent has finished; nullptr when none is left, or once a
+  // signal asked the campaign to stop.
   const CampaignRun* take() {
     std::unique_lock<std::mutex> lock(mutex);
     for (;;) {
-      if (pending.empty()) return nullptr;
+      if (pending.empty() || interruptSignal()) return nullptr;
       if (const CampaignRun* r = takeReady()) return r;
-      changed.wait(lock);
+      changed.wait_for(lock, std::chrono::milliseconds(200));  // a signal does not notify
     }
   }
   // The same without waiting: nullptr when no pending run can start now.
   const CampaignRun* tryTake() {
     std::lock_guard<std::mutex> lock(mutex);
-    return takeReady();
+    return interruptSignal() ? nullptr : takeReady();
   }
   bool empty() {
     std::lock_guard<std::mutex> lock(mutex);
@@ -172,6 +174,15 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
     o.status = o.result == "steady" || o.result == "bracketed" ? "done" : "failed";
     if (o.result == "stopped") o.reason = "the flow stopped (below h_stop at this angle?)";
     if (o.result == "not_steady") o.reason = "not steady by max_tau (its checkpoints are kept: --extend with a longer max_tau continues it)";
+  } catch (const Interrupted& e) {
+    // No outcome: the run is unfinished, and the next `campaign run` resumes it.
+    log << e.what() << "\n";
+    std::error_code ec;
+    fs::remove(dir / "running", ec);
+    o.status = "interrupted";
+    o.result = "interrupted";
+    o.reason = e.what();
+    return o;
   } catch (const std::exception& e) {
     o.status = "failed";
     o.result = "error";
@@ -193,7 +204,7 @@ namespace {
 std::string finishLine(const Scheduler& sched, const CampaignRun& r, const std::optional<RunOutcome>& o, const std::string& where) {
   std::ostringstream line;
   line << std::setprecision(4) << "  [" << sched.done << "/" << sched.total << "] " << r.id << where << ": ";
-  if (!o) return line.str() + "no outcome (the run's log may say why)\n";
+  if (!o) return line.str() + "no outcome (interrupted: it resumes from its checkpoint; else its log says why)\n";
   line << o->result;
   if (!o->reason.empty() && o->result == "error") line << " (" << o->reason << ")";
   line << ", " << o->wallSeconds << " s\n";
@@ -219,7 +230,7 @@ void executeRuns(const CampaignPlan& plan, const std::vector<const CampaignRun*>
       sched.say(startLine(plan, *r, ""));
       const RunOutcome o = executeRun(plan, *r, options);
       sched.finish(*r);
-      sched.say(finishLine(sched, *r, o, ""));
+      sched.say(finishLine(sched, *r, o.status == "interrupted" ? std::nullopt : std::optional<RunOutcome>(o), ""));
       pruneFinalStates(plan);
     }
   };
@@ -231,7 +242,13 @@ void executeRuns(const CampaignPlan& plan, const std::vector<const CampaignRun*>
     // that can start, and finishes the runs they report done.
     std::vector<int> busy(static_cast<std::size_t>(world->size()), 0);
     int running = 0;
+    bool forwarded = false;
     for (;;) {
+      // A signal to rank 0 stops every rank's runs at their next sample (with a checkpoint).
+      if (interruptSignal() && !forwarded) {
+        for (int rank = 1; rank < world->size(); ++rank) world->send(rank, kInterrupt, interruptSignal());
+        forwarded = true;
+      }
       for (int rank = 1; rank < world->size(); ++rank)
         while (busy[static_cast<std::size_t>(rank)] < options.jobs) {
           const CampaignRun* r = sched.tryTake();
@@ -252,7 +269,7 @@ void executeRuns(const CampaignPlan& plan, const std::vector<const CampaignRun*>
         sched.say(finishLine(sched, r, readOutcome(runDir(plan, r)), " on rank " + std::to_string(m->from)));
         pruneFinalStates(plan);
       }
-      if (running == 0 && sched.empty()) break;
+      if (running == 0 && (sched.empty() || interruptSignal())) break;
       if (!heard) std::this_thread::sleep_for(kPollInterval);
     }
   }
@@ -320,6 +337,7 @@ void serveRuns(const CampaignPlan& plan, const CampaignOptions& options) {
     while (const auto m = world.poll()) {
       heard = true;
       if (m->tag == kStop) stopping = true;
+      if (m->tag == kInterrupt && !interruptSignal()) requestInterrupt(m->value);
       if (m->tag == kRun && m->value >= 0 && static_cast<std::size_t>(m->value) < plan.runs.size()) {
         std::lock_guard<std::mutex> lock(mutex);
         queue.push_back(m->value);

@@ -12,6 +12,7 @@
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/InputError.hpp"
 #include "granflow/app/OutputStage.hpp"
+#include "granflow/app/Interrupt.hpp"
 #include "granflow/app/Progress.hpp"
 #include "granflow/app/RunRecord.hpp"
 #include "granflow/app/Scene.hpp"
@@ -125,6 +126,7 @@ CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const C
 
 #pragma omp parallel for schedule(dynamic, 1)
   for (long task = 0; task < tasks; ++task) {
+    if (interruptSignal()) continue;  // stopping: the tasks left are skipped
     const int a = static_cast<int>(task % nar);
     const int k = static_cast<int>(task / nar) - 2;
     try {
@@ -155,6 +157,8 @@ CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const C
       } else {
         out.samples[static_cast<std::size_t>(k)] = metricsOf(r.summary);
       }
+    } catch (const Interrupted&) {
+      // Reported once, after the loop.
     } catch (const std::exception& e) {
 #pragma omp critical
       if (error.empty()) error = e.what();
@@ -167,6 +171,8 @@ CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const C
 #endif
   }
   progress.finish();
+  throwIfInterrupted("compare stopped after " + std::to_string(done.load()) + " of " + std::to_string(tasks) +
+                     " runs; it keeps no checkpoint, so run it again. No output was written");
   if (!error.empty()) throw InputError("compare: a run failed: " + error);
   for (long task = 0; task < tasks; ++task)
     result.perAR[static_cast<std::size_t>(task % nar)].stoppedByEndTime += hitEnd[static_cast<std::size_t>(task)];

@@ -1,5 +1,7 @@
 #include "granflow/app/DemRun.hpp"
 
+#include "granflow/app/Interrupt.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -83,15 +85,18 @@ void runDemScene(const Scene& scene, bool resume, const RunIo& io) {
           << (p.quiet >= dem::kRestChecks ? "" : " (not at rest by settle_max_tau)") << "\n";
     }
     if (due(lastSample, e.steps(), snapshotEvery)) run.snapshots.push_back(takeSnapshot(e));
-    if (due(lastSample, e.steps(), checkpointEvery)) {
+    const bool stop = interruptSignal() != 0;
+    if (due(lastSample, e.steps(), checkpointEvery) || (stop && checkpointEvery > 0)) {
       run.chute = p;  // the series so far
-      writeDemCheckpoint(checkpointDir, e.state(), run, record);
+      const auto file = writeDemCheckpoint(checkpointDir, e.state(), run, record);
+      if (stop) throwIfInterrupted(interruptedAt(e.time(), file));
     }
+    if (stop) throwIfInterrupted(kNoCheckpoints);
     lastSample = e.steps();
   };
   try {
     dem::ChuteRunProgress progress = run.chute;
-    dem::runChute(chute, *engine, spec, progress, io.progress, onSample);
+    dem::runChute(chute, *engine, spec, progress, interruptible(io.progress), onSample);
     run.chute = std::move(progress);
   } catch (const dem::DemError& e) {
     throw InputError(std::string("dem run stopped: ") + e.what());

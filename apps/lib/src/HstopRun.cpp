@@ -10,6 +10,7 @@
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/HstopCheckpoint.hpp"
 #include "granflow/app/InputError.hpp"
+#include "granflow/app/Interrupt.hpp"
 #include "granflow/app/OutputStage.hpp"
 #include "granflow/app/RunRecord.hpp"
 
@@ -22,6 +23,7 @@ const std::vector<std::string>& hstopSections() {
 
 HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) {
   std::ostream& out = io.out;
+  const dem::ProgressHook progressHook = interruptible(io.progress);
   const RunRecord record(io.command, scene.resolvedToml());
   const dem::Chute chute = dem::buildChute(chuteSpecFromScene(scene));
   const dem::DemSettings settings = checkedSettings(scene, chute);
@@ -46,7 +48,7 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
       out << "resuming from " << ckpt.file.string() << ": " << progress.trials.size() << " trials done"
           << (progress.underway ? ", trial at " + std::to_string(progress.thetaDeg) + " deg under way" : std::string()) << "\n";
     } else {
-      bed = dem::pluviate(chute, settings, scene.real("chute", "settle_max_tau"), dem::kRestKePerParticle, io.progress);
+      bed = dem::pluviate(chute, settings, scene.real("chute", "settle_max_tau"), dem::kRestKePerParticle, progressHook);
       out << "settled: H = " << bed.H << " d (target " << scene.real("chute", "thickness_d") << ") after " << bed.tau << " tau"
           << (bed.atRest ? "" : " (not at rest by settle_max_tau)") << "\n";
       progress.wallSeconds = record.wallSeconds();  // the cost includes the pluviation
@@ -55,15 +57,20 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
     }
     long lastCheckpoint = progress.steps;
     const dem::HstopSampleHook checkpoint = [&](const dem::DemEngine* e, const dem::HstopProgress& p) {
-      if (checkpointEvery <= 0) return;
+      const bool stop = interruptSignal() != 0;
+      if (checkpointEvery <= 0) {
+        if (stop) throwIfInterrupted(kNoCheckpoints);
+        return;
+      }
       const long steps = p.steps + (e ? e->steps() : 0);
       // After every trial, and within one every checkpoint_interval_tau.
-      if (!e || due(lastCheckpoint, steps, checkpointEvery)) {
-        writeHstopCheckpoint(checkpointDir, bed, p, e, record);
+      if (!e || stop || due(lastCheckpoint, steps, checkpointEvery)) {
+        const auto file = writeHstopCheckpoint(checkpointDir, bed, p, e, record);
         lastCheckpoint = steps;
+        if (stop) throwIfInterrupted(interruptedAt(e ? e->time() : 0.0, file));
       }
     };
-    r = dem::runHstop(chute, bed, settings, spec, std::move(progress), underway, io.progress, checkpoint);
+    r = dem::runHstop(chute, bed, settings, spec, std::move(progress), underway, progressHook, checkpoint);
   } catch (const dem::DemError& e) {
     throw InputError(std::string("hstop run stopped: ") + e.what());
   }

@@ -10,6 +10,7 @@
 #include "granflow/app/CsvTable.hpp"
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/InputError.hpp"
+#include "granflow/app/Interrupt.hpp"
 #include "granflow/app/OutputStage.hpp"
 #include "granflow/app/Progress.hpp"
 #include "granflow/app/RunRecord.hpp"
@@ -117,6 +118,8 @@ RunoutResult runScenario(const RunoutScenario& sc, bool showProgress) {
   RunoutResult r;
   const double v0 = shallow::diagnose(model, U0.data(), sc.run.coveredDepth, sc.run.edgeVolumeFraction).volume;
   r.record = shallow::runRunout(integ, sc.run, [&](double t, const shallow::FlowDiagnostics& d) {
+    // A runout takes seconds to minutes: it keeps no checkpoint, and stops at once.
+    throwIfInterrupted("the runout stopped at t = " + std::to_string(t) + " s; it keeps no checkpoint, so run it again. No output was written");
     if (!showProgress) return;
     std::ostringstream now;
     now << std::setprecision(4) << "front s = " << d.front << " m, volume " << d.volume / v0 * 100.0 << " % of the release";

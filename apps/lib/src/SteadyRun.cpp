@@ -1,5 +1,7 @@
 #include "granflow/app/SteadyRun.hpp"
 
+#include "granflow/app/Interrupt.hpp"
+
 #include <cmath>
 #include <iomanip>
 #include <numbers>
@@ -103,6 +105,7 @@ void requireSameChute(const CheckpointFile& c, const dem::Chute& chute) {
 }
 
 SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, const RunIo& io) {
+  const dem::ProgressHook progressHook = interruptible(io.progress);
   std::ostream& out = io.out;
   const RunRecord record(io.command, scene.resolvedToml());
   const dem::Chute chute = dem::buildChute(chuteSpecFromScene(scene));
@@ -152,7 +155,7 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
           << " tau, settled H = " << ckpt->settledH << " d): "
           << (ckpt->bedOnly ? "its settled bed" : "its particles, velocities and contacts") << "; the steady test starts anew\n";
     } else {
-      const dem::SettledBed bed = dem::pluviate(chute, settings, scene.real("chute", "settle_max_tau"), dem::kRestKePerParticle, io.progress);
+      const dem::SettledBed bed = dem::pluviate(chute, settings, scene.real("chute", "settle_max_tau"), dem::kRestKePerParticle, progressHook);
       out << "settled: H = " << bed.H << " d after " << bed.tau << " tau\n";
       progress = dem::startSteady(spec, bed.H, 0);
       progress.wallSeconds = record.wallSeconds();  // the cost includes the pluviation
@@ -169,13 +172,16 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
   summary.particles = chute.flowing();
   long lastCheckpoint = engine->steps();
   const dem::SteadySampleHook checkpoint = [&](const dem::DemEngine& e, const dem::SteadyProgress& p) {
-    if (due(lastCheckpoint, e.steps(), checkpointEvery)) {
-      writeSteadyCheckpoint(checkpointDir, e.state(), p, record, summary.warmStart);
+    const bool stop = interruptSignal() != 0;
+    if (due(lastCheckpoint, e.steps(), checkpointEvery) || (stop && checkpointEvery > 0)) {
+      const auto file = writeSteadyCheckpoint(checkpointDir, e.state(), p, record, summary.warmStart);
       lastCheckpoint = e.steps();
+      if (stop) throwIfInterrupted(interruptedAt(e.time(), file));
     }
+    if (stop) throwIfInterrupted(kNoCheckpoints);
   };
   try {
-    summary.result = dem::continueSteady(chute, *engine, spec, progress, io.progress, checkpoint);
+    summary.result = dem::continueSteady(chute, *engine, spec, progress, progressHook, checkpoint);
   } catch (const dem::DemError& e) {
     throw InputError(std::string("steady run stopped: ") + e.what());
   }

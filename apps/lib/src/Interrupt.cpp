@@ -1,0 +1,64 @@
+#include "granflow/app/Interrupt.hpp"
+
+#include <csignal>
+#include <cstring>
+#include <memory>
+
+namespace granflow::app {
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void onSignal(int signal) {
+  if (g_signal == signal) {
+    // Asked twice: stop now.
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+    return;
+  }
+  g_signal = signal;
+}
+
+}  // namespace
+
+void installInterruptHandlers() {
+  struct sigaction action;
+  std::memset(&action, 0, sizeof action);
+  action.sa_handler = onSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;  // reads and writes in progress carry on
+  for (int s : {SIGINT, SIGTERM, SIGUSR1}) sigaction(s, &action, nullptr);
+}
+
+int interruptSignal() { return static_cast<int>(g_signal); }
+void requestInterrupt(int signal) { g_signal = signal; }
+
+std::string signalName(int signal) {
+  switch (signal) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGUSR1: return "SIGUSR1";
+    default: return "signal " + std::to_string(signal);
+  }
+}
+
+void throwIfInterrupted(const std::string& kept) {
+  if (const int s = interruptSignal()) throw Interrupted("interrupted by " + signalName(s) + ": " + kept);
+}
+
+std::string interruptedAt(double tau, const std::filesystem::path& checkpoint) {
+  return "stopped at t = " + std::to_string(tau) + " tau with a checkpoint, " + checkpoint.string() +
+         "; no output was written. Continue with the same command and --resume";
+}
+
+dem::ProgressHook interruptible(dem::ProgressHook display) {
+  auto seen = std::make_shared<int>(0);
+  return [display = std::move(display), seen](const dem::PhaseReport& r) {
+    if (display) display(r);
+    if (interruptSignal() && ++*seen >= 2)
+      throw Interrupted("interrupted by " + signalName(interruptSignal()) + " in the " + r.phase + " at t = " + std::to_string(r.t) +
+                        " tau, before its first checkpoint: nothing to resume from (run the command again)");
+  };
+}
+
+}  // namespace granflow::app
