@@ -97,6 +97,11 @@ TEST_CASE("granflow dem runs a smoke-size chute end to end", "[cli][dem]") {
   CHECK(bad.status == 2);
   CHECK_THAT(bad.output, Catch::Contains("contact.dt_tau") && Catch::Contains("use dt <="));
   CHECK(isEmptyDir(d / "p"));
+  // A step far below the contact time would run for days: refused with the range that works.
+  const auto tiny = runGranflow("dem --set contact.dt_tau=1e-20 --set output.dir=" + (d / "t").string());
+  CHECK(tiny.status == 2);
+  CHECK_THAT(tiny.output, Catch::Contains("contact.dt_tau: 1e-20 tau is below t_c/2000") && Catch::Contains("allowed: ["));
+  CHECK(isEmptyDir(d / "t"));
 }
 
 TEST_CASE("Long runs print a time-stamped progress line at the set interval when not on a terminal", "[cli][progress]") {

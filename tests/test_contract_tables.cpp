@@ -45,7 +45,10 @@ TEST_CASE("Malformed tables are errors naming file, line and reason", "[contract
   };
   CHECK_THAT(steadyError("AR,theta_deg,H,h\n1,25,20,21\n"), Catch::Contains("s.csv:1") && Catch::Contains("missing column 'u'"));
   CHECK_THAT(steadyError(head + "1,25,20,21,3\n1,25,20,nan,3\n"), Catch::Contains("s.csv:3") && Catch::Contains("must be finite"));
-  CHECK_THAT(steadyError(head + "# c\n1,25,-20,21,3\n"), Catch::Contains("s.csv:3") && Catch::Contains("H = -20 must be > 0"));
+  CHECK_THAT(steadyError(head + "# c\n1,25,-20,21,3\n"), Catch::Contains("s.csv:3") && Catch::Contains("H = -20 must be in (0, 10000]"));
+  // Finite but no flow: a speed of 1e100 sqrt(g d) would dominate the fit (beta ~ 1e97).
+  CHECK_THAT(steadyError(head + "1,25,20,21,3\n1,25,20,21,1e100\n"), Catch::Contains("s.csv:3") && Catch::Contains("u = 1e+100 must be in [0, 10000]"));
+  CHECK_THAT(steadyError("AR,theta_deg,H,h,u,h_err,u_err\n1,25,20,21,3,30,0.1\n"), Catch::Contains("h_err at most h"));
   CHECK_THAT(steadyError(head + "1,95,20,21,3\n"), Catch::Contains("s.csv:2") && Catch::Contains("theta_deg = 95 is out of range"));
   CHECK_THAT(steadyError(head + "1,90,20,21,3\n"), Catch::Contains("out of range"));
   CHECK_THAT(steadyError(head + "0.5,25,20,21,3\n"), Catch::Contains("AR = 0.5"));

@@ -8,6 +8,8 @@
 #include <regex>
 #include <sstream>
 
+#include <hdf5.h>
+
 #include "TestSupport.hpp"
 #include "granflow/app/DemCheckpoint.hpp"
 #include "granflow/app/Hdf5File.hpp"
@@ -44,6 +46,30 @@ void requireIdentical(const dem::Particles& a, const dem::Particles& b) {
 }
 
 /// Checkpoints in dir that were written to the end (temporaries, cut short by a kill, start with '.').
+// Overwrites element `index` (row-major) of a dataset in place, as a damaged file would hold.
+void overwrite(const fs::path& file, const std::string& dataset, hsize_t index, double value) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  const hid_t d = H5Dopen2(f, dataset.c_str(), H5P_DEFAULT);
+  REQUIRE(d >= 0);
+  const hid_t space = H5Dget_space(d);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  hsize_t dims[4] = {1, 1, 1, 1}, at[4] = {0, 0, 0, 0};
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  for (int k = rank - 1; k >= 0; --k) {
+    at[k] = index % dims[k];
+    index /= dims[k];
+  }
+  H5Sselect_elements(space, H5S_SELECT_SET, 1, at);
+  const hsize_t one = 1;
+  const hid_t mem = H5Screate_simple(1, &one, nullptr);
+  REQUIRE(H5Dwrite(d, H5T_NATIVE_DOUBLE, mem, space, H5P_DEFAULT, &value) >= 0);
+  H5Sclose(mem);
+  H5Sclose(space);
+  H5Dclose(d);
+  H5Fclose(f);
+}
+
 int finishedCheckpoints(const fs::path& dir) {
   int n = 0;
   if (fs::exists(dir))
@@ -213,6 +239,56 @@ TEST_CASE("Damaged checkpoints are reported and the previous one is used, none u
                              Catch::Contains("no usable checkpoint"));
     CHECK(fs::last_write_time(d / "o" / "dem.h5") == stamp);
   }
+}
+
+TEST_CASE("A checkpoint with a damaged field is refused by name before it touches the engine, and the older one used", "[cli][checkpoint]") {
+  TempDir d;
+  const std::string args = kRun + " --set chute.checkpoint_interval_tau=3 --set output.dir=" + (d / "o").string();
+  REQUIRE(runGranflow(args).status == 0);
+  const auto before = dataRows(d / "o" / "timeseries.csv");
+  const fs::path dir = d / "o" / "checkpoints", pristine = d / "pristine";
+  fs::copy(dir, pristine);
+  struct Damage {
+    std::string dataset;
+    hsize_t index;
+    double value;
+    std::string message;
+  };
+  const double nan = std::nan(""), inf = HUGE_VAL;
+  const std::vector<Damage> damages = {
+      {"/engine/particles/radius", 40, 0.0, "particle 40: radius, mass or inverse mass out of range"},
+      {"/engine/particles/radius", 41, -0.5, "particle 41: radius"},
+      {"/engine/particles/mass", 42, 0.0, "particle 42: radius, mass or inverse mass"},
+      {"/engine/particles/inv_mass", 43, inf, "particle array inv_mass holds a value that is not finite"},
+      {"/engine/particles/vx", 44, nan, "particle array vx holds a value that is not finite"},
+      {"/engine/pairs/i", 0, 0.5, "pair 0: index out of range or not a whole number"},
+      {"/engine/pairs/m_eff", 1, -1.0, "pair 1: effective mass, spring or contact flag damaged"},
+      {"/engine/clock", 0, nan, "the engine clock is damaged"},
+      {"/engine/clock", 0, -3.0, "the engine clock is damaged"},
+      {"/engine/clock", 2, 1.5, "the engine clock is damaged"},
+  };
+  for (const auto& damage : damages) {
+    INFO(damage.dataset << "[" << damage.index << "] = " << damage.value);
+    fs::remove_all(dir);
+    fs::copy(pristine, dir);
+    std::vector<fs::path> ckpts = app::checkpointsNewestFirst(dir);
+    REQUIRE(ckpts.size() == 2);
+    overwrite(ckpts[0], damage.dataset, damage.index, damage.value);
+    const auto r = runGranflow(args + " --resume");
+    INFO(r.output);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.output, Catch::Contains(damage.message) && Catch::Contains("trying the previous one"));
+    CHECK(dataRows(d / "o" / "timeseries.csv") == before);
+  }
+  // Both damaged: exit 2, and the finished run's outputs are untouched.
+  fs::remove_all(dir);
+  fs::copy(pristine, dir);
+  for (const auto& c : app::checkpointsNewestFirst(dir)) overwrite(c, "/engine/particles/radius", 7, -1.0);
+  const auto stamp = fs::last_write_time(d / "o" / "dem.h5");
+  const auto r = runGranflow(args + " --resume");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Catch::Contains("particle 7: radius") && Catch::Contains("no usable checkpoint"));
+  CHECK(fs::last_write_time(d / "o" / "dem.h5") == stamp);
 }
 
 TEST_CASE("The XDMF sidecar names datasets that exist with the declared shapes and the Python reader loads the run", "[cli][checkpoint]") {

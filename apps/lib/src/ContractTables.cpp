@@ -11,6 +11,9 @@
 namespace granflow::app {
 namespace {
 
+// Bounds of a plausible DEM table row (d, sqrt(g d)).
+constexpr double kMaxLength = 1e4, kMaxSpeed = 1e4;
+
 bool isHdf5(const std::filesystem::path& f) {
   const auto e = f.extension().string();
   return e == ".h5" || e == ".hdf5";
@@ -106,10 +109,13 @@ SteadyTable readSteadyTable(const std::filesystem::path& file) {
     const auto& w = c.where[i];
     checkAR(p.AR, w);
     checkTheta(p.thetaDeg, w, "theta_deg");
-    check(p.H > 0.0, w, "H = " + num(p.H) + " must be > 0 (in d)");
-    check(p.h > 0.0, w, "h = " + num(p.h) + " must be > 0 (in d)");
-    check(p.u >= 0.0, w, "u = " + num(p.u) + " must be >= 0 (in sqrt(g d))");
-    check(p.hErr >= 0.0 && p.uErr >= 0.0, w, "errors must be >= 0");
+    // A DEM chute is at most thousands of d thick and flows at most thousands of sqrt(g d):
+    // anything beyond is a damaged row, not a flow (and would dominate the fit).
+    check(p.H > 0.0 && p.H <= kMaxLength, w, "H = " + num(p.H) + " must be in (0, " + num(kMaxLength) + "] (in d)");
+    check(p.h > 0.0 && p.h <= kMaxLength, w, "h = " + num(p.h) + " must be in (0, " + num(kMaxLength) + "] (in d)");
+    check(p.u >= 0.0 && p.u <= kMaxSpeed, w, "u = " + num(p.u) + " must be in [0, " + num(kMaxSpeed) + "] (in sqrt(g d))");
+    check(p.hErr >= 0.0 && p.hErr <= p.h && p.uErr >= 0.0 && p.uErr <= kMaxSpeed, w,
+          "errors must be >= 0, h_err at most h and u_err at most " + num(kMaxSpeed));
     t.points.push_back(p);
   }
   return t;
@@ -129,9 +135,9 @@ HstopTable readHstopTable(const std::filesystem::path& file) {
     if (c.has("theta_stop_err")) p.thetaStopErr = c.get("theta_stop_err")[i];
     const auto& w = c.where[i];
     checkAR(p.AR, w);
-    check(p.H > 0.0, w, "H = " + num(p.H) + " must be > 0 (in d)");
+    check(p.H > 0.0 && p.H <= kMaxLength, w, "H = " + num(p.H) + " must be in (0, " + num(kMaxLength) + "] (in d)");
     checkTheta(p.thetaStopDeg, w, "theta_stop_deg");
-    check(p.thetaStopErr >= 0.0, w, "theta_stop_err must be >= 0");
+    check(p.thetaStopErr >= 0.0 && p.thetaStopErr <= 90.0, w, "theta_stop_err must be in [0, 90] (deg)");
     t.points.push_back(p);
   }
   return t;

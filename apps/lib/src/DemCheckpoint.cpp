@@ -25,6 +25,43 @@ const std::pair<const char*, Field> kParticleFields[] = {
     {"radius", &dem::Particles::radius}, {"mass", &dem::Particles::mass},     {"inv_mass", &dem::Particles::invMass},
     {"inv_inertia", &dem::Particles::invInertia}};
 
+bool finite(const double* v, std::size_t n) {
+  for (std::size_t k = 0; k < n; ++k)
+    if (!std::isfinite(v[k])) return false;
+  return true;
+}
+
+// Every particle field finite and in range, before anything touches the engine: a damaged state
+// would run to garbage (or past the end of an array) instead of failing.
+void checkEngineState(const dem::EngineState& st, const fs::path& file) {
+  const dem::Particles& p = st.particles;
+  const std::size_t n = p.size();
+  for (const auto& [name, field] : kParticleFields)
+    if (!finite((p.*field).data(), n)) throw InputError(file.string() + ": particle array " + std::string(name) + " holds a value that is not finite");
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool inBody = !p.body.empty() && p.body[i] >= 0;
+    const bool ok = p.radius[i] > 0.0 && p.radius[i] <= 1e3 && p.mass[i] > 0.0 && p.invMass[i] >= 0.0 && p.invInertia[i] >= 0.0 &&
+                    // a free sphere: 1/m, or 0 when fixed; a rod's sphere carries its body's 1/m
+                    (inBody || p.invMass[i] == 0.0 || std::fabs(p.invMass[i] * p.mass[i] - 1.0) <= 1e-9);
+    if (!ok)
+      throw InputError(file.string() + ": particle " + std::to_string(i) + ": radius, mass or inverse mass out of range (radius " +
+                       std::to_string(p.radius[i]) + ", mass " + std::to_string(p.mass[i]) + ", 1/m " + std::to_string(p.invMass[i]) + ")");
+  }
+  if (st.bodies) {
+    const std::size_t nb = st.bodies->size();
+    for (std::size_t i = 0; i < p.body.size(); ++i)
+      if (p.body[i] >= static_cast<std::int32_t>(nb))
+        throw InputError(file.string() + ": particle " + std::to_string(i) + " belongs to body " + std::to_string(p.body[i]) + " of " + std::to_string(nb));
+  } else {
+    for (std::int32_t b : p.body)
+      if (b >= 0) throw InputError(file.string() + ": a particle belongs to a body, but the checkpoint has no bodies");
+  }
+  for (const auto* v : {&st.listX0, &st.listY0, &st.listZ0})
+    if (!finite(v->data(), v->size())) throw InputError(file.string() + ": the Verlet reference positions are not finite");
+  for (const auto& w : st.wallXi)
+    if (!finite(w.data(), 3)) throw InputError(file.string() + ": a wall spring is not finite");
+}
+
 std::vector<double> flatten(const std::vector<std::array<double, 3>>& v) {
   std::vector<double> out;
   out.reserve(3 * v.size());
@@ -82,12 +119,27 @@ dem::Bodies readBodies(const Hdf5Reader& h5, std::size_t particles, const std::s
   if (first.size() != n || count.size() != n) throw InputError(file.string() + ": body sphere ranges of the wrong length");
   const auto offset = h5.dataset(root + "/bodies/offset");
   b.offset = unflat<3>(offset, offset.size() / 3, file, "sphere offsets");
-  b.firstParticle = static_cast<std::size_t>(h5.dataset(root + "/bodies/first_particle").at(0));
+  const auto firstParticle = h5.dataset(root + "/bodies/first_particle");
+  if (firstParticle.size() != 1 || !(firstParticle[0] >= 0.0 && firstParticle[0] <= static_cast<double>(particles)) ||
+      firstParticle[0] != std::floor(firstParticle[0]))
+    throw InputError(file.string() + ": the bodies' first particle is out of range");
+  b.firstParticle = static_cast<std::size_t>(firstParticle[0]);
   for (std::size_t k = 0; k < n; ++k) {
+    if (!(first[k] >= 0.0 && count[k] >= 1.0 && first[k] == std::floor(first[k]) && count[k] == std::floor(count[k]) &&
+          first[k] >= static_cast<double>(b.firstParticle) && first[k] + count[k] <= static_cast<double>(particles) &&
+          first[k] + count[k] - static_cast<double>(b.firstParticle) <= static_cast<double>(b.offset.size())))
+      throw InputError(file.string() + ": body " + std::to_string(k) + ": its spheres are out of range (first, count)");
     b.first.push_back(static_cast<std::uint32_t>(first[k]));
     b.count.push_back(static_cast<std::uint32_t>(count[k]));
-    if (first[k] + count[k] > static_cast<double>(particles)) throw InputError(file.string() + ": a body's spheres are out of range");
+    const double qn = std::sqrt(b.q[k][0] * b.q[k][0] + b.q[k][1] * b.q[k][1] + b.q[k][2] * b.q[k][2] + b.q[k][3] * b.q[k][3]);
+    const bool ok = std::isfinite(b.mass[k]) && b.mass[k] > 0.0 && std::fabs(b.invMass[k] * b.mass[k] - 1.0) <= 1e-9 &&
+                    b.inertia[k][0] > 0.0 && b.inertia[k][1] > 0.0 && b.inertia[k][2] > 0.0 && finite(b.inertia[k].data(), 3) &&
+                    std::fabs(qn - 1.0) <= 1e-6 && finite(b.L[k].data(), 3) && finite(b.torque[k].data(), 3) &&
+                    std::isfinite(b.x[k] + b.y[k] + b.z[k] + b.vx[k] + b.vy[k] + b.vz[k] + b.fx[k] + b.fy[k] + b.fz[k]);
+    if (!ok) throw InputError(file.string() + ": body " + std::to_string(k) + ": mass, inertia, orientation or motion damaged");
   }
+  for (const auto& o : b.offset)
+    if (!finite(o.data(), 3)) throw InputError(file.string() + ": a sphere offset is not finite");
   return b;
 }
 
@@ -284,7 +336,11 @@ dem::EngineState readEngineState(const Hdf5Reader& h5, const std::string& root) 
     throw InputError(file.string() + ": pair arrays of different lengths");
   st.pairs.resize(np);
   for (std::size_t k = 0; k < np; ++k) {
-    if (!(i[k] >= 0 && j[k] > i[k] && j[k] < static_cast<double>(n))) throw InputError(file.string() + ": pair index out of range");
+    if (!(i[k] >= 0 && j[k] > i[k] && j[k] < static_cast<double>(n)) || i[k] != std::floor(i[k]) || j[k] != std::floor(j[k]))
+      throw InputError(file.string() + ": pair " + std::to_string(k) + ": index out of range or not a whole number");
+    if (!(std::isfinite(meff[k]) && meff[k] > 0.0 && std::isfinite(sqrtMeff[k]) && std::fabs(sqrtMeff[k] * sqrtMeff[k] - meff[k]) <= 1e-9 * meff[k]) ||
+        !(touching[k] == 0.0 || touching[k] == 1.0) || !finite(&xi[3 * k], 3))
+      throw InputError(file.string() + ": pair " + std::to_string(k) + ": effective mass, spring or contact flag damaged");
     auto& q = st.pairs[k];
     q.i = static_cast<std::uint32_t>(i[k]);
     q.j = static_cast<std::uint32_t>(j[k]);
@@ -304,6 +360,10 @@ dem::EngineState readEngineState(const Hdf5Reader& h5, const std::string& root) 
   for (std::size_t k = 0; k < n; ++k) st.wallXi[k] = {wall[3 * k], wall[3 * k + 1], wall[3 * k + 2]};
   const auto clock = h5.dataset(root + "/clock");
   if (clock.size() != 5) throw InputError(file.string() + ": clock of the wrong length");
+  // time, largest overlap seen, steps, collisions, list rebuilds: finite, >= 0; counts whole.
+  for (std::size_t k = 0; k < 5; ++k)
+    if (!(std::isfinite(clock[k]) && clock[k] >= 0.0 && clock[k] <= 1e18 && (k < 2 || clock[k] == std::floor(clock[k]))))
+      throw InputError(file.string() + ": the engine clock is damaged (time, steps and counts must be finite, >= 0, counts whole)");
   st.time = clock[0];
   st.maxOverlapSeen = clock[1];
   st.steps = static_cast<long>(clock[2]);
@@ -313,9 +373,13 @@ dem::EngineState readEngineState(const Hdf5Reader& h5, const std::string& root) 
     const auto body = h5.dataset(root + "/particles/body");
     if (body.size() != n) throw InputError(file.string() + ": body ids of the wrong length");
     st.particles.body.clear();
-    for (double v : body) st.particles.body.push_back(static_cast<std::int32_t>(v));
+    for (double v : body) {
+      if (!(v >= -1.0 && v < 2147483647.0 && v == std::floor(v))) throw InputError(file.string() + ": a body id is not a whole number >= -1");
+      st.particles.body.push_back(static_cast<std::int32_t>(v));
+    }
   }
   if (h5.exists(root + "/bodies")) st.bodies = readBodies(h5, n, root);
+  checkEngineState(st, file);
   return state;
 }
 

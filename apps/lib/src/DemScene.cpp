@@ -9,6 +9,7 @@ namespace granflow::app {
 namespace {
 
 constexpr double kPaperKn = 7.5e5, kPaperDt = 6.26e-5;
+constexpr double kMaxStepsPerContact = 2000.0;
 
 double presetKn(const std::string& preset) { return preset == "fast" ? 2e5 : preset == "smoke" ? 2e4 : kPaperKn; }
 
@@ -78,10 +79,21 @@ dem::DemSettings demSettingsFromScene(const Scene& scene) {
 dem::DemSettings checkedSettings(const Scene& scene, const dem::Chute& chute) {
   dem::DemSettings s = demSettingsFromScene(scene);
   s.box = chute.box;
+  double tc = 0.0;
   try {
     const auto probe = dem::startEngine(chute.particles, chute.bodies, s);  // checks dt against the lightest pair
+    tc = probe->lightestContactTime();
   } catch (const dem::DemError& e) {
     scene.fail("contact", "dt_tau", e.what());
+  }
+  // A step far below the contact time resolves nothing more and only costs: the paper resolves
+  // t_c with 41.7 steps; below t_c/2000 (48 times its steps) a run would take days.
+  if (s.dt < tc / kMaxStepsPerContact) {
+    std::ostringstream m;
+    m << s.dt << " tau is below t_c/" << kMaxStepsPerContact << " = " << tc / kMaxStepsPerContact << " tau (t_c = " << tc
+      << " tau, the lightest pair's contact time; the paper resolves it with 41.7 steps), so every tau would cost "
+      << 1.0 / s.dt << " steps; allowed: [" << tc / kMaxStepsPerContact << ", " << tc / 20.0 << "] tau";
+    scene.fail("contact", "dt_tau", m.str());
   }
   return s;
 }
