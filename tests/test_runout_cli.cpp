@@ -37,6 +37,43 @@ TEST_CASE("granflow runout writes a consistent runout record", "[cli][runout]") 
   CHECK(arrivals[0] > 0.0);
 }
 
+TEST_CASE("A runout that loses mass or ends still moving says so in the text, the CSV and the HDF5 summary", "[cli][runout]") {
+  TempDir d;
+  const std::string base = "runout " + std::string(GRANFLOW_EXAMPLES_DIR) + "/runout_lab.toml --set output.figures=false "
+                           "--set run.stations_m=[0.5] --set material.ar=1.0";
+  // 40 deg, 0.6 m of slope and 5 cm of plane: part of the release flows off the downslope end.
+  const auto lost = runGranflow(base + " --set topography.slope_angle_deg=40 --set topography.slope_length_m=0.6 "
+                                "--set topography.runout_length_m=0.05 --set output.dir=" + (d / "lost").string());
+  INFO(lost.output);
+  REQUIRE(lost.status == 0);
+  CHECK_THAT(lost.output, Catch::Contains("warning:") && Catch::Contains("LEFT THE MESH through the downslope end") &&
+                              Catch::Contains("(a lower bound: mass left the mesh)"));
+  granflow::app::Hdf5Reader h5(d / "lost" / "runout.h5");
+  const double out = h5.realAttribute("/summary", "outflow_fraction");
+  CHECK(out > 0.05);
+  CHECK(out < 0.95);
+  CHECK(h5.realAttribute("/summary", "runout_is_lower_bound") == 1.0);
+  CHECK(h5.stringAttribute("/summary", "outflow_through") == "downslope");
+  // The mass balance closes with what left: the deposit plus the outflow is the release.
+  const auto deposit = h5.dataset("/deposit/h");
+  const auto s = h5.dataset("/mesh/s");
+  double v1 = 0.0;
+  for (double h : deposit) v1 += h * (s[1] - s[0]);
+  CHECK(v1 / 0.00133 + out == Approx(1.0).epsilon(2e-3));
+  std::ifstream csv(d / "lost" / "summary.csv");
+  const std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
+  CHECK_THAT(text, Catch::Contains("runout_is_lower_bound,1") && Catch::Contains("at_rest,1"));
+
+  // Stopped by t_end_s after 1 s: not at rest, with its speed.
+  const auto moving = runGranflow(base + " --set run.t_end_s=1.0 --set output.dir=" + (d / "moving").string());
+  REQUIRE(moving.status == 0);
+  CHECK_THAT(moving.output, Catch::Contains("NOT AT REST at t_end_s = 1 s: max speed") && Catch::Contains("(still moving)"));
+  granflow::app::Hdf5Reader m(d / "moving" / "runout.h5");
+  CHECK(m.realAttribute("/summary", "at_rest") == 0.0);
+  CHECK(m.realAttribute("/summary", "final_max_speed_m_s") > 0.01);
+  CHECK(m.realAttribute("/summary", "runout_is_lower_bound") == 0.0);
+}
+
 TEST_CASE("granflow runout refuses inconsistent scenes and writes nothing", "[cli][runout]") {
   TempDir d;
   const auto scene = d.write("bad.toml", "[release]\ncenter_m = 10.0\n");

@@ -53,7 +53,8 @@ int runCompareCommand(const SceneOptions& o) {
               << pm(v[3], st[3].sd, prec) << std::setw(18) << pm(v[4], st[4].sd, 1) << std::setw(18)
               << pm(v[5], st[5].sd, 2) << std::setw(7) << b.str() << std::fixed << std::setprecision(prec)
               << ar.fixedBetaMetrics.runout << std::defaultfloat
-              << (ar.stoppedByEndTime ? "  (" + std::to_string(ar.stoppedByEndTime) + " runs hit t_end)" : "")
+              << (ar.stoppedByEndTime ? "  (" + std::to_string(ar.stoppedByEndTime) + " runs hit t_end still moving)" : "")
+              << (ar.lostMass ? "  (" + std::to_string(ar.lostMass) + " runs lost mass off the mesh: runout a lower bound)" : "")
               << "\n";
   }
   std::cout << "values: nominal calibration; ± one standard deviation over the Monte Carlo samples;\n"

@@ -23,14 +23,24 @@ int runRunout(const SceneOptions& o) {
   const app::RunoutResult res = app::runScenario(sc, true);
   const auto& s = res.summary;
   const auto& st = res.record.statistics;
-  std::cout << std::setprecision(4) << "stopped: " << res.record.stopReason << " at t = " << s.stopTime << " s\n"
-            << "  runout distance (front, horizontal) " << s.runoutDistance << " m\n"
+  if (!s.atRest || s.lowerBound) std::cerr << "granflow: warning: " << app::honestStops(res) << "\n";
+  std::cout << std::setprecision(4) << "stopped: " << res.record.stopReason << " at t = " << s.stopTime << " s"
+            << (s.atRest ? "" : " (NOT AT REST: the mass still moves)") << "\n"
+            << "  runout distance (front, horizontal) " << s.runoutDistance << " m" << (s.lowerBound ? " (a lower bound: mass left the mesh)" : "")
+            << (s.atRest ? "" : " (still moving)") << "\n"
             << "  deposit length                      " << s.depositLength << " m\n"
             << "  maximum thickness                   " << s.maxThickness * 1e3 << " mm ("
             << s.maxThickness / sc.model.particleDiameter << " d)\n"
             << "  centre-of-mass travel (horizontal)  " << s.comTravel << " m\n"
             << "  angle of reach                      " << s.angleOfReachDeg << " deg\n"
-            << "  volume balance error                " << s.volumeError << "\n"
+            << "  volume balance error                " << s.volumeError << "\n";
+  if (s.lowerBound)
+    std::cout << "  volume out of the mesh               " << 100.0 * s.outflowFraction << " % of the release, through the "
+              << res.record.outflowThrough << " end, from t = " << res.record.outflowStart << " s\n";
+  if (!s.atRest)
+    std::cout << "  at t_end_s                          max speed " << s.finalMaxSpeed << " m/s, kinetic energy "
+              << s.finalKineticFraction << " of its peak\n";
+  std::cout
             << "SUNDIALS (" << shallow::timeMethodName(sc.time.method) << "): " << st.steps << " steps, "
             << st.rhsEvaluations << " RHS evaluations";
   if (st.implicitRhsEvaluations) std::cout << " (+" << st.implicitRhsEvaluations << " implicit)";

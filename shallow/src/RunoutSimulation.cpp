@@ -34,8 +34,17 @@ RunoutRecord runRunout(TimeIntegrator& integ, const RunoutOptions& o,
     r.kineticEnergy.push_back(d.kineticEnergy);
     r.maxSpeed.push_back(d.maxSpeed);
   };
+  double outflowSeen = 0.0;
   auto observe = [&](const double* U, const FlowDiagnostics& d, bool sample) {
     const ConstStateView s(U, n);
+    // Mass leaves only through an end whose outer cell holds some.
+    if (d.outflow > outflowSeen + 1e-12 * std::max(1e-300, r.initial.volume)) {
+      if (std::isnan(r.outflowStart)) r.outflowStart = integ.time();
+      const bool down = s.h[n - 1] > 0.0, up = s.h[0] > 0.0;
+      const std::string end = down && up ? "both" : down ? "downslope" : up ? "upslope" : r.outflowThrough;
+      r.outflowThrough = r.outflowThrough.empty() || r.outflowThrough == end ? end : "both";
+      outflowSeen = d.outflow;
+    }
     for (int i = 0; i < n; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
       r.maxDepthEnvelope[k] = std::max(r.maxDepthEnvelope[k], s.h[i]);
@@ -86,6 +95,7 @@ RunoutRecord runRunout(TimeIntegrator& integ, const RunoutOptions& o,
   r.final = d;
   r.stopTime = integ.time();
   r.statistics = integ.statistics();
+  r.peakKineticEnergy = peakKE;
   return r;
 }
 
@@ -114,6 +124,12 @@ RunoutSummary summarize(const Topography& topo, const Mesh& mesh, const RunoutRe
   s.angleOfReachDeg = s.runoutDistance > 0.0 ? std::atan2(drop, s.runoutDistance) * 180.0 / M_PI : 0.0;
   s.stopTime = r.stopTime;
   s.volumeError = (r.final.volume + r.final.outflow - r.initial.volume) / r.initial.volume;
+  s.outflowFraction = r.initial.volume > 0.0 ? r.final.outflow / r.initial.volume : 0.0;
+  // Any mass out (beyond round-off) takes the front with it: the runout measured on the mesh is a lower bound.
+  s.lowerBound = s.outflowFraction > 1e-9;
+  s.atRest = r.stopReason != "end time";
+  s.finalMaxSpeed = r.final.maxSpeed;
+  s.finalKineticFraction = r.peakKineticEnergy > 0.0 ? r.final.kineticEnergy / r.peakKineticEnergy : 0.0;
   return s;
 }
 

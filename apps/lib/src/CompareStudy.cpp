@@ -119,7 +119,7 @@ CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const C
   const bool shapeLaw = base.frictionSpec.kind == flowrule::FrictionLawKind::Eq7 ||
                         base.frictionSpec.kind == flowrule::FrictionLawKind::PouliquenForterre;
   const double firstBeta = nominalCal.at(o.ars.front(), base.calibration.options).beta();
-  std::vector<char> hitEnd(static_cast<std::size_t>(tasks), 0);
+  std::vector<char> hitEnd(static_cast<std::size_t>(tasks), 0), lost(static_cast<std::size_t>(tasks), 0);
   std::atomic<long> done{0};
   std::string error;
   Progress progress("compare", static_cast<double>(tasks), "runs");
@@ -146,7 +146,8 @@ CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const C
       sc.friction = flowrule::makeFrictionLaw(spec, *cal);
       RunoutResult r = runScenario(sc, false);
       CompareArResult& out = result.perAR[static_cast<std::size_t>(a)];
-      hitEnd[static_cast<std::size_t>(task)] = r.record.stopReason == "end time" ? 1 : 0;
+      hitEnd[static_cast<std::size_t>(task)] = r.summary.atRest ? 0 : 1;
+      lost[static_cast<std::size_t>(task)] = r.summary.lowerBound ? 1 : 0;
       if (k == -2) {
         out.fixedBetaMetrics = metricsOf(r.summary);
         out.betaFixed = firstBeta;
@@ -174,8 +175,19 @@ CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const C
   throwIfInterrupted("compare stopped after " + std::to_string(done.load()) + " of " + std::to_string(tasks) +
                      " runs; it keeps no checkpoint, so run it again. No output was written");
   if (!error.empty()) throw InputError("compare: a run failed: " + error);
-  for (long task = 0; task < tasks; ++task)
-    result.perAR[static_cast<std::size_t>(task % nar)].stoppedByEndTime += hitEnd[static_cast<std::size_t>(task)];
+  for (long task = 0; task < tasks; ++task) {
+    auto& ar = result.perAR[static_cast<std::size_t>(task % nar)];
+    const long k = task / nar - 2;  // -2: beta held, -1: nominal, >= 0: sample k
+    if (k == -2) continue;          // the fixed-beta run is a diagnostic, not a sample
+    ar.stoppedByEndTime += hitEnd[static_cast<std::size_t>(task)];
+    ar.lostMass += lost[static_cast<std::size_t>(task)];
+    if (k >= 0) {
+      ar.sampleNotAtRest.resize(ar.samples.size(), 0);
+      ar.sampleLostMass.resize(ar.samples.size(), 0);
+      ar.sampleNotAtRest[static_cast<std::size_t>(k)] = hitEnd[static_cast<std::size_t>(task)];
+      ar.sampleLostMass[static_cast<std::size_t>(k)] = lost[static_cast<std::size_t>(task)];
+    }
+  }
   for (auto& ar : result.perAR) {
     for (std::size_t m = 0; m < CompareMetrics::names().size(); ++m) {
       std::vector<double> v;
@@ -191,7 +203,7 @@ CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const C
 void writeCompare(OutputStage& stage, const RunoutScenario& base, const CompareOptions& o, const CompareResult& res,
                   const RunRecord& record) {
   const auto& names = CompareMetrics::names();
-  std::vector<std::string> cols{"AR", "beta", "runout_m_beta_fixed"};
+  std::vector<std::string> cols{"AR", "beta", "runout_m_beta_fixed", "runs_not_at_rest", "runs_lost_mass"};
   for (const auto& n : names) {
     cols.push_back(n);
     cols.push_back(n + "_sd");
@@ -206,8 +218,12 @@ void writeCompare(OutputStage& stage, const RunoutScenario& base, const CompareO
       << o.volumeRelErr * 100 << " %, d +-" << o.dRelErr * 100 << " %)";
   csv.comment(how.str());
   csv.comment("runout_m_beta_fixed: nominal run with beta held at the first AR's value (the beta effect is runout_m - runout_m_beta_fixed)");
+  csv.comment("runs_not_at_rest, runs_lost_mass: of the nominal run and the samples, those still moving at t_end_s (their metrics are the "
+              "front's then) and those whose mass partly left the mesh (their runout is a lower bound); they stay in the value, sd "
+              "and percentiles, which are then lower bounds too");
   for (const auto& ar : res.perAR) {
-    std::vector<double> row{ar.AR, ar.beta, ar.fixedBetaMetrics.runout};
+    std::vector<double> row{ar.AR, ar.beta, ar.fixedBetaMetrics.runout, static_cast<double>(ar.stoppedByEndTime),
+                            static_cast<double>(ar.lostMass)};
     const auto v = ar.nominalMetrics.values();
     for (std::size_t m = 0; m < names.size(); ++m) {
       row.push_back(v[m]);
@@ -252,6 +268,17 @@ void writeCompare(OutputStage& stage, const RunoutScenario& base, const CompareO
     }
     h5.dataset("/nominal/" + names[m], nominal);
     h5.dataset("/samples/" + names[m], samples, {nar, ns});
+  }
+  {
+    // Per sample: 1 when it hit t_end_s still moving / when mass left the mesh (see compare.csv).
+    std::vector<double> notAtRest, lostMass;
+    for (const auto& ar : res.perAR)
+      for (std::size_t k = 0; k < ar.samples.size(); ++k) {
+        notAtRest.push_back(k < ar.sampleNotAtRest.size() ? ar.sampleNotAtRest[k] : 0.0);
+        lostMass.push_back(k < ar.sampleLostMass.size() ? ar.sampleLostMass[k] : 0.0);
+      }
+    h5.dataset("/samples/not_at_rest", notAtRest, {nar, ns});
+    h5.dataset("/samples/lost_mass", lostMass, {nar, ns});
   }
   for (const auto& ar : res.perAR) {
     std::ostringstream g;

@@ -135,6 +135,21 @@ RunoutResult runScenario(const RunoutScenario& sc, bool showProgress) {
   return r;
 }
 
+std::string honestStops(const RunoutResult& res) {
+  const auto& s = res.summary;
+  const auto& r = res.record;
+  std::ostringstream m;
+  m << std::setprecision(3);
+  if (s.atRest) m << "at rest (" << r.stopReason << ") at t = " << s.stopTime << " s";
+  else
+    m << "NOT AT REST at t_end_s = " << s.stopTime << " s: max speed " << s.finalMaxSpeed << " m/s, kinetic energy "
+      << s.finalKineticFraction << " of its peak; the runout is where the front was then, not where it stops";
+  if (s.lowerBound)
+    m << "; " << 100.0 * s.outflowFraction << " % of the release LEFT THE MESH through the " << r.outflowThrough << " end from t = "
+      << r.outflowStart << " s: the runout is a lower bound (extend the topography)";
+  return m.str();
+}
+
 void writeRunout(OutputStage& stage, const RunoutScenario& sc, const RunoutResult& res, const RunRecord& record) {
   const auto& r = res.record;
   const auto& s = res.summary;
@@ -153,10 +168,14 @@ void writeRunout(OutputStage& stage, const RunoutScenario& sc, const RunoutResul
       {"max_thickness_m", s.maxThickness}, {"com_travel_m", s.comTravel},
       {"angle_of_reach_deg", s.angleOfReachDeg}, {"stop_time_s", s.stopTime},
       {"volume_balance_error", s.volumeError}, {"steps", static_cast<double>(r.statistics.steps)},
-      {"rhs_evaluations", static_cast<double>(r.statistics.rhsEvaluations)}, {"wall_time_s", res.wallSeconds}};
+      {"rhs_evaluations", static_cast<double>(r.statistics.rhsEvaluations)}, {"wall_time_s", res.wallSeconds},
+      {"at_rest", s.atRest ? 1.0 : 0.0}, {"final_max_speed_m_s", s.finalMaxSpeed},
+      {"final_kinetic_energy_fraction", s.finalKineticFraction}, {"outflow_fraction", s.outflowFraction},
+      {"outflow_start_s", r.outflowStart}, {"runout_is_lower_bound", s.lowerBound ? 1.0 : 0.0}};
   {
     std::ostringstream csv;
     csv << "# granflow runout summary; stop reason: " << r.stopReason << "; law: " << sc.friction->describe() << "\n"
+        << "# " << honestStops(res) << "\n"
         << "key,value\n" << std::setprecision(10);
     for (const auto& [k, v] : summary) csv << k << "," << v << "\n";
     stage.writeText("summary.csv", csv.str());
@@ -212,6 +231,8 @@ void writeRunout(OutputStage& stage, const RunoutScenario& sc, const RunoutResul
   h5.group("/summary");
   for (const auto& [k, v] : summary) h5.attribute("/summary", k, v);
   h5.attribute("/summary", "stop_reason", r.stopReason);
+  h5.attribute("/summary", "outflow_through", r.outflowThrough.empty() ? std::string("none") : r.outflowThrough);
+  h5.attribute("/summary", "note", honestStops(res));
   h5.group("/solver");
   h5.attribute("/solver", "method", std::string(shallow::timeMethodName(sc.time.method)));
   h5.attribute("/solver", "cfl", sc.time.cfl);

@@ -206,9 +206,9 @@ std::vector<SectionSpec> build() {
                 real("resolution_deg", "0.25", 0.0, 10.0, "deg", "bisect until the bracket is this narrow", true),
                 real("accelerate_tau", "", 0.0, 1e6, "tau", "acceleration at accelerate_angle_deg before each trial"),
                 real("observe_tau", "", 0.0, 1e7, "tau", "longest time at theta before deciding", true),
-                real("window_tau", "", 0.0, 1e6, "tau", "averaging window of the kinetic energy", true),
+                real("window_tau", "", 0.0, 1e6, "tau", "window over which the mean velocity u is averaged and its trend fitted", true),
                 real("stopped_u", "5e-3", 0.0, 1.0, "sqrt(g d)", "mean velocity below which the layer has stopped", true),
-                real("deceleration_tolerance", "0.05", 0.0, 1.0, "", "relative fall of the kinetic energy over a window still counted as steady")}});
+                real("deceleration_tolerance", "0.05", 0.0, 1.0, "", "relative fall of the mean velocity u over a window still counted as flowing")}});
   s.push_back({"steady",
                "`granflow steady`: run at [chute] theta_deg until u and h are steady, then average. Steady: over "
                "the trailing trend_window_tau, the least-squares change of u and of h is below tolerance times "

@@ -32,6 +32,11 @@ struct RunoutRecord {
   FlowDiagnostics initial, final;
   double stopTime = 0.0;
   std::string stopReason;  ///< "static equilibrium", "kinetic energy", "end time"
+  /// Mass that left the mesh: when it began (NaN: never) and through which end ("downslope",
+  /// "upslope" or "both"; the end whose outer cell held mass when the outflow grew).
+  double outflowStart = std::numeric_limits<double>::quiet_NaN();
+  std::string outflowThrough;
+  double peakKineticEnergy = 0.0;  ///< largest kinetic energy of the run
   IntegratorStatistics statistics;
 };
 
@@ -55,6 +60,14 @@ struct RunoutSummary {
   double angleOfReachDeg = 0.0;  ///< atan(drop of the front / its horizontal travel)
   double stopTime = 0.0;         ///< s
   double volumeError = 0.0;      ///< (V_final + V_out - V_0) / V_0
+  /// Honest stops: the fraction of the release that left the mesh (the runout is then a lower
+  /// bound: the front left with it), and whether the mass was at rest when the run ended (a run
+  /// that reached its end time still moving has not run out).
+  double outflowFraction = 0.0;
+  bool lowerBound = false;
+  bool atRest = true;
+  double finalMaxSpeed = 0.0;        ///< m/s
+  double finalKineticFraction = 0.0; ///< final kinetic energy / its peak
 };
 
 RunoutSummary summarize(const Topography& topography, const Mesh& mesh, const RunoutRecord& record,

@@ -43,7 +43,11 @@ struct CompareArResult {
   double beta = 0.0, betaFixed = 0.0;
   std::vector<CompareMetrics> samples;
   std::vector<MetricStatistics> statistics;  ///< per metric, over the samples
-  int stoppedByEndTime = 0;                  ///< runs (nominal + samples) that hit t_end
+  int stoppedByEndTime = 0;                  ///< runs (nominal + samples) that hit t_end still moving
+  int lostMass = 0;                          ///< runs (nominal + samples) whose mass partly left the mesh
+  /// Per sample: hit t_end still moving (its metrics are those of the front then) / lost mass
+  /// (its runout is a lower bound). Such samples stay in the statistics, and are counted.
+  std::vector<char> sampleNotAtRest, sampleLostMass;
 };
 
 struct CompareResult {

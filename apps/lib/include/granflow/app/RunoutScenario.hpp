@@ -47,6 +47,10 @@ struct RunoutResult {
 RunoutResult runScenario(const RunoutScenario& scenario, bool showProgress);
 
 /// runout.h5, summary.csv, timeseries.csv, deposit.csv, stations.csv into the stage.
+/// One sentence on how the run ended: at rest or not (speed, kinetic energy), and the mass that
+/// left the mesh (how much, when, through which end), which makes the runout a lower bound.
+std::string honestStops(const RunoutResult& result);
+
 void writeRunout(OutputStage& stage, const RunoutScenario& scenario, const RunoutResult& result,
                  const RunRecord& record);
 
