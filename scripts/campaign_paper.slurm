@@ -1,9 +1,9 @@
 #!/bin/bash
 # The paper's Table 1 campaign (examples/campaign_paper.toml) on a SLURM cluster, one run per
 # MPI rank. `granflow campaign plan examples/campaign_paper.toml --jobs 64` gives 387 runs,
-# 1.95e3 CPU-hours (at most 5e3), 178 h of wall time on 64 workers: the longest warm-start
+# 2.61e3 CPU-hours (at most 8.8e3), 186 h of wall time on 64 workers: the longest warm-start
 # chain (AR 3, H = 40 d, five angles one after another) sets it, so more ranks help little
-# (147 h on 128). At a 48 h limit that is four jobs: submit this script again, e.g.
+# (150 h on 128). At a 48 h limit that is four jobs: submit this script again, e.g.
 #   sbatch --dependency=afterany:<previous job id> scripts/campaign_paper.slurm
 # until `granflow campaign status out/campaign_paper` shows every run done. Each job continues
 # where the last stopped: finished runs are kept, the others resume from their checkpoints.

@@ -4,8 +4,10 @@
 1000 tau), classified after the fact by granflow's h_stop rule with several observation windows.
 
   hstop_windows.py OUT.png RUN_DIR [RUN_DIR ...] [--windows 10 50 150] [--observe 200 1000]
+  hstop_windows.py OUT.png docs/validation/hstop_protocol/trial_theta*.csv
 
-Each RUN_DIR holds dem.h5 (or, while it runs, checkpoints/). The rule is dem/src/ChuteProtocols.cpp's
+Each RUN_DIR holds dem.h5 (or, while it runs, checkpoints/); --export DIR writes each trial's
+series as DIR/trial_theta<theta>.csv, which this script reads back. The rule is dem/src/ChuteProtocols.cpp's
 (runTrial): stopped once the mean u over the last window is below stopped_u; flowing once two
 windows have passed, the window's mean u is above 10 stopped_u and its least-squares change over
 the window is above -tolerance times its mean; else decided at observe_tau. Prints, per window and
@@ -22,7 +24,12 @@ import numpy as np
 
 
 def series(run):
-    """(theta, t since the start at theta, u) of a run directory."""
+    """(theta, t since the start at theta, u, finished) of a run directory, or of a trial_theta<X>.csv
+    it exported (docs/validation/hstop_protocol)."""
+    if run.endswith(".csv"):
+        head = open(run).readline()
+        a = np.loadtxt(run, delimiter=",", comments="#", skiprows=2)
+        return float(re.findall(r"theta = ([0-9.]+)", head)[0]), a[:, 0], a[:, 1], "finished" in head
     path = os.path.join(run, "dem.h5")
     if not os.path.exists(path):
         cps = sorted(glob.glob(os.path.join(run, "checkpoints", "*.h5")), key=lambda p: int(re.findall(r"(\d+)\.h5$", p)[0]))
@@ -66,8 +73,14 @@ def main():
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--windows", type=float, nargs="+", default=[10.0, 50.0, 150.0])
     ap.add_argument("--observe", type=float, nargs="+", default=[200.0, 1000.0])
+    ap.add_argument("--export", help="write each trial's (t, u) as DIR/trial_theta<theta>.csv")
     a = ap.parse_args()
     trials = sorted(series(r) + (r,) for r in a.runs)
+    if a.export:
+        for theta, t, u, done, run in trials:
+            np.savetxt(os.path.join(a.export, f"trial_theta{theta:.1f}.csv"), np.c_[t, u], delimiter=",", comments="",
+                       header=f"# theta = {theta} deg, AR 1, H = 10 d (settled 9.25 d), paper preset; "
+                              f"{'finished' if done else 'so far'}\nt_tau,u")
     for theta, t, u, done, run in trials:
         stop = next((t[k] for k in range(len(t)) if t[k] >= 5 and abs(u[(t >= t[k] - 5) & (t <= t[k])].mean()) < 5e-3), None)
         print(f"theta {theta:5.2f}: {t[-1]:6.1f} tau at theta{'' if done else ' (running)'}; u at 20/100/300 tau = "

@@ -18,12 +18,14 @@ namespace {
 // Cost model: a run's expected length in tau, from the protocol's windows (fitted to the smoke
 // campaign and to granflow's AR 1 paper-preset runs, README > Campaigns):
 //  - pluviation until at rest: about 12 + H tau (15-22 tau measured at H = 3-9 d),
-//  - an h_stop trial: the acceleration, then the decision after max(2 windows, 0.3 observe_tau)
-//    (7 tau at smoke size; 77 tau at AR 1, H = 9.2 d, paper windows),
+//  - an h_stop trial: the acceleration, then the decision after max(2 windows, 0.2 observe_tau)
+//    (7 tau at smoke size; with the paper's 50 tau windows, 173-212 tau for trials within 1 deg
+//    of theta_stop at AR 1, H = 9.25 d, README > Validation, so 0.2 observe_tau for a bisection
+//    that closes in on theta_stop),
 //  - the approach to steady state: the trend window and a quarter of the rest of max_tau
 //    (4-6 tau at smoke size; 406 tau at AR 1, 25 deg, H = 19 d), less from a warm start.
 double settleTau(double H, double settleMax) { return std::min(settleMax, 12.0 + H); }
-constexpr double kDecideFraction = 0.3;
+constexpr double kDecideFraction = 0.2;
 constexpr double kApproachFraction = 0.25;
 constexpr double kWarmApproachFraction = 0.15;
 

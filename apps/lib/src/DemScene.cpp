@@ -106,8 +106,11 @@ dem::HstopSpec hstopSpecFromScene(const Scene& scene) {
   h.thetaHighDeg = scene.real("hstop", "theta_high_deg");
   if (h.thetaHighDeg <= h.thetaLowDeg) scene.fail("hstop", "theta_high_deg", "must be above theta_low_deg");
   h.resolutionDeg = scene.real("hstop", "resolution_deg");
-  h.observeTau = window(scene, "hstop", "observe_tau", 200.0, 200.0, 10.0);
-  h.windowTau = window(scene, "hstop", "window_tau", 10.0, 10.0, 1.0);
+  // Paper and fast: a 50 tau window, watched up to 1000 tau. With 10 tau windows a layer decaying
+  // over a hundred tau passed as flowing (AR 1, H = 10 d, 21 deg: "flowing" at 121 tau, at rest
+  // from 146 tau; README > Validation, the h_stop protocol study).
+  h.observeTau = window(scene, "hstop", "observe_tau", 1000.0, 1000.0, 10.0);
+  h.windowTau = window(scene, "hstop", "window_tau", 50.0, 50.0, 1.0);
   if (h.windowTau > h.observeTau) scene.fail("hstop", "window_tau", "must not exceed observe_tau");
   h.stoppedU = scene.real("hstop", "stopped_u");
   h.decelerationTolerance = scene.real("hstop", "deceleration_tolerance");

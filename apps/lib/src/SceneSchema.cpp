@@ -200,7 +200,7 @@ std::vector<SectionSpec> build() {
                "Flowing: after two windows u is above 10 stopped_u and its least-squares change over the last window "
                "is above -deceleration_tolerance times its mean (steady or accelerating); a layer still decelerating "
                "at observe_tau counts as flowing if above stopped_u and is flagged. theta_stop = mean of the largest stopping and the smallest flowing angle, "
-               "error half their distance. Windows unset take the preset's (paper/fast: 16, 200, 10 tau; smoke: 1, 10, 1).",
+               "error half their distance. Windows unset take the preset's (paper/fast: 16, 1000, 50 tau; smoke: 1, 10, 1).",
                {real("theta_low_deg", "18.0", 0.0, 89.0, "deg", "low end of the bracket (must stop)", true),
                 real("theta_high_deg", "30.0", 0.0, 89.0, "deg", "high end of the bracket (must flow)", true),
                 real("resolution_deg", "0.25", 0.0, 10.0, "deg", "bisect until the bracket is this narrow", true),
