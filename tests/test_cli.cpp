@@ -1,11 +1,14 @@
 // End-to-end runs of the granflow binary: exit codes, messages, and that a failed run writes
 // nothing.
+#include <sys/stat.h>
+
 #include <catch2/catch.hpp>
 #include <regex>
 
 #include "TestSupport.hpp"
 
 using namespace granflow::test;
+namespace fs = std::filesystem;
 
 TEST_CASE("granflow friction prints mu_b and the branch", "[cli]") {
   const auto r = runGranflow("friction --ar 1.5 --h 10 --fr 0.5 --beta-source rows");
@@ -131,4 +134,40 @@ TEST_CASE("Long runs print a time-stamped progress line at the set interval when
   CHECK(bad.status == 2);
   CHECK_THAT(bad.output, Catch::Contains("--progress-interval"));
   CHECK(isEmptyDir(d / "b"));
+}
+
+TEST_CASE("Misuse is refused by name: unread sections, non-regular files, values no run can use", "[cli][scene]") {
+  TempDir d;
+  const std::string examples = GRANFLOW_EXAMPLES_DIR;
+  // A runout scene given to a DEM command, a chute key to runout, a campaign scene to steady.
+  const auto dem = runGranflow("dem " + examples + "/runout_lab.toml --set output.dir=" + (d / "a").string());
+  CHECK(dem.status == 2);
+  CHECK_THAT(dem.output, Catch::Contains("runout_lab.toml:") && Catch::Contains("is not read by this command") &&
+                             Catch::Contains("granflow runout, compare"));
+  CHECK(isEmptyDir(d / "a"));
+  const auto runout = runGranflow("runout --set chute.theta_deg=20 --set output.dir=" + (d / "b").string());
+  CHECK(runout.status == 2);
+  CHECK_THAT(runout.output, Catch::Contains("--set chute.theta_deg=20: section [chute] is not read by this command"));
+  const auto steady = runGranflow("steady " + examples + "/campaign_smoke.toml --set output.dir=" + (d / "c").string());
+  CHECK(steady.status == 2);
+  CHECK_THAT(steady.output, Catch::Contains("section [campaign] is not read") && Catch::Contains("granflow campaign"));
+  // A FIFO as a scene or a table is refused at once instead of waiting for a writer.
+  const fs::path fifo = d / "fifo";
+  REQUIRE(::mkfifo(fifo.c_str(), 0644) == 0);
+  for (const std::string& args : {"dem " + fifo.string(), "fit --steady " + fifo.string() + " --hstop " + fifo.string() + " --out " + (d / "f").string()}) {
+    const auto r = runGranflow(args, "timeout 20 ");
+    CHECK(r.status == 2);
+    CHECK_THAT(r.output, Catch::Contains("not a regular file (a FIFO"));
+  }
+  const auto dir = runGranflow("runout --set calibration.source=" + d.path().string() + " --set output.dir=" + (d / "g").string());
+  CHECK(dir.status == 2);
+  CHECK_THAT(dir.output, Catch::Contains("not a regular file (a directory)"));
+  // Command-line values out of what any run can use.
+  CHECK(runGranflow("friction --h inf --fr 0.5").status == 2);
+  CHECK(runGranflow("friction --h 10 --fr inf").status == 2);
+  CHECK(runGranflow("synth --seed -1 --out " + (d / "s").string()).status == 2);
+  CHECK(isEmptyDir(d / "s"));
+  const auto from = runGranflow("steady --from '' --set output.dir=" + (d / "h").string());
+  CHECK(from.status == 2);
+  CHECK_THAT(from.output, Catch::Contains("--from"));
 }

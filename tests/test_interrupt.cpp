@@ -52,7 +52,7 @@ figures = false
 
 }  // namespace
 
-TEST_CASE("SIGTERM stops a steady run with a checkpoint and no output; --resume finishes it bit for bit", "[interrupt][cli][dem]") {
+TEST_CASE("SIGTERM stops a steady run with a checkpoint and no output, and --resume finishes it bit for bit", "[interrupt][cli][dem]") {
   TempDir d;
   const auto scene = d.write("s.toml", kSteady);
   const auto ref = runGranflow("steady " + scene.string() + " --set output.dir=" + (d / "ref").string());
@@ -91,7 +91,7 @@ TEST_CASE("SIGINT stops a runout with no output", "[interrupt][cli][runout]") {
   CHECK(isEmptyDir(d / "r"));
 }
 
-TEST_CASE("SIGTERM stops a campaign's runs with checkpoints; the same command completes it", "[interrupt][cli][campaign]") {
+TEST_CASE("SIGTERM stops a campaign's runs with checkpoints, and the same command completes it", "[interrupt][cli][campaign]") {
   TempDir d;
   const auto scene = d.write("c.toml", std::string(kSteady) + R"(
 [campaign]

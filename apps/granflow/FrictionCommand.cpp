@@ -59,8 +59,8 @@ int runFriction(const FrictionOptions& o) {
 void addFrictionCommand(CLI::App& app, Runner& run) {
   auto* cmd = app.add_subcommand("friction", "evaluate the basal friction mu_b(h, Fr, AR) and its branch");
   auto o = std::make_shared<FrictionOptions>();
-  cmd->add_option("--h", o->h, "flow thickness [d]")->required();
-  cmd->add_option("--fr", o->froude, "Froude number |u|/sqrt(g h) [-]")->required();
+  cmd->add_option("--h", o->h, "flow thickness [d]")->required()->check(CLI::Range(1e-9, 1e9));
+  cmd->add_option("--fr", o->froude, "Froude number |u|/sqrt(g h) [-]")->required()->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--ar", o->ar, "particle aspect ratio [-] (default 1.0)");
   cmd->add_option("--law", o->law, "coulomb | voellmy | eq7 | pouliquen_forterre (default)");
   cmd->add_option("--calibration", o->calibration,

@@ -34,6 +34,7 @@ void addSteadyCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--from", o->run.from,
                   "warm start: begin at theta from the particles, velocities and contacts of a granflow dem or steady checkpoint "
                   "(a file, or a checkpoints directory for its newest) of the same chute, instead of a fresh pluviation")
+      ->check(CLI::ExistingPath)
       ->excludes(resume);
   cmd->callback([&run, o] { run = [o] { return runSteady(*o); }; });
 }

@@ -75,7 +75,8 @@ void addSynthCommand(CLI::App& app, Runner& run) {
   auto o = std::make_shared<SynthOptions>();
   cmd->add_option("--out", o->out, "output directory (steady.csv, hstop.csv)")->required();
   cmd->add_option("--calibration", o->calibration, "\"embedded\" or a calibration.csv/.h5");
-  cmd->add_option("--seed", o->seed, "random seed [-] (default 1)");
+  // The scene's seeds are integers in [0, 1e18]; a negative number is no seed (unsigned parsing would wrap it).
+  cmd->add_option("--seed", o->seed, "random seed in [0, 1e18] (default 1)")->check(CLI::Range(0.0, 1e18));
   cmd->add_option("--theta-noise", o->thetaNoise, "standard deviation of theta_stop [deg] (default 0.1)");
   cmd->add_option("--u-noise", o->uNoise, "relative standard deviation of u [-] (default 0.01)");
   cmd->callback([&run, o] { run = [o] { return runSynth(*o); }; });

@@ -70,7 +70,8 @@ std::filesystem::path runDir(const CampaignPlan& plan, const CampaignRun& run) {
 Scene runScene(const CampaignPlan& plan, const CampaignRun& run) {
   std::vector<std::string> o = plan.overrides;
   o.insert(o.end(), run.overrides.begin(), run.overrides.end());
-  return Scene::load(plan.sceneFile, run.kind == RunKind::Hstop ? hstopSections() : steadySections(), o);
+  // The campaign scene holds both protocols' sections and its own: each run reads its protocol's.
+  return Scene::load(plan.sceneFile, run.kind == RunKind::Hstop ? hstopSections() : steadySections(), o, campaignSections());
 }
 
 CampaignPlan planCampaign(const std::filesystem::path& file, const std::vector<std::string>& overrides) {

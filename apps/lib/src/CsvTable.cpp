@@ -41,6 +41,7 @@ std::string CsvTable::where(std::size_t row) const {
 
 CsvTable readCsv(const std::filesystem::path& file, const std::vector<std::string>& required,
                  const std::vector<std::string>& optional) {
+  requireRegularFile(file, "table");
   std::ifstream in(file);
   if (!in) throw InputError(file.string() + ": cannot open");
   CsvTable t;

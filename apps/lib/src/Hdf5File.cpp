@@ -110,7 +110,7 @@ void Hdf5Writer::attribute(const std::string& object, const std::string& name, d
 
 Hdf5Reader::Hdf5Reader(const std::filesystem::path& file) : file_(file) {
   quiet();
-  if (!std::filesystem::exists(file)) throw InputError(file.string() + ": no such file");
+  requireRegularFile(file, "file");
   if (H5Fis_hdf5(file.c_str()) <= 0) throw InputError(file.string() + ": not an HDF5 file");
   id_ = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id_ < 0) throw InputError(errorOf(file, "cannot open (truncated or corrupt?)"));

@@ -155,8 +155,26 @@ const SectionSpec& sectionSpec(std::string_view name) {
   throw InputError("internal: no scene section [" + std::string(name) + "]");
 }
 
+namespace {
+
+// Does a reader of `sections` read section `name` (an array of tables [[a.b]] counts as its [a])?
+bool reads(const std::vector<std::string>& sections, const std::string& name) {
+  return std::any_of(sections.begin(), sections.end(), [&](const std::string& s) { return s == name || s.rfind(name + ".", 0) == 0; });
+}
+
+// "[material] is not read by this command (it reads [chute] [contact] [output]); [material] is read by `granflow runout`, ..."
+std::string notRead(const std::string& name, const std::vector<std::string>& sections) {
+  std::string mine;
+  for (const auto& s : sections) mine += (mine.empty() ? "[" : " [") + s + "]";
+  const std::string who = sectionReaders(name);
+  return "section [" + name + "] is not read by this command (it reads " + mine + "); remove it, or give the scene to " +
+         (who.empty() ? std::string("the command that reads it") : who);
+}
+
+}  // namespace
+
 Scene Scene::load(const std::filesystem::path& file, const std::vector<std::string>& sections,
-                  const std::vector<std::string>& overrides) {
+                  const std::vector<std::string>& overrides, const std::vector<std::string>& skipped) {
   Scene scene;
   scene.file_ = file;
   scene.sections_ = sections;
@@ -170,7 +188,7 @@ Scene Scene::load(const std::filesystem::path& file, const std::vector<std::stri
   };
 
   if (!file.empty()) {
-    if (!std::filesystem::exists(file)) throw InputError(file.string() + ": no such scene file");
+    requireRegularFile(file, "scene file");
     toml::table root;
     try {
       root = toml::parse_file(file.string());
@@ -188,6 +206,8 @@ Scene Scene::load(const std::filesystem::path& file, const std::vector<std::stri
       if (!tbl)
         throw InputError(lineOf(file, secKey.source()) + ": '" + secName + "' must be a section [" +
                          secName + "]");
+      if (!reads(sections, secName) && !reads(skipped, secName))
+        throw InputError(lineOf(file, secKey.source()) + ": " + notRead(secName, sections));
       // One table's keys against its spec, stored as "<prefix>.<key>".
       auto readTable = [&](const toml::table& t, const SectionSpec& sp, const std::string& prefix,
                            const std::string& shown) {
@@ -259,6 +279,8 @@ Scene Scene::load(const std::filesystem::path& file, const std::vector<std::stri
     }
     const SectionSpec* spec = findSection(secName);
     if (!spec) throw InputError(where + ": unknown section [" + secName + "] (known: " + knownSections() + ")");
+    const std::string top = secName.substr(0, secName.find('.'));
+    if (!reads(sections, top) && !reads(sections, secName) && !reads(skipped, top)) throw InputError(where + ": " + notRead(top, sections));
     const KeySpec* k = spec->find(keyName);
     if (!k) throw InputError(where + ": unknown key '" + keyName + "' in [" + secName + "]");
     const std::string qualified = stored + "." + keyName;
@@ -428,7 +450,7 @@ std::string describeSchema(bool markdown, const std::vector<std::string>& sectio
       continue;
     const std::string heading = sec.repeated ? "[[" + sec.name + "]]" : "[" + sec.name + "]";
     if (markdown) {
-      out << "### " << heading << "\n\n" << sec.doc << "\n\n"
+      out << "### " << heading << "\n\n" << sec.doc << (*sectionReaders(sec.name) ? std::string(" Read by: ") + sectionReaders(sec.name) + "." : std::string()) << "\n\n"
           << "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
       for (const auto& k : sec.keys)
         out << "| `" << k.name << "` | " << kindName(k) << " | " << (k.unit.empty() ? "-" : k.unit)

@@ -292,6 +292,23 @@ std::vector<SectionSpec> build() {
 
 }  // namespace
 
+const char* sectionReaders(std::string_view section) {
+  // Named in the refusal of a section a command does not read, and in docs/scene-keys.md.
+  static const std::pair<const char*, const char*> readers[] = {
+      {"calibration", "granflow runout, compare, friction"}, {"material", "granflow runout, compare, friction"},
+      {"calibration_report", "granflow calibration"},        {"topography", "granflow runout, compare"},
+      {"release", "granflow runout, compare"},               {"model", "granflow runout, compare"},
+      {"numerics", "granflow runout, compare"},              {"run", "granflow runout, compare"},
+      {"compare", "granflow compare"},                       {"chute", "granflow dem, hstop, steady, campaign"},
+      {"hstop", "granflow hstop, campaign"},                 {"steady", "granflow steady, campaign"},
+      {"observables", "granflow steady, campaign"},          {"contact", "granflow dem, hstop, steady, campaign"},
+      {"campaign", "granflow campaign"},                     {"campaign.ar", "granflow campaign"},
+      {"output", "every command that writes files"}};
+  for (const auto& [name, who] : readers)
+    if (section == name) return who;
+  return "";
+}
+
 const std::vector<SectionSpec>& sceneSchema() {
   static const std::vector<SectionSpec> schema = build();
   return schema;

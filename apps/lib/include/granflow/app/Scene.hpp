@@ -44,6 +44,8 @@ struct SectionSpec {
 
 /// Every section granflow knows (defined in SceneSchema.cpp).
 const std::vector<SectionSpec>& sceneSchema();
+/// The commands that read a section ("granflow runout, compare"; "" for an unknown name).
+const char* sectionReaders(std::string_view section);
 const SectionSpec& sectionSpec(std::string_view name);
 
 using SceneValue = std::variant<double, long long, bool, std::string, std::vector<double>>;
@@ -51,9 +53,12 @@ using SceneValue = std::variant<double, long long, bool, std::string, std::vecto
 class Scene {
  public:
   /// Reads `file` (empty path: no file, every key at its default), applies `overrides`
-  /// ("section.key=value"), and keeps the values of `sections`. Throws InputError.
+  /// ("section.key=value"), and keeps the values of `sections`. Throws InputError, also for a
+  /// section in the file or in --set that this reader does not read (naming who reads it);
+  /// `skipped` are sections the file may hold that this reader passes over on purpose (a
+  /// campaign scene read for one of its runs).
   static Scene load(const std::filesystem::path& file, const std::vector<std::string>& sections,
-                    const std::vector<std::string>& overrides);
+                    const std::vector<std::string>& overrides, const std::vector<std::string>& skipped = {});
 
   double real(std::string_view section, std::string_view key) const;
   long long integer(std::string_view section, std::string_view key) const;
