@@ -17,6 +17,7 @@ add_library(granflow_app STATIC
   lib/src/CampaignExecution.cpp
   lib/src/MpiWorld.cpp
   lib/src/Interrupt.cpp
+  lib/src/CommandLog.cpp
   lib/src/HstopCheckpoint.cpp
   lib/src/DemScene.cpp
   lib/src/DemSnapshots.cpp

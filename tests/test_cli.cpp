@@ -171,3 +171,36 @@ TEST_CASE("Misuse is refused by name: unread sections, non-regular files, values
   CHECK(from.status == 2);
   CHECK_THAT(from.output, Catch::Contains("--from"));
 }
+
+TEST_CASE("Every long command writes log.txt with the command, the resolved scene, the report and its progress lines", "[cli][progress]") {
+  TempDir d;
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  auto count = [](const std::string& text, const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  const std::string steady = "--progress-interval 0.05 steady --set chute.length_d=6 --set chute.width_d=3 --set chute.thickness_d=4 "
+                             "--set contact.preset=smoke --set chute.checkpoint_interval_tau=2 --set output.figures=false --set output.dir=" +
+                             (d / "s").string();
+  REQUIRE(runGranflow(steady).status == 0);
+  const std::string log = slurp(d / "s" / "log.txt");
+  CHECK_THAT(log, Catch::Contains("granflow v0.1.0") && Catch::Contains(" steady --set chute.length_d=6") &&
+                      Catch::Contains("-- resolved scene --\n[chute]") && Catch::Contains("preset = 'smoke'") &&
+                      Catch::Contains("steady: ") && Catch::Contains("settled: H = ") && Catch::Contains("wrote ") &&
+                      Catch::Contains("Z approach: "));
+  // Appended to on --resume.
+  REQUIRE(runGranflow(steady + " --resume").status == 0);
+  const std::string twice = slurp(d / "s" / "log.txt");
+  CHECK(count(twice, "-- resolved scene --") == 2);
+  CHECK_THAT(twice, Catch::Contains("resuming from "));
+  // A runout and a campaign have one too; a scene that does not validate leaves none.
+  REQUIRE(runGranflow("runout --set output.figures=false --set output.dir=" + (d / "r").string()).status == 0);
+  CHECK_THAT(slurp(d / "r" / "log.txt"), Catch::Contains("[release]") && Catch::Contains("runout distance"));
+  const auto bad = runGranflow("runout --set release.center_m=99 --set output.dir=" + (d / "b").string());
+  CHECK(bad.status == 2);
+  CHECK(isEmptyDir(d / "b"));
+}

@@ -11,7 +11,7 @@ namespace {
 
 int runCalibration(const SceneOptions& o) {
   const app::Scene scene = app::Scene::load(o.scene, app::calibrationReportSections(), o.overrides);
-  app::runCalibrationReport(scene, app::RunIo{std::cout, std::cerr, {}, commandLine()});
+  app::runCalibrationReport(scene, app::RunIo{std::cout, std::cerr, {}, commandLine(), {}});
   return 0;
 }
 

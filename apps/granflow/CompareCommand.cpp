@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "Commands.hpp"
+#include "granflow/app/CommandLog.hpp"
 #include "granflow/app/CompareStudy.hpp"
 #include "granflow/app/Figures.hpp"
 #include "granflow/app/OutputStage.hpp"
@@ -27,7 +28,10 @@ int runCompareCommand(const SceneOptions& o) {
   const app::RunRecord record(commandLine(), scene.resolvedToml());
   const app::RunoutScenario base = app::buildRunoutScenario(scene);
   const app::CompareOptions options = app::CompareOptions::fromScene(scene);
-  std::cout << "compare: law " << flowrule::frictionLawNames()[static_cast<std::size_t>(base.frictionSpec.kind)]
+  app::CommandLog log(std::cout, std::cerr);
+  std::ostream& out = log.out();
+  log.open(scene.text("output", "dir"), commandLine(), scene.resolvedToml());
+  out << "compare: law " << flowrule::frictionLawNames()[static_cast<std::size_t>(base.frictionSpec.kind)]
             << ", calibration " << base.calibration.calibration->source() << "\n"
             << "         d = " << base.model.particleDiameter * 1e3 << " mm, release " << base.release.volume
             << " m^2 per m (max " << base.release.maxDepth() / base.model.particleDiameter << " d), "
@@ -37,7 +41,7 @@ int runCompareCommand(const SceneOptions& o) {
   const double d = base.model.particleDiameter;
   // Lengths in m with a precision that suits the scene's scale.
   const int prec = base.topography->length() > 100.0 ? 1 : 3;
-  std::cout << "\n" << std::left << std::setw(6) << "AR" << std::setw(20) << "runout (m)" << std::setw(20)
+  out << "\n" << std::left << std::setw(6) << "AR" << std::setw(20) << "runout (m)" << std::setw(20)
             << "deposit length (m)" << std::setw(18) << "max thick (d)" << std::setw(20) << "CoM travel (m)"
             << std::setw(18) << "reach angle (deg)" << std::setw(18) << "time to rest (s)"
             << "beta   runout at beta(AR0) (m)\n";
@@ -48,7 +52,7 @@ int runCompareCommand(const SceneOptions& o) {
     a << std::fixed << std::setprecision(2) << ar.AR;
     std::ostringstream b;
     b << std::fixed << std::setprecision(3) << ar.beta;
-    std::cout << std::setw(6) << a.str() << std::setw(20) << pm(v[0], st[0].sd, prec) << std::setw(20)
+    out << std::setw(6) << a.str() << std::setw(20) << pm(v[0], st[0].sd, prec) << std::setw(20)
               << pm(v[1], st[1].sd, prec) << std::setw(18) << pm(v[2] / d, st[2].sd / d, 1) << std::setw(20)
               << pm(v[3], st[3].sd, prec) << std::setw(18) << pm(v[4], st[4].sd, 1) << std::setw(18)
               << pm(v[5], st[5].sd, 2) << std::setw(7) << b.str() << std::fixed << std::setprecision(prec)
@@ -57,7 +61,7 @@ int runCompareCommand(const SceneOptions& o) {
               << (ar.lostMass ? "  (" + std::to_string(ar.lostMass) + " runs lost mass off the mesh: runout a lower bound)" : "")
               << "\n";
   }
-  std::cout << "values: nominal calibration; ± one standard deviation over the Monte Carlo samples;\n"
+  out << "values: nominal calibration; ± one standard deviation over the Monte Carlo samples;\n"
             << "runout@beta(AR0): the same run with beta held at the first AR's value (the rest of the AR\n"
             << "effect comes through theta1, theta2, A)\n"
             << res.runs << " runs on " << res.threads << " threads in " << std::setprecision(3) << res.wallSeconds
@@ -65,9 +69,9 @@ int runCompareCommand(const SceneOptions& o) {
   const std::string dir = scene.text("output", "dir");
   app::OutputStage stage(dir);
   app::writeCompare(stage, base, options, res, record);
-  for (const auto& p : stage.commit()) std::cout << "wrote " << p.string() << "\n";
-  if (scene.flag("output", "figures") && app::drawFigure("compare_figures.py", {dir}, std::cerr))
-    std::cout << "figures: " << dir << "/compare_deposits.png, compare_fronts.png, compare_runout.png\n";
+  for (const auto& p : stage.commit()) out << "wrote " << p.string() << "\n";
+  if (scene.flag("output", "figures") && app::drawFigure("compare_figures.py", {dir}, log.err()))
+    out << "figures: " << dir << "/compare_deposits.png, compare_fronts.png, compare_runout.png\n";
   return 0;
 }
 

@@ -6,6 +6,7 @@
 
 #include "Commands.hpp"
 #include "granflow/app/DemRun.hpp"
+#include "granflow/app/CommandLog.hpp"
 #include "granflow/app/Progress.hpp"
 
 namespace granflow::cli {
@@ -17,7 +18,9 @@ struct DemOptions : SceneOptions {
 
 int runDem(const DemOptions& o) {
   const app::Scene scene = app::Scene::load(o.scene, app::demSections(), o.overrides);
-  app::runDemScene(scene, o.resume, app::RunIo{std::cout, std::cerr, app::phaseProgress(""), commandLine()});
+  app::CommandLog log(std::cout, std::cerr);
+  app::runDemScene(scene, o.resume, app::RunIo{log.out(), log.err(), app::phaseProgress(""), commandLine(),
+                                                  [&](const std::string& dir) { log.open(dir, commandLine(), scene.resolvedToml()); }});
   return 0;
 }
 

@@ -6,6 +6,7 @@
 
 #include "Commands.hpp"
 #include "granflow/app/HstopRun.hpp"
+#include "granflow/app/CommandLog.hpp"
 #include "granflow/app/Progress.hpp"
 
 namespace granflow::cli {
@@ -17,7 +18,9 @@ struct HstopOptions : SceneOptions {
 
 int runHstop(const HstopOptions& o) {
   const app::Scene scene = app::Scene::load(o.scene, app::hstopSections(), o.overrides);
-  app::runHstopScene(scene, o.resume, app::RunIo{std::cout, std::cerr, app::phaseProgress(""), commandLine()});
+  app::CommandLog log(std::cout, std::cerr);
+  app::runHstopScene(scene, o.resume, app::RunIo{log.out(), log.err(), app::phaseProgress(""), commandLine(),
+                                                  [&](const std::string& dir) { log.open(dir, commandLine(), scene.resolvedToml()); }});
   return 0;
 }
 

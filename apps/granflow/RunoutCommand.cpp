@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "Commands.hpp"
+#include "granflow/app/CommandLog.hpp"
 #include "granflow/app/Figures.hpp"
 #include "granflow/app/OutputStage.hpp"
 #include "granflow/app/RunRecord.hpp"
@@ -17,14 +18,17 @@ int runRunout(const SceneOptions& o) {
   const app::Scene scene = app::Scene::load(o.scene, app::RunoutScenario::sections(), o.overrides);
   const app::RunRecord record(commandLine(), scene.resolvedToml());
   const app::RunoutScenario sc = app::buildRunoutScenario(scene);
-  std::cout << "runout: " << sc.friction->describe() << ", d = " << sc.model.particleDiameter << " m\n"
+  app::CommandLog log(std::cout, std::cerr);
+  std::ostream& out = log.out();
+  log.open(scene.text("output", "dir"), commandLine(), scene.resolvedToml());
+  out << "runout: " << sc.friction->describe() << ", d = " << sc.model.particleDiameter << " m\n"
             << "        " << sc.mesh.cells << " cells of " << sc.mesh.ds << " m, "
             << shallow::timeMethodName(sc.time.method) << " at CFL " << sc.time.cfl << "\n";
   const app::RunoutResult res = app::runScenario(sc, true);
   const auto& s = res.summary;
   const auto& st = res.record.statistics;
-  if (!s.atRest || s.lowerBound) std::cerr << "granflow: warning: " << app::honestStops(res) << "\n";
-  std::cout << std::setprecision(4) << "stopped: " << res.record.stopReason << " at t = " << s.stopTime << " s"
+  if (!s.atRest || s.lowerBound) log.err() << "granflow: warning: " << app::honestStops(res) << "\n";
+  out << std::setprecision(4) << "stopped: " << res.record.stopReason << " at t = " << s.stopTime << " s"
             << (s.atRest ? "" : " (NOT AT REST: the mass still moves)") << "\n"
             << "  runout distance (front, horizontal) " << s.runoutDistance << " m" << (s.lowerBound ? " (a lower bound: mass left the mesh)" : "")
             << (s.atRest ? "" : " (still moving)") << "\n"
@@ -35,24 +39,24 @@ int runRunout(const SceneOptions& o) {
             << "  angle of reach                      " << s.angleOfReachDeg << " deg\n"
             << "  volume balance error                " << s.volumeError << "\n";
   if (s.lowerBound)
-    std::cout << "  volume out of the mesh               " << 100.0 * s.outflowFraction << " % of the release, through the "
+    out << "  volume out of the mesh               " << 100.0 * s.outflowFraction << " % of the release, through the "
               << res.record.outflowThrough << " end, from t = " << res.record.outflowStart << " s\n";
   if (!s.atRest)
-    std::cout << "  at t_end_s                          max speed " << s.finalMaxSpeed << " m/s, kinetic energy "
+    out << "  at t_end_s                          max speed " << s.finalMaxSpeed << " m/s, kinetic energy "
               << s.finalKineticFraction << " of its peak\n";
-  std::cout
+  out
             << "SUNDIALS (" << shallow::timeMethodName(sc.time.method) << "): " << st.steps << " steps, "
             << st.rhsEvaluations << " RHS evaluations";
-  if (st.implicitRhsEvaluations) std::cout << " (+" << st.implicitRhsEvaluations << " implicit)";
-  if (st.nonlinearIterations) std::cout << ", " << st.nonlinearIterations << " Newton, " << st.linearIterations << " GMRES iterations";
-  if (st.errorTestFailures) std::cout << ", " << st.errorTestFailures << " error-test failures";
-  std::cout << ", step " << st.minStep << " .. " << st.maxStep << " s; wall time " << res.wallSeconds << " s\n";
+  if (st.implicitRhsEvaluations) out << " (+" << st.implicitRhsEvaluations << " implicit)";
+  if (st.nonlinearIterations) out << ", " << st.nonlinearIterations << " Newton, " << st.linearIterations << " GMRES iterations";
+  if (st.errorTestFailures) out << ", " << st.errorTestFailures << " error-test failures";
+  out << ", step " << st.minStep << " .. " << st.maxStep << " s; wall time " << res.wallSeconds << " s\n";
   const std::string dir = scene.text("output", "dir");
   app::OutputStage stage(dir);
   app::writeRunout(stage, sc, res, record);
-  for (const auto& p : stage.commit()) std::cout << "wrote " << p.string() << "\n";
-  if (scene.flag("output", "figures") && app::drawFigure("runout_figures.py", {dir}, std::cerr))
-    std::cout << "figures: " << dir << "/snapshots.png, deposit.png, envelopes.png\n";
+  for (const auto& p : stage.commit()) out << "wrote " << p.string() << "\n";
+  if (scene.flag("output", "figures") && app::drawFigure("runout_figures.py", {dir}, log.err()))
+    out << "figures: " << dir << "/snapshots.png, deposit.png, envelopes.png\n";
   return 0;
 }
 

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "Commands.hpp"
+#include "granflow/app/CommandLog.hpp"
 #include "granflow/app/Progress.hpp"
 #include "granflow/app/SteadyRun.hpp"
 
@@ -18,7 +19,9 @@ struct SteadyOptions : SceneOptions {
 
 int runSteady(const SteadyOptions& o) {
   const app::Scene scene = app::Scene::load(o.scene, app::steadySections(), o.overrides);
-  app::runSteadyScene(scene, o.run, app::RunIo{std::cout, std::cerr, app::phaseProgress(""), commandLine()});
+  app::CommandLog log(std::cout, std::cerr);
+  app::runSteadyScene(scene, o.run, app::RunIo{log.out(), log.err(), app::phaseProgress(""), commandLine(),
+                                                  [&](const std::string& dir) { log.open(dir, commandLine(), scene.resolvedToml()); }});
   return 0;
 }
 

@@ -20,6 +20,7 @@
 #include <toml++/toml.h>
 
 #include "granflow/app/CalibrationIO.hpp"
+#include "granflow/app/CommandLog.hpp"
 #include "granflow/app/ContractTables.hpp"
 #include "granflow/app/CsvTable.hpp"
 #include "granflow/app/DemCheckpoint.hpp"
@@ -327,7 +328,7 @@ int runCampaignCommand(const fs::path& scene, const std::vector<std::string>& ov
   return runCampaign(*plan, options, out, err);
 }
 
-int runCampaign(const CampaignPlan& plan, const CampaignOptions& options, std::ostream& out, std::ostream& err) {
+int runCampaign(const CampaignPlan& plan, const CampaignOptions& options, std::ostream& terminalOut, std::ostream& terminalErr) {
   const MpiWorld* world = options.world;
   if (world && world->rank() > 0) {
     detail::serveRuns(plan, options);
@@ -340,6 +341,10 @@ int runCampaign(const CampaignPlan& plan, const CampaignOptions& options, std::o
   const int workers = options.jobs * (world ? world->size() : 1);
   fs::create_directories(plan.dir);
   const CampaignLock lock(plan.dir, workers);
+  // The campaign's own log, <dir>/log.txt: this report (each run's progress is in its own log).
+  CommandLog log(terminalOut, terminalErr);
+  std::ostream& out = log.out();
+  std::ostream& err = log.err();
   const fs::path recorded = plan.dir / "campaign.toml";
   const bool longer = fs::exists(recorded) && differsOnlyByLongerMaxTau(readText(recorded), plan.resolvedToml);
   if (fs::exists(recorded) && readText(recorded) != plan.resolvedToml && !(options.extend && longer))
@@ -369,6 +374,9 @@ int runCampaign(const CampaignPlan& plan, const CampaignOptions& options, std::o
       }
     out << "--extend: " << extended << " run(s) that were not steady continue, " << reset << " warm-start child run(s) start again\n";
   }
+  std::string command = "granflow campaign run " + plan.sceneFile.string();
+  for (const auto& o : plan.overrides) command += " --set '" + o + "'";
+  log.open(plan.dir, command, plan.resolvedToml, false);
   writeFileAtomic(recorded, plan.resolvedToml);
   writeFileAtomic(plan.dir / "plan.csv", planCsv(plan));
 

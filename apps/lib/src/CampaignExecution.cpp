@@ -138,7 +138,7 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
 #endif
   // A line in the log every progressInterval() of wall time (30 s): phase, time, rate, ETA, u, h, KE.
   const auto progress = phaseProgress("", log, false);
-  const RunIo io{log, log, progress, "granflow campaign run " + plan.sceneFile.string() + " (run " + run.id + ")"};
+  const RunIo io{log, log, progress, "granflow campaign run " + plan.sceneFile.string() + " (run " + run.id + ")", {}};
   RunOutcome o;
   o.threads = plan.threadsPerRun;
   o.spheres = static_cast<double>(run.spheres);

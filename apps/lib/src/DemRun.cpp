@@ -63,6 +63,7 @@ void runDemScene(const Scene& scene, bool resume, const RunIo& io) {
     settings.gravity = dem::chuteGravity(spec, dem::ChutePhase::Pluviation);
     engine = dem::startEngine(chute.particles, chute.bodies, settings);
   }
+  if (io.started) io.started(dir);
   if (engine->coarseStep())
     io.err << "warning: dt = " << settings.dt << " tau is above t_c/35 = " << engine->lightestContactTime() / 35.0
            << " tau of the lightest pair\n";

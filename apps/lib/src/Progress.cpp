@@ -9,6 +9,7 @@
 #include <memory>
 #include <sstream>
 
+#include "granflow/app/CommandLog.hpp"
 #include "granflow/app/RunRecord.hpp"
 
 namespace granflow::app {
@@ -33,7 +34,7 @@ bool stderrIsTerminal() { return ::isatty(STDERR_FILENO) == 1; }
 
 Progress::Progress(std::string label, double total, std::string unit, std::ostream& stream, bool interactive)
     : label_(std::move(label)), unit_(std::move(unit)), total_(total), stream_(stream), interactive_(interactive),
-      start_(std::chrono::steady_clock::now()), last_(interactive ? start_ - std::chrono::seconds(1) : start_) {}
+      start_(std::chrono::steady_clock::now()), last_(interactive ? start_ - std::chrono::seconds(1) : start_), lastLog_(start_) {}
 
 Progress::Progress(std::string label, double total, std::string unit)
     : Progress(std::move(label), total, std::move(unit), std::cerr, stderrIsTerminal()) {}
@@ -45,28 +46,34 @@ void Progress::update(double done, const std::string& extra) {
     first_ = done;
     start_ = now;
   }
-  const auto every = interactive_ ? std::chrono::duration<double>(0.25) : std::chrono::duration<double>(progressInterval());
-  if (now - last_ < every) return;
-  last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double rate = elapsed > 0.0 ? (done - *first_) / elapsed : 0.0;
   const double percent = total_ > 0.0 ? 100.0 * done / total_ : 0.0;
-  std::ostringstream line;
-  line << std::setprecision(4);
+  // A time-stamped line: for a stream that is not a terminal, and for the command's log.txt.
+  auto line = [&] {
+    std::ostringstream l;
+    l << std::setprecision(4) << utcTimestamp() << " " << label_ << ": " << done << " of " << total_ << " " << unit_ << " (" << std::fixed
+      << std::setprecision(1) << percent << " %)" << std::defaultfloat << std::setprecision(3);
+    if (rate > 0.0) l << ", " << rate << " " << unit_ << "/s, ETA " << duration((total_ - done) / rate);
+    if (!extra.empty()) l << "; " << extra;
+    l << "\n";
+    return l.str();
+  };
+  const std::chrono::duration<double> interval(progressInterval());
+  if (now - lastLog_ >= interval && writeProgressLog(line())) lastLog_ = now;
+  const auto every = interactive_ ? std::chrono::duration<double>(0.25) : interval;
+  if (now - last_ < every) return;
+  last_ = now;
   if (interactive_) {
-    line << "\r" << label_ << " " << std::fixed << std::setprecision(1) << std::setw(5) << percent << "%" << std::defaultfloat
-         << std::setprecision(3);
-    if (rate > 0.0) line << "  " << rate << " " << unit_ << "/s  ETA " << duration((total_ - done) / rate);
-    if (!extra.empty()) line << "  " << extra;
-    line << "\033[K";
+    std::ostringstream l;
+    l << "\r" << label_ << " " << std::fixed << std::setprecision(1) << std::setw(5) << percent << "%" << std::defaultfloat << std::setprecision(3);
+    if (rate > 0.0) l << "  " << rate << " " << unit_ << "/s  ETA " << duration((total_ - done) / rate);
+    if (!extra.empty()) l << "  " << extra;
+    l << "\033[K";
+    stream_ << l.str() << std::flush;
   } else {
-    line << utcTimestamp() << " " << label_ << ": " << done << " of " << total_ << " " << unit_ << " (" << std::fixed
-         << std::setprecision(1) << percent << " %)" << std::defaultfloat << std::setprecision(3);
-    if (rate > 0.0) line << ", " << rate << " " << unit_ << "/s, ETA " << duration((total_ - done) / rate);
-    if (!extra.empty()) line << "; " << extra;
-    line << "\n";
+    stream_ << line() << std::flush;
   }
-  stream_ << line.str() << std::flush;
 }
 
 void Progress::finish() {

@@ -168,6 +168,7 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
   } catch (const dem::DemError& e) {
     throw InputError(std::string("steady run stopped: ") + e.what());
   }
+  if (io.started) io.started(dir);
   summary.settledH = progress.settledH;
   summary.particles = chute.flowing();
   long lastCheckpoint = engine->steps();

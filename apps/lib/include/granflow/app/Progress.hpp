@@ -39,7 +39,7 @@ class Progress {
   double total_;
   std::ostream& stream_;
   bool interactive_;
-  std::chrono::steady_clock::time_point start_, last_;
+  std::chrono::steady_clock::time_point start_, last_, lastLog_;
   std::optional<double> first_;  // `done` at the first report, when the rate's clock starts
 };
 

@@ -15,6 +15,9 @@ struct RunIo {
   /// Phase progress (Progress.hpp's phaseProgress); empty: none.
   dem::ProgressHook progress;
   std::string command;  ///< recorded in every output as the command that made it
+  /// Called once the run has validated and is about to write into its output directory: a
+  /// command opens its log.txt there (CommandLog). Empty: no log (a campaign run has its own).
+  std::function<void(const std::string& dir)> started;
 };
 
 }  // namespace granflow::app
