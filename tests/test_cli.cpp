@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <regex>
 
 #include "TestSupport.hpp"
@@ -69,6 +70,25 @@ TEST_CASE("Scene errors from the command line exit 2 with the location", "[cli][
   CHECK(r.status == 2);
   CHECK_THAT(r.output, Catch::Contains(s.string() + ":2") && Catch::Contains("material.ar"));
   CHECK(isEmptyDir(d / "o"));
+}
+
+TEST_CASE("A figure script that hangs is abandoned with a warning and the data are written", "[cli][figures]") {
+  TempDir d;
+  const std::string python = GRANFLOW_PYTHON;
+  if (std::system((python + " -c 'import matplotlib' > /dev/null 2>&1").c_str()) != 0) {
+    WARN("python3-matplotlib missing: the figure timeout is not exercised");
+    return;
+  }
+  fs::create_directories(d / "scripts");
+  std::ofstream(d / "scripts" / "calibration_figures.py") << "import time\ntime.sleep(120)\n";
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = runGranflow("calibration --set output.dir=" + (d / "p").string(),
+                             "GRANFLOW_SCRIPTS_DIR=" + (d / "scripts").string() + " GRANFLOW_FIGURE_TIMEOUT=1 ");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  CHECK(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("did not finish within 1 s and was abandoned") && Catch::Contains("data files are written"));
+  CHECK(fs::exists(d / "p" / "mu_map.csv"));
+  CHECK(seconds < 60.0);
 }
 
 TEST_CASE("Without matplotlib granflow warns and still writes the data", "[cli][figures]") {

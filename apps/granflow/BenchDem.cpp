@@ -72,7 +72,7 @@ class LammpsRunner {
   /// atom-steps/s of one run; throws if LAMMPS fails.
   double run() const {
     const int status = app::runProcess({"lmp", "-in", "in.chute", "-log", "log.lammps", "-screen", "none"},
-                                       {{{"OMP_NUM_THREADS", "1"}}, false, true, dir_.string()});
+                                       {{{"OMP_NUM_THREADS", "1"}}, false, true, dir_.string(), 0.0});
     std::ifstream log(dir_ / "log.lammps");
     std::stringstream text;
     text << log.rdbuf();

@@ -16,10 +16,20 @@ std::filesystem::path figureScriptsDir() {
   return GRANFLOW_FIGURE_SCRIPTS_DIR;
 }
 
+double figureTimeoutSeconds() {
+  if (const char* p = std::getenv("GRANFLOW_FIGURE_TIMEOUT"); p && *p) {
+    char* end = nullptr;
+    const double v = std::strtod(p, &end);
+    if (end && *end == '\0' && v > 0.0 && v < 1e7) return v;
+  }
+  return 300.0;  // the campaign figures of 387 runs take seconds; minutes means a hung backend
+}
+
 bool drawFigure(const std::string& script, const std::vector<std::string>& args, std::ostream& warn) {
   static int available = -1;  // matplotlib checked once per process
   const std::string python = figurePython();
-  if (available < 0) available = runProcess({python, "-c", "import matplotlib"}, {{{"MPLBACKEND", "Agg"}}, true, false, ""}) == 0 ? 1 : 0;
+  if (available < 0)
+    available = runProcess({python, "-c", "import matplotlib"}, {{{"MPLBACKEND", "Agg"}}, true, false, "", 60.0}) == 0 ? 1 : 0;
   if (!available) {
     warn << "warning: no figures: " << python
          << " cannot import matplotlib (apt-get install python3-matplotlib, or set "
@@ -33,7 +43,14 @@ bool drawFigure(const std::string& script, const std::vector<std::string>& args,
   }
   std::vector<std::string> argv{python, path.string()};
   argv.insert(argv.end(), args.begin(), args.end());
-  if (runProcess(argv, {{{"MPLBACKEND", "Agg"}}, false, false, ""}) != 0) {
+  const double timeout = figureTimeoutSeconds();
+  const int status = runProcess(argv, {{{"MPLBACKEND", "Agg"}}, false, false, "", timeout});
+  if (status == kProcessTimedOut) {
+    warn << "warning: figure script " << script << " did not finish within " << timeout
+         << " s and was abandoned (GRANFLOW_FIGURE_TIMEOUT sets the limit); the data files are written\n";
+    return false;
+  }
+  if (status != 0) {
     warn << "warning: figure script " << script << " failed; the data files are written\n";
     return false;
   }

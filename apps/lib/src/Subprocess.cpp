@@ -1,6 +1,9 @@
 #include "granflow/app/Subprocess.hpp"
 
+#include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <thread>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -17,6 +20,7 @@ int runProcess(const std::vector<std::string>& argv, const ProcessOptions& optio
   const pid_t pid = ::fork();
   if (pid < 0) return -1;
   if (pid == 0) {
+    ::setpgid(0, 0);  // its own process group: a timeout kills what it started too
     for (const auto& [key, value] : options.env) ::setenv(key.c_str(), value.c_str(), 1);
     if (!options.workingDirectory.empty() && ::chdir(options.workingDirectory.c_str()) != 0) ::_exit(126);
     if (options.silenceStderr) (void)std::freopen("/dev/null", "w", stderr);
@@ -25,8 +29,23 @@ int runProcess(const std::vector<std::string>& argv, const ProcessOptions& optio
     ::_exit(127);
   }
   int status = 0;
-  if (::waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (options.timeoutSeconds <= 0.0) {
+    if (::waitpid(pid, &status, 0) < 0) return -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.timeoutSeconds);
+  for (;;) {
+    const pid_t done = ::waitpid(pid, &status, WNOHANG);
+    if (done == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (done < 0) return -1;
+    if (std::chrono::steady_clock::now() >= deadline) {
+      ::kill(-pid, SIGKILL);
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      return kProcessTimedOut;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 bool onPath(const std::string& program) {

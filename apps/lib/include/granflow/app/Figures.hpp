@@ -15,6 +15,9 @@ bool drawFigure(const std::string& script, const std::vector<std::string>& args,
 
 /// The python interpreter used: $GRANFLOW_PYTHON, else the one found at configure time.
 std::string figurePython();
+/// How long a figure script may run before it is abandoned with a warning: GRANFLOW_FIGURE_TIMEOUT
+/// (seconds), else 300.
+double figureTimeoutSeconds();
 /// The figure scripts' directory: $GRANFLOW_SCRIPTS_DIR, else the source tree's scripts/figures.
 std::filesystem::path figureScriptsDir();
 

@@ -12,10 +12,14 @@ struct ProcessOptions {
   bool silenceStderr = false;
   bool silenceStdout = false;
   std::string workingDirectory;  ///< empty: the caller's
+  double timeoutSeconds = 0.0;   ///< > 0: the child (and what it started) is killed after this long
 };
 
+/// Returned by runProcess for a child killed at its timeout.
+inline constexpr int kProcessTimedOut = -2;
+
 /// Exit status of argv[0] run with argv (searched on PATH); -1 if it could not be started or
-/// did not exit normally, 127 if it was not found.
+/// did not exit normally, 127 if it was not found, kProcessTimedOut if it ran past its timeout.
 int runProcess(const std::vector<std::string>& argv, const ProcessOptions& options = {});
 
 /// `program` is an executable file on PATH (or a path to one).
