@@ -187,6 +187,13 @@ TEST_CASE("Misuse is refused by name: unread sections, non-regular files, values
   CHECK(runGranflow("friction --h 10 --fr inf").status == 2);
   CHECK(runGranflow("synth --seed -1 --out " + (d / "s").string()).status == 2);
   CHECK(isEmptyDir(d / "s"));
+  const auto empty = runGranflow("runout --set output.dir=");
+  CHECK(empty.status == 2);
+  CHECK_THAT(empty.output, Catch::Contains("output.dir must not be empty"));
+  const auto twice = runGranflow("compare --set compare.ar_list=[1.0,1.5,1.0] --set output.dir=" + (d / "t").string());
+  CHECK(twice.status == 2);
+  CHECK_THAT(twice.output, Catch::Contains("compare.ar_list: AR 1.000000 is listed twice"));
+  CHECK(isEmptyDir(d / "t"));
   const auto from = runGranflow("steady --from '' --set output.dir=" + (d / "h").string());
   CHECK(from.status == 2);
   CHECK_THAT(from.output, Catch::Contains("--from"));

@@ -29,6 +29,9 @@ CompareOptions CompareOptions::fromScene(const Scene& scene) {
   CompareOptions o;
   o.ars = scene.reals("compare", "ar_list");
   if (o.ars.empty()) scene.fail("compare", "ar_list", "needs at least one aspect ratio");
+  for (std::size_t i = 0; i < o.ars.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (o.ars[i] == o.ars[j]) scene.fail("compare", "ar_list", "AR " + std::to_string(o.ars[i]) + " is listed twice (each AR once)");
   o.samples = static_cast<int>(scene.integer("compare", "samples"));
   o.seed = static_cast<unsigned long long>(scene.integer("compare", "seed"));
   o.calibrationUncertainty = scene.flag("compare", "calibration_uncertainty");

@@ -319,6 +319,10 @@ Scene Scene::load(const std::filesystem::path& file, const std::vector<std::stri
   }
   for (const auto& [secName, specPtr] : kept) {
     const SectionSpec& spec = *specPtr;
+    if (secName == "output")
+      if (auto it = all.find("output.dir"); it != all.end() && std::holds_alternative<std::string>(it->second.value) &&
+                                            std::get<std::string>(it->second.value).empty())
+        throw InputError(it->second.location + ": output.dir must not be empty (the directory results go to)");
     for (const auto& k : spec.keys) {
       const std::string qualified = secName + "." + k.name;
       auto it = all.find(qualified);
