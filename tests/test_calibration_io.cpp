@@ -53,4 +53,19 @@ TEST_CASE("Inconsistent calibration files are errors naming the line", "[calibra
   CHECK_THROWS_WITH(readCalibration(f), Catch::Contains("bad.csv:3") && Catch::Contains("theta1 < theta2"));
   const auto g = d.write("neg.csv", head + "1.0,19.4,-0.04,37.7,3.0,1.65,0.4,0.219,0.002\n");
   CHECK_THROWS_WITH(readCalibration(g), Catch::Contains("neg.csv:2") && Catch::Contains(">= 0"));
+  const auto big = d.write("ar11.csv", head + "11.0,19.4,0.04,37.7,3.0,1.65,0.4,0.219,0.002\n");
+  CHECK_THROWS_WITH(readCalibration(big), Catch::Contains("ar11.csv:2") && Catch::Contains("AR = 11") && Catch::Contains("[1, 10]"));
+  // HDF5 covariances: NaN, or a negative variance, are refused by row.
+  std::vector<CalibrationRow> rows = embeddedCalibration().rows();
+  for (const auto& [name, value] : std::vector<std::pair<std::string, double>>{{"nan.h5", std::nan("")}, {"neg.h5", -4.0}}) {
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 0.01;
+    cov(1, 1) = value;
+    std::vector<CalibrationRow> damaged = rows;
+    damaged[1].hstopCovariance = cov;
+    {
+      Hdf5Writer h(d / name);
+      writeCalibration(h, Calibration(damaged, embeddedCalibration().sigmoid(), "test"));
+    }
+    CHECK_THROWS_WITH(readCalibration(d / name), Catch::Contains(name + ": /calibration row 2") && Catch::Contains("covariance"));
+  }
 }

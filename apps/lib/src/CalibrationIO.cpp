@@ -13,6 +13,26 @@ namespace granflow::app {
 using flowrule::CalibrationRow;
 
 namespace {
+
+// A row granflow can use: finite values, AR within what runout accepts ([material] ar, 1-10), a
+// symmetric positive semi-definite h_stop covariance. Checked on reading, so that a damaged
+// calibration fails here by name instead of deep in a compare.
+void checkRow(const CalibrationRow& r, const std::string& where) {
+  const double v[] = {r.AR, r.theta1Deg, r.theta1Err, r.theta2Deg, r.theta2Err, r.A, r.AErr, r.beta, r.betaErr, r.gamma, r.gammaErr};
+  for (double x : v)
+    if (!std::isfinite(x)) throw InputError(where + ": a value is not finite");
+  if (!(r.AR >= 1.0 && r.AR <= 10.0)) throw InputError(where + ": AR = " + std::to_string(r.AR) + " is outside [1, 10]");
+  if (r.hstopCovariance) {
+    const Eigen::Matrix3d& m = *r.hstopCovariance;
+    if (!m.allFinite()) throw InputError(where + ": the h_stop covariance is not finite");
+    if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1.0, m.cwiseAbs().maxCoeff()))
+      throw InputError(where + ": the h_stop covariance is not symmetric");
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+    if (eig.eigenvalues().minCoeff() < -1e-9 * std::max(1.0, eig.eigenvalues().maxCoeff()))
+      throw InputError(where + ": the h_stop covariance is not positive semi-definite (a variance would be negative)");
+  }
+}
+
 const std::vector<std::string> kRequired{"AR", "theta1", "theta1_err", "theta2", "theta2_err",
                                          "A", "A_err", "beta", "beta_err"};
 const std::vector<std::string> kOptional{"gamma", "gamma_err", "theta3", "theta3_err"};
@@ -35,6 +55,7 @@ flowrule::Calibration readCsvCalibration(const std::filesystem::path& file) {
     if (col("theta3_err") >= 0) r.theta3Err = v[col("theta3_err")];
     if (r.theta1Err < 0 || r.theta2Err < 0 || r.AErr < 0 || r.betaErr < 0 || r.gammaErr < 0)
       throw InputError(t.where(i) + ": errors must be >= 0");
+    checkRow(r, t.where(i));
     try {
       (void)flowrule::Calibration({r}, std::nullopt, file.string());
     } catch (const flowrule::FlowruleError& e) {
@@ -88,6 +109,7 @@ flowrule::Calibration readH5Calibration(const std::filesystem::path& file) {
         for (int b = 0; b < 3; ++b) m(a, b) = cov[i * 9 + static_cast<std::size_t>(a * 3 + b)];
       r.hstopCovariance = m;
     }
+    checkRow(r, file.string() + ": /calibration row " + std::to_string(i + 1));
     rows.push_back(r);
   }
   std::optional<flowrule::BetaSigmoid> sigmoid;
