@@ -120,6 +120,17 @@ TEST_CASE("granflow dem runs a smoke-size chute end to end", "[cli][dem]") {
   CHECK(bad.status == 2);
   CHECK_THAT(bad.output, Catch::Contains("contact.dt_tau") && Catch::Contains("use dt <="));
   CHECK(isEmptyDir(d / "p"));
+  // A fresh run in a directory with an earlier run's checkpoints would overwrite them (or, failing,
+  // delete them): refused, and the checkpoints stay.
+  const std::string withCheckpoints = "dem --set chute.length_d=6 --set chute.width_d=4 --set chute.thickness_d=3 --set contact.preset=fast "
+                                      "--set chute.settle_max_tau=15 --set chute.accelerate_time_tau=1 --set chute.t_end_tau=2 "
+                                      "--set chute.checkpoint_interval_tau=1 --set output.dir=" + (d / "k").string();
+  REQUIRE(runGranflow(withCheckpoints).status == 0);
+  const auto kept = std::distance(fs::directory_iterator(d / "k" / "checkpoints"), fs::directory_iterator());
+  const auto again = runGranflow(withCheckpoints + " --set chute.theta_deg=30");
+  CHECK(again.status == 2);
+  CHECK_THAT(again.output, Catch::Contains("checkpoint(s) of an earlier run") && Catch::Contains("--resume"));
+  CHECK(std::distance(fs::directory_iterator(d / "k" / "checkpoints"), fs::directory_iterator()) == kept);
   // A step far below the contact time would run for days: refused with the range that works.
   const auto tiny = runGranflow("dem --set contact.dt_tau=1e-20 --set output.dir=" + (d / "t").string());
   CHECK(tiny.status == 2);

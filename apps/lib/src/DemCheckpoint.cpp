@@ -430,6 +430,14 @@ DemCheckpoint readDemCheckpoint(const fs::path& file) {
   return c;
 }
 
+void refuseEarlierCheckpoints(const fs::path& checkpointDir) {
+  const auto earlier = checkpointsNewestFirst(checkpointDir);
+  if (earlier.empty()) return;
+  throw InputError(checkpointDir.string() + " holds " + std::to_string(earlier.size()) + " checkpoint(s) of an earlier run (newest " +
+                   earlier.front().filename().string() + "): continue it with --resume, or give another [output] dir, or remove them "
+                   "to start anew");
+}
+
 std::vector<fs::path> checkpointsNewestFirst(const fs::path& dir) {
   std::vector<std::pair<long, fs::path>> all;
   if (fs::is_directory(dir))

@@ -50,6 +50,7 @@ void runDemScene(const Scene& scene, bool resume, const RunIo& io) {
   spec.flowTau = scene.real("chute", "t_end_tau");
   spec.sampleIntervalTau = scene.real("chute", "sample_interval_tau");
 
+  if (!resume) refuseEarlierCheckpoints(checkpointDir);
   DemRunProgress run;
   std::unique_ptr<dem::DemEngine> engine;
   if (resume) {

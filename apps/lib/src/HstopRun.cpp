@@ -33,6 +33,7 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
   const long checkpointEvery = intervalSteps(scene.real("chute", "checkpoint_interval_tau"), settings.dt);
   out << std::setprecision(4) << "hstop: " << chute.flowing() << " " << particleLabel(chute) << ", preset " << demPreset(scene)
       << ", bracket [" << spec.thetaLowDeg << ", " << spec.thetaHighDeg << "] deg to " << spec.resolutionDeg << " deg\n";
+  if (!resume) refuseEarlierCheckpoints(checkpointDir);
   if (io.started) io.started(scene.text("output", "dir"));
   dem::SettledBed bed;
   dem::HstopProgress progress;

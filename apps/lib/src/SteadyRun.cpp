@@ -117,6 +117,7 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
   out << std::setprecision(4) << "steady: " << chute.flowing() << " " << particleLabel(chute) << ", theta = " << spec.thetaDeg
       << " deg, preset " << demPreset(scene) << "; steady when u and h change < " << spec.tolerance * 100 << " % over "
       << spec.trendWindowTau << " tau (at most " << spec.maxTau << " tau), then " << spec.averageTau << " tau averaged\n";
+  if (!o.resume) refuseEarlierCheckpoints(checkpointDir);
   std::unique_ptr<dem::DemEngine> engine;
   dem::SteadyProgress progress;
   SteadyRunSummary summary;

@@ -82,6 +82,10 @@ double runAttribute(const Hdf5Reader& h5, const std::string& name);
 long runCount(const Hdf5Reader& h5, const std::string& name, double lo, double hi);
 
 /// checkpoint_<steps>.h5 files in dir, the newest (most steps) first; empty when dir is not a directory.
+/// A fresh run (no --resume) must not overwrite, or on failure delete, the checkpoints of an
+/// earlier run in its directory: InputError naming them and the ways on.
+void refuseEarlierCheckpoints(const std::filesystem::path& checkpointDir);
+
 std::vector<std::filesystem::path> checkpointsNewestFirst(const std::filesystem::path& dir);
 
 /// The newest checkpoint in dir that `read` accepts; each unusable newer one is reported on
