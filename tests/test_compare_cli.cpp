@@ -41,7 +41,7 @@ TEST_CASE("granflow compare refuses an AR outside the calibration", "[cli][compa
 TEST_CASE("Every example scene runs (shortened)", "[cli][examples]") {
   TempDir d;
   const std::string ex = GRANFLOW_EXAMPLES_DIR;
-  const std::string common = " --set output.figures=false --set output.dir=" + (d / "o").string();
+  const std::string common = " --set output.figures=false --set output.dir=";
   struct Case { const char* command; const char* scene; const char* shorten; };
   const Case cases[] = {
       {"calibration", "calibration.toml", ""},
@@ -62,8 +62,10 @@ TEST_CASE("Every example scene runs (shortened)", "[cli][examples]") {
   for (const auto& entry : std::filesystem::directory_iterator(ex))
     if (entry.path().extension() == ".toml") ++scenes;
   CHECK(scenes == static_cast<int>(std::size(cases)));  // a new example needs a case here
+  int k = 0;
   for (const auto& c : cases) {
-    const auto r = runGranflow(std::string(c.command) + " " + ex + "/" + c.scene + c.shorten + common);
+    // Each its own directory: a fresh run refuses another run's checkpoints.
+    const auto r = runGranflow(std::string(c.command) + " " + ex + "/" + c.scene + c.shorten + common + (d / std::to_string(k++)).string());
     INFO(c.scene << ":\n" << r.output);
     CHECK(r.status == 0);
   }

@@ -15,16 +15,24 @@ using flowrule::CalibrationRow;
 namespace {
 
 // A row granflow can use: finite values, AR within what runout accepts ([material] ar, 1-10), a
-// symmetric positive semi-definite h_stop covariance. Checked on reading, so that a damaged
-// calibration fails here by name instead of deep in a compare.
+// symmetric positive semi-definite h_stop covariance. An error (and the covariance) may be
+// infinite or NaN where `granflow fit` could not constrain a parameter (compare then refuses to
+// sample the row).
+// Checked on reading, so that a damaged calibration fails here by name, not deep in a compare.
 void checkRow(const CalibrationRow& r, const std::string& where) {
-  const double v[] = {r.AR, r.theta1Deg, r.theta1Err, r.theta2Deg, r.theta2Err, r.A, r.AErr, r.beta, r.betaErr, r.gamma, r.gammaErr};
-  for (double x : v)
+  const double values[] = {r.AR, r.theta1Deg, r.theta2Deg, r.A, r.beta, r.gamma};
+  for (double x : values)
     if (!std::isfinite(x)) throw InputError(where + ": a value is not finite");
+  const double errors[] = {r.theta1Err, r.theta2Err, r.AErr, r.betaErr, r.gammaErr};
+  bool unconstrained = false;
+  for (double e : errors) unconstrained = unconstrained || !std::isfinite(e);
   if (!(r.AR >= 1.0 && r.AR <= 10.0)) throw InputError(where + ": AR = " + std::to_string(r.AR) + " is outside [1, 10]");
   if (r.hstopCovariance) {
     const Eigen::Matrix3d& m = *r.hstopCovariance;
-    if (!m.allFinite()) throw InputError(where + ": the h_stop covariance is not finite");
+    if (!m.allFinite()) {
+      if (unconstrained) return;  // the fit's "unconstrained"
+      throw InputError(where + ": the h_stop covariance is not finite (while the row's errors are)");
+    }
     if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1.0, m.cwiseAbs().maxCoeff()))
       throw InputError(where + ": the h_stop covariance is not symmetric");
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);

@@ -108,14 +108,31 @@ std::optional<C> loadNewest(const std::filesystem::path& dir, std::ostream& mess
 template <class C, class Read>
 C checkpointToResume(const std::filesystem::path& dir, const std::string& sceneToml, std::ostream& messages, Read read,
                      const std::string& hint = "", const std::function<bool(const std::string& saved)>& sameScene = {}) {
-  std::optional<C> c = loadNewest<C>(dir, messages, read);
-  if (!c)
-    throw InputError("--resume: no usable checkpoint of this command in " + dir.string() +
-                     " (run without --resume to start, with [chute] checkpoint_interval_tau > 0)");
-  if (sameScene ? !sameScene(c->scene) : c->scene != sceneToml)
-    throw InputError("--resume: the scene differs from the one that wrote " + c->file.string() +
+  // Newest first: the newest readable one with this scene. A newer one that reads but records
+  // another scene, while an older one records this one, is damaged (a run never changes its
+  // scene between checkpoints): it is reported and passed over.
+  std::optional<std::filesystem::path> differing;
+  for (const auto& path : checkpointsNewestFirst(dir)) {
+    std::optional<C> c;
+    try {
+      c = read(path);
+    } catch (const InputError& e) {
+      messages << "checkpoint " << path.string() << " is unusable (" << e.what() << "); trying the previous one\n";
+      continue;
+    }
+    if (sameScene ? sameScene(c->scene) : c->scene == sceneToml) {
+      if (differing)
+        messages << "checkpoint " << differing->string() << " records another scene than the older " << path.string()
+                 << " and this one (damaged?): resuming from the older one\n";
+      return std::move(*c);
+    }
+    if (!differing) differing = path;
+  }
+  if (differing)
+    throw InputError("--resume: the scene differs from the one that wrote " + differing->string() +
                      " (a resumed run must use the same scene and --set values" + hint + ")");
-  return std::move(*c);
+  throw InputError("--resume: no usable checkpoint of this command in " + dir.string() +
+                   " (run without --resume to start, with [chute] checkpoint_interval_tau > 0)");
 }
 
 /// For extending a run that was not steady by max_tau: do the two resolved scenes differ only in
