@@ -436,7 +436,10 @@ TEST_CASE("Under mpirun, 2 ranks give the local campaign's results, and a job ki
   const auto scene = d.write("micro.toml", kMicro);
   const fs::path local = d / "local", ranks = d / "ranks", killed = d / "killed";
   // CI runs as root, and a 2-core machine has 2 slots; each rank runs one run on one thread.
-  const std::string mpirun = std::string(GRANFLOW_TEST_MPIRUN) + " -n 2 --allow-run-as-root --oversubscribe --bind-to none ";
+  // Under the sanitizers, OpenMPI's own allocations at MPI_Finalize are reported as leaks from
+  // components it has already unloaded (no name to suppress): leak checks are off for the ranks.
+  const std::string mpirun = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 " + std::string(GRANFLOW_TEST_MPIRUN) +
+                             " -n 2 --allow-run-as-root --oversubscribe --bind-to none ";
   const auto a = runGranflow(campaign("run", scene, local));
   REQUIRE(a.status == 0);
   const auto b = runGranflow(campaign("run", scene, ranks), mpirun);
@@ -453,7 +456,8 @@ TEST_CASE("Under mpirun, 2 ranks give the local campaign's results, and a job ki
   // command completes the campaign, with the same results.
   int kills = 0;
   for (double t = 0.4;; t *= 1.6) {
-    const auto k = runGranflow(campaign("run", scene, killed), "timeout -s TERM " + std::to_string(t) + " " + mpirun);
+    const auto k = runGranflow(campaign("run", scene, killed), "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 timeout -s TERM " +
+                                                                   std::to_string(t) + " " + mpirun.substr(mpirun.find(GRANFLOW_TEST_MPIRUN)));
     if (k.status == 0) break;
     ++kills;
     REQUIRE(t < 200.0);
