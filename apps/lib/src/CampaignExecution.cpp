@@ -123,6 +123,13 @@ void pruneFinalStates(const CampaignPlan& plan) {
 RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const CampaignOptions& options) {
   const fs::path dir = runDir(plan, run);
   fs::create_directories(dir);
+  // A process killed in the middle of an atomic write leaves its temporary (".<name>.tmp.<pid>"):
+  // it is never a result, and the run is about to write that file again.
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    std::error_code ec;
+    if (e.is_regular_file() && name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos) fs::remove(e.path(), ec);
+  }
   const Scene scene = runScene(plan, run);
   writeFileAtomic(dir / "scene.toml", scene.resolvedToml());
   std::string where = "pid " + std::to_string(::getpid());
