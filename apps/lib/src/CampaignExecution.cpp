@@ -117,19 +117,27 @@ void pruneFinalStates(const CampaignPlan& plan) {
   }
 }
 
+std::string finishLine(const Scheduler& sched, const CampaignRun& r, const std::optional<RunOutcome>& o, const std::string& where) {
+  std::ostringstream line;
+  line << std::setprecision(4) << "  [" << sched.done << "/" << sched.total << "] " << r.id << where << ": ";
+  if (!o) return line.str() + "no outcome (interrupted: it resumes from its checkpoint; else its log says why)\n";
+  line << o->result;
+  if (!o->reason.empty() && o->result == "error") line << " (" << o->reason << ")";
+  line << ", " << o->wallSeconds << " s\n";
+  return line.str();
+}
+
+std::string startLine(const CampaignPlan& plan, const CampaignRun& r, const std::string& where) {
+  const bool resuming = !checkpointsNewestFirst(runDir(plan, r) / "checkpoints").empty();
+  return "  start " + r.id + where + (resuming ? " (resuming)" : "") + "\n";
+}
 
 }  // namespace
 
 RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const CampaignOptions& options) {
   const fs::path dir = runDir(plan, run);
   fs::create_directories(dir);
-  // A process killed in the middle of an atomic write leaves its temporary (".<name>.tmp.<pid>"):
-  // it is never a result, and the run is about to write that file again.
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    std::error_code ec;
-    if (e.is_regular_file() && name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos) fs::remove(e.path(), ec);
-  }
+  removeStaleTemporaries(dir);  // of a process killed in the middle of a write of this run
   const Scene scene = runScene(plan, run);
   writeFileAtomic(dir / "scene.toml", scene.resolvedToml());
   std::string where = "pid " + std::to_string(::getpid());
@@ -204,26 +212,6 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
   fs::remove(dir / "running", ec);
   return o;
 }
-
-
-namespace {
-
-std::string finishLine(const Scheduler& sched, const CampaignRun& r, const std::optional<RunOutcome>& o, const std::string& where) {
-  std::ostringstream line;
-  line << std::setprecision(4) << "  [" << sched.done << "/" << sched.total << "] " << r.id << where << ": ";
-  if (!o) return line.str() + "no outcome (interrupted: it resumes from its checkpoint; else its log says why)\n";
-  line << o->result;
-  if (!o->reason.empty() && o->result == "error") line << " (" << o->reason << ")";
-  line << ", " << o->wallSeconds << " s\n";
-  return line.str();
-}
-
-std::string startLine(const CampaignPlan& plan, const CampaignRun& r, const std::string& where) {
-  const bool resuming = !checkpointsNewestFirst(runDir(plan, r) / "checkpoints").empty();
-  return "  start " + r.id + where + (resuming ? " (resuming)" : "") + "\n";
-}
-
-}  // namespace
 
 void executeRuns(const CampaignPlan& plan, const std::vector<const CampaignRun*>& pending, const std::map<std::string, bool>& finished,
                  const CampaignOptions& options, std::ostream& out) {

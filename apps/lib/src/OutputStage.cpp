@@ -9,10 +9,12 @@
 namespace granflow::app {
 
 namespace {
+constexpr const char* kTempInfix = ".tmp.";
+
 std::filesystem::path tempName(const std::filesystem::path& final) {
   // Built by append: GCC 12 warns falsely (-Wrestrict) on "." + std::string temporaries.
   std::string name(".");
-  name.append(final.filename().string()).append(".tmp.").append(std::to_string(::getpid()));
+  name.append(final.filename().string()).append(kTempInfix).append(std::to_string(::getpid()));
   return final.parent_path() / name;
 }
 
@@ -70,6 +72,15 @@ void writeFileAtomic(const std::filesystem::path& file, const std::string& conte
   if (ec) {
     std::filesystem::remove(tmp, ec);
     throw InputError(file.string() + ": cannot rename into place");
+  }
+}
+
+void removeStaleTemporaries(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (e.is_regular_file() && name.size() > 1 && name[0] == '.' && name.find(kTempInfix) != std::string::npos)
+      std::filesystem::remove(e.path(), ec);
   }
 }
 

@@ -34,4 +34,8 @@ class OutputStage {
 /// Writes one file atomically (temporary name + rename).
 void writeFileAtomic(const std::filesystem::path& file, const std::string& content);
 
+/// Removes from `dir` the temporaries (".<name>.tmp.<pid>") that a process killed between the
+/// write and the rename of an OutputStage or writeFileAtomic left behind: never a result.
+void removeStaleTemporaries(const std::filesystem::path& dir);
+
 }  // namespace granflow::app
