@@ -87,13 +87,12 @@ void runDemScene(const Scene& scene, bool resume, const RunIo& io) {
           << (p.quiet >= dem::kRestChecks ? "" : " (not at rest by settle_max_tau)") << "\n";
     }
     if (due(lastSample, e.steps(), snapshotEvery)) run.snapshots.push_back(takeSnapshot(e));
-    const bool stop = interruptSignal() != 0;
-    if (due(lastSample, e.steps(), checkpointEvery) || (stop && checkpointEvery > 0)) {
+    std::filesystem::path written;
+    if (checkpointWanted(due(lastSample, e.steps(), checkpointEvery), checkpointEvery)) {
       run.chute = p;  // the series so far
-      const auto file = writeDemCheckpoint(checkpointDir, e.state(), run, record);
-      if (stop) throwIfInterrupted(interruptedAt(e.time(), file));
+      written = writeDemCheckpoint(checkpointDir, e.state(), run, record);
     }
-    if (stop) throwIfInterrupted(kNoCheckpoints);
+    stopIfInterrupted(e.time(), written);
     lastSample = e.steps();
   };
   try {

@@ -59,18 +59,14 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
     }
     long lastCheckpoint = progress.steps;
     const dem::HstopSampleHook checkpoint = [&](const dem::DemEngine* e, const dem::HstopProgress& p) {
-      const bool stop = interruptSignal() != 0;
-      if (checkpointEvery <= 0) {
-        if (stop) throwIfInterrupted(kNoCheckpoints);
-        return;
-      }
       const long steps = p.steps + (e ? e->steps() : 0);
       // After every trial, and within one every checkpoint_interval_tau.
-      if (!e || stop || due(lastCheckpoint, steps, checkpointEvery)) {
-        const auto file = writeHstopCheckpoint(checkpointDir, bed, p, e, record);
+      std::filesystem::path written;
+      if (checkpointEvery > 0 && (!e || checkpointWanted(due(lastCheckpoint, steps, checkpointEvery), checkpointEvery))) {
+        written = writeHstopCheckpoint(checkpointDir, bed, p, e, record);
         lastCheckpoint = steps;
-        if (stop) throwIfInterrupted(interruptedAt(e ? e->time() : 0.0, file));
       }
+      stopIfInterrupted(e ? e->time() : 0.0, written);
     };
     r = dem::runHstop(chute, bed, settings, spec, std::move(progress), underway, progressHook, checkpoint);
   } catch (const dem::DemError& e) {

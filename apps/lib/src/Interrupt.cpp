@@ -46,9 +46,14 @@ void throwIfInterrupted(const std::string& kept) {
   if (const int s = interruptSignal()) throw Interrupted("interrupted by " + signalName(s) + ": " + kept);
 }
 
-std::string interruptedAt(double tau, const std::filesystem::path& checkpoint) {
-  return "stopped at t = " + std::to_string(tau) + " tau with a checkpoint, " + checkpoint.string() +
-         "; no output was written. Continue with the same command and --resume";
+bool checkpointWanted(bool intervalDue, long checkpointEvery) { return intervalDue || (interruptSignal() && checkpointEvery > 0); }
+
+void stopIfInterrupted(double tau, const std::filesystem::path& written) {
+  if (!interruptSignal()) return;
+  if (written.empty())
+    throwIfInterrupted("checkpoints are off ([chute] checkpoint_interval_tau = 0), so there is nothing to resume from; no output was written");
+  throwIfInterrupted("stopped at t = " + std::to_string(tau) + " tau with a checkpoint, " + written.string() +
+                     "; no output was written. Continue with the same command and --resume");
 }
 
 dem::ProgressHook interruptible(dem::ProgressHook display) {

@@ -174,13 +174,12 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
   summary.particles = chute.flowing();
   long lastCheckpoint = engine->steps();
   const dem::SteadySampleHook checkpoint = [&](const dem::DemEngine& e, const dem::SteadyProgress& p) {
-    const bool stop = interruptSignal() != 0;
-    if (due(lastCheckpoint, e.steps(), checkpointEvery) || (stop && checkpointEvery > 0)) {
-      const auto file = writeSteadyCheckpoint(checkpointDir, e.state(), p, record, summary.warmStart);
+    std::filesystem::path written;
+    if (checkpointWanted(due(lastCheckpoint, e.steps(), checkpointEvery), checkpointEvery)) {
+      written = writeSteadyCheckpoint(checkpointDir, e.state(), p, record, summary.warmStart);
       lastCheckpoint = e.steps();
-      if (stop) throwIfInterrupted(interruptedAt(e.time(), file));
     }
-    if (stop) throwIfInterrupted(kNoCheckpoints);
+    stopIfInterrupted(e.time(), written);
   };
   try {
     summary.result = dem::continueSteady(chute, *engine, spec, progress, progressHook, checkpoint);

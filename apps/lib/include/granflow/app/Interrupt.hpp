@@ -37,11 +37,12 @@ std::string signalName(int signal);
 /// ("a checkpoint at t = ... in ...", or that nothing resumable was kept).
 void throwIfInterrupted(const std::string& kept);
 
-/// What an interrupted DEM run kept: its checkpoint at simulated time tau.
-std::string interruptedAt(double tau, const std::filesystem::path& checkpoint);
-/// ... or nothing, its checkpoints being off.
-inline constexpr const char* kNoCheckpoints =
-    "checkpoints are off ([chute] checkpoint_interval_tau = 0), so there is nothing to resume from; no output was written";
+/// In a DEM run's sample hook: a checkpoint is wanted when its interval has come, or when a
+/// signal asks the run to stop and the run checkpoints at all (checkpointEvery > 0).
+bool checkpointWanted(bool intervalDue, long checkpointEvery);
+/// After it: a signal stops the run here, at simulated time tau, saying what it kept: `written`,
+/// the checkpoint just written, or none (empty: its checkpoints are off).
+void stopIfInterrupted(double tau, const std::filesystem::path& written);
 
 /// A DEM progress hook that also stops a phase that has no sample hook to do it (the steady and
 /// h_stop pluviations): at the second report after a signal, so that a sample hook, which runs
