@@ -18,6 +18,8 @@ std::mutex g_logMutex;  // the report and the progress lines share the file
 
 }  // namespace
 
+bool progressLogOpen() { return g_progressLog.load() != nullptr; }
+
 bool writeProgressLog(const std::string& line) {
   std::ostream* log = g_progressLog.load();
   if (!log) return false;

@@ -40,12 +40,21 @@ Progress::Progress(std::string label, double total, std::string unit)
     : Progress(std::move(label), total, std::move(unit), std::cerr, stderrIsTerminal()) {}
 
 void Progress::update(double done, const std::string& extra) {
+  update(done, [&extra] { return extra; });
+}
+
+void Progress::update(double done, const std::function<std::string()>& extraText) {
   const auto now = std::chrono::steady_clock::now();
   // The rate counts from the first report: a resumed run starts part way through.
   if (!first_) {
     first_ = done;
     start_ = now;
   }
+  const std::chrono::duration<double> interval(progressInterval());
+  const bool logDue = progressLogOpen() && now - lastLog_ >= interval;
+  const bool shownDue = now - last_ >= (interactive_ ? std::chrono::duration<double>(0.25) : interval);
+  if (!logDue && !shownDue) return;
+  const std::string extra = extraText();
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double rate = elapsed > 0.0 ? (done - *first_) / elapsed : 0.0;
   const double percent = total_ > 0.0 ? 100.0 * done / total_ : 0.0;
@@ -59,10 +68,8 @@ void Progress::update(double done, const std::string& extra) {
     l << "\n";
     return l.str();
   };
-  const std::chrono::duration<double> interval(progressInterval());
-  if (now - lastLog_ >= interval && writeProgressLog(line())) lastLog_ = now;
-  const auto every = interactive_ ? std::chrono::duration<double>(0.25) : interval;
-  if (now - last_ < every) return;
+  if (logDue && writeProgressLog(line())) lastLog_ = now;
+  if (!shownDue) return;
   last_ = now;
   if (interactive_) {
     std::ostringstream l;
@@ -104,10 +111,12 @@ dem::ProgressHook phaseProgress(std::string prefix, std::ostream& stream, bool i
       st->line = std::make_unique<Progress>(st->prefix + r.phase, r.tEnd, "tau", *st->stream, st->interactive);
     }
     st->last = r.t;
-    std::ostringstream extra;
-    extra << std::setprecision(4) << "u = " << r.u << " sqrt(gd), h = " << r.h << " d, KE = " << std::setprecision(3) << r.kePerParticle
-          << " m g d per particle";
-    st->line->update(r.t, extra.str());
+    st->line->update(r.t, std::function<std::string()>([&r] {
+      std::ostringstream extra;
+      extra << std::setprecision(4) << "u = " << r.u << " sqrt(gd), h = " << r.h << " d, KE = " << std::setprecision(3) << r.kePerParticle
+            << " m g d per particle";
+      return extra.str();
+    }));
   };
 }
 

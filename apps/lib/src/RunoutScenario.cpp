@@ -119,13 +119,16 @@ RunoutResult runScenario(const RunoutScenario& sc, bool showProgress) {
   const double v0 = shallow::diagnose(model, U0.data(), sc.run.coveredDepth, sc.run.edgeVolumeFraction).volume;
   r.record = shallow::runRunout(integ, sc.run, [&](double t, const shallow::FlowDiagnostics& d) {
     // A runout takes seconds to minutes: it keeps no checkpoint, and stops at once.
-    throwIfInterrupted("the runout stopped at t = " + std::to_string(t) + " s; it keeps no checkpoint, so run it again. No output was written");
+    if (interruptSignal())
+      throwIfInterrupted("the runout stopped at t = " + std::to_string(t) + " s; it keeps no checkpoint, so run it again. No output was written");
     if (!showProgress) return;
-    std::ostringstream now;
-    now << std::setprecision(4) << "front s = " << d.front << " m, volume " << d.volume / v0 * 100.0 << " % of the release";
-    if (d.outflow > 0.0) now << " (" << d.outflow / v0 * 100.0 << " % out)";
-    now << ", max speed " << d.maxSpeed << " m/s";
-    progress.update(t, now.str());
+    progress.update(t, std::function<std::string()>([&] {
+      std::ostringstream now;
+      now << std::setprecision(4) << "front s = " << d.front << " m, volume " << d.volume / v0 * 100.0 << " % of the release";
+      if (d.outflow > 0.0) now << " (" << d.outflow / v0 * 100.0 << " % out)";
+      now << ", max speed " << d.maxSpeed << " m/s";
+      return now.str();
+    }));
   });
   progress.finish();
   r.initialDepth.assign(U0.begin(), U0.begin() + sc.mesh.cells);

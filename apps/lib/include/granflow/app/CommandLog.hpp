@@ -40,6 +40,8 @@ class CommandLog {
   std::ostream out_, err_;
 };
 
+/// Does an open command log take progress lines?
+bool progressLogOpen();
 /// Writes a progress line into the open command log, if there is one (Progress does, every
 /// progressInterval()); false when no log takes progress lines.
 bool writeProgressLog(const std::string& line);

@@ -30,6 +30,9 @@ class Progress {
   Progress(std::string label, double total, std::string unit);
   /// Reports that `done` of total is finished; `extra` is appended (the observables).
   void update(double done, const std::string& extra = "");
+  /// The same, with the observables' text made only when a line is written (runout reports
+  /// after every step).
+  void update(double done, const std::function<std::string()>& extra);
   /// Clears the line on a terminal.
   void finish();
   bool interactive() const { return interactive_; }
