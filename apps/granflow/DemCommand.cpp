@@ -7,7 +7,6 @@
 #include "Commands.hpp"
 #include "granflow/app/DemRun.hpp"
 #include "granflow/app/CommandLog.hpp"
-#include "granflow/app/Progress.hpp"
 
 namespace granflow::cli {
 namespace {
@@ -19,8 +18,7 @@ struct DemOptions : SceneOptions {
 int runDem(const DemOptions& o) {
   const app::Scene scene = app::Scene::load(o.scene, app::demSections(), o.overrides);
   app::CommandLog log(std::cout, std::cerr);
-  app::runDemScene(scene, o.resume, app::RunIo{log.out(), log.err(), app::phaseProgress(""), commandLine(),
-                                                  [&](const std::string& dir) { log.open(dir, commandLine(), scene.resolvedToml()); }});
+  app::runDemScene(scene, o.resume, log.runIo(commandLine(), scene.resolvedToml()));
   return 0;
 }
 

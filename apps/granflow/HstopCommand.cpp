@@ -7,7 +7,6 @@
 #include "Commands.hpp"
 #include "granflow/app/HstopRun.hpp"
 #include "granflow/app/CommandLog.hpp"
-#include "granflow/app/Progress.hpp"
 
 namespace granflow::cli {
 namespace {
@@ -19,8 +18,7 @@ struct HstopOptions : SceneOptions {
 int runHstop(const HstopOptions& o) {
   const app::Scene scene = app::Scene::load(o.scene, app::hstopSections(), o.overrides);
   app::CommandLog log(std::cout, std::cerr);
-  app::runHstopScene(scene, o.resume, app::RunIo{log.out(), log.err(), app::phaseProgress(""), commandLine(),
-                                                  [&](const std::string& dir) { log.open(dir, commandLine(), scene.resolvedToml()); }});
+  app::runHstopScene(scene, o.resume, log.runIo(commandLine(), scene.resolvedToml()));
   return 0;
 }
 

@@ -44,9 +44,8 @@ int runRunout(const SceneOptions& o) {
   if (!s.atRest)
     out << "  at t_end_s                          max speed " << s.finalMaxSpeed << " m/s, kinetic energy "
               << s.finalKineticFraction << " of its peak\n";
-  out
-            << "SUNDIALS (" << shallow::timeMethodName(sc.time.method) << "): " << st.steps << " steps, "
-            << st.rhsEvaluations << " RHS evaluations";
+  out << "SUNDIALS (" << shallow::timeMethodName(sc.time.method) << "): " << st.steps << " steps, " << st.rhsEvaluations
+      << " RHS evaluations";
   if (st.implicitRhsEvaluations) out << " (+" << st.implicitRhsEvaluations << " implicit)";
   if (st.nonlinearIterations) out << ", " << st.nonlinearIterations << " Newton, " << st.linearIterations << " GMRES iterations";
   if (st.errorTestFailures) out << ", " << st.errorTestFailures << " error-test failures";

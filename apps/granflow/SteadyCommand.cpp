@@ -7,7 +7,6 @@
 
 #include "Commands.hpp"
 #include "granflow/app/CommandLog.hpp"
-#include "granflow/app/Progress.hpp"
 #include "granflow/app/SteadyRun.hpp"
 
 namespace granflow::cli {
@@ -20,8 +19,7 @@ struct SteadyOptions : SceneOptions {
 int runSteady(const SteadyOptions& o) {
   const app::Scene scene = app::Scene::load(o.scene, app::steadySections(), o.overrides);
   app::CommandLog log(std::cout, std::cerr);
-  app::runSteadyScene(scene, o.run, app::RunIo{log.out(), log.err(), app::phaseProgress(""), commandLine(),
-                                                  [&](const std::string& dir) { log.open(dir, commandLine(), scene.resolvedToml()); }});
+  app::runSteadyScene(scene, o.run, log.runIo(commandLine(), scene.resolvedToml()));
   return 0;
 }
 

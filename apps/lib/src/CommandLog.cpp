@@ -7,6 +7,7 @@
 #include <streambuf>
 
 #include "granflow/app/InputError.hpp"
+#include "granflow/app/Progress.hpp"
 #include "granflow/app/RunRecord.hpp"
 #include "granflow/app/Version.hpp"
 
@@ -96,6 +97,11 @@ void CommandLog::open(const std::filesystem::path& dir, const std::string& comma
         << "-- resolved scene --\n" << resolvedScene << "-- report --\n" << early_.str() << std::flush;
   early_.str("");
   if (progress) g_progressLog.store(&file_);
+}
+
+RunIo CommandLog::runIo(const std::string& command, const std::string& resolvedScene) {
+  return RunIo{out_, err_, phaseProgress(""), command,
+               [this, command, resolvedScene](const std::string& dir) { open(dir, command, resolvedScene); }};
 }
 
 }  // namespace granflow::app

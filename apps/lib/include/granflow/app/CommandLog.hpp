@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include "granflow/app/RunIo.hpp"
+
 namespace granflow::app {
 
 class CommandLog {
@@ -29,6 +31,9 @@ class CommandLog {
   /// for a campaign, whose runs keep their own logs).
   void open(const std::filesystem::path& dir, const std::string& command, const std::string& resolvedScene, bool progress = true);
   bool isOpen() const { return file_.is_open(); }
+  /// The RunIo of a DEM command (dem, steady, hstop): these streams, the phase progress on
+  /// standard error, and this log opened in the run's directory once the run has validated.
+  RunIo runIo(const std::string& command, const std::string& resolvedScene);
 
  private:
   class Tee;
