@@ -89,6 +89,12 @@ inline CommandResult runGranflowKilledAfter(const std::string& args, double seco
   return runGranflow(args, "timeout -s KILL " + std::to_string(seconds) + " ");
 }
 
+/// A file's whole content (empty if it cannot be read).
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 /// The data rows of a text output (its '#' comment lines, which carry the run record, dropped).
 inline std::string dataRows(const std::filesystem::path& file) {
   std::ifstream in(file);

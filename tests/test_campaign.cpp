@@ -59,11 +59,6 @@ steady_thickness_d = [4.0]
 figures = false
 )";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 std::string replaceAll(std::string s, const std::string& from, const std::string& to) {
   for (std::size_t at = s.find(from); !from.empty() && at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
   return s;
@@ -438,11 +433,11 @@ TEST_CASE("Under mpirun, 2 ranks give the local campaign's results, and a job ki
   // CI runs as root, and a 2-core machine has 2 slots; each rank runs one run on one thread.
   // Under the sanitizers, OpenMPI's own allocations at MPI_Finalize are reported as leaks from
   // components it has already unloaded (no name to suppress): leak checks are off for the ranks.
-  const std::string mpirun = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 " + std::string(GRANFLOW_TEST_MPIRUN) +
-                             " -n 2 --allow-run-as-root --oversubscribe --bind-to none ";
+  const std::string noLeakCheck = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 ";
+  const std::string mpirun = std::string(GRANFLOW_TEST_MPIRUN) + " -n 2 --allow-run-as-root --oversubscribe --bind-to none ";
   const auto a = runGranflow(campaign("run", scene, local));
   REQUIRE(a.status == 0);
-  const auto b = runGranflow(campaign("run", scene, ranks), mpirun);
+  const auto b = runGranflow(campaign("run", scene, ranks), noLeakCheck + mpirun);
   INFO(b.output);
   REQUIRE(b.status == 0);
   CHECK_THAT(b.output, Catch::Contains("(2 MPI ranks of 1 job(s) each)") && Catch::Contains(" on rank 1"));
@@ -456,8 +451,7 @@ TEST_CASE("Under mpirun, 2 ranks give the local campaign's results, and a job ki
   // command completes the campaign, with the same results.
   int kills = 0;
   for (double t = 0.4;; t *= 1.6) {
-    const auto k = runGranflow(campaign("run", scene, killed), "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 timeout -s TERM " +
-                                                                   std::to_string(t) + " " + mpirun.substr(mpirun.find(GRANFLOW_TEST_MPIRUN)));
+    const auto k = runGranflow(campaign("run", scene, killed), noLeakCheck + "timeout -s TERM " + std::to_string(t) + " " + mpirun);
     if (k.status == 0) break;
     ++kills;
     REQUIRE(t < 200.0);

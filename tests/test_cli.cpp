@@ -212,10 +212,6 @@ TEST_CASE("Misuse is refused by name: unread sections, non-regular files, values
 
 TEST_CASE("Every long command writes log.txt with the command, the resolved scene, the report and its progress lines", "[cli][progress]") {
   TempDir d;
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  };
   auto count = [](const std::string& text, const std::string& what) {
     std::size_t n = 0;
     for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;

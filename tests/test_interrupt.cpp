@@ -14,11 +14,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 // Runs `granflow args` in the background, sends `signal` once `trigger` exists (or after
 // `seconds` when trigger is empty), and returns its status and output.
 CommandResult signalled(const std::string& args, const std::string& signal, const fs::path& trigger, double seconds = 0.0) {

@@ -60,9 +60,7 @@ TEST_CASE("A runout that loses mass or ends still moving says so in the text, th
   double v1 = 0.0;
   for (double h : deposit) v1 += h * (s[1] - s[0]);
   CHECK(v1 / 0.00133 + out == Approx(1.0).epsilon(2e-3));
-  std::ifstream csv(d / "lost" / "summary.csv");
-  const std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
-  CHECK_THAT(text, Catch::Contains("runout_is_lower_bound,1") && Catch::Contains("at_rest,1"));
+  CHECK_THAT(slurp(d / "lost" / "summary.csv"), Catch::Contains("runout_is_lower_bound,1") && Catch::Contains("at_rest,1"));
 
   // Stopped by t_end_s after 1 s: not at rest, with its speed.
   const auto moving = runGranflow(base + " --set run.t_end_s=1.0 --set output.dir=" + (d / "moving").string());
