@@ -17,6 +17,7 @@ add_executable(granflow_tests
   test_friction_law.cpp
   test_froude_law.cpp
   test_hstop_curve.cpp
+  test_hstop_verdict.cpp
   test_interrupt.cpp
   test_lammps_deck.cpp
   test_runout_cli.cpp

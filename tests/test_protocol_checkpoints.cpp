@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <iostream>
 
+#include "Hdf5Damage.hpp"
 #include "TestSupport.hpp"
 #include "granflow/app/ContractTables.hpp"
 #include "granflow/app/DemCheckpoint.hpp"
@@ -327,6 +328,27 @@ TEST_CASE("granflow hstop --resume continues the trial under way, steady --from 
     REQUIRE(fresh.status == 0);
     CHECK_THAT(warm.output, Catch::Contains("its settled bed"));
     CHECK(dataRows(d / "w" / "steady_timeseries.csv") == dataRows(d / "f" / "steady_timeseries.csv"));
+  }
+  fs::copy(d / "h" / "checkpoints", d / "pristine");
+  {
+    // Tampered trials (an angle the bisection never chose, a flag of 0.5) are refused by name and
+    // the older checkpoint used; with both tampered, nothing runs and nothing is removed.
+    overwrite(ckpts[0], "/run/trials", 0, 13.0);
+    const auto angle = runGranflow(hstop + " --resume");
+    INFO(angle.output);
+    CHECK(angle.status == 0);
+    CHECK_THAT(angle.output, Catch::Contains("trial 1 at 13.000000 deg is not the bisection's next angle (12.000000 deg)") &&
+                                 Catch::Contains("trying the previous one"));
+    CHECK(dataRows(d / "h" / "hstop_trials.csv") == trials);
+    fs::remove_all(d / "h" / "checkpoints");
+    fs::copy(d / "pristine", d / "h" / "checkpoints");
+    for (const auto& c : app::checkpointsNewestFirst(d / "h" / "checkpoints")) overwrite(c, "/run/trials", 1, 0.5);
+    const auto flag = runGranflow(hstop + " --resume");
+    CHECK(flag.status == 2);
+    CHECK_THAT(flag.output, Catch::Contains("trial 1 has a flag that is neither 0 nor 1") && Catch::Contains("no usable checkpoint"));
+    CHECK(app::checkpointsNewestFirst(d / "h" / "checkpoints").size() == 2);
+    fs::remove_all(d / "h" / "checkpoints");
+    fs::copy(d / "pristine", d / "h" / "checkpoints");
   }
   fs::remove(ckpts[0]);  // the newest follows the last trial; the one before is within it
   const auto r = runGranflow(hstop + " --resume");

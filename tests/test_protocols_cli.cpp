@@ -33,7 +33,7 @@ TEST_CASE("granflow hstop bisects the stopping angle and writes an h_stop row", 
   CHECK(p.thetaStopDeg > 12.0);
   CHECK(p.thetaStopDeg < 36.0);
   // theta_stop is the midpoint of the largest stopping and the smallest flowing trial.
-  const auto trials = app::readCsv(d / "o" / "hstop_trials.csv", {"theta_deg", "flowing", "still_decelerating", "ke_per_particle", "u", "h", "tau"});
+  const auto trials = app::readCsv(d / "o" / "hstop_trials.csv", {"theta_deg", "flowing", "still_decelerating", "creeping", "ke_per_particle", "u_window", "u", "h", "tau"});
   double largestStop = -1.0, smallestFlow = 1e9;
   for (const auto& row : trials.rows) {
     const double th = row[static_cast<std::size_t>(trials.column("theta_deg"))];

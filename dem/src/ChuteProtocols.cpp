@@ -64,34 +64,11 @@ HstopTrial runTrial(const Chute& chute, DemEngine& e, const HstopSpec& spec, Hst
   }
   HstopTrial trial;
   trial.thetaDeg = p.thetaDeg;
-  const auto& t = p.t;
-  auto windowMean = [&](const std::vector<double>& v) {
-    double sum = 0.0;
-    int n = 0;
-    for (std::size_t k = t.size(); k-- > 0 && t[k] >= t.back() - spec.windowTau;) { sum += v[k]; ++n; }
-    return n ? sum / n : 0.0;
-  };
   // A trial resumed after its decision's sample (the hook saw it) decides again on the same series.
-  bool decided = false;
+  TrialVerdict verdict = TrialVerdict::Undecided;
   auto decide = [&] {
-    if (t.empty() || t.back() < spec.windowTau) return false;
-    // Stopped: the mean velocity over a full window is below the threshold (the bed may still
-    // rattle, but it no longer flows; it cannot restart below its start angle).
-    if (std::fabs(windowMean(p.u)) < spec.stoppedU) {
-      trial.flowing = false;
-      return decided = true;
-    }
-    // Flowing: after two windows, the mean velocity is clearly above the threshold (10x) and
-    // no longer falling (steady or accelerating). A layer still decelerating is watched until
-    // observeTau.
-    if (t.back() >= 2.0 * spec.windowTau && windowMean(p.u) > 10.0 * spec.stoppedU) {
-      const TrendEstimate trend = trailingTrend(t, p.u, spec.windowTau);
-      if (trend.change >= -spec.decelerationTolerance * trend.mean) {
-        trial.flowing = true;
-        return decided = true;
-      }
-    }
-    return false;
+    verdict = classifyTrial(p.t, p.u, layerThickness(chute, e), spec);
+    return verdict != TrialVerdict::Undecided;
   };
   if (!decide())
     runPhase(spec.observeTau, "theta", [&] {
@@ -100,9 +77,11 @@ HstopTrial runTrial(const Chute& chute, DemEngine& e, const HstopSpec& spec, Hst
       p.ke.push_back(kePerParticle(e, chute));
       return !decide();
     });
-  trial.kePerParticle = windowMean(p.ke);
-  trial.uWindow = windowMean(p.u);
-  if (!decided) trial.flowing = !(std::fabs(trial.uWindow) < spec.stoppedU);
+  trial.kePerParticle = trailingMean(p.t, p.ke, spec.windowTau);
+  trial.uWindow = trailingMean(p.t, p.u, spec.windowTau);
+  const bool decided = verdict != TrialVerdict::Undecided;
+  trial.flowing = decided ? verdict == TrialVerdict::Flowing : !(std::fabs(trial.uWindow) < spec.stoppedU);
+  trial.creeping = verdict == TrialVerdict::Creeping;
   trial.stillDecelerating = !decided && trial.flowing;
   trial.u = meanVelocity(chute, e);
   trial.h = layerThickness(chute, e);
@@ -111,6 +90,31 @@ HstopTrial runTrial(const Chute& chute, DemEngine& e, const HstopSpec& spec, Hst
 }
 
 }  // namespace
+
+double trailingMean(const std::vector<double>& t, const std::vector<double>& v, double window) {
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t k = t.size(); k-- > 0 && t[k] >= t.back() - window;) { sum += v[k]; ++n; }
+  return n ? sum / n : 0.0;
+}
+
+TrialVerdict classifyTrial(const std::vector<double>& t, const std::vector<double>& u, double h, const HstopSpec& spec) {
+  if (t.empty() || t.back() < spec.windowTau) return TrialVerdict::Undecided;
+  const double mean = trailingMean(t, u, spec.windowTau);
+  // Stopped: the mean velocity over a full window is below the threshold (the bed may still
+  // rattle, but it no longer flows; it cannot restart below its start angle).
+  if (std::fabs(mean) < spec.stoppedU) return TrialVerdict::Stopped;
+  if (t.back() < 2.0 * spec.windowTau) return TrialVerdict::Undecided;
+  // Creeping: still moving, but far slower than any steady flow of the flow rule (g = d = 1).
+  if (spec.creepFroude > 0.0 && mean < spec.creepFroude * std::sqrt(std::max(h, 0.0))) return TrialVerdict::Creeping;
+  // Flowing: clearly above the threshold (10x) and no longer falling (steady or accelerating).
+  // A layer still decelerating is watched until observeTau.
+  if (mean > 10.0 * spec.stoppedU) {
+    const TrendEstimate trend = trailingTrend(t, u, spec.windowTau);
+    if (trend.change >= -spec.decelerationTolerance * trend.mean) return TrialVerdict::Flowing;
+  }
+  return TrialVerdict::Undecided;
+}
 
 HstopTrial classifyAt(const Chute& chute, const SettledBed& bed, const DemSettings& settings, const HstopSpec& spec,
                       double thetaDeg, long* steps, const ProgressHook& hook) {

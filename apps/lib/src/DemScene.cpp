@@ -113,6 +113,9 @@ dem::HstopSpec hstopSpecFromScene(const Scene& scene) {
   h.windowTau = window(scene, "hstop", "window_tau", 50.0, 50.0, 1.0);
   if (h.windowTau > h.observeTau) scene.fail("hstop", "window_tau", "must not exceed observe_tau");
   h.stoppedU = scene.real("hstop", "stopped_u");
+  // Paper and fast: a layer creeping at Fr < 0.1 (under half of any beta in Table 2) is not a
+  // sustained flow (AR 1, H = 10 d, 22 deg: Fr 0.03-0.13 for a thousand tau, then at rest).
+  h.creepFroude = window(scene, "hstop", "creep_froude", 0.1, 0.1, 0.0);
   h.decelerationTolerance = scene.real("hstop", "deceleration_tolerance");
   return h;
 }

@@ -1,5 +1,7 @@
 #include "granflow/app/HstopCheckpoint.hpp"
 
+#include <cmath>
+
 #include "granflow/app/DemCheckpoint.hpp"
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/InputError.hpp"
@@ -10,7 +12,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::size_t kTrialColumns = 8;  // /run/trials
+constexpr std::size_t kTrialColumns = 9;  // /run/trials
 
 /// The bed in the engine-state layout: its particles and bodies exactly, no contacts yet.
 dem::EngineState bedState(const dem::SettledBed& bed) {
@@ -44,7 +46,8 @@ fs::path writeHstopCheckpoint(const fs::path& dir, const dem::SettledBed& bed, c
                             {"wall_s", p.wallSeconds}});
     std::vector<double> trials;
     for (const auto& t : p.trials)
-      trials.insert(trials.end(), {t.thetaDeg, t.flowing ? 1.0 : 0.0, t.stillDecelerating ? 1.0 : 0.0, t.kePerParticle, t.uWindow, t.u, t.h, t.tau});
+      trials.insert(trials.end(), {t.thetaDeg, t.flowing ? 1.0 : 0.0, t.stillDecelerating ? 1.0 : 0.0, t.kePerParticle, t.uWindow, t.u, t.h, t.tau,
+                                     t.creeping ? 1.0 : 0.0});
     h5.dataset("/run/trials", trials, {p.trials.size(), kTrialColumns});
     h5.dataset("/run/trial_series/t", p.t);
     h5.dataset("/run/trial_series/u", p.u);
@@ -76,6 +79,12 @@ HstopCheckpoint readHstopCheckpoint(const fs::path& file) {
   const auto trials = h5.dataset("/run/trials");
   if (trials.size() % kTrialColumns != 0) throw InputError(file.string() + ": trials of the wrong shape");
   for (std::size_t k = 0; k < trials.size(); k += kTrialColumns) {
+    for (std::size_t j = 0; j < kTrialColumns; ++j)
+      if (!std::isfinite(trials[k + j])) throw InputError(file.string() + ": trial " + std::to_string(k / kTrialColumns + 1) + " holds a non-finite value");
+    for (const std::size_t j : {1, 2, 8})
+      if (trials[k + j] != 0.0 && trials[k + j] != 1.0)
+        throw InputError(file.string() + ": trial " + std::to_string(k / kTrialColumns + 1) + " has a flag that is neither 0 nor 1");
+    if (trials[k + 7] < 0.0) throw InputError(file.string() + ": trial " + std::to_string(k / kTrialColumns + 1) + " has a negative time at theta");
     dem::HstopTrial t;
     t.thetaDeg = trials[k];
     t.flowing = trials[k + 1] != 0.0;
@@ -85,6 +94,7 @@ HstopCheckpoint readHstopCheckpoint(const fs::path& file) {
     t.u = trials[k + 5];
     t.h = trials[k + 6];
     t.tau = trials[k + 7];
+    t.creeping = trials[k + 8] != 0.0;
     p.trials.push_back(t);
   }
   p.t = h5.dataset("/run/trial_series/t");
@@ -96,6 +106,24 @@ HstopCheckpoint readHstopCheckpoint(const fs::path& file) {
     c.underway = readEngineState(h5);
   }
   return c;
+}
+
+void checkHstopBisection(const HstopCheckpoint& c, const dem::HstopSpec& spec) {
+  const auto& trials = c.progress.trials;
+  std::vector<dem::HstopTrial> before;
+  for (std::size_t k = 0; k < trials.size(); ++k) {
+    const auto next = dem::nextHstopTheta(spec, before);
+    if (!next || *next != trials[k].thetaDeg)
+      throw InputError(c.file.string() + ": trial " + std::to_string(k + 1) + " at " + std::to_string(trials[k].thetaDeg) +
+                       " deg is not the bisection's " + (next ? "next angle (" + std::to_string(*next) + " deg)" : "(it had ended)"));
+    before.push_back(trials[k]);
+  }
+  if (c.progress.underway) {
+    const auto next = dem::nextHstopTheta(spec, before);
+    if (!next || *next != c.progress.thetaDeg)
+      throw InputError(c.file.string() + ": the trial under way at " + std::to_string(c.progress.thetaDeg) +
+                       " deg is not the bisection's next");
+  }
 }
 
 }  // namespace granflow::app

@@ -1,5 +1,6 @@
 #include "granflow/app/HstopRun.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 
@@ -43,7 +44,11 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
   summary.particles = chute.flowing();
   try {
     if (resume) {
-      auto ckpt = checkpointToResume<HstopCheckpoint>(checkpointDir, scene.resolvedToml(), io.err, readHstopCheckpoint);
+      auto ckpt = checkpointToResume<HstopCheckpoint>(checkpointDir, scene.resolvedToml(), io.err, [&](const std::filesystem::path& f) {
+        HstopCheckpoint c = readHstopCheckpoint(f);
+        checkHstopBisection(c, spec);
+        return c;
+      });
       bed = std::move(ckpt.bed);
       progress = std::move(ckpt.progress);
       underway = std::move(ckpt.underway);
@@ -75,8 +80,9 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
   summary.costSteps = r.steps + std::llround(bed.tau / settings.dt);
   for (const auto& t : r.trials)
     out << "  theta = " << std::setw(7) << t.thetaDeg << " deg: "
-        << (t.flowing ? (t.stillDecelerating ? "flowing (still decelerating at observe_tau)" : "flowing") : "stopped")
-        << " (window means u = " << t.uWindow << " sqrt(gd), KE/n = " << t.kePerParticle << " m g d; after " << t.tau << " tau)\n";
+        << (t.flowing ? (t.stillDecelerating ? "flowing (still decelerating at observe_tau)" : "flowing")
+                      : (t.creeping ? "creeping (not sustained: Fr below creep_froude)" : "stopped"))
+        << " (window means u = " << t.uWindow << " sqrt(gd) (Fr = " << t.uWindow / std::sqrt(std::max(t.h, 1e-300)) << "), KE/n = " << t.kePerParticle << " m g d; after " << t.tau << " tau)\n";
   if (!r.bracketed) {
     // The checkpoints hold a bisection that cannot go on (the scene must change): remove them,
     // so a failed run leaves nothing behind.
@@ -95,11 +101,14 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
   const flowrule::HstopPoint point{scene.real("chute", "ar"), r.H, r.thetaStopDeg, r.thetaStopErr};
   OutputStage stage(scene.text("output", "dir"));
   stage.writeText("hstop.csv", hstopTableCsv({point}, "granflow hstop, preset " + demPreset(scene)));
-  CsvWriter trials({"theta_deg", "flowing", "still_decelerating", "ke_per_particle", "u", "h", "tau"});
+  CsvWriter trials({"theta_deg", "flowing", "still_decelerating", "creeping", "ke_per_particle", "u_window", "u", "h", "tau"});
   record.write(trials);
-  trials.comment("one row per trial: flowing 1/0; still_decelerating 1: classified at observe_tau; KE per flowing particle (m g d) averaged over the last window_tau; u (sqrt(g d)) and h (d) at the decision; tau at theta");
+  trials.comment("one row per trial: flowing 1/0; still_decelerating 1: classified at observe_tau; creeping 1: not flowing, "
+                 "moving with a window Froude number u_window/sqrt(g h) below creep_froude; KE per flowing particle (m g d) and "
+                 "u_window (sqrt(g d)) averaged over the last window_tau; u (sqrt(g d)) and h (d) at the decision; tau at theta");
   for (const auto& t : r.trials)
-    trials.row({t.thetaDeg, t.flowing ? 1.0 : 0.0, t.stillDecelerating ? 1.0 : 0.0, t.kePerParticle, t.u, t.h, t.tau});
+    trials.row({t.thetaDeg, t.flowing ? 1.0 : 0.0, t.stillDecelerating ? 1.0 : 0.0, t.creeping ? 1.0 : 0.0, t.kePerParticle, t.uWindow, t.u,
+                t.h, t.tau});
   stage.writeText("hstop_trials.csv", trials.str());
   {
     Hdf5Writer h5(stage.stage("hstop.h5"));
@@ -109,11 +118,20 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
     h5.attribute("/", "settling_tau", bed.tau);
     h5.attribute("/", "wall_time_all_processes_s", r.wallSeconds);
     writeHstopTable(h5, {point});
-    std::vector<double> th, fl, ke;
-    for (const auto& t : r.trials) { th.push_back(t.thetaDeg); fl.push_back(t.flowing ? 1.0 : 0.0); ke.push_back(t.kePerParticle); }
-    h5.dataset("/trials/theta_deg", th);
-    h5.dataset("/trials/flowing", fl);
-    h5.dataset("/trials/ke_per_particle", ke);
+    auto column = [&](const char* name, auto get) {
+      std::vector<double> v;
+      for (const auto& t : r.trials) v.push_back(get(t));
+      h5.dataset(std::string("/trials/") + name, v);
+    };
+    column("theta_deg", [](const dem::HstopTrial& t) { return t.thetaDeg; });
+    column("flowing", [](const dem::HstopTrial& t) { return t.flowing ? 1.0 : 0.0; });
+    column("still_decelerating", [](const dem::HstopTrial& t) { return t.stillDecelerating ? 1.0 : 0.0; });
+    column("creeping", [](const dem::HstopTrial& t) { return t.creeping ? 1.0 : 0.0; });
+    column("ke_per_particle", [](const dem::HstopTrial& t) { return t.kePerParticle; });
+    column("u_window", [](const dem::HstopTrial& t) { return t.uWindow; });
+    column("u", [](const dem::HstopTrial& t) { return t.u; });
+    column("h", [](const dem::HstopTrial& t) { return t.h; });
+    column("tau", [](const dem::HstopTrial& t) { return t.tau; });
     h5.close();
   }
   for (const auto& f : stage.commit()) out << "wrote " << f.string() << "\n";

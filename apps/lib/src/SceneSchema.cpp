@@ -198,9 +198,10 @@ std::vector<SectionSpec> build() {
                "[chute] accelerate_angle_deg, drop to theta, classify; bisect theta. Stopped: the mean velocity u "
                "along the slope averaged over the last window_tau is below stopped_u (the bed may still rattle). "
                "Flowing: after two windows u is above 10 stopped_u and its least-squares change over the last window "
-               "is above -deceleration_tolerance times its mean (steady or accelerating); a layer still decelerating "
+               "is above -deceleration_tolerance times its mean (steady or accelerating); creeping (not flowing): after two windows "
+               "the Froude number of the window's u, u/sqrt(g h), is below creep_froude; a layer still decelerating "
                "at observe_tau counts as flowing if above stopped_u and is flagged. theta_stop = mean of the largest stopping and the smallest flowing angle, "
-               "error half their distance. Windows unset take the preset's (paper/fast: 16, 1000, 50 tau; smoke: 1, 10, 1).",
+               "error half their distance. Keys unset take the preset's (paper/fast: 16, 1000, 50 tau, creep_froude 0.1; smoke: 1, 10, 1 tau, 0).",
                {real("theta_low_deg", "18.0", 0.0, 89.0, "deg", "low end of the bracket (must stop)", true),
                 real("theta_high_deg", "30.0", 0.0, 89.0, "deg", "high end of the bracket (must flow)", true),
                 real("resolution_deg", "0.25", 0.0, 10.0, "deg", "bisect until the bracket is this narrow", true),
@@ -208,7 +209,8 @@ std::vector<SectionSpec> build() {
                 real("observe_tau", "", 0.0, 1e7, "tau", "longest time at theta before deciding", true),
                 real("window_tau", "", 0.0, 1e6, "tau", "window over which the mean velocity u is averaged and its trend fitted", true),
                 real("stopped_u", "5e-3", 0.0, 1.0, "sqrt(g d)", "mean velocity below which the layer has stopped", true),
-                real("deceleration_tolerance", "0.05", 0.0, 1.0, "", "relative fall of the mean velocity u over a window still counted as flowing")}});
+                real("deceleration_tolerance", "0.05", 0.0, 1.0, "", "relative fall of the mean velocity u over a window still counted as flowing"),
+                real("creep_froude", "", 0.0, 1.0, "", "window Froude number below which a moving layer is creeping, not flowing (0: no creep test)")}});
   s.push_back({"steady",
                "`granflow steady`: run at [chute] theta_deg until u and h are steady, then average. Steady: over "
                "the trailing trend_window_tau, the least-squares change of u and of h is below tolerance times "

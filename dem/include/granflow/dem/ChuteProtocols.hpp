@@ -71,12 +71,31 @@ struct HstopSpec {
   /// Flowing once the mean velocity's fitted change over the last window is above -this * its mean
   /// (steady or accelerating), after at least two windows.
   double decelerationTolerance = 0.05;
+  /// Creeping, so not a sustained flow: after two windows the window's Froude number u / sqrt(g h)
+  /// is below this (0: no creep test). A steady flow of Pouliquen's rule has Fr = beta h/h_stop
+  /// >= beta (0.22 at AR 1, more for rods); a layer near h_stop may creep at a third of that for
+  /// a thousand tau and then stop (docs/validation/hstop_protocol).
+  double creepFroude = 0.0;
 };
+
+/// What the h_stop rule says of a trial so far.
+enum class TrialVerdict { Undecided, Stopped, Creeping, Flowing };
+
+/// The h_stop rule on a trial's series at theta (t since the drop to theta, tau; u the mean
+/// velocity along the slope, sqrt(g d)) with the layer's thickness h (d), in this order:
+/// stopped when the window's mean u is below stoppedU; after two windows, creeping when its
+/// Froude number is below creepFroude, flowing when its u is above 10 stoppedU and its
+/// least-squares change over the window is above -decelerationTolerance times its mean.
+TrialVerdict classifyTrial(const std::vector<double>& t, const std::vector<double>& u, double h, const HstopSpec& spec);
+
+/// The mean of v over the samples of the last window (t[k] >= t.back() - window); 0 when empty.
+double trailingMean(const std::vector<double>& t, const std::vector<double>& v, double window);
 
 struct HstopTrial {
   double thetaDeg = 0.0;
   bool flowing = false;
   bool stillDecelerating = false;  ///< classified flowing at observeTau while still slowing down
+  bool creeping = false;           ///< not flowing: moving, but below HstopSpec::creepFroude
   double kePerParticle = 0.0;  ///< window mean at the decision (m g d)
   double uWindow = 0.0;        ///< window mean of the mean velocity at the decision
   double u = 0.0, h = 0.0;     ///< at the decision

@@ -31,4 +31,9 @@ std::filesystem::path writeHstopCheckpoint(const std::filesystem::path& dir, con
 /// Reads one; throws InputError naming the file and what is wrong (also when another command wrote it).
 HstopCheckpoint readHstopCheckpoint(const std::filesystem::path& file);
 
+/// Throws InputError naming the file unless its trials are the bisection's under `spec`: each
+/// trial at the angle the ones before it lead to, none after the bracket closed, and the trial
+/// under way at the next angle. A tampered checkpoint must not decide (or end) a bisection.
+void checkHstopBisection(const HstopCheckpoint& c, const dem::HstopSpec& spec);
+
 }  // namespace granflow::app
