@@ -21,6 +21,7 @@
 
 #include "Commands.hpp"
 #include "granflow/app/CsvTable.hpp"
+#include "granflow/app/FidelityPresets.hpp"
 #include "granflow/app/InputError.hpp"
 #include "granflow/app/LammpsDeck.hpp"
 #include "granflow/app/Progress.hpp"
@@ -104,11 +105,11 @@ struct DemExtremeRow {
 };
 
 dem::DemSettings fastSettings(const dem::Chute& chute) {
-  dem::DemSettings fast;
+  dem::DemSettings fast = app::presetSettings(app::fidelityPreset("fast"));
   fast.box = chute.box;
-  fast.contact.kn = fast.contact.kt = 2e5;
+  // The bench's yardstick state was first built and timed with dt = 1.2e-4 (the preset's is
+  // 1.21e-4); it stays so that every timing since compares (#16: the yardstick is fixed).
   fast.dt = 1.2e-4;
-  fast.lossBelowZ = -1.6;
   return fast;
 }
 
@@ -118,9 +119,8 @@ dem::SettledBed settledChute(const dem::Chute& chute, double maxTau = 96.0) {
 }
 
 dem::DemSettings paperSettings(const dem::Chute& chute, double thetaDeg) {
-  dem::DemSettings paper = fastSettings(chute);
-  paper.contact = dem::ContactLaw{};
-  paper.dt = 6.26e-5;
+  dem::DemSettings paper = app::presetSettings(app::fidelityPreset("paper"));
+  paper.box = chute.box;
   paper.gravity = dem::tiltedGravity(thetaDeg);
   return paper;
 }

@@ -47,7 +47,7 @@ int runBenchSteady(const std::string& out, bool quick) {
   // The cheaper preset first, the reference second (quick: smoke against fast).
   const std::vector<std::string> presets = quick ? std::vector<std::string>{"smoke", "fast"} : std::vector<std::string>{"fast", "paper"};
   for (const std::string& preset : presets) {
-    dem::DemSettings s = app::presetSettings(preset);
+    dem::DemSettings s = app::presetSettings(app::fidelityPreset(preset));
     s.box = chute.box;
     PresetRun run;
     run.preset = preset;

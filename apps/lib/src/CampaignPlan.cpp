@@ -51,12 +51,9 @@ const std::vector<std::string>& campaignSections() {
   return s;
 }
 
-// Measured here on one core of the 2-vCPU machine with the other core busy: the smoke campaign
-// (1.08e7 spheres, 6.1e6 rods of AR 1.5) and granflow's AR 1 steady run at H = 9.3 d (1.9e7); rods
-// at the paper's stiffness from `granflow bench dem --part rods` (6-8e6 at AR 3).
 double referenceRate(bool rods, const std::string& preset) {
-  if (preset == "smoke") return rods ? 6.0e6 : 1.1e7;
-  return rods ? 7.0e6 : 1.9e7;
+  const FidelityPreset& p = fidelityPreset(preset);
+  return rods ? p.rodRate : p.sphereRate;
 }
 
 const CampaignRun* CampaignPlan::find(const std::string& id) const {

@@ -8,16 +8,12 @@
 namespace granflow::app {
 namespace {
 
-constexpr double kPaperKn = 7.5e5, kPaperDt = 6.26e-5;
 constexpr double kMaxStepsPerContact = 2000.0;
 
-double presetKn(const std::string& preset) { return preset == "fast" ? 2e5 : preset == "smoke" ? 2e4 : kPaperKn; }
-
-// A protocol window: the scene's value, else the preset's (paper, fast, smoke).
-double window(const Scene& scene, const char* section, const char* key, double paper, double fast, double smoke) {
+// A protocol window: the scene's value, else the preset's (FidelityPresets.hpp).
+double window(const Scene& scene, const char* section, const char* key) {
   if (scene.has(section, key)) return scene.real(section, key);
-  const std::string p = demPreset(scene);
-  return p == "fast" ? fast : p == "smoke" ? smoke : paper;
+  return presetDefault(fidelityPreset(demPreset(scene)), section, key);
 }
 
 }  // namespace
@@ -30,15 +26,6 @@ std::string particleLabel(const dem::Chute& chute) {
 }
 
 std::string demPreset(const Scene& scene) { return scene.text("contact", "preset"); }
-
-dem::DemSettings presetSettings(const std::string& preset) {
-  dem::DemSettings s;
-  s.contact.kn = s.contact.kt = presetKn(preset);
-  // The preset's dt keeps t_c / dt of the paper (41.7 for two spheres of d) at its stiffness.
-  s.dt = kPaperDt * std::sqrt(kPaperKn / s.contact.kn);
-  s.lossBelowZ = -1.6;  // below the base spheres' centres
-  return s;
-}
 
 dem::ChuteSpec chuteSpecFromScene(const Scene& scene) {
   dem::ChuteSpec spec;
@@ -64,7 +51,7 @@ dem::ChuteSpec chuteSpecFromScene(const Scene& scene) {
 }
 
 dem::DemSettings demSettingsFromScene(const Scene& scene) {
-  dem::DemSettings s = presetSettings(demPreset(scene));
+  dem::DemSettings s = presetSettings(fidelityPreset(demPreset(scene)));
   if (scene.has("contact", "kn")) s.contact.kn = scene.real("contact", "kn");
   s.contact.kt = s.contact.kn * scene.real("contact", "kt_over_kn");
   s.contact.restitution = scene.real("contact", "restitution");
@@ -101,21 +88,16 @@ dem::DemSettings checkedSettings(const Scene& scene, const dem::Chute& chute) {
 dem::HstopSpec hstopSpecFromScene(const Scene& scene) {
   dem::HstopSpec h;
   h.accelerateAngleDeg = scene.real("chute", "accelerate_angle_deg");
-  h.accelerateTau = scene.flag("chute", "accelerate") ? window(scene, "hstop", "accelerate_tau", 16.0, 16.0, 1.0) : 0.0;
+  h.accelerateTau = scene.flag("chute", "accelerate") ? window(scene, "hstop", "accelerate_tau") : 0.0;
   h.thetaLowDeg = scene.real("hstop", "theta_low_deg");
   h.thetaHighDeg = scene.real("hstop", "theta_high_deg");
   if (h.thetaHighDeg <= h.thetaLowDeg) scene.fail("hstop", "theta_high_deg", "must be above theta_low_deg");
   h.resolutionDeg = scene.real("hstop", "resolution_deg");
-  // Paper and fast: a 50 tau window, watched up to 1000 tau. With 10 tau windows a layer decaying
-  // over a hundred tau passed as flowing (AR 1, H = 10 d, 21 deg: "flowing" at 121 tau, at rest
-  // from 146 tau; README > Validation, the h_stop protocol study).
-  h.observeTau = window(scene, "hstop", "observe_tau", 1000.0, 1000.0, 10.0);
-  h.windowTau = window(scene, "hstop", "window_tau", 50.0, 50.0, 1.0);
+  h.observeTau = window(scene, "hstop", "observe_tau");
+  h.windowTau = window(scene, "hstop", "window_tau");
   if (h.windowTau > h.observeTau) scene.fail("hstop", "window_tau", "must not exceed observe_tau");
   h.stoppedU = scene.real("hstop", "stopped_u");
-  // Paper and fast: a layer creeping at Fr < 0.1 (under half of any beta in Table 2) is not a
-  // sustained flow (AR 1, H = 10 d, 22 deg: Fr 0.03-0.13 for a thousand tau, then at rest).
-  h.creepFroude = window(scene, "hstop", "creep_froude", 0.1, 0.1, 0.0);
+  h.creepFroude = window(scene, "hstop", "creep_froude");
   h.decelerationTolerance = scene.real("hstop", "deceleration_tolerance");
   return h;
 }
@@ -126,10 +108,10 @@ dem::SteadySpec steadySpecFromScene(const Scene& scene) {
   s.accelerate = scene.flag("steady", "accelerate");
   s.accelerateAngleDeg = scene.real("chute", "accelerate_angle_deg");
   s.accelerateTau = scene.real("chute", "accelerate_time_tau");
-  s.maxTau = window(scene, "steady", "max_tau", 1000.0, 600.0, 12.0);
-  s.trendWindowTau = window(scene, "steady", "trend_window_tau", 150.0, 100.0, 3.0);
-  s.tolerance = window(scene, "steady", "tolerance", 0.02, 0.02, 0.2);
-  s.averageTau = window(scene, "steady", "average_tau", 200.0, 100.0, 3.0);
+  s.maxTau = window(scene, "steady", "max_tau");
+  s.trendWindowTau = window(scene, "steady", "trend_window_tau");
+  s.tolerance = window(scene, "steady", "tolerance");
+  s.averageTau = window(scene, "steady", "average_tau");
   s.stoppedU = scene.real("steady", "stopped_u");
   // At least 64 samples in the averaging window, so the block-averaged errors have levels to plateau on.
   s.sampleIntervalTau = std::min(scene.real("chute", "sample_interval_tau"), s.averageTau / 64.0);

@@ -1,6 +1,7 @@
 // Every scene section and key granflow reads: type, unit, default, allowed range and meaning.
 // This is the one place defaults live; `granflow keys` prints it and docs/scene-keys.md is
 // generated from it (`granflow keys --markdown > docs/scene-keys.md`; a test checks they agree).
+#include "granflow/app/FidelityPresets.hpp"
 #include "granflow/app/Scene.hpp"
 
 namespace granflow::app {
@@ -201,7 +202,7 @@ std::vector<SectionSpec> build() {
                "is above -deceleration_tolerance times its mean (steady or accelerating); creeping (not flowing): after two windows "
                "the Froude number of the window's u, u/sqrt(g h), is below creep_froude; a layer still decelerating "
                "at observe_tau counts as flowing if above stopped_u and is flagged. theta_stop = mean of the largest stopping and the smallest flowing angle, "
-               "error half their distance. Keys unset take the preset's (paper/fast: 16, 1000, 50 tau, creep_froude 0.1; smoke: 1, 10, 1 tau, 0).",
+               "error half their distance. Keys unset take the preset's (" + presetDefaultsText("hstop") + ").",
                {real("theta_low_deg", "18.0", 0.0, 89.0, "deg", "low end of the bracket (must stop)", true),
                 real("theta_high_deg", "30.0", 0.0, 89.0, "deg", "high end of the bracket (must flow)", true),
                 real("resolution_deg", "0.25", 0.0, 10.0, "deg", "bisect until the bracket is this narrow", true),
@@ -217,7 +218,7 @@ std::vector<SectionSpec> build() {
                "their mean and either within 2 standard errors of zero or below tolerance/4. A run whose mean "
                "velocity falls below stopped_u (5 tau mean) has stopped; one that is not steady by "
                "max_tau is reported as not steady; neither is averaged. Windows unset take the preset's "
-               "(paper: 1000, 150, 0.02, 200 tau; fast: 600, 100, 0.02, 100; smoke: 12, 3, 0.2, 3).",
+               "(" + presetDefaultsText("steady") + ").",
                {flag("accelerate", false, "start with [chute] accelerate_time_tau at accelerate_angle_deg"),
                 real("max_tau", "", 0.0, 1e8, "tau", "longest approach to steady state", true),
                 real("trend_window_tau", "", 0.0, 1e7, "tau", "trailing window of the steady-state test", true),
@@ -236,11 +237,8 @@ std::vector<SectionSpec> build() {
                 real("exclude_d", "2.0", 0.0, 100.0, "d", "excluded near the base and the free surface in summaries"),
                 real("interval_tau", "0.5", 0.0, 1e6, "tau", "time between profile snapshots", true)}});
   s.push_back({"contact",
-               "Linear spring-dashpot contact law (units of m, d, g). preset \"paper\": k_n = k_t = 7.5e5, "
-               "e = 0.56, mu = 0.5, dt = 6.26e-5 tau; \"fast\": k_n = k_t = 2e5 (Silbert et al. 2001) with "
-               "dt scaled by sqrt(7.5e5/2e5) to 1.21e-4 tau; \"smoke\": k_n = k_t = 2e4, dt = 3.83e-4 tau and "
-               "short protocol windows (seconds; for tests and for checking a scene, not physics). "
-               "Keys set here override the preset.",
+               "Linear spring-dashpot contact law (units of m, d, g), e = 0.56, mu = 0.5 unless set. Presets: " +
+                   presetContactText() + "; dt keeps the paper's t_c/dt. Keys set here override the preset.",
                {choice("preset", "paper", {"paper", "fast", "smoke"}, "fidelity: contact parameters and protocol windows"),
                 real("kn", "", 0.0, 1e9, "m g/d", "normal stiffness (unset: the preset's)", true),
                 real("kt_over_kn", "1.0", 0.0, 10.0, "", "tangential stiffness k_t / k_n"),

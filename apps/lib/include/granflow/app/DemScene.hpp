@@ -2,15 +2,11 @@
 // The DEM parts of a scene, read once for `granflow dem`, `hstop` and `steady`: the chute
 // geometry ([chute]), the contact law and fidelity preset ([contact]), and the protocol
 // windows whose defaults depend on the preset ([hstop], [steady], [observables]).
-//
-// Fidelity presets ([contact] preset):
-//   paper  k_n = k_t = 7.5e5 m g/d, dt = 6.26e-5 tau (DESIGN section 2);
-//   fast   k_n = k_t = 2e5 (Silbert et al. 2001), dt scaled by sqrt(7.5e5/2e5) to 1.21e-4 tau;
-//   smoke  k_n = k_t = 2e4, dt = 3.83e-4 tau and short protocol windows: seconds, for tests
-//          and for checking a scene; its numbers are not physics.
+// The fidelity presets ([contact] preset) and their defaults: FidelityPresets.hpp.
 #include <cmath>
 #include <string>
 
+#include "granflow/app/FidelityPresets.hpp"
 #include "granflow/app/Scene.hpp"
 #include "granflow/dem/Chute.hpp"
 #include "granflow/dem/ChuteProtocols.hpp"
@@ -24,8 +20,6 @@ inline long intervalSteps(double tau, double dt) { return static_cast<long>(std:
 /// Every `every` steps counted from step 0: due when a multiple was crossed (never for every <= 0).
 inline bool due(long stepsBefore, long stepsAfter, long every) { return every > 0 && stepsAfter / every > stepsBefore / every; }
 
-/// The contact law and dt of a preset alone (scene keys not applied).
-dem::DemSettings presetSettings(const std::string& preset);
 dem::ChuteSpec chuteSpecFromScene(const Scene& scene);
 /// Contact law, dt and the loss check; box and gravity are set by the caller.
 dem::DemSettings demSettingsFromScene(const Scene& scene);
