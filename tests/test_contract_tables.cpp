@@ -58,8 +58,19 @@ TEST_CASE("Malformed tables are errors naming file, line and reason", "[contract
   CHECK_THAT(steadyError(head), Catch::Contains("no data rows"));
   CHECK_THAT(steadyError(""), Catch::Contains("empty file"));
 
+  // A NUL byte in a field is refused, and quoted so that it does not cut the message short.
+  CHECK_THAT(steadyError(head + std::string("1,25,20,21\0,3\n", 14)), Catch::Contains("s.csv:2") && Catch::Contains("'21\\x00' is not a number"));
+
   const auto hf = d.write("h.csv", "AR,H,theta_stop_deg\n1,10,91\n");
   CHECK_THROWS_WITH(readHstopTable(hf), Catch::Contains("h.csv:2") && Catch::Contains("theta_stop_deg = 91"));
+  {
+    // An extra dataset in an HDF5 table is refused as an extra CSV column is.
+    Hdf5Writer w(d / "extra.h5");
+    writeHstopTable(w, {{1.0, 10.0, 22.4, 0.25}});
+    w.dataset("/hstop/theta_stop_errr", std::vector<double>{0.1});
+  }
+  CHECK_THROWS_WITH(readHstopTable(d / "extra.h5"), Catch::Contains("unknown dataset /hstop/theta_stop_errr") &&
+                                                       Catch::Contains("AR,H,theta_stop_deg,theta_stop_err"));
   const auto bad = d.write("x.h5", "not hdf5");
   CHECK_THROWS_WITH(readHstopTable(bad), Catch::Contains("not an HDF5 file"));
 }

@@ -72,6 +72,10 @@ TEST_CASE("Scene errors name the file, line and allowed range", "[scene]") {
     CHECK_THROWS_WITH(Scene::load({}, kSections, {"material.nope=1"}), Catch::Contains("unknown key 'nope'"));
     CHECK_THROWS_WITH(Scene::load({}, kSections, {"frictionmu"}), Catch::Contains("section.key=value"));
     CHECK_THROWS_WITH(Scene::load({}, kSections, {"material.mu=abc"}), Catch::Contains("cannot read 'abc'"));
+    // A newline would let the value add a key of its own (TOML reads "v = 0.3\nar = 3" as two keys).
+    CHECK_THROWS_WITH(Scene::load({}, kSections, {"material.mu=0.3\nar = 3"}),
+                      Catch::Contains("--set material.mu=0.3\\x0aar = 3") && Catch::Contains("control character"));
+    CHECK_THROWS_WITH(Scene::load({}, kSections, {std::string("material.mu=0.3\0", 16)}), Catch::Contains("\\x00"));
   }
   SECTION("missing file") {
     CHECK_THROWS_WITH(Scene::load(d / "none.toml", kSections, {}), Catch::Contains("no such scene file"));

@@ -39,6 +39,15 @@ Columns readColumns(const std::filesystem::path& file, const std::string& group,
     bool first = true;
     std::vector<std::string> all = required;
     all.insert(all.end(), optional.begin(), optional.end());
+    // As an extra CSV column is refused, so is an extra dataset: a misnamed column must not be ignored.
+    const std::string prefix = "/" + group + "/";
+    for (const auto& o : h5.objects())
+      if (o.path.rfind(prefix, 0) == 0 && std::find(all.begin(), all.end(), o.path.substr(prefix.size())) == all.end()) {
+        std::string allowed;
+        for (const auto& a : all) allowed += (allowed.empty() ? "" : ",") + a;
+        throw InputError(file.string() + ": unknown " + (o.dataset ? "dataset " : "object ") + o.path + " (allowed in " + prefix + ": " +
+                         allowed + ")");
+      }
     for (const auto& name : all) {
       const std::string path = "/" + group + "/" + name;
       const bool req = std::find(required.begin(), required.end(), name) != required.end();

@@ -63,10 +63,10 @@ CsvTable readCsv(const std::filesystem::path& file, const std::vector<std::strin
           std::string allowed;
           for (const auto& r : required) allowed += (allowed.empty() ? "" : ",") + r;
           for (const auto& o : optional) allowed += "," + o;
-          throw InputError(here + ": unknown column '" + c + "' (allowed: " + allowed + ")");
+          throw InputError(here + ": unknown column '" + printable(c) + "' (allowed: " + allowed + ")");
         }
         if (std::count(t.columns.begin(), t.columns.end(), c) > 1)
-          throw InputError(here + ": column '" + c + "' appears twice");
+          throw InputError(here + ": column '" + printable(c) + "' appears twice");
       }
       for (const auto& r : required)
         if (t.column(r) < 0) throw InputError(here + ": missing column '" + r + "'");
@@ -83,7 +83,7 @@ CsvTable readCsv(const std::filesystem::path& file, const std::vector<std::strin
       const char* e = b + cells[i].size();
       const auto res = std::from_chars(b, e, v);
       if (cells[i].empty() || res.ec != std::errc() || res.ptr != e)
-        throw InputError(here + ": column '" + t.columns[i] + "': '" + cells[i] + "' is not a number");
+        throw InputError(here + ": column '" + t.columns[i] + "': '" + printable(cells[i]) + "' is not a number");
       if (!std::isfinite(v))
         throw InputError(here + ": column '" + t.columns[i] + "' is " + cells[i] + " (must be finite)");
       row.push_back(v);

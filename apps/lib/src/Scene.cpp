@@ -248,7 +248,10 @@ Scene Scene::load(const std::filesystem::path& file, const std::vector<std::stri
     const auto dot = o.find('.');
     const std::string where = "--set " + o;
     if (eq == std::string::npos || dot == std::string::npos || dot > eq)
-      throw InputError(where + ": expected section.key=value");
+      throw InputError(printable(where) + ": expected section.key=value");
+    // One value on one line: a newline would let the value's text add keys of its own.
+    if (std::any_of(o.begin(), o.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+      throw InputError(printable(where) + ": a control character (newline, tab, NUL...) in the value; give one value per --set");
     std::string secName = o.substr(0, dot);
     std::string keyName = o.substr(dot + 1, eq - dot - 1);
     const std::string text = o.substr(eq + 1);

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace granflow::app {
 
@@ -11,6 +12,23 @@ class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& what) : std::runtime_error(what) {}
 };
+
+/// Text from a file as a message may quote it: control bytes (a NUL would end the message) as \xNN.
+inline std::string printable(std::string_view text) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (const char c : text) {
+    const auto b = static_cast<unsigned char>(c);
+    if (b < 0x20 || b == 0x7f) {
+      out += "\\x";
+      out += hex[b >> 4];
+      out += hex[b & 15];
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
 
 /// Every file granflow reads (scenes, tables, profiles, calibrations, checkpoints) is a regular
 /// file: a FIFO or a device would block the read, a directory cannot be parsed.
