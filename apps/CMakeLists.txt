@@ -21,6 +21,7 @@ add_library(granflow_app STATIC
   lib/src/HstopCheckpoint.cpp
   lib/src/DemScene.cpp
   lib/src/FidelityPresets.cpp
+  lib/src/RunCost.cpp
   lib/src/DemSnapshots.cpp
   lib/src/Figures.cpp
   lib/src/Hdf5File.cpp

@@ -238,3 +238,49 @@ TEST_CASE("Every long command writes log.txt with the command, the resolved scen
   CHECK(bad.status == 2);
   CHECK(isEmptyDir(d / "b"));
 }
+
+TEST_CASE("Runs no machine could finish are refused by the key that sets them; long ones print their cost first", "[cli][scene]") {
+  TempDir d;
+  const std::string examples = GRANFLOW_EXAMPLES_DIR;
+  struct Refusal {
+    std::string args, message;
+  };
+  const std::vector<Refusal> refusals = {
+      // 2.2e7 spheres: refused before the chute takes its memory.
+      {"dem --set chute.length_d=10000 --set chute.width_d=100", "chute.length_d: this chute would hold 2.2e+07 spheres"},
+      {"dem --set chute.t_end_tau=1e8", "chute.t_end_tau: the run would take about 5.1e+04 CPU-hours"},
+      {"steady --set steady.max_tau=1e8", "steady.max_tau: the run would take about"},
+      // Doubles cannot bisect an angle to 1e-300 deg: the bisection would never close.
+      {"hstop " + examples + "/chute_hstop.toml --set hstop.resolution_deg=1e-300", "allowed: [1e-06, 10] deg"},
+      {"runout --set run.output_interval_s=1e-9", "run.output_interval_s: 1e-09 s would keep 6e+10 snapshots"},
+      {"runout --set numerics.cells=2000000 --set run.output_interval_s=100", "numerics.cells: 2e+06 cells would take up to"},
+      {"compare --set numerics.cells=2000000 --set run.output_interval_s=100", "numerics.cells: 2e+06 cells would take up to"},
+  };
+  int k = 0;
+  for (const auto& r : refusals) {
+    const fs::path out = d / std::to_string(k++);
+    const auto run = runGranflow(r.args + " --set output.dir=" + out.string());
+    INFO(r.args << "\n" << run.output);
+    CHECK(run.status == 2);
+    CHECK_THAT(run.output, Catch::Contains(r.message));
+    CHECK(isEmptyDir(out));
+  }
+  // A long run says what it will cost before it starts (then SIGTERM stops it; nothing kept).
+  const auto dem = runGranflow("dem --set output.dir=" + (d / "dem").string(), "timeout -s TERM 3 ");
+  CHECK_THAT(dem.output, Catch::Contains("estimated cost: 2194 spheres x ") && Catch::Contains("CPU-h at the paper preset's 1.9e+07"));
+  const auto runout = runGranflow("runout --set numerics.cells=20000 --set output.dir=" + (d / "r").string(), "timeout -s TERM 3 ");
+  CHECK_THAT(runout.output, Catch::Contains("estimated cost: 2e+04 cells x up to"));
+}
+
+TEST_CASE("The chute's size is known before it is built", "[dem]") {
+  for (const double ar : {1.0, 1.5, 3.0}) {
+    granflow::dem::ChuteSpec spec;
+    spec.aspectRatio = ar;
+    spec.H = 8.0;
+    const granflow::dem::ChuteSize size = granflow::dem::chuteSize(spec);
+    const granflow::dem::Chute chute = granflow::dem::buildChute(spec);
+    CHECK(size.flowing == chute.flowing());
+    CHECK(size.base == chute.baseCount);
+    CHECK(size.spheres == chute.particles.size() - chute.baseCount);
+  }
+}

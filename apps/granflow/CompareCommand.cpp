@@ -7,6 +7,7 @@
 #include "Commands.hpp"
 #include "granflow/app/CommandLog.hpp"
 #include "granflow/app/CompareStudy.hpp"
+#include "granflow/app/RunCost.hpp"
 #include "granflow/app/Figures.hpp"
 #include "granflow/app/OutputStage.hpp"
 #include "granflow/app/RunRecord.hpp"
@@ -36,6 +37,15 @@ int runCompareCommand(const SceneOptions& o) {
             << "         d = " << base.model.particleDiameter * 1e3 << " mm, release " << base.release.volume
             << " m^2 per m (max " << base.release.maxDepth() / base.model.particleDiameter << " d), "
             << options.samples << " Monte Carlo samples per AR\n";
+  {
+    // Every run's bound to t_end_s (most stop at rest ten times sooner): said when it reaches hours.
+    const app::RunoutCost each = app::estimateRunoutCost(scene, base);
+    const double runs = static_cast<double>(options.ars.size()) * (options.samples + 2.0);
+    if (runs * each.cells * each.steps > 100.0 * app::kReportRunoutCellSteps)
+      out << std::setprecision(3) << "         estimated cost: " << runs << " runs of up to " << each.cells * each.steps
+          << " cell-steps each if they ran to t_end_s: at most about " << runs * each.seconds() / 3600.0
+          << " CPU-h (most runs stop at rest sooner; the progress line gives the measured ETA)\n";
+  }
   const app::CompareResult res = app::runCompare(scene, base, options, true);
 
   const double d = base.model.particleDiameter;

@@ -15,9 +15,32 @@ namespace {
 // fraction 0.25, as the spheres'; bounding spheres jam at 0.05 of it for AR 3), so the rain falls from
 // a few tens of d, as the spheres' does: from 480 d (H = 40 d) the impacts overran the
 // overlap limit of the settling preset.
+// The number of flowing bodies from the target thickness. Spheres: N <d^3> pi/6 = phi L W H
+// (d uniform in [dMin, dMax]); rods: phi Lx Ly H / (pi/6), Lx, Ly in d.
+std::size_t flowingCount(const ChuteSpec& s, const RodShape& shape) {
+  if (s.aspectRatio > 1.0)
+    return static_cast<std::size_t>(std::llround(s.packingFraction * s.L * shape.length * s.W * shape.length * s.H / (std::numbers::pi / 6.0)));
+  const double a = s.dMin, b = s.dMax;
+  const double meanCube = (b * b * b * b - a * a * a * a) / (4.0 * (b - a > 0.0 ? b - a : 1.0));
+  const double meanVolume = std::numbers::pi / 6.0 * (b > a ? meanCube : a * a * a);
+  return static_cast<std::size_t>(std::llround(s.packingFraction * s.L * s.W * s.H / meanVolume));
+}
+
+// The base lattice: the coarsest nx x ny of spheres of 1.6 d whose gaps stop the smallest flowing sphere.
+void baseLattice(Chute& c, double Lx, double Ly, double rMin) {
+  c.nx = std::max(1, static_cast<int>(std::floor(Lx / 1.6)));
+  c.ny = std::max(1, static_cast<int>(std::floor(Ly / 1.6)));
+  for (;;) {
+    c.ax = Lx / c.nx;
+    c.ay = Ly / c.ny;
+    if (0.5 * std::sqrt(c.ax * c.ax + c.ay * c.ay) < 0.8 + rMin) break;
+    if (c.ax >= c.ay) ++c.nx; else ++c.ny;
+  }
+}
+
 void rainRods(Chute& c, const ChuteSpec& s, double Lx, double Ly) {
   const RodShape& sh = c.shape;
-  const std::size_t n = static_cast<std::size_t>(std::llround(s.packingFraction * Lx * Ly * s.H / (std::numbers::pi / 6.0)));
+  const std::size_t n = flowingCount(s, c.shape);
   const double gap = 0.02, R = 0.5 * sh.length + gap;  // bounding sphere and the gap
   const double columnHeight = static_cast<double>(n) * (std::numbers::pi / 6.0) / (0.25 * Lx * Ly) + 2.0 * R;
   std::mt19937_64 rng(s.seed);
@@ -82,6 +105,19 @@ void rainRods(Chute& c, const ChuteSpec& s, double Lx, double Ly) {
 
 }  // namespace
 
+ChuteSize chuteSize(const ChuteSpec& s) {
+  Chute c;
+  c.shape = makeRodShape(s.aspectRatio, s.spheresPerRod);
+  const bool rods = s.aspectRatio > 1.0;
+  const double la = rods ? c.shape.length : 1.0;
+  baseLattice(c, s.L * la, s.W * la, rods ? c.shape.radius : 0.5 * s.dMin);
+  ChuteSize size;
+  size.flowing = flowingCount(s, c.shape);
+  size.spheres = size.flowing * (rods ? c.shape.centres.size() : 1);
+  size.base = static_cast<std::size_t>(c.nx) * static_cast<std::size_t>(c.ny);
+  return size;
+}
+
 Chute buildChute(const ChuteSpec& s) {
   if (!(s.L > 2.0 && s.W > 2.0 && s.H > 0.0 && s.dMin > 0.0 && s.dMax >= s.dMin))
     throw std::invalid_argument("chute: needs L, W > 2 d, H > 0 and 0 < dMin <= dMax");
@@ -91,15 +127,7 @@ Chute buildChute(const ChuteSpec& s) {
   const double la = rods ? c.shape.length : 1.0;
   const double Lx = s.L * la, Ly = s.W * la;
   c.box = Box{Lx, Ly, 0.0};
-  c.nx = std::max(1, static_cast<int>(std::floor(Lx / 1.6)));
-  c.ny = std::max(1, static_cast<int>(std::floor(Ly / 1.6)));
-  const double rMin = rods ? c.shape.radius : 0.5 * s.dMin;
-  for (;;) {
-    c.ax = Lx / c.nx;
-    c.ay = Ly / c.ny;
-    if (0.5 * std::sqrt(c.ax * c.ax + c.ay * c.ay) < 0.8 + rMin) break;
-    if (c.ax >= c.ay) ++c.nx; else ++c.ny;
-  }
+  baseLattice(c, Lx, Ly, rods ? c.shape.radius : 0.5 * s.dMin);
   for (int j = 0; j < c.ny; ++j)
     for (int i = 0; i < c.nx; ++i) c.particles.add((i + 0.5) * c.ax, (j + 0.5) * c.ay, -0.8, 1.6, true);
   c.baseCount = c.particles.size();
@@ -108,11 +136,8 @@ Chute buildChute(const ChuteSpec& s) {
     return c;
   }
 
-  // Particle count from the target thickness: N <d^3> pi/6 = phi L W H.
   const double a = s.dMin, b = s.dMax;
-  const double meanCube = (b * b * b * b - a * a * a * a) / (4.0 * (b - a > 0.0 ? b - a : 1.0));
-  const double meanVolume = std::numbers::pi / 6.0 * (b > a ? meanCube : a * a * a);
-  const std::size_t n = static_cast<std::size_t>(std::llround(s.packingFraction * s.L * s.W * s.H / meanVolume));
+  const std::size_t n = flowingCount(s, c.shape);
   // A loose column (volume fraction ~0.25) from z = 1.2 d up.
   const double columnHeight = s.packingFraction * s.H / 0.25 + 2.0;
   std::mt19937_64 rng(s.seed);

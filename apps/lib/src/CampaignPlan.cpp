@@ -9,25 +9,12 @@
 #include "granflow/app/DemScene.hpp"
 #include "granflow/app/HstopRun.hpp"
 #include "granflow/app/InputError.hpp"
+#include "granflow/app/RunCost.hpp"
 #include "granflow/app/SteadyRun.hpp"
 #include "granflow/dem/Chute.hpp"
 
 namespace granflow::app {
 namespace {
-
-// Cost model: a run's expected length in tau, from the protocol's windows (fitted to the smoke
-// campaign and to granflow's AR 1 paper-preset runs, README > Campaigns):
-//  - pluviation until at rest: about 12 + H tau (15-22 tau measured at H = 3-9 d),
-//  - an h_stop trial: the acceleration, then the decision after max(2 windows, 0.2 observe_tau)
-//    (7 tau at smoke size; with the paper's 50 tau windows, 173-212 tau for trials within 1 deg
-//    of theta_stop at AR 1, H = 9.25 d, README > Validation, so 0.2 observe_tau for a bisection
-//    that closes in on theta_stop),
-//  - the approach to steady state: the trend window and a quarter of the rest of max_tau
-//    (4-6 tau at smoke size; 406 tau at AR 1, 25 deg, H = 19 d), less from a warm start.
-double settleTau(double H, double settleMax) { return std::min(settleMax, 12.0 + H); }
-constexpr double kDecideFraction = 0.2;
-constexpr double kApproachFraction = 0.25;
-constexpr double kWarmApproachFraction = 0.15;
 
 std::string number(double v) {
   char buf[64];
@@ -170,33 +157,16 @@ CampaignPlan planCampaign(const std::filesystem::path& file, const std::vector<s
     r.overrides.push_back("output.dir=" + (runDir(plan, r)).string());
   }
 
-  // Particle counts and the cost model, one chute per (AR, H).
-  std::map<std::pair<double, double>, std::tuple<std::size_t, std::size_t, bool, double>> chutes;
+  // Particle counts and the cost model (RunCost.hpp).
   for (auto& r : plan.runs) {
     const Scene s = runScene(plan, r);
-    auto key = std::make_pair(r.ar, r.H);
-    if (!chutes.count(key)) {
-      const dem::Chute chute = dem::buildChute(chuteSpecFromScene(s));
-      const double dt = demSettingsFromScene(s).dt;
-      chutes[key] = {chute.flowing(), chute.particles.size() - chute.baseCount, chute.bodies.has_value(), dt};
-    }
-    std::tie(r.particles, r.spheres, r.rods, r.dt) = chutes[key];
-    const double settleMax = s.real("chute", "settle_max_tau");
-    if (r.kind == RunKind::Hstop) {
-      const dem::HstopSpec h = hstopSpecFromScene(s);
-      const double trials = 2.0 + std::max(0.0, std::ceil(std::log2((h.thetaHighDeg - h.thetaLowDeg) / h.resolutionDeg)));
-      const double decide = std::min(h.observeTau, std::max(2.0 * h.windowTau, kDecideFraction * h.observeTau));
-      r.estimatedSteps = (settleTau(r.H, settleMax) + trials * (h.accelerateTau + decide)) / r.dt;
-      r.maximumSteps = (settleMax + trials * (h.accelerateTau + h.observeTau)) / r.dt;
-    } else {
-      const dem::SteadySpec st = steadySpecFromScene(s);
-      const double accel = st.accelerate ? st.accelerateTau : 0.0;
-      const bool warm = !r.parent.empty();
-      const double approach =
-          st.trendWindowTau + (warm ? kWarmApproachFraction : kApproachFraction) * (st.maxTau - st.trendWindowTau);
-      r.estimatedSteps = ((warm ? 0.0 : settleTau(r.H, settleMax)) + accel + approach + st.averageTau) / r.dt;
-      r.maximumSteps = ((warm ? 0.0 : settleMax) + accel + st.maxTau + st.averageTau) / r.dt;
-    }
+    const DemCost cost = estimateDemCost(s, r.kind == RunKind::Hstop ? DemProtocol::Hstop : DemProtocol::Steady, !r.parent.empty());
+    r.particles = cost.bodies;
+    r.spheres = cost.spheres;
+    r.rods = cost.rods;
+    r.dt = cost.dt;
+    r.estimatedSteps = cost.estimatedSteps;
+    r.maximumSteps = cost.maximumSteps;
   }
   return plan;
 }

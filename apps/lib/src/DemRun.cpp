@@ -10,6 +10,7 @@
 #include "granflow/app/CsvTable.hpp"
 #include "granflow/app/DemCheckpoint.hpp"
 #include "granflow/app/DemScene.hpp"
+#include "granflow/app/RunCost.hpp"
 #include "granflow/app/DemSnapshots.hpp"
 #include "granflow/app/Figures.hpp"
 #include "granflow/app/Hdf5File.hpp"
@@ -38,6 +39,8 @@ void runDemScene(const Scene& scene, bool resume, const RunIo& io) {
   std::ostream& out = io.out;
   const RunRecord record(io.command, scene.resolvedToml());
   const dem::ChuteSpec cspec = chuteSpecFromScene(scene);
+  const DemCost cost = estimateDemCost(scene, DemProtocol::Run);  // before the chute takes its memory
+  refuseImpossibleCost(scene, DemProtocol::Run, cost);
   const dem::Chute chute = dem::buildChute(cspec);
   dem::DemSettings settings = checkedSettings(scene, chute);
   const std::string dir = scene.text("output", "dir");
@@ -72,7 +75,8 @@ void runDemScene(const Scene& scene, bool resume, const RunIo& io) {
   out << "dem: " << n << (chute.bodies ? " rods" : " spheres") << " on a " << chute.nx << " x " << chute.ny << " base, L = " << chute.box.Lx
       << " d, W = " << chute.box.Ly << " d"
       << (chute.bodies ? " (" + std::to_string(cspec.L).substr(0, 5) + " x " + std::to_string(cspec.W).substr(0, 5) + " rod lengths)" : std::string())
-      << ", k_n = " << settings.contact.kn << " m g/d, dt = " << settings.dt << " tau\n";
+      << ", k_n = " << settings.contact.kn << " m g/d, dt = " << settings.dt << " tau\n"
+      << costLine(cost, demPreset(scene)) << "\n";
 
   const long snapshotEvery = intervalSteps(scene.real("chute", "snapshot_interval_tau"), settings.dt);
   const long checkpointEvery = intervalSteps(scene.real("chute", "checkpoint_interval_tau"), settings.dt);

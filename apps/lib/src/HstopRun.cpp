@@ -12,6 +12,7 @@
 #include "granflow/app/HstopCheckpoint.hpp"
 #include "granflow/app/InputError.hpp"
 #include "granflow/app/Interrupt.hpp"
+#include "granflow/app/RunCost.hpp"
 #include "granflow/app/OutputStage.hpp"
 #include "granflow/app/RunRecord.hpp"
 
@@ -26,6 +27,8 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
   std::ostream& out = io.out;
   const dem::ProgressHook progressHook = interruptible(io.progress);
   const RunRecord record(io.command, scene.resolvedToml());
+  const DemCost cost = estimateDemCost(scene, DemProtocol::Hstop);  // before the chute takes its memory
+  refuseImpossibleCost(scene, DemProtocol::Hstop, cost);
   const dem::Chute chute = dem::buildChute(chuteSpecFromScene(scene));
   const dem::DemSettings settings = checkedSettings(scene, chute);
   const dem::HstopSpec spec = hstopSpecFromScene(scene);
@@ -33,7 +36,8 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
   const bool outputDirWasAbsent = !std::filesystem::exists(checkpointDir.parent_path());
   const long checkpointEvery = intervalSteps(scene.real("chute", "checkpoint_interval_tau"), settings.dt);
   out << std::setprecision(4) << "hstop: " << chute.flowing() << " " << particleLabel(chute) << ", preset " << demPreset(scene)
-      << ", bracket [" << spec.thetaLowDeg << ", " << spec.thetaHighDeg << "] deg to " << spec.resolutionDeg << " deg\n";
+      << ", bracket [" << spec.thetaLowDeg << ", " << spec.thetaHighDeg << "] deg to " << spec.resolutionDeg << " deg\n"
+      << costLine(cost, demPreset(scene)) << "\n";
   if (!resume) refuseEarlierCheckpoints(checkpointDir);
   if (io.started) io.started(scene.text("output", "dir"));
   dem::SettledBed bed;

@@ -205,7 +205,7 @@ std::vector<SectionSpec> build() {
                "error half their distance. Keys unset take the preset's (" + presetDefaultsText("hstop") + ").",
                {real("theta_low_deg", "18.0", 0.0, 89.0, "deg", "low end of the bracket (must stop)", true),
                 real("theta_high_deg", "30.0", 0.0, 89.0, "deg", "high end of the bracket (must flow)", true),
-                real("resolution_deg", "0.25", 0.0, 10.0, "deg", "bisect until the bracket is this narrow", true),
+                real("resolution_deg", "0.25", 1e-6, 10.0, "deg", "bisect until the bracket is this narrow (from 1e-6 deg: no DEM trial resolves less, and doubles cannot bisect much below it)"),
                 real("accelerate_tau", "", 0.0, 1e6, "tau", "acceleration at accelerate_angle_deg before each trial"),
                 real("observe_tau", "", 0.0, 1e7, "tau", "longest time at theta before deciding", true),
                 real("window_tau", "", 0.0, 1e6, "tau", "window over which the mean velocity u is averaged and its trend fitted", true),

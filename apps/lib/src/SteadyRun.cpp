@@ -1,4 +1,5 @@
 #include "granflow/app/SteadyRun.hpp"
+#include "granflow/app/RunCost.hpp"
 
 #include "granflow/app/Interrupt.hpp"
 
@@ -108,6 +109,8 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
   const dem::ProgressHook progressHook = interruptible(io.progress);
   std::ostream& out = io.out;
   const RunRecord record(io.command, scene.resolvedToml());
+  const DemCost cost = estimateDemCost(scene, DemProtocol::Steady, !o.from.empty());  // before the chute takes its memory
+  refuseImpossibleCost(scene, DemProtocol::Steady, cost);
   const dem::Chute chute = dem::buildChute(chuteSpecFromScene(scene));
   dem::DemSettings settings = checkedSettings(scene, chute);
   const dem::SteadySpec spec = steadySpecFromScene(scene);
@@ -116,7 +119,8 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
   const long checkpointEvery = intervalSteps(scene.real("chute", "checkpoint_interval_tau"), settings.dt);
   out << std::setprecision(4) << "steady: " << chute.flowing() << " " << particleLabel(chute) << ", theta = " << spec.thetaDeg
       << " deg, preset " << demPreset(scene) << "; steady when u and h change < " << spec.tolerance * 100 << " % over "
-      << spec.trendWindowTau << " tau (at most " << spec.maxTau << " tau), then " << spec.averageTau << " tau averaged\n";
+      << spec.trendWindowTau << " tau (at most " << spec.maxTau << " tau), then " << spec.averageTau << " tau averaged\n"
+      << costLine(cost, demPreset(scene)) << "\n";
   if (!o.resume) refuseEarlierCheckpoints(checkpointDir);
   std::unique_ptr<dem::DemEngine> engine;
   dem::SteadyProgress progress;

@@ -42,6 +42,13 @@ struct Chute {
   std::size_t flowing() const { return bodies ? bodies->size() : particles.size() - baseCount; }
 };
 
+/// The counts buildChute(spec) gives, found without building it (to refuse or cost a chute
+/// before its memory is taken): flowing bodies (spheres or rods), their spheres, the base's.
+struct ChuteSize {
+  std::size_t flowing = 0, spheres = 0, base = 0;
+};
+ChuteSize chuteSize(const ChuteSpec& spec);
+
 /// The base lattice alone and, above it, the flowing spheres at random non-overlapping
 /// positions in a loose column (to be rained onto the base by gravity: pluviation).
 Chute buildChute(const ChuteSpec& spec);
