@@ -239,7 +239,7 @@ TEST_CASE("Every long command writes log.txt with the command, the resolved scen
   CHECK(isEmptyDir(d / "b"));
 }
 
-TEST_CASE("Runs no machine could finish are refused by the key that sets them; long ones print their cost first", "[cli][scene]") {
+TEST_CASE("Runs no machine could finish are refused by the key that sets them, and long ones print their cost first", "[cli][scene]") {
   TempDir d;
   const std::string examples = GRANFLOW_EXAMPLES_DIR;
   struct Refusal {

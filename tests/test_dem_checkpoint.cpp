@@ -3,6 +3,7 @@
 // writes included), damaged checkpoints are detected with a message and the previous one is used;
 // the XDMF sidecar points at datasets that exist with the declared shapes.
 #include <catch2/catch.hpp>
+#include <sys/stat.h>
 #include <cmath>
 #include <fstream>
 #include <regex>
@@ -196,6 +197,17 @@ TEST_CASE("Damaged checkpoints are reported and the previous one is used, none u
     CHECK_THAT(r.output, Catch::Contains("is unusable") && Catch::Contains("trying the previous one") &&
                              Catch::Contains(ckpts[0].filename().string()));
     CHECK(dataRows(d / "o" / "timeseries.csv") == before);  // the same run, continued to the same end
+  }
+  SECTION("a directory, a FIFO and a symlink loop named like newer checkpoints are passed over") {
+    fs::create_directory(d / "o" / "checkpoints" / "checkpoint_999999999.h5");
+    std::ofstream(d / "o" / "checkpoints" / "checkpoint_999999999.h5" / "x") << "x";
+    REQUIRE(::mkfifo((d / "o" / "checkpoints" / "checkpoint_999999998.h5").c_str(), 0644) == 0);
+    fs::create_symlink("checkpoint_999999997.h5", d / "o" / "checkpoints" / "checkpoint_999999997.h5");
+    const auto r = runGranflow(args + " --resume", "timeout 60 ");
+    INFO(r.output);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.output, Catch::Contains(ckpts[1].filename().string()));
+    CHECK(dataRows(d / "o" / "timeseries.csv") == before);
   }
   SECTION("zero length and wrong version: both reported; nothing usable fails and overwrites nothing") {
     std::ofstream(ckpts[1], std::ios::trunc).close();

@@ -83,6 +83,15 @@ TEST_CASE("granflow steady averages a steady flow with error bars and profiles",
       ++included;
     }
   CHECK(included >= 1);
+  // A summary that is nan says why (too few layers outside the excluded zones), and only then.
+  if (included < 2) CHECK_THAT(r.output, Catch::Contains("only one layer") && Catch::Contains("lower [observables] exclude_d"));
+  else CHECK_THAT(r.output, !Catch::Contains("lower [observables] exclude_d"));
+  const auto thin = runGranflow("steady" + kSmokeChute + " --set chute.theta_deg=26 --set chute.thickness_d=8 --set steady.max_tau=24"
+                                " --set observables.profiles=true --set observables.exclude_d=4 --set output.dir=" + (d / "x").string());
+  INFO(thin.output);
+  CHECK(thin.status == 0);
+  CHECK_THAT(thin.output, Catch::Contains("k_omega = nan") &&
+                              Catch::Contains("k_omega and bulk mu are nan: no layer of layer_d = 2 d lies outside the excluded zones (exclude_d = 4 d"));
   const app::Hdf5Reader h5(d / "o" / "steady.h5");
   CHECK(h5.exists("/profiles/mu"));
   CHECK(h5.exists("/steady/u"));

@@ -100,6 +100,13 @@ TEST_CASE("A terrain profile from CSV runs", "[cli][runout]") {
   INFO(r.output);
   CHECK(r.status == 0);
   CHECK(std::filesystem::exists(d / "o" / "deposit.csv"));
+  // A point that cannot be used is named by its line in the file.
+  const auto bad = d.write("q.csv", "x,z\n# a comment\n0,1.0\n1.0,0.4\n0.9,0.15\n2.0,0.05\n");
+  const auto e = runGranflow("runout --set topography.kind=profile --set topography.profile_file=" + bad.string() +
+                             " --set output.dir=" + (d / "e").string());
+  CHECK(e.status == 2);
+  CHECK_THAT(e.output, Catch::Contains("topography.profile_file: " + bad.string() + ":5: terrain profile: x must increase strictly"));
+  CHECK(isEmptyDir(d / "e"));
 }
 
 TEST_CASE("granflow bench shallow --quick writes its work-precision table", "[cli][bench]") {

@@ -52,10 +52,11 @@ PolylineProfile::PolylineProfile(const std::vector<double>& x, const std::vector
   s_.push_back(0.0);
   for (std::size_t k = 1; k < x.size(); ++k) {
     const double dx = x[k] - x[k - 1], dz = z[k] - z[k - 1];
-    if (!(dx > 0.0)) throw ShallowError("terrain profile: x must increase strictly");
+    if (!(dx > 0.0)) throw ProfilePointError("terrain profile: x must increase strictly (x = " + std::to_string(x[k]) + " after " +
+                                                 std::to_string(x[k - 1]) + ")", k);
     const double th = std::atan2(-dz, dx);
     if (!(std::fabs(th) < std::numbers::pi / 2 * 0.99))
-      throw ShallowError("terrain profile: a segment is steeper than 89 degrees");
+      throw ProfilePointError("terrain profile: the segment to this point is steeper than 89 degrees", k);
     s_.push_back(s_.back() + std::hypot(dx, dz));
     sMid_.push_back(0.5 * (s_[k - 1] + s_[k]));
     thetaMid_.push_back(th);

@@ -441,8 +441,12 @@ void refuseEarlierCheckpoints(const fs::path& checkpointDir) {
 std::vector<fs::path> checkpointsNewestFirst(const fs::path& dir) {
   std::vector<std::pair<long, fs::path>> all;
   if (fs::is_directory(dir))
-    for (const auto& e : fs::directory_iterator(dir))
+    for (const auto& e : fs::directory_iterator(dir)) {
+      // Only regular files are checkpoints: a directory, FIFO or symlink loop of that name is passed over.
+      std::error_code ec;
+      if (!e.is_regular_file(ec)) continue;
       if (auto s = stepOf(e.path())) all.emplace_back(*s, e.path());
+    }
   std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   std::vector<fs::path> out;
   for (auto& [step, path] : all) out.push_back(std::move(path));

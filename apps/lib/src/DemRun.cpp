@@ -39,10 +39,10 @@ void runDemScene(const Scene& scene, bool resume, const RunIo& io) {
   std::ostream& out = io.out;
   const RunRecord record(io.command, scene.resolvedToml());
   const dem::ChuteSpec cspec = chuteSpecFromScene(scene);
-  const DemCost cost = estimateDemCost(scene, DemProtocol::Run);  // before the chute takes its memory
-  refuseImpossibleCost(scene, DemProtocol::Run, cost);
+  const DemCost cost = estimateDemCost(scene, DemProtocol::Run);  // refuses a chute too big to build
   const dem::Chute chute = dem::buildChute(cspec);
   dem::DemSettings settings = checkedSettings(scene, chute);
+  refuseImpossibleCost(scene, DemProtocol::Run, cost);  // after the dt check, which names a tiny dt itself
   const std::string dir = scene.text("output", "dir");
   const std::filesystem::path checkpointDir = std::filesystem::path(dir) / "checkpoints";
   dem::ChuteRunSpec spec;

@@ -27,10 +27,10 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
   std::ostream& out = io.out;
   const dem::ProgressHook progressHook = interruptible(io.progress);
   const RunRecord record(io.command, scene.resolvedToml());
-  const DemCost cost = estimateDemCost(scene, DemProtocol::Hstop);  // before the chute takes its memory
-  refuseImpossibleCost(scene, DemProtocol::Hstop, cost);
+  const DemCost cost = estimateDemCost(scene, DemProtocol::Hstop);  // refuses a chute too big to build
   const dem::Chute chute = dem::buildChute(chuteSpecFromScene(scene));
   const dem::DemSettings settings = checkedSettings(scene, chute);
+  refuseImpossibleCost(scene, DemProtocol::Hstop, cost);  // after the dt check, which names a tiny dt itself
   const dem::HstopSpec spec = hstopSpecFromScene(scene);
   const std::filesystem::path checkpointDir = std::filesystem::path(scene.text("output", "dir")) / "checkpoints";
   const bool outputDirWasAbsent = !std::filesystem::exists(checkpointDir.parent_path());

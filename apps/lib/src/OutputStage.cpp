@@ -10,6 +10,9 @@ namespace granflow::app {
 
 namespace {
 constexpr const char* kTempInfix = ".tmp.";
+// An output being replaced, set aside until the new ones are all in place (never cleaned up as
+// stale: after a crash mid-commit it is the old result).
+constexpr const char* kOldInfix = ".old.";
 
 std::filesystem::path tempName(const std::filesystem::path& final) {
   // Built by append: GCC 12 warns falsely (-Wrestrict) on "." + std::string temporaries.
@@ -53,12 +56,46 @@ void OutputStage::writeText(const std::string& name, const std::string& content)
 }
 
 std::vector<std::filesystem::path> OutputStage::commit() {
-  std::vector<std::filesystem::path> out;
+  namespace fs = std::filesystem;
+  // All of a run's outputs or none: a directory where an output goes is found before anything
+  // moves; the files being replaced are set aside first and put back if a rename fails.
   for (const auto& [tmp, final] : staged_) {
     std::error_code ec;
-    std::filesystem::rename(tmp, final, ec);
-    if (ec) throw InputError(final.string() + ": cannot rename into place (" + ec.message() + ")");
+    if (fs::is_directory(fs::symlink_status(final, ec)))
+      throw InputError(final.string() + ": cannot write this output, a directory is in its place (nothing was replaced)");
+  }
+  std::vector<std::pair<fs::path, fs::path>> setAside;  // (final, its old file)
+  std::vector<fs::path> placed;
+  auto undo = [&] {
+    std::error_code ec;
+    for (const auto& f : placed) fs::remove(f, ec);
+    for (const auto& [final, old] : setAside) fs::rename(old, final, ec);
+  };
+  for (const auto& [tmp, final] : staged_) {
+    std::error_code ec;
+    if (!fs::exists(fs::symlink_status(final, ec))) continue;
+    fs::path old = final.parent_path() / ("." + final.filename().string() + kOldInfix + std::to_string(::getpid()));
+    fs::rename(final, old, ec);
+    if (ec) {
+      undo();
+      throw InputError(final.string() + ": cannot replace it (" + ec.message() + "); nothing was replaced");
+    }
+    setAside.emplace_back(final, old);
+  }
+  std::vector<fs::path> out;
+  for (const auto& [tmp, final] : staged_) {
+    std::error_code ec;
+    fs::rename(tmp, final, ec);
+    if (ec) {
+      undo();
+      throw InputError(final.string() + ": cannot rename into place (" + ec.message() + "); nothing was replaced");
+    }
+    placed.push_back(final);
     out.push_back(final);
+  }
+  for (const auto& [final, old] : setAside) {
+    std::error_code ec;
+    fs::remove(old, ec);
   }
   committed_ = true;
   return out;

@@ -49,7 +49,11 @@ RunoutScenario buildRunoutScenario(const Scene& scene) {
         x.push_back(r[static_cast<std::size_t>(t.column("x"))]);
         z.push_back(r[static_cast<std::size_t>(t.column("z"))]);
       }
-      sc.topography = std::make_shared<shallow::PolylineProfile>(x, z);
+      try {
+        sc.topography = std::make_shared<shallow::PolylineProfile>(x, z);
+      } catch (const shallow::ProfilePointError& e) {
+        scene.fail("topography", "profile_file", t.where(e.point()) + ": " + e.what());
+      }
     }
   } catch (const shallow::ShallowError& e) {
     scene.fail("topography", "kind", e.what());

@@ -3,6 +3,7 @@
 
 #include "granflow/app/Interrupt.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <numbers>
@@ -67,9 +68,17 @@ void report(std::ostream& out, const dem::SteadyResult& r, const dem::SteadySpec
   else
     out << (r.status == dem::SteadyStatus::Stopped ? "the flow stopped" : "not steady by max_tau")
         << " (t = " << (r.t.empty() ? 0.0 : r.t.back()) << " tau): nothing averaged, no steady.csv row\n";
-  if (r.profile)
+  if (r.profile) {
     out << "  k_omega = " << r.profile->kOmega << " +- " << r.profile->kOmegaErr << ", bulk mu = " << r.profile->muBulk
         << " (tan theta = " << std::tan(spec.thetaDeg * std::numbers::pi / 180.0) << ")\n";
+    // Say why a summary is nan: the summaries use only layers outside the excluded zones.
+    const auto used = std::count(r.profile->included.begin(), r.profile->included.end(), 1);
+    const auto& obs = spec.observation;
+    if (used < 2)
+      out << "  (" << (used == 0 ? "k_omega and bulk mu are nan: no layer" : "the error of k_omega is nan: only one layer")
+          << " of layer_d = " << obs.layerD << " d lies outside the excluded zones (exclude_d = " << obs.excludeD
+          << " d at the base and below the surface) of this " << r.h.mean << " d flow; lower [observables] exclude_d or layer_d)\n";
+  }
   if (r.orientation)
     out << "  orientation (" << r.orientation->count << " rod samples): alpha_xz mean " << r.orientation->meanXz << " deg, mode "
         << r.orientation->preferredXz << " deg, S_xz = " << r.orientation->orderXz << "; alpha_xy mean " << r.orientation->meanXy
@@ -109,10 +118,10 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
   const dem::ProgressHook progressHook = interruptible(io.progress);
   std::ostream& out = io.out;
   const RunRecord record(io.command, scene.resolvedToml());
-  const DemCost cost = estimateDemCost(scene, DemProtocol::Steady, !o.from.empty());  // before the chute takes its memory
-  refuseImpossibleCost(scene, DemProtocol::Steady, cost);
+  const DemCost cost = estimateDemCost(scene, DemProtocol::Steady, !o.from.empty());  // refuses a chute too big to build
   const dem::Chute chute = dem::buildChute(chuteSpecFromScene(scene));
   dem::DemSettings settings = checkedSettings(scene, chute);
+  refuseImpossibleCost(scene, DemProtocol::Steady, cost);  // after the dt check, which names a tiny dt itself
   const dem::SteadySpec spec = steadySpecFromScene(scene);
   const std::string dir = scene.text("output", "dir");
   const std::filesystem::path checkpointDir = std::filesystem::path(dir) / "checkpoints";
