@@ -252,7 +252,9 @@ TEST_CASE("Runs no machine could finish are refused by the key that sets them, a
       {"steady --set steady.max_tau=1e8", "steady.max_tau: the run would take about"},
       // Doubles cannot bisect an angle to 1e-300 deg: the bisection would never close.
       {"hstop " + examples + "/chute_hstop.toml --set hstop.resolution_deg=1e-300", "allowed: [1e-06, 10] deg"},
-      {"runout --set run.output_interval_s=1e-9", "run.output_interval_s: 1e-09 s would keep 6e+10 snapshots"},
+      {"runout --set run.output_interval_s=1e-6", "run.output_interval_s: 1e-06 s would keep 6e+07 snapshots"},
+      // SUNDIALS cannot step to an end this close to the start (it failed with flag -22).
+      {"runout --set run.t_end_s=1e-300", "run.t_end_s: 1e-300 is out of range (allowed: [0.0001, 100000000] s)"},
       {"runout --set numerics.cells=2000000 --set run.output_interval_s=100", "numerics.cells: 2e+06 cells would take up to"},
       {"compare --set numerics.cells=2000000 --set run.output_interval_s=100", "numerics.cells: 2e+06 cells would take up to"},
   };

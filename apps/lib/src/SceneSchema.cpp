@@ -147,12 +147,12 @@ std::vector<SectionSpec> build() {
                      "velocity scale eps of the regularised friction u/sqrt(u^2 + eps^2) (imex, cvode)", true)}});
   s.push_back({"run",
                "How long to run, when to stop, what to record.",
-               {real("t_end_s", "60.0", 0.0, 1e8, "s", "never run past this time", true),
+               {real("t_end_s", "60.0", 1e-4, 1e8, "s", "never run past this time (from 0.1 ms: SUNDIALS cannot step to an end closer to the start)"),
                 real("stop_ke_fraction", "1e-6", 0.0, 1.0, "",
                      "stop when the kinetic energy after its peak falls below this fraction of "
                      "the peak (the run also stops at static equilibrium: every cell at rest, "
                      "every face held by friction)", false, true),
-                real("output_interval_s", "0.1", 0.0, 1e6, "s", "time between snapshots", true),
+                real("output_interval_s", "0.1", 1e-6, 1e6, "s", "time between snapshots (from 1 us)"),
                 real("edge_volume_fraction", "0.01", 0.0, 0.5, "",
                      "front (rear): the position with this fraction of the volume downslope "
                      "(upslope) of it; robust to the thin h_stop layer a flow leaves behind", true),
