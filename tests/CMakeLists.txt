@@ -20,6 +20,7 @@ add_executable(granflow_tests
   test_hstop_verdict.cpp
   test_interrupt.cpp
   test_lammps_deck.cpp
+  test_malformed_corpus.cpp
   test_output_stage.cpp
   test_runout_cli.cpp
   test_scene.cpp
