@@ -267,11 +267,16 @@ TEST_CASE("Runs no machine could finish are refused by the key that sets them, a
     CHECK_THAT(run.output, Catch::Contains(r.message));
     CHECK(isEmptyDir(out));
   }
-  // A long run says what it will cost before it starts (then SIGTERM stops it; nothing kept).
-  const auto dem = runGranflow("dem --set output.dir=" + (d / "dem").string(), "timeout -s TERM 3 ");
-  CHECK_THAT(dem.output, Catch::Contains("estimated cost: 2194 spheres x ") && Catch::Contains("CPU-h at the paper preset's 1.9e+07"));
-  const auto runout = runGranflow("runout --set numerics.cells=20000 --set output.dir=" + (d / "r").string(), "timeout -s TERM 3 ");
+  // A DEM run says what it will cost before it starts.
+  const auto dem = runGranflow("dem --set contact.preset=smoke --set chute.length_d=6 --set chute.width_d=4 --set chute.thickness_d=3"
+                               " --set chute.settle_max_tau=5 --set chute.t_end_tau=1 --set output.figures=false --set output.dir=" +
+                               (d / "dem").string());
+  CHECK(dem.status == 0);
+  CHECK_THAT(dem.output, Catch::Contains("estimated cost: 79 spheres x ") && Catch::Contains("CPU-h at the smoke preset's 1.1e+07"));
+  // So does a runout whose bound reaches minutes (SIGTERM then stops it; nothing is kept).
+  const auto runout = runGranflow("runout --set numerics.cells=20000 --set output.dir=" + (d / "r").string(), "timeout -s TERM 20 ");
   CHECK_THAT(runout.output, Catch::Contains("estimated cost: 2e+04 cells x up to"));
+  CHECK(isEmptyDir(d / "r"));
 }
 
 TEST_CASE("The chute's size is known before it is built", "[dem]") {
