@@ -21,8 +21,8 @@ struct Decision {
 };
 
 /// The first verdict of the rule on the trial at `theta` ("22.0"), replayed up to observe_tau.
-Decision replay(const std::string& theta, const dem::HstopSpec& spec, double h) {
-  const auto file = std::filesystem::path(GRANFLOW_SOURCE_DIR) / "docs/validation/hstop_protocol" / ("trial_theta" + theta + ".csv");
+Decision replay(const std::string& theta, const dem::HstopSpec& spec, double h, const std::string& study = "") {
+  const auto file = std::filesystem::path(GRANFLOW_SOURCE_DIR) / "docs/validation/hstop_protocol" / study / ("trial_theta" + theta + ".csv");
   const app::CsvTable table = app::readCsv(file, {"t_tau", "u"});
   const auto it = static_cast<std::size_t>(table.column("t_tau")), iu = static_cast<std::size_t>(table.column("u"));
   std::vector<double> ts, us;
@@ -61,6 +61,13 @@ TEST_CASE("h_stop rule on measured trials: stopped at 21 deg, creeping at 22, fl
     CHECK(d23.verdict == dem::TrialVerdict::Flowing);
     CHECK(d23.tau == Approx(173.0).margin(5.0));
   }
+}
+
+TEST_CASE("h_stop rule on a thin layer's slow flow: flowing, as its 1000 tau record shows", "[dem][hstop]") {
+  // H = 4 d (settled 3.38 d) at 25.25 deg flows on for 1000 tau at window Fr 0.08-0.20.
+  const Decision d = replay("25.25", paperRule(), 3.3, "H4");
+  CHECK(d.verdict == dem::TrialVerdict::Flowing);
+  CHECK(d.tau == Approx(110.0).margin(5.0));
 }
 
 TEST_CASE("h_stop rule without the creep test calls the 22 deg creeper flowing (the bias it removes)", "[dem][hstop]") {

@@ -74,12 +74,15 @@ def main():
     ap.add_argument("--windows", type=float, nargs="+", default=[10.0, 50.0, 150.0])
     ap.add_argument("--observe", type=float, nargs="+", default=[200.0, 1000.0])
     ap.add_argument("--export", help="write each trial's (t, u) as DIR/trial_theta<theta>.csv")
+    ap.add_argument("--label", default="AR 1, H = 10 d (settled 9.25 d), paper preset", help="what the exported trials are")
     a = ap.parse_args()
     trials = sorted(series(r) + (r,) for r in a.runs)
     if a.export:
+        os.makedirs(a.export, exist_ok=True)
         for theta, t, u, done, run in trials:
-            np.savetxt(os.path.join(a.export, f"trial_theta{theta:.1f}.csv"), np.c_[t, u], delimiter=",", comments="",
-                       header=f"# theta = {theta} deg, AR 1, H = 10 d (settled 9.25 d), paper preset; "
+            np.savetxt(os.path.join(a.export, f"trial_theta{theta:.1f}.csv" if theta * 10 == round(theta * 10) else f"trial_theta{theta:g}.csv"),
+                       np.c_[t, u], delimiter=",", comments="",
+                       header=f"# theta = {theta} deg, {a.label}; "
                               f"{'finished' if done else 'so far'}\nt_tau,u")
     for theta, t, u, done, run in trials:
         stop = next((t[k] for k in range(len(t)) if t[k] >= 5 and abs(u[(t >= t[k] - 5) & (t <= t[k])].mean()) < 5e-3), None)
