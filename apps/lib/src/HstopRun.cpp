@@ -85,7 +85,9 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
   for (const auto& t : r.trials)
     out << "  theta = " << std::setw(7) << t.thetaDeg << " deg: "
         << (t.flowing ? (t.stillDecelerating ? "flowing (still decelerating at observe_tau)" : "flowing")
-                      : (t.creeping ? "creeping (not sustained: Fr below creep_froude)" : "stopped"))
+                      : (!t.creeping                        ? "stopped"
+                         : std::fabs(t.u) < spec.stoppedU ? "stopped (at rest when the creep test decided)"
+                                                          : "creeping (not sustained: Fr below creep_froude)"))
         << " (window means u = " << t.uWindow << " sqrt(gd) (Fr = " << t.uWindow / std::sqrt(std::max(t.h, 1e-300)) << "), KE/n = " << t.kePerParticle << " m g d; after " << t.tau << " tau)\n";
   if (!r.bracketed) {
     // The checkpoints hold a bisection that cannot go on (the scene must change): remove them,
