@@ -9,12 +9,6 @@ namespace granflow::dem {
 
 namespace {
 
-// Rods at random positions and uniformly random orientations in a loose column above the
-// base, rejected when one of their spheres comes within 0.02 d of a sphere of a rod already
-// placed. Testing the spheres, not bounding spheres, lets the column be dense (rod volume
-// fraction 0.25, as the spheres'; bounding spheres jam at 0.05 of it for AR 3), so the rain falls from
-// a few tens of d, as the spheres' does: from 480 d (H = 40 d) the impacts overran the
-// overlap limit of the settling preset.
 // The number of flowing bodies from the target thickness. Spheres: N <d^3> pi/6 = phi L W H
 // (d uniform in [dMin, dMax]); rods: phi Lx Ly H / (pi/6), Lx, Ly in d.
 std::size_t flowingCount(const ChuteSpec& s, const RodShape& shape) {
@@ -38,6 +32,12 @@ void baseLattice(Chute& c, double Lx, double Ly, double rMin) {
   }
 }
 
+// Rods at random positions and uniformly random orientations in a loose column above the
+// base, rejected when one of their spheres comes within 0.02 d of a sphere of a rod already
+// placed. Testing the spheres, not bounding spheres, lets the column be dense (rod volume
+// fraction 0.25, as the spheres'; bounding spheres jam at 0.05 of it for AR 3), so the rain falls from
+// a few tens of d, as the spheres' does: from 480 d (H = 40 d) the impacts overran the
+// overlap limit of the settling preset.
 void rainRods(Chute& c, const ChuteSpec& s, double Lx, double Ly) {
   const RodShape& sh = c.shape;
   const std::size_t n = flowingCount(s, c.shape);
