@@ -24,6 +24,7 @@
 #include "granflow/app/ContractTables.hpp"
 #include "granflow/app/CsvTable.hpp"
 #include "granflow/app/DemCheckpoint.hpp"
+#include "granflow/app/FidelityPresets.hpp"
 #include "granflow/app/Figures.hpp"
 #include "granflow/app/FitReport.hpp"
 #include "granflow/app/HstopRun.hpp"

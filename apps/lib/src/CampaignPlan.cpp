@@ -11,7 +11,6 @@
 #include "granflow/app/InputError.hpp"
 #include "granflow/app/RunCost.hpp"
 #include "granflow/app/SteadyRun.hpp"
-#include "granflow/dem/Chute.hpp"
 
 namespace granflow::app {
 namespace {
@@ -36,11 +35,6 @@ std::string fixed2(double v) {
 const std::vector<std::string>& campaignSections() {
   static const std::vector<std::string> s = {"chute", "contact", "hstop", "steady", "observables", "campaign", "campaign.ar", "output"};
   return s;
-}
-
-double referenceRate(bool rods, const std::string& preset) {
-  const FidelityPreset& p = fidelityPreset(preset);
-  return rods ? p.rodRate : p.sphereRate;
 }
 
 const CampaignRun* CampaignPlan::find(const std::string& id) const {

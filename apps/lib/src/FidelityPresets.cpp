@@ -65,6 +65,11 @@ double presetDefault(const FidelityPreset& preset, std::string_view section, std
   throw std::invalid_argument("preset " + std::string(preset.name) + " has no default for [" + std::string(section) + "] " + std::string(key));
 }
 
+double referenceRate(bool rods, std::string_view preset) {
+  const FidelityPreset& p = fidelityPreset(preset);
+  return rods ? p.rodRate : p.sphereRate;
+}
+
 dem::DemSettings presetSettings(const FidelityPreset& preset) {
   dem::DemSettings s;
   s.contact.kn = s.contact.kt = preset.kn;

@@ -51,8 +51,7 @@ DemCost estimateDemCost(const Scene& scene, DemProtocol protocol, bool warm) {
   c.spheres = size.spheres;
   c.rods = spec.aspectRatio > 1.0;
   c.dt = demSettingsFromScene(scene).dt;
-  const FidelityPreset& preset = fidelityPreset(demPreset(scene));
-  c.rate = c.rods ? preset.rodRate : preset.sphereRate;
+  c.rate = referenceRate(c.rods, demPreset(scene));
   const double H = spec.H, settleMax = scene.real("chute", "settle_max_tau");
   if (protocol == DemProtocol::Run) {
     const double accel = scene.flag("chute", "accelerate") ? scene.real("chute", "accelerate_time_tau") : 0.0;

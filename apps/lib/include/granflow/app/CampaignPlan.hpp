@@ -55,8 +55,5 @@ CampaignPlan planCampaign(const std::filesystem::path& scene, const std::vector<
 Scene runScene(const CampaignPlan& plan, const CampaignRun& run);
 std::filesystem::path runDir(const CampaignPlan& plan, const CampaignRun& run);
 
-/// Sphere-steps per second of one thread granflow assumes when nothing better is known, measured
-/// on the development machine (2 vCPU, README > Campaigns) for spheres or rods at a preset.
-double referenceRate(bool rods, const std::string& preset);
 
 }  // namespace granflow::app

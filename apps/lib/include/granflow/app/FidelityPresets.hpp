@@ -37,6 +37,9 @@ const std::vector<FidelityPreset>& fidelityPresets();
 const FidelityPreset& fidelityPreset(std::string_view name);
 /// The preset's default of [section] key; std::invalid_argument if the table has none.
 double presetDefault(const FidelityPreset& preset, std::string_view section, std::string_view key);
+/// Sphere-steps per second of one thread granflow assumes when nothing better is known (the
+/// preset's planning rate for rods or for spheres; README > Campaigns).
+double referenceRate(bool rods, std::string_view preset);
 /// The contact law and dt of a preset alone (scene keys not applied).
 dem::DemSettings presetSettings(const FidelityPreset& preset);
 /// For the schema's text: "paper: observe_tau 1000, window_tau 50; fast: ...; smoke: ..." over
