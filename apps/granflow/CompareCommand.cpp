@@ -39,7 +39,7 @@ int runCompareCommand(const SceneOptions& o) {
             << options.samples << " Monte Carlo samples per AR\n";
   {
     // Every run's bound to t_end_s (most stop at rest ten times sooner): said when it reaches hours.
-    const app::RunoutCost each = app::estimateRunoutCost(scene, base);
+    const app::RunoutCost& each = base.cost;
     const double runs = static_cast<double>(options.ars.size()) * (options.samples + 2.0);
     if (runs * each.cells * each.steps > 100.0 * app::kReportRunoutCellSteps)
       out << std::setprecision(3) << "         estimated cost: " << runs << " runs of up to " << each.cells * each.steps

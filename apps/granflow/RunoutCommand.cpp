@@ -25,8 +25,7 @@ int runRunout(const SceneOptions& o) {
   out << "runout: " << sc.friction->describe() << ", d = " << sc.model.particleDiameter << " m\n"
             << "        " << sc.mesh.cells << " cells of " << sc.mesh.ds << " m, "
             << shallow::timeMethodName(sc.time.method) << " at CFL " << sc.time.cfl << "\n";
-  if (const app::RunoutCost cost = app::estimateRunoutCost(scene, sc); cost.cells * cost.steps > app::kReportRunoutCellSteps)
-    out << "        " << app::costLine(cost) << "\n";
+  if (sc.cost.cells * sc.cost.steps > app::kReportRunoutCellSteps) out << "        " << app::costLine(sc.cost) << "\n";
   const app::RunoutResult res = app::runScenario(sc, true);
   const auto& s = res.summary;
   const auto& st = res.record.statistics;

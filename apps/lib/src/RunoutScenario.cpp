@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include "granflow/app/CsvTable.hpp"
-#include "granflow/app/RunCost.hpp"
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/InputError.hpp"
 #include "granflow/app/Interrupt.hpp"
@@ -109,7 +108,7 @@ RunoutScenario buildRunoutScenario(const Scene& scene) {
     if (s >= sc.topography->length())
       scene.fail("run", "stations_m", "a station at " + std::to_string(s) + " m lies beyond the topography (" +
                                           std::to_string(sc.topography->length()) + " m)");
-  (void)estimateRunoutCost(scene, sc);  // refuses a run that cannot finish or whose snapshots cannot fit
+  sc.cost = estimateRunoutCost(scene, sc);  // refuses a run that cannot finish or whose snapshots cannot fit
   return sc;
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "granflow/app/CalibrationIO.hpp"
+#include "granflow/app/RunCost.hpp"
 #include "granflow/shallow/Integrator.hpp"
 #include "granflow/shallow/Release.hpp"
 #include "granflow/shallow/RunoutSimulation.hpp"
@@ -28,6 +29,7 @@ struct RunoutScenario {
   shallow::SpatialScheme scheme;
   shallow::TimeOptions time;
   shallow::RunoutOptions run;
+  RunoutCost cost;  ///< its bound to t_end_s, found (and checked against the limits) when built
   /// The sections a runout reads (output included).
   static const std::vector<std::string>& sections();
 };
