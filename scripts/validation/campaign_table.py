@@ -33,6 +33,10 @@ def theta_stop(H, t1, t2, A):
     return math.degrees(math.atan((H / A * a + b) / (H / A + 1.0)))
 
 
+def cpu_hours(run):
+    return float(re.findall(r"cpu_hours = ([0-9.e+-]+)", open(os.path.join(run, "outcome.toml")).read())[0])
+
+
 def drift(log):
     m = re.findall(r"drift of u over the window (-?[0-9.e+-]+) %", open(log).read()) if os.path.exists(log) else []
     return float(m[-1]) if m else float("nan")
@@ -47,28 +51,26 @@ def main():
     print("| run | theta (deg) | H settled (d) | h (d) | u (sqrt(gd)) | Fr measured | Fr of the flow rule | difference | drift of u in the window | CPU-h |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for run in sorted(glob.glob(os.path.join(a.dir, "runs", "steady_*"))):
-        cost = re.findall(r"cpu_hours = ([0-9.e+-]+)", open(os.path.join(run, "outcome.toml")).read())
         f = os.path.join(run, "steady.csv")
         if not os.path.exists(f):
-            print(f"| {os.path.basename(run)} | | | | | not steady | | | | {float(cost[0]):.2f} |")
+            print(f"| {os.path.basename(run)} | | | | | not steady | | | | {cpu_hours(run):.2f} |")
             continue
         r = rows(f)[0]
         th, H, h, u, uerr = (float(r[k]) for k in ("theta_deg", "H", "h", "u", "u_err"))
         fr, rule = u / math.sqrt(h), beta * h / hstop(th, t1, t2, A)
         print(f"| {os.path.basename(run)} | {th:g} | {H:.2f} | {h:.2f} | {u:.3f} ± {uerr:.3f} | {fr:.3f} ± {uerr / math.sqrt(h):.3f} | "
-              f"{rule:.3f} | {100 * (fr / rule - 1):+.1f} % | {drift(os.path.join(run, 'log.txt')):+.1f} % | {float(cost[0]):.2f} |")
+              f"{rule:.3f} | {100 * (fr / rule - 1):+.1f} % | {drift(os.path.join(run, 'log.txt')):+.1f} % | {cpu_hours(run):.2f} |")
     print()
     print("| run | H settled (d) | theta_stop measured (deg) | Eq. 1 at this H (deg) | difference (deg) | CPU-h |")
     print("|---|---|---|---|---|---|")
     for run in sorted(glob.glob(os.path.join(a.dir, "runs", "hstop_*"))):
-        cost = re.findall(r"cpu_hours = ([0-9.e+-]+)", open(os.path.join(run, "outcome.toml")).read())
         f = os.path.join(run, "hstop.csv")
         if not os.path.exists(f):
             continue
         r = rows(f)[0]
         H, ts, err = float(r["H"]), float(r["theta_stop_deg"]), float(r["theta_stop_err"])
         eq1 = theta_stop(H, t1, t2, A)
-        print(f"| {os.path.basename(run)} | {H:.2f} | {ts:.2f} ± {err:.2f} | {eq1:.2f} | {ts - eq1:+.2f} | {float(cost[0]):.2f} |")
+        print(f"| {os.path.basename(run)} | {H:.2f} | {ts:.2f} ± {err:.2f} | {eq1:.2f} | {ts - eq1:+.2f} | {cpu_hours(run):.2f} |")
 
 
 if __name__ == "__main__":

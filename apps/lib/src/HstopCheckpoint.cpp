@@ -79,12 +79,14 @@ HstopCheckpoint readHstopCheckpoint(const fs::path& file) {
   const auto trials = h5.dataset("/run/trials");
   if (trials.size() % kTrialColumns != 0) throw InputError(file.string() + ": trials of the wrong shape");
   for (std::size_t k = 0; k < trials.size(); k += kTrialColumns) {
+    const auto damaged = [&](const char* what) {
+      return InputError(file.string() + ": trial " + std::to_string(k / kTrialColumns + 1) + " " + what);
+    };
     for (std::size_t j = 0; j < kTrialColumns; ++j)
-      if (!std::isfinite(trials[k + j])) throw InputError(file.string() + ": trial " + std::to_string(k / kTrialColumns + 1) + " holds a non-finite value");
-    for (const std::size_t j : {1, 2, 8})
-      if (trials[k + j] != 0.0 && trials[k + j] != 1.0)
-        throw InputError(file.string() + ": trial " + std::to_string(k / kTrialColumns + 1) + " has a flag that is neither 0 nor 1");
-    if (trials[k + 7] < 0.0) throw InputError(file.string() + ": trial " + std::to_string(k / kTrialColumns + 1) + " has a negative time at theta");
+      if (!std::isfinite(trials[k + j])) throw damaged("holds a non-finite value");
+    for (const std::size_t j : {1, 2, 8})  // flowing, still_decelerating, creeping
+      if (trials[k + j] != 0.0 && trials[k + j] != 1.0) throw damaged("has a flag that is neither 0 nor 1");
+    if (trials[k + 7] < 0.0) throw damaged("has a negative time at theta");
     dem::HstopTrial t;
     t.thetaDeg = trials[k];
     t.flowing = trials[k + 1] != 0.0;
