@@ -3,16 +3,19 @@
 add_library(granflow_shallow
   src/Diagnostics.cpp
   src/ErkIntegrator.cpp
+  src/ErkIntegrator2D.cpp
   src/HllFlux.cpp
   src/RegularisedIntegrators.cpp
   src/Release.cpp
   src/RunoutSimulation.cpp
   src/RusanovFlux.cpp
   src/ShallowModel.cpp
+  src/ShallowModel2D.cpp
+  src/Surface.cpp
   src/TimeIntegrator.cpp
   src/Topography.cpp)
 add_library(granflow::shallow ALIAS granflow_shallow)
 target_include_directories(granflow_shallow PUBLIC include)
 target_link_libraries(granflow_shallow
-  PUBLIC granflow::flowrule
-  PRIVATE SUNDIALS::arkode_shared SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared granflow_warnings)
+  PUBLIC granflow::flowrule OpenMP::OpenMP_CXX
+  PRIVATE SUNDIALS::arkode_shared SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::nvecopenmp_shared granflow_warnings)

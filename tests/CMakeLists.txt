@@ -24,6 +24,10 @@ add_executable(granflow_tests
   test_output_stage.cpp
   test_runout_cli.cpp
   test_scene.cpp
+  test_shallow_2d_cap.cpp
+  test_shallow_2d_conservation.cpp
+  test_shallow_2d_plane.cpp
+  test_shallow_2d_rest.cpp
   test_shallow_analytic.cpp
   test_shallow_extreme.cpp
   test_shallow_rest.cpp

@@ -7,38 +7,13 @@
 
 #include "granflow/shallow/Integrator.hpp"
 #include "granflow/shallow/ShallowError.hpp"
+#include "SspTables.hpp"
 
 namespace granflow::shallow {
 namespace {
 
 void check(int flag, const char* call) {
   if (flag < 0) throw ShallowError(std::string("SUNDIALS ") + call + " failed with flag " + std::to_string(flag));
-}
-
-// Shu-Osher SSPRK(3,3), Heun SSPRK(2,2) and forward Euler as Butcher tables: ARKODE 6.4.1
-// has no SSP tables of its own.
-ARKodeButcherTable makeTable(TimeMethod m) {
-  switch (m) {
-    case TimeMethod::SspRk3: {
-      realtype c[] = {0.0, 1.0, 0.5};
-      realtype A[] = {0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.25, 0.25, 0.0};
-      realtype b[] = {1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0};
-      return ARKodeButcherTable_Create(3, 3, 0, c, A, b, nullptr);
-    }
-    case TimeMethod::SspRk2: {
-      realtype c[] = {0.0, 1.0};
-      realtype A[] = {0.0, 0.0, 1.0, 0.0};
-      realtype b[] = {0.5, 0.5};
-      return ARKodeButcherTable_Create(2, 2, 0, c, A, b, nullptr);
-    }
-    case TimeMethod::ForwardEuler: {
-      realtype c[] = {0.0};
-      realtype A[] = {0.0};
-      realtype b[] = {1.0};
-      return ARKodeButcherTable_Create(1, 1, 0, c, A, b, nullptr);
-    }
-    default: return nullptr;
-  }
 }
 
 }  // namespace
@@ -108,7 +83,7 @@ ErkIntegrator::ErkIntegrator(ShallowModel& model, const std::vector<double>& ini
     check(ERKStepSetStabilityFn(arkode_, ErkCallbacks::stability, this), "ERKStepSetStabilityFn");
     check(ERKStepSetMaxStep(arkode_, options.maxStep), "ERKStepSetMaxStep");
   } else {
-    ARKodeButcherTable table = makeTable(options.method);
+    ARKodeButcherTable table = makeSspTable(options.method);
     if (!table) throw ShallowError("SUNDIALS ARKodeButcherTable_Create failed");
     table_ = table;
     check(ERKStepSetTable(arkode_, table), "ERKStepSetTable");

@@ -23,7 +23,8 @@ FaceFlux hllFlux(const FaceState& l, const FaceState& r, const FluxParameters& p
   if (sr <= 0.0) return fr;
   const double inv = 1.0 / (sr - sl);
   return {(sr * fl.mass - sl * fr.mass + sl * sr * (r.h - l.h)) * inv,
-          (sr * fl.momentum - sl * fr.momentum + sl * sr * (r.h * r.u - l.h * l.u)) * inv};
+          (sr * fl.momentum - sl * fr.momentum + sl * sr * (r.h * r.u - l.h * l.u)) * inv,
+          (sr * fl.transverse - sl * fr.transverse + sl * sr * (r.h * r.v - l.h * l.v)) * inv};
 }
 
 }  // namespace granflow::shallow

@@ -1,0 +1,35 @@
+#pragma once
+// A uniform horizontal raster for the 2-D solver, cut into square tiles of T x T cells. The
+// state vector holds only the active tiles (those with material and a ring of tiles around
+// them), so a release on a large grid pays for the cells it reaches, not for the grid.
+#include <cstdint>
+
+namespace granflow::shallow {
+
+struct Grid2D {
+  double x0 = 0.0, y0 = 0.0;  ///< lower-left corner, m
+  double dx = 1.0, dy = 1.0;  ///< cell sizes, m
+  int nx = 0, ny = 0;
+  double xc(int i) const { return x0 + (i + 0.5) * dx; }
+  double yc(int j) const { return y0 + (j + 0.5) * dy; }
+  std::int64_t cells() const { return static_cast<std::int64_t>(nx) * ny; }
+  std::int64_t index(int i, int j) const { return static_cast<std::int64_t>(j) * nx + i; }  ///< row-major, x fastest
+};
+
+/// Edges of the grid, in the order the state vector records their outflow.
+enum class GridEdge : int { West = 0, East = 1, South = 2, North = 3 };
+inline constexpr int kGridEdges = 4;
+const char* gridEdgeName(GridEdge e);  ///< "west" (-x), "east" (+x), "south" (-y), "north" (+y)
+
+struct TileLayout {
+  int size = 16;  ///< T
+  int tilesX = 0, tilesY = 0;
+  TileLayout() = default;
+  TileLayout(const Grid2D& grid, int tileSize)
+      : size(tileSize), tilesX((grid.nx + tileSize - 1) / tileSize), tilesY((grid.ny + tileSize - 1) / tileSize) {}
+  int tiles() const { return tilesX * tilesY; }
+  int tileOf(int i, int j) const { return (j / size) * tilesX + i / size; }
+  int cellsPerTile() const { return size * size; }
+};
+
+}  // namespace granflow::shallow
