@@ -29,6 +29,7 @@ add_library(granflow_app STATIC
   lib/src/OutputStage.cpp
   lib/src/Progress.cpp
   lib/src/RunRecord.cpp
+  lib/src/Runout2D.cpp
   lib/src/RunoutScenario.cpp
   lib/src/Scene.cpp
   lib/src/SceneSchema.cpp

@@ -8,6 +8,7 @@ add_library(granflow_shallow
   src/RegularisedIntegrators.cpp
   src/Release.cpp
   src/RunoutSimulation.cpp
+  src/RunoutSimulation2D.cpp
   src/RusanovFlux.cpp
   src/ShallowModel.cpp
   src/ShallowModel2D.cpp

@@ -22,6 +22,7 @@ add_executable(granflow_tests
   test_lammps_deck.cpp
   test_malformed_corpus.cpp
   test_output_stage.cpp
+  test_runout_2d_cli.cpp
   test_runout_cli.cpp
   test_scene.cpp
   test_shallow_2d_cap.cpp

@@ -9,15 +9,56 @@
 #include "granflow/app/OutputStage.hpp"
 #include "granflow/app/RunRecord.hpp"
 #include "granflow/app/RunCost.hpp"
+#include "granflow/app/Runout2D.hpp"
 #include "granflow/app/RunoutScenario.hpp"
 #include "granflow/app/Scene.hpp"
 
 namespace granflow::cli {
 namespace {
 
+int runRunout2D(const app::Scene& scene, const app::RunRecord& record) {
+  const app::Runout2DScenario sc = app::buildRunout2DScenario(scene);
+  app::CommandLog log(std::cout, std::cerr);
+  std::ostream& out = log.out();
+  log.open(scene.text("output", "dir"), commandLine(), scene.resolvedToml());
+  const auto& g = sc.grid;
+  out << "runout (2-D): " << sc.physics.friction->describe() << ", d = " << sc.physics.model.particleDiameter << " m\n"
+      << "        " << sc.surface->describe() << "\n"
+      << "        " << g.nx << " x " << g.ny << " cells of " << g.dx << " m (" << g.cells() << "), tiles of "
+      << sc.active.tileSize << (sc.active.enabled ? " (active set)" : " (whole grid)") << ", "
+      << shallow::timeMethodName(sc.physics.time.method) << " at CFL " << sc.physics.time.cfl << "\n"
+      << std::setprecision(4) << "        release " << sc.releaseVolume << " m^3 (sum h/cos(theta) dA; sum h dA = "
+      << sc.releaseVolumeNormal << " m^3), max thickness " << sc.releaseMaxDepth << " m normal to the bed\n";
+  const app::Runout2DResult res = app::runScenario2D(sc, true);
+  const auto& s = res.summary;
+  const auto& st = res.record.statistics;
+  if (!s.atRest || s.lowerBound) log.err() << "granflow: warning: " << app::honestStops2D(res) << "\n";
+  out << std::setprecision(4) << "stopped: " << res.record.stopReason << " at t = " << s.stopTime << " s"
+      << (s.atRest ? "" : " (NOT AT REST: the mass still moves)") << "\n"
+      << "  runout distance (front along the fall line, horizontal) " << s.runoutDistance << " m"
+      << (s.lowerBound ? " (a lower bound: mass left the grid)" : "") << "\n"
+      << "  deposit area                        " << s.depositArea << " m^2\n"
+      << "  maximum thickness                   " << s.maxThickness * 1e3 << " mm ("
+      << s.maxThickness / sc.physics.model.particleDiameter << " d)\n"
+      << "  centre-of-mass travel (horizontal)  " << s.comTravel << " m\n"
+      << "  angle of reach                      " << s.angleOfReachDeg << " deg\n"
+      << "  volume balance error                " << s.volumeError << "\n"
+      << "SUNDIALS (" << shallow::timeMethodName(sc.physics.time.method) << ", ERKStep): " << st.steps << " steps, "
+      << st.rhsEvaluations << " RHS evaluations, " << res.record.resizes << " resizes, step " << st.minStep << " .. "
+      << st.maxStep << " s; wall time " << res.wallSeconds << " s\n";
+  const std::string dir = scene.text("output", "dir");
+  app::OutputStage stage(dir);
+  app::writeRunout2D(stage, sc, res, record);
+  for (const auto& p : stage.commit()) out << "wrote " << p.string() << "\n";
+  if (scene.flag("output", "figures") && app::drawFigure("runout2d_figures.py", {dir}, log.err()))
+    out << "figures: " << dir << "/peak_depth.png, thalweg.png\n";
+  return 0;
+}
+
 int runRunout(const SceneOptions& o) {
   const app::Scene scene = app::Scene::load(o.scene, app::RunoutScenario::sections(), o.overrides);
   const app::RunRecord record(commandLine(), scene.resolvedToml());
+  if (app::isRunout2D(scene)) return runRunout2D(scene, record);
   const app::RunoutScenario sc = app::buildRunoutScenario(scene);
   app::CommandLog log(std::cout, std::cerr);
   std::ostream& out = log.out();

@@ -289,6 +289,11 @@ int ShallowModel2D::heldFaces() const {
   return static_cast<int>(std::count(heldX_.begin(), heldX_.end(), 1) + std::count(heldY_.begin(), heldY_.end(), 1));
 }
 
+bool ShallowModel2D::staticEquilibrium() const {
+  return classify_ && std::all_of(heldX_.begin(), heldX_.end(), [](char h) { return h == 1; }) &&
+         std::all_of(heldY_.begin(), heldY_.end(), [](char h) { return h == 1; });
+}
+
 void ShallowModel2D::rhs(double, const double* U, double* dUdt) {
   const int T = layout_.size;
   const int slots = static_cast<int>(active_.size());

@@ -14,18 +14,54 @@
 #include "granflow/app/OutputStage.hpp"
 #include "granflow/app/Progress.hpp"
 #include "granflow/app/RunRecord.hpp"
+#include "granflow/app/Runout2D.hpp"
 #include "granflow/app/Scene.hpp"
 #include "granflow/shallow/ShallowError.hpp"
 
 namespace granflow::app {
 
 const std::vector<std::string>& RunoutScenario::sections() {
-  static const std::vector<std::string> s{"calibration", "material", "topography", "release",
+  static const std::vector<std::string> s{"calibration", "material", "topography", "grid", "release",
                                           "model", "numerics", "run", "output"};
   return s;
 }
 
+RunoutPhysics runoutPhysics(const Scene& scene) {
+  RunoutPhysics p;
+  p.calibration = calibrationFromScene(scene);
+  p.model.gravity = scene.real("model", "gravity");
+  p.frictionSpec = frictionSpecFromScene(scene, p.calibration, p.model.gravity);
+  p.friction = frictionLawFromScene(scene, p.calibration, p.model.gravity);
+  p.model.alpha = scene.real("model", "alpha");
+  p.model.K = scene.real("model", "K");
+  p.model.curvature = scene.flag("model", "curvature");
+  p.model.particleDiameter = scene.real("material", "d_m");
+  const std::string& flux = scene.text("numerics", "flux");
+  p.scheme.flux = flux == "rusanov" ? shallow::rusanovFlux : shallow::hllFlux;
+  const std::string& lim = scene.text("numerics", "limiter");
+  p.scheme.limiter = lim == "none" ? shallow::Limiter::None
+                     : lim == "vanleer" ? shallow::Limiter::VanLeer : shallow::Limiter::Minmod;
+  p.time.method = shallow::parseTimeMethod(scene.text("numerics", "method"));
+  p.time.cfl = scene.real("numerics", "cfl");
+  p.time.maxStep = scene.real("numerics", "max_step_s");
+  p.time.relativeTolerance = scene.real("numerics", "rtol");
+  p.time.regularisationVelocity = scene.real("numerics", "regularisation_velocity_m_s");
+  return p;
+}
+
+shallow::RunoutOptions runoutStopping(const Scene& scene) {
+  shallow::RunoutOptions o;
+  o.endTime = scene.real("run", "t_end_s");
+  o.stopKineticFraction = scene.real("run", "stop_ke_fraction");
+  o.outputInterval = scene.real("run", "output_interval_s");
+  return o;
+}
+
 RunoutScenario buildRunoutScenario(const Scene& scene) {
+  if (isRunout2D(scene))
+    scene.fail("topography", "kind", "\"" + scene.text("topography", "kind") +
+                                         "\" is a 2-D surface: granflow runout runs it; this command runs 1-D scenes");
+  checkRunoutDimension(scene, false);
   RunoutScenario sc;
   constexpr double kDeg = std::numbers::pi / 180.0;
   const std::string& kind = scene.text("topography", "kind");
@@ -58,30 +94,17 @@ RunoutScenario buildRunoutScenario(const Scene& scene) {
     scene.fail("topography", "kind", e.what());
   }
 
-  sc.calibration = calibrationFromScene(scene);
-  sc.model.gravity = scene.real("model", "gravity");
-  sc.frictionSpec = frictionSpecFromScene(scene, sc.calibration, sc.model.gravity);
-  sc.friction = frictionLawFromScene(scene, sc.calibration, sc.model.gravity);
-  sc.model.alpha = scene.real("model", "alpha");
-  sc.model.K = scene.real("model", "K");
-  sc.model.curvature = scene.flag("model", "curvature");
-  sc.model.particleDiameter = scene.real("material", "d_m");
-
+  RunoutPhysics physics = runoutPhysics(scene);
+  sc.calibration = std::move(physics.calibration);
+  sc.frictionSpec = physics.frictionSpec;
+  sc.friction = physics.friction;
+  sc.model = physics.model;
+  sc.scheme = physics.scheme;
+  sc.time = physics.time;
   const int cells = static_cast<int>(scene.integer("numerics", "cells"));
   sc.mesh = shallow::Mesh{0.0, sc.topography->length() / cells, cells};
-  const std::string& flux = scene.text("numerics", "flux");
-  sc.scheme.flux = flux == "rusanov" ? shallow::rusanovFlux : shallow::hllFlux;
-  const std::string& lim = scene.text("numerics", "limiter");
-  sc.scheme.limiter = lim == "none" ? shallow::Limiter::None
-                      : lim == "vanleer" ? shallow::Limiter::VanLeer : shallow::Limiter::Minmod;
-  sc.time.method = shallow::parseTimeMethod(scene.text("numerics", "method"));
-  sc.time.cfl = scene.real("numerics", "cfl");
-  sc.time.maxStep = scene.real("numerics", "max_step_s");
-  sc.time.relativeTolerance = scene.real("numerics", "rtol");
   sc.time.absoluteTolerance = scene.real("numerics", "atol_fraction") * scene.real("release", "volume_m2") /
                               scene.real("release", "length_m");
-  sc.time.regularisationVelocity = scene.real("numerics", "regularisation_velocity_m_s");
-
   sc.release.shape = scene.text("release", "shape") == "box" ? shallow::Release::Shape::Box : shallow::Release::Shape::Cap;
   sc.release.volume = scene.real("release", "volume_m2");
   sc.release.center = scene.real("release", "center_m");
@@ -98,9 +121,7 @@ RunoutScenario buildRunoutScenario(const Scene& scene) {
                                           std::to_string(sc.mesh.ds) + " m): raise numerics.cells");
   sc.model.velocityEpsilon = 1e-8 * sc.release.maxDepth();
 
-  sc.run.endTime = scene.real("run", "t_end_s");
-  sc.run.stopKineticFraction = scene.real("run", "stop_ke_fraction");
-  sc.run.outputInterval = scene.real("run", "output_interval_s");
+  sc.run = runoutStopping(scene);
   sc.run.coveredDepth = scene.real("run", "arrival_depth_fraction") * sc.release.maxDepth();
   sc.run.edgeVolumeFraction = scene.real("run", "edge_volume_fraction");
   sc.run.stations = scene.reals("run", "stations_m");

@@ -369,6 +369,11 @@ bool Scene::has(std::string_view section, std::string_view key) const {
   return values_.find(std::string(section) + "." + std::string(key)) != values_.end();
 }
 
+bool Scene::isSet(std::string_view section, std::string_view key) const {
+  const auto it = values_.find(std::string(section) + "." + std::string(key));
+  return it != values_.end() && it->second.location != "default";
+}
+
 double Scene::real(std::string_view s, std::string_view k) const {
   return std::get<double>(entry(s, k).value);
 }

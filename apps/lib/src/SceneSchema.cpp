@@ -103,9 +103,13 @@ std::vector<SectionSpec> build() {
                      "largest slope angle of the h_stop figure", true, true)}});
   s.push_back({"topography",
                "The bed along the slope-aligned coordinate s (m from the top of the domain).",
-               {choice("kind", "slope_to_plane", {"slope_to_plane", "profile"},
-                       "slope_to_plane: a plane slope, a circular transition, a horizontal "
-                       "runout plane; profile: a terrain profile from profile_file"),
+               {choice("kind", "slope_to_plane", {"slope_to_plane", "profile", "inclined_plane", "parabolic_chute", "bowl"},
+                       "1-D: slope_to_plane: a plane slope, a circular transition, a horizontal "
+                       "runout plane; profile: a terrain profile from profile_file. 2-D (with [grid]): "
+                       "inclined_plane: slope_to_plane as a surface (runout_length_m 0: no runout plane); "
+                       "parabolic_chute: z = drop_m (1 - xi/chute_length_m)^2, flat beyond, with a lateral "
+                       "parabolic channel; bowl: an elliptic paraboloid. The fall line (xi) runs from the "
+                       "grid origin at azimuth_deg to the x axis"),
                 real("slope_angle_deg", "32.0", 0.0, 89.0, "deg", "slope angle theta_s", true, false),
                 real("slope_length_m", "1.5", 0.0, 1e6, "m", "length of the plane slope along s", true),
                 real("transition_radius_m", "0.2", 0.0, 1e6, "m",
@@ -113,14 +117,38 @@ std::vector<SectionSpec> build() {
                 real("runout_length_m", "2.0", 0.0, 1e6, "m", "length of the horizontal runout plane"),
                 text("profile_file", "",
                      "CSV with columns x,z (m): horizontal distance (increasing) and elevation, "
-                     "for kind = \"profile\"")}});
+                     "for kind = \"profile\""),
+                real("azimuth_deg", "0.0", -360.0, 360.0, "deg", "2-D: angle of the fall line to the grid x axis"),
+                real("drop_m", "10.0", 0.0, 1e5, "m", "parabolic_chute: height of its top above the flat", true),
+                real("chute_length_m", "40.0", 0.0, 1e6, "m", "parabolic_chute: horizontal length of the parabola", true),
+                real("channel_radius_m", "0.0", 0.0, 1e9, "m",
+                     "parabolic_chute: radius of curvature of the lateral channel at its axis (0: no channel)"),
+                real("bowl_radius_x_m", "20.0", 0.0, 1e9, "m", "bowl: radius of curvature along the fall line", true),
+                real("bowl_radius_y_m", "20.0", 0.0, 1e9, "m", "bowl: radius of curvature across it", true)}});
+  s.push_back({"grid",
+               "2-D runs: the horizontal raster (grid coordinates; the fall line starts at the origin).",
+               {real("cell_size_m", "0.05", 0.0, 1e4, "m", "cell size (square cells)", true),
+                real("x_min_m", "-1.0", -1e7, 1e7, "m", "west edge"),
+                real("x_max_m", "4.0", -1e7, 1e7, "m", "east edge"),
+                real("y_min_m", "-1.5", -1e7, 1e7, "m", "south edge"),
+                real("y_max_m", "1.5", -1e7, 1e7, "m", "north edge"),
+                integer("tile_size", "16", 8, 1024,
+                        "cells per side of a tile; only tiles with material and a ring around them are computed"),
+                flag("active_set", true, "compute only the active tiles (false: the whole grid; same results, bitwise)")}});
   s.push_back({"release",
                "The released mass (per unit width).",
-               {choice("shape", "cap", {"cap", "box"},
-                       "cap: Savage-Hutter parabolic cap h = (3V/4l)(1 - xi^2); box: uniform depth V/length"),
-                real("volume_m2", "0.00133", 0.0, 1e9, "m^2", "released volume per unit width V", true),
-                real("center_m", "0.2", 0.0, 1e7, "m", "position of the release centre along s"),
-                real("length_m", "0.2", 0.0, 1e6, "m", "release length along s (cap: 2 l)", true)}});
+               {choice("shape", "cap", {"cap", "box", "elliptic_cap", "rectangle"},
+                       "1-D: cap: Savage-Hutter parabolic cap h = (3V/4l)(1 - xi^2); box: uniform depth "
+                       "V/length. 2-D: elliptic_cap: h = h0 (1 - (s/a)^2 - (eta/b)^2) with s the arc length "
+                       "down the fall line from the centre, eta across; rectangle: uniform depth. Thickness "
+                       "normal to the bed"),
+                real("volume_m2", "0.00133", 0.0, 1e9, "m^2", "1-D: released volume per unit width V", true),
+                real("volume_m3", "0.1", 0.0, 1e12, "m^3",
+                     "2-D: released volume (sum of h / cos(theta) over the cells; the rasterised release is scaled to it)", true),
+                real("center_m", "0.2", 0.0, 1e7, "m", "position of the release centre along s (2-D: arc length down the fall line)"),
+                real("center_across_m", "0.0", -1e7, 1e7, "m", "2-D: position of the centre across the fall line"),
+                real("length_m", "0.2", 0.0, 1e6, "m", "release length along s (cap: 2 l; elliptic_cap: 2 a)", true),
+                real("width_m", "0.2", 0.0, 1e6, "m", "2-D: release width across the fall line (elliptic_cap: 2 b)", true)}});
   s.push_back({"model",
                "Depth-averaged model parameters (paper Eq. 6).",
                {real("alpha", "1.0", 1.0, 2.0, "", "momentum shape factor (1: plug flow, 1.25: Bagnold profile)"),
@@ -296,7 +324,7 @@ const char* sectionReaders(std::string_view section) {
   // Named in the refusal of a section a command does not read, and in docs/scene-keys.md.
   static const std::pair<const char*, const char*> readers[] = {
       {"calibration", "granflow runout, compare, friction"}, {"material", "granflow runout, compare, friction"},
-      {"calibration_report", "granflow calibration"},        {"topography", "granflow runout, compare"},
+      {"calibration_report", "granflow calibration"},        {"topography", "granflow runout, compare"},     {"grid", "granflow runout (2-D)"},
       {"release", "granflow runout, compare"},               {"model", "granflow runout, compare"},
       {"numerics", "granflow runout, compare"},              {"run", "granflow runout, compare"},
       {"compare", "granflow compare"},                       {"chute", "granflow dem, hstop, steady, campaign"},

@@ -108,6 +108,8 @@ class ShallowModel2D {
   /// the layout changes, `next` receives the state in it and true is returned.
   bool updateActiveSet(const double* U, std::vector<double>& next);
   int heldFaces() const;
+  /// Every face of the active tiles held by friction (so every cell at rest): nothing moves again.
+  bool staticEquilibrium() const;
   double velocityOf(double h, double M, double c) const;
 
  private:

@@ -34,6 +34,21 @@ struct RunoutScenario {
   static const std::vector<std::string>& sections();
 };
 
+/// What 1-D and 2-D runouts read alike: the calibration, the friction law, the model
+/// parameters ([model], [material] d_m), the scheme and the time stepping ([numerics]; the
+/// absolute tolerance is the caller's, it scales with the release).
+struct RunoutPhysics {
+  SceneCalibration calibration;
+  flowrule::FrictionLawSpec frictionSpec;
+  std::shared_ptr<const flowrule::FrictionLaw> friction;
+  shallow::ModelParameters model;
+  shallow::SpatialScheme scheme;
+  shallow::TimeOptions time;
+};
+RunoutPhysics runoutPhysics(const Scene& scene);
+/// [run]'s end time, stopping rule and output interval.
+shallow::RunoutOptions runoutStopping(const Scene& scene);
+
 /// Throws InputError naming the scene key for inconsistent values (a release outside the
 /// topography, a station off the mesh, a missing profile file, AR outside the calibration).
 RunoutScenario buildRunoutScenario(const Scene& scene);

@@ -68,6 +68,8 @@ class Scene {
   const std::vector<double>& reals(std::string_view section, std::string_view key) const;
   /// False for an optional key with no default that the scene does not set.
   bool has(std::string_view section, std::string_view key) const;
+  /// Set by the file or --set (not left at its default).
+  bool isSet(std::string_view section, std::string_view key) const;
   /// Elements of an array of tables ("campaign.ar"); each is the section element(name, k).
   std::size_t count(std::string_view repeatedSection) const;
   static std::string element(std::string_view repeatedSection, std::size_t k);

@@ -1,0 +1,173 @@
+#include "granflow/shallow/RunoutSimulation2D.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "granflow/shallow/ShallowError.hpp"
+
+namespace granflow::shallow {
+
+FlowDiagnostics2D diagnose2D(const ShallowModel2D& model, const double* U, const RunoutPath& path, double threshold) {
+  const Grid2D& g = model.grid();
+  const double dA = g.dx * g.dy;
+  FlowDiagnostics2D d;
+  d.front = -std::numeric_limits<double>::infinity();
+  model.forEachCell(U, [&](const CellState& c) {
+    if (c.Mx != 0.0 || c.My != 0.0) d.allAtRest = false;
+    if (!(c.H > 0.0)) return;
+    d.volume += c.H * dA;
+    d.kineticEnergy += 0.5 * c.H * c.speed * c.speed * dA;
+    d.maxSpeed = std::max(d.maxSpeed, c.speed);
+    d.maxDepth = std::max(d.maxDepth, c.h);
+    if (c.h > threshold) {
+      d.empty = false;
+      d.wetArea += dA;
+      d.front = std::max(d.front, path.along(g.xc(c.i), g.yc(c.j)));
+    }
+  });
+  for (int k = 0; k < kGridEdges; ++k) d.outflow += U[model.outflowOffset() + k];
+  if (d.empty) d.front = 0.0;
+  return d;
+}
+
+RunoutRecord2D runRunout2D(ErkIntegrator2D& integ, const RunoutOptions& o, const RunoutPath& path,
+                           const std::function<void(double, const FlowDiagnostics2D&)>& progress) {
+  if (!(o.endTime > integ.time())) throw ShallowError("runout: end time must lie after the start");
+  if (!(o.outputInterval > 0.0)) throw ShallowError("runout: output interval must be > 0");
+  const ShallowModel2D& model = integ.model();
+  const Grid2D& g = model.grid();
+  const std::size_t n = static_cast<std::size_t>(g.cells());
+  RunoutRecord2D r;
+  r.peakDepth.assign(n, 0.0);
+  r.peakSpeed.assign(n, 0.0);
+  double v0 = 0.0;
+  auto sample = [&](const FlowDiagnostics2D& d) {
+    r.time.push_back(integ.time());
+    r.front.push_back(d.front);
+    r.volume.push_back(d.volume);
+    r.outflow.push_back(d.outflow);
+    r.kineticEnergy.push_back(d.kineticEnergy);
+    r.maxSpeed.push_back(d.maxSpeed);
+    r.wetArea.push_back(d.wetArea);
+    r.activeTiles.push_back(model.activeTileCount());
+  };
+  // Peak maps over the active cells only: the rest of the grid is dry.
+  auto observe = [&](const double* U, const FlowDiagnostics2D& d) {
+    model.forEachCell(U, [&](const CellState& c) {
+      if (!(c.H > 0.0)) return;
+      const std::size_t k = static_cast<std::size_t>(g.index(c.i, c.j));
+      r.peakDepth[k] = std::max(r.peakDepth[k], c.h);
+      r.peakSpeed[k] = std::max(r.peakSpeed[k], c.speed);
+    });
+    if (std::isnan(r.outflowStart) && d.outflow > 1e-12 * std::max(v0, 1e-300)) r.outflowStart = integ.time();
+  };
+  auto snapshot = [&](const double* U) {
+    std::vector<double> h, u, v;
+    model.fields(U, h, u, v);
+    r.snapshotTimes.push_back(integ.time());
+    r.snapshotDepth.push_back(std::move(h));
+    r.snapshotU.push_back(std::move(u));
+    r.snapshotV.push_back(std::move(v));
+  };
+  FlowDiagnostics2D d = diagnose2D(model, integ.state(), path, o.coveredDepth);
+  v0 = d.volume;
+  observe(integ.state(), d);
+  sample(d);
+  snapshot(integ.state());
+  const double sampleInterval = o.outputInterval / 20.0;
+  double nextSample = integ.time() + sampleInterval, nextSnapshot = integ.time() + o.outputInterval;
+  double peakKE = d.kineticEnergy;
+  r.stopReason = "end time";
+  while (integ.time() < o.endTime) {
+    integ.step(std::min(o.endTime, nextSnapshot));
+    d = diagnose2D(model, integ.state(), path, o.coveredDepth);
+    observe(integ.state(), d);
+    if (integ.time() >= nextSample - 1e-12) {
+      nextSample = integ.time() + sampleInterval;
+      sample(d);
+    }
+    // Within a billionth of the interval counts as reached: no sliver step to the snapshot time.
+    if (integ.time() >= nextSnapshot - 1e-9 * o.outputInterval) {
+      snapshot(integ.state());
+      nextSnapshot += o.outputInterval;
+    }
+    if (progress) progress(integ.time(), d);
+    peakKE = std::max(peakKE, d.kineticEnergy);
+    if (model.staticEquilibrium()) {
+      r.stopReason = "static equilibrium";
+      break;
+    }
+    if (o.stopKineticFraction > 0.0 && peakKE > 0.0 && d.kineticEnergy < o.stopKineticFraction * peakKE &&
+        d.kineticEnergy < peakKE) {
+      r.stopReason = "kinetic energy";
+      break;
+    }
+  }
+  if (r.time.back() != integ.time()) sample(d);
+  if (r.snapshotTimes.back() != integ.time()) snapshot(integ.state());
+  for (int k = 0; k < kGridEdges; ++k) r.outflowByEdge[static_cast<std::size_t>(k)] = integ.state()[model.outflowOffset() + k];
+  r.stopTime = integ.time();
+  r.statistics = integ.statistics();
+  r.peakKineticEnergy = peakKE;
+  r.resizes = integ.resizes();
+  return r;
+}
+
+RunoutSummary2D summarize2D(const Grid2D& grid, const Surface& surface, const RunoutPath& path,
+                            const RunoutRecord2D& r, const std::vector<double>& h0, const std::vector<double>& h1,
+                            double threshold) {
+  RunoutSummary2D s;
+  const double dA = grid.dx * grid.dy;
+  struct Moments {
+    double volume = 0.0, normal = 0.0, along = 0.0, front = -1e300, frontZ = 0.0, area = 0.0, maxH = 0.0;
+  };
+  auto moments = [&](const std::vector<double>& h) {
+    Moments m;
+    for (int j = 0; j < grid.ny; ++j)
+      for (int i = 0; i < grid.nx; ++i) {
+        const double v = h[static_cast<std::size_t>(grid.index(i, j))];
+        if (!(v > 0.0)) continue;
+        const double x = grid.xc(i), y = grid.yc(j);
+        const SurfacePoint p = surface.at(x, y);
+        const double H = v * std::sqrt(1.0 + p.bx * p.bx + p.by * p.by);
+        m.volume += H * dA;
+        m.normal += v * dA;
+        m.along += H * dA * path.along(x, y);
+        m.maxH = std::max(m.maxH, v);
+        if (v > threshold) {
+          m.area += dA;
+          const double a = path.along(x, y);
+          if (a > m.front) {
+            m.front = a;
+            m.frontZ = p.b;
+          }
+        }
+      }
+    if (m.volume > 0.0) m.along /= m.volume;
+    return m;
+  };
+  const Moments m0 = moments(h0), m1 = moments(h1);
+  s.volume = m0.volume;
+  s.volumeNormal = m0.normal;
+  s.frontInitial = m0.front;
+  s.frontFinal = m1.volume > 0.0 ? m1.front : m0.front;
+  s.runoutDistance = s.frontFinal - s.frontInitial;
+  s.maxThickness = m1.maxH;
+  s.depositArea = m1.area;
+  s.comTravel = m1.volume > 0.0 ? m1.along - m0.along : 0.0;
+  const double drop = m0.frontZ - m1.frontZ;
+  s.angleOfReachDeg = s.runoutDistance > 0.0 ? std::atan2(drop, s.runoutDistance) * 180.0 / M_PI : 0.0;
+  s.stopTime = r.stopTime;
+  const double out = r.outflow.empty() ? 0.0 : r.outflow.back();
+  const double vEnd = r.volume.empty() ? m1.volume : r.volume.back();
+  const double vStart = r.volume.empty() ? m0.volume : r.volume.front();
+  s.volumeError = vStart > 0.0 ? (vEnd + out - vStart) / vStart : 0.0;
+  s.outflowFraction = vStart > 0.0 ? out / vStart : 0.0;
+  s.lowerBound = s.outflowFraction > 1e-9;
+  s.atRest = r.stopReason != "end time";
+  s.finalMaxSpeed = r.maxSpeed.empty() ? 0.0 : r.maxSpeed.back();
+  s.finalKineticFraction = r.peakKineticEnergy > 0.0 && !r.kineticEnergy.empty() ? r.kineticEnergy.back() / r.peakKineticEnergy : 0.0;
+  return s;
+}
+
+}  // namespace granflow::shallow
