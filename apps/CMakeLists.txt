@@ -55,6 +55,7 @@ add_executable(granflow
   granflow/main.cpp
   granflow/BenchDem.cpp
   granflow/BenchShallow.cpp
+  granflow/BenchShallow2D.cpp
   granflow/BenchSteady.cpp
   granflow/CalibrationCommand.cpp
   granflow/CampaignCommand.cpp

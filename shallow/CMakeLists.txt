@@ -2,6 +2,7 @@
 # Pure computation; basal friction only through flowrule::FrictionLaw.
 add_library(granflow_shallow
   src/Diagnostics.cpp
+  src/EllipticCap.cpp
   src/ErkIntegrator.cpp
   src/ErkIntegrator2D.cpp
   src/HllFlux.cpp

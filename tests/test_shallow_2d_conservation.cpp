@@ -137,7 +137,7 @@ TEST_CASE("A slope with a curved transition to a runout plane: 2-D on the horizo
   const flowrule::CoulombFriction coulomb(std::tan(25.0 * kDeg));
   const double slopeLength = 8.0, radius = 3.0;
   const SlopeToPlane topo(theta, slopeLength, radius, 20.0);
-  const Mesh mesh{0.0, 0.02, static_cast<int>(topo.length() / 0.02)};
+  const Mesh mesh{0.0, 0.04, static_cast<int>(topo.length() / 0.04)};
   ShallowModel m1(mesh, topo, coulomb, ModelParameters{}, {hllFlux, Limiter::Minmod}, Boundary{}, Boundary{});
   Release rel;
   rel.volume = 1.0;
@@ -150,7 +150,7 @@ TEST_CASE("A slope with a curved transition to a runout plane: 2-D on the horizo
   const double front1 = topo.horizontal(d1.front);
 
   const InclinedPlaneSurface surface(theta, slopeLength * std::cos(theta), radius, SurfaceFrame{});
-  const double dx = 0.02;
+  const double dx = 0.04;
   const Grid2D grid{0.0, 0.0, dx, 0.25, static_cast<int>(topo.horizontal(topo.length()) / dx), 8};
   ShallowModel2D m2(grid, surface, coulomb, ModelParameters{}, {hllFlux, Limiter::Minmod}, {true, 16});
   // The same release, thickness normal to the bed at the arc length of each cell centre.

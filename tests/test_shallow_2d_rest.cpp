@@ -64,12 +64,12 @@ TEST_CASE("A layer whose driving force is within friction per component but not 
     return std::fabs(s) < 1.0 && std::fabs(e) < 1.0 ? 0.02 : 0.0;
   });
   const std::vector<double> U0 = model.initialState(h0);
-  const test::BedMoments m0 = test::bedMoments(model, U0.data(), frame, theta);
+  const PlaneMoments m0 = planeMoments(model, U0.data(), frame, theta);
   TimeOptions opt;
   ErkIntegrator2D integ(model, U0, 0.0, opt);
   const double t = 1.0;
   while (integ.time() < t - 1e-12) integ.step(t);
-  const test::BedMoments m1 = test::bedMoments(model, integ.state(), frame, theta);
+  const PlaneMoments m1 = planeMoments(model, integ.state(), frame, theta);
   const double expected = 0.5 * kG * (std::sin(theta) - mu * std::cos(theta)) * t * t;  // 0.27 m
   CAPTURE(m1.s - m0.s, expected, m1.eta - m0.eta);
   CHECK(m1.s - m0.s == Approx(expected).epsilon(0.05));

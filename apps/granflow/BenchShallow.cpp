@@ -254,9 +254,16 @@ void addBenchShallow(CLI::App& bench, Runner& run) {
   auto* cmd = bench.add_subcommand("shallow", "work-precision of the shallow solver's time integrators, and its cost");
   auto out = std::make_shared<std::string>("out/bench_shallow");
   auto quick = std::make_shared<bool>(false);
+  auto section = std::make_shared<std::string>("all");
   cmd->add_option("--out", *out, "output directory");
   cmd->add_flag("--quick", *quick, "a few seconds' version (fewer methods and meshes)");
-  cmd->callback([&run, out, quick] { run = [out, quick] { return runBenchShallow(*out, *quick); }; });
+  cmd->add_option("--section", *section, "1d, 2d or all")->check(CLI::IsMember({"1d", "2d", "all"}));
+  cmd->callback([&run, out, quick, section] {
+    run = [out, quick, section] {
+      if (*section != "2d" && runBenchShallow(*out, *quick) != 0) return 1;
+      return *section == "1d" ? 0 : runBenchShallow2D(*out + (*section == "all" ? "/2d" : ""), *quick);
+    };
+  });
 }
 
 void addBenchCommand(CLI::App& app, Runner& run) {

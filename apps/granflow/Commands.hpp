@@ -15,6 +15,8 @@ using Runner = std::function<int()>;
 std::string commandLine();
 
 void addBenchCommand(CLI::App& app, Runner& run);
+/// granflow bench shallow's 2-D section (BenchShallow2D.cpp).
+int runBenchShallow2D(const std::string& out, bool quick);
 void addBenchDem(CLI::App& bench, Runner& run);
 void addBenchSteady(CLI::App& bench, Runner& run);
 void addCalibrationCommand(CLI::App& app, Runner& run);

@@ -534,40 +534,39 @@ double ShallowModel2D::stableStep(const double* U, double cfl) const {
   return 2.0 * cfl / (rate + std::sqrt(rate * rate + 4.0 * accel * cfl));
 }
 
-void ShallowModel2D::wetTiles(const double* U, std::vector<char>& wet) const {
+std::vector<int> ShallowModel2D::neededTiles(const double* U) const {
+  // Work over the active tiles only (a large grid must not cost a sweep per step): the wet
+  // ones and their 8 neighbours.
   const std::size_t cpt = static_cast<std::size_t>(layout_.cellsPerTile());
-  wet.assign(static_cast<std::size_t>(layout_.tiles()), 0);
+  std::vector<int> need;
   for (std::size_t s = 0; s < active_.size(); ++s) {
     const double* H = U + 3 * s * cpt;
-    for (std::size_t l = 0; l < cpt; ++l)
-      if (H[l] > 0.0) {
-        wet[static_cast<std::size_t>(active_[s])] = 1;
-        break;
+    bool wet = false;
+    for (std::size_t l = 0; l < cpt && !wet; ++l) wet = H[l] > 0.0;
+    if (!wet) continue;
+    const int t = active_[s], tx = t % layout_.tilesX, ty = t / layout_.tilesX;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = tx + dx, y = ty + dy;
+        if (x >= 0 && y >= 0 && x < layout_.tilesX && y < layout_.tilesY) need.push_back(y * layout_.tilesX + x);
       }
   }
+  std::sort(need.begin(), need.end());
+  need.erase(std::unique(need.begin(), need.end()), need.end());
+  return need;
 }
 
 bool ShallowModel2D::updateActiveSet(const double* U, std::vector<double>& next) {
   if (!activeOptions_.enabled) return false;
-  std::vector<char> wet;
-  wetTiles(U, wet);
-  std::vector<int> need;
+  std::vector<int> need = neededTiles(U);
   bool grows = false;
-  for (int t = 0; t < layout_.tiles(); ++t) {
-    const int tx = t % layout_.tilesX, ty = t / layout_.tilesX;
-    bool n = false;
-    for (int dy = -1; dy <= 1 && !n; ++dy)
-      for (int dx = -1; dx <= 1 && !n; ++dx) {
-        const int x = tx + dx, y = ty + dy;
-        n = x >= 0 && y >= 0 && x < layout_.tilesX && y < layout_.tilesY && wet[static_cast<std::size_t>(y * layout_.tilesX + x)];
-      }
-    if (!n) continue;
-    need.push_back(t);
-    if (slotOf(t) < 0) grows = true;
-  }
-  const bool shrinks = 4 * (active_.size() - need.size()) > active_.size();
+  for (int t : need)
+    if (slotOf(t) < 0) {
+      grows = true;
+      break;
+    }
+  const bool shrinks = need.size() < active_.size() && 4 * (active_.size() - need.size()) > active_.size();
   if (!grows && !shrinks) return false;
-  const std::vector<int> old = active_;
   std::vector<int> oldSlot(need.size(), -1);
   for (std::size_t k = 0; k < need.size(); ++k) oldSlot[k] = slotOf(need[k]);
   const std::size_t cpt = static_cast<std::size_t>(layout_.cellsPerTile());

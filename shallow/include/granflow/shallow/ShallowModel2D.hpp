@@ -118,7 +118,7 @@ class ShallowModel2D {
   void ensureGeometry(int tile);
   void setLayout(std::vector<int> tiles);
   void gatherPatch(int slot, const double* U, Patch& p) const;
-  void wetTiles(const double* U, std::vector<char>& wet) const;
+  std::vector<int> neededTiles(const double* U) const;
   int slotOf(int tile) const { return slot_[static_cast<std::size_t>(tile)]; }
 
   Grid2D grid_;
