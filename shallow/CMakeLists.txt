@@ -5,6 +5,7 @@ add_library(granflow_shallow
   src/EllipticCap.cpp
   src/ErkIntegrator.cpp
   src/ErkIntegrator2D.cpp
+  src/FastVectorOps.cpp
   src/HllFlux.cpp
   src/RegularisedIntegrators.cpp
   src/Release.cpp

@@ -150,13 +150,16 @@ CostRow cost(int cells, int steps) {
   CostRow r;
   r.cells = cells;
   r.steps = steps;
-  {
+  // Interleaved, bare first, the best of two each: the first run of a process pays for page
+  // faults and the clock ramping up, which a fixed order would charge to one side.
+  r.sundials = r.bare = 1e300;
+  for (int k = 0; k < 2; ++k) {
+    r.bare = std::min(r.bare, bareLoop(model, U0, steps, 0.45));
     const auto start = Clock::now();
     shallow::ErkIntegrator integ(model, U0, 0.0, shallow::TimeMethod::SspRk3, 0.45, 1.0);
     for (int s = 0; s < steps; ++s) integ.step(1e9);
-    r.sundials = std::chrono::duration<double>(Clock::now() - start).count();
+    r.sundials = std::min(r.sundials, std::chrono::duration<double>(Clock::now() - start).count());
   }
-  r.bare = bareLoop(model, U0, steps, 0.45);
   return r;
 }
 

@@ -78,28 +78,33 @@ double bareLoop2D(shallow::ShallowModel2D& model, std::vector<double> U, int ste
 struct ThroughputRow {
   int wet = 0, threads = 0, steps = 0;
   double sundials = 0.0, bare = 0.0;
+  long rhs = 0;
 };
 
 ThroughputRow throughput(int n, int threads, int steps, bool withBare) {
   omp_set_num_threads(threads);
   Layer layer(n);
-  shallow::ShallowModel2D model(layer.grid, layer.plane, layer.law, shallow::ModelParameters{},
-                                {shallow::hllFlux, shallow::Limiter::Minmod});
-  const std::vector<double> U0 = model.initialState(layer.h);
   ThroughputRow r;
   r.wet = n * n;
   r.threads = threads;
   r.steps = steps;
-  {
+  // Interleaved, bare first, the best of two each (a fixed order charges the first run's page
+  // faults and clock ramp to one side).
+  r.sundials = r.bare = 1e300;
+  for (int k = 0; k < 2; ++k) {
+    if (withBare) {
+      shallow::ShallowModel2D fresh(layer.grid, layer.plane, layer.law, shallow::ModelParameters{},
+                                    {shallow::hllFlux, shallow::Limiter::Minmod});
+      r.bare = std::min(r.bare, bareLoop2D(fresh, fresh.initialState(layer.h), steps, 0.45));
+    }
+    shallow::ShallowModel2D model(layer.grid, layer.plane, layer.law, shallow::ModelParameters{},
+                                  {shallow::hllFlux, shallow::Limiter::Minmod});
+    const std::vector<double> U0 = model.initialState(layer.h);
     shallow::ErkIntegrator2D integ(model, U0, 0.0, shallow::TimeOptions{}, threads);
     const auto start = Clock::now();
     for (int s = 0; s < steps; ++s) integ.step(1e9);
-    r.sundials = seconds(start);
-  }
-  if (withBare) {
-    shallow::ShallowModel2D fresh(layer.grid, layer.plane, layer.law, shallow::ModelParameters{},
-                                  {shallow::hllFlux, shallow::Limiter::Minmod});
-    r.bare = bareLoop2D(fresh, fresh.initialState(layer.h), steps, 0.45);
+    r.sundials = std::min(r.sundials, seconds(start));
+    r.rhs = integ.statistics().rhsEvaluations;
   }
   return r;
 }
@@ -179,7 +184,8 @@ int runBenchShallow2D(const std::string& out, bool quick) {
       if (threads == 1) one = r.sundials;
       const double rate = static_cast<double>(r.wet) * r.steps / r.sundials;
       std::cout << std::setw(12) << r.wet << std::setw(9) << threads << std::setw(8) << steps << std::setw(22)
-                << std::setprecision(3) << rate << std::setw(16) << one / r.sundials << r.sundials / r.bare << "\n";
+                << std::setprecision(3) << rate << std::setw(16) << one / r.sundials << r.sundials / r.bare << "  (" << r.rhs
+                << " RHS)\n";
       tp.row({static_cast<double>(r.wet), static_cast<double>(threads), static_cast<double>(steps), r.sundials, r.bare,
               rate, one / r.sundials, r.sundials / r.bare});
     }

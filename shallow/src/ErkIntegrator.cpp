@@ -7,6 +7,7 @@
 
 #include "granflow/shallow/Integrator.hpp"
 #include "granflow/shallow/ShallowError.hpp"
+#include "FastVectorOps.hpp"
 #include "SspTables.hpp"
 
 namespace granflow::shallow {
@@ -15,6 +16,10 @@ namespace {
 void check(int flag, const char* call) {
   if (flag < 0) throw ShallowError(std::string("SUNDIALS ") + call + " failed with flag " + std::to_string(flag));
 }
+
+// Fixed steps have no error control: the error weights ARKODE recomputes from y after every
+// step are never read (the vectors' WRMS norm is zero, FastVectorOps.hpp), so they are left alone.
+int noWeights(N_Vector, N_Vector, void*) { return 0; }
 
 }  // namespace
 
@@ -71,6 +76,10 @@ ErkIntegrator::ErkIntegrator(ShallowModel& model, const std::vector<double>& ini
     : TimeIntegrator(model, initial, t0, options), lastPost_(t0) {
   if (!isProjectionMethod(options.method)) throw ShallowError("ERKStep: not an explicit projection method");
   N_Vector y = static_cast<N_Vector>(y_);
+  // Stage and solution sums in one pass each (SUNDIALS leaves its fused operations off by
+  // default and builds a linear combination from a scale and one sum per term).
+  check(N_VEnableFusedOps_Serial(y, SUNTRUE), "N_VEnableFusedOps_Serial");
+  installFastVectorOps(y, false, options.method != TimeMethod::ErkAdaptive);
   arkode_ = ERKStepCreate(ErkCallbacks::rhs, t0, y, static_cast<SUNContext>(sunctx_));
   if (!arkode_) throw ShallowError("SUNDIALS ERKStepCreate failed");
   check(ERKStepSetUserData(arkode_, this), "ERKStepSetUserData");
@@ -83,6 +92,9 @@ ErkIntegrator::ErkIntegrator(ShallowModel& model, const std::vector<double>& ini
     check(ERKStepSetStabilityFn(arkode_, ErkCallbacks::stability, this), "ERKStepSetStabilityFn");
     check(ERKStepSetMaxStep(arkode_, options.maxStep), "ERKStepSetMaxStep");
   } else {
+    check(ERKStepWFtolerances(arkode_, noWeights), "ERKStepWFtolerances");
+    check(ERKStepSetInterpolantType(arkode_, ARK_INTERP_LAGRANGE), "ERKStepSetInterpolantType");
+    check(ERKStepSetInterpolantDegree(arkode_, 0), "ERKStepSetInterpolantDegree");
     ARKodeButcherTable table = makeSspTable(options.method);
     if (!table) throw ShallowError("SUNDIALS ARKodeButcherTable_Create failed");
     table_ = table;

@@ -10,6 +10,7 @@
 
 #include "granflow/shallow/Integrator2D.hpp"
 #include "granflow/shallow/ShallowError.hpp"
+#include "FastVectorOps.hpp"
 #include "SspTables.hpp"
 
 namespace granflow::shallow {
@@ -21,6 +22,10 @@ void check(int flag, const char* call) {
 
 
 double* data(void* v) { return N_VGetArrayPointer(static_cast<N_Vector>(v)); }
+
+// Fixed steps have no error control: the error weights ARKODE recomputes from y after every
+// step are never read (the vectors' WRMS norm is zero, FastVectorOps.hpp), so they are left alone.
+int noWeights(N_Vector, N_Vector, void*) { return 0; }
 
 }  // namespace
 
@@ -66,6 +71,9 @@ ErkIntegrator2D::ErkIntegrator2D(ShallowModel2D& model, const std::vector<double
   check(ERKStepSetPostprocessStepFn(arkode_, Erk2DCallbacks::post), "ERKStepSetPostprocessStepFn");
   check(ERKStepSetPostprocessStageFn(arkode_, Erk2DCallbacks::stage), "ERKStepSetPostprocessStageFn");
   check(ERKStepSetMaxNumSteps(arkode_, -1), "ERKStepSetMaxNumSteps");
+  check(ERKStepWFtolerances(arkode_, noWeights), "ERKStepWFtolerances");
+  check(ERKStepSetInterpolantType(arkode_, ARK_INTERP_LAGRANGE), "ERKStepSetInterpolantType");
+  check(ERKStepSetInterpolantDegree(arkode_, 0), "ERKStepSetInterpolantDegree");
   ARKodeButcherTable table = makeSspTable(options.method);
   if (!table) throw ShallowError("SUNDIALS ARKodeButcherTable_Create failed");
   table_ = table;
@@ -87,6 +95,9 @@ void* ErkIntegrator2D::newVector(const std::vector<double>& values) const {
   SUNContext ctx = static_cast<SUNContext>(sunctx_);
   N_Vector v = threads_ > 1 ? N_VNew_OpenMP(n, threads_, ctx) : N_VNew_Serial(n, ctx);
   if (!v) throw ShallowError("SUNDIALS N_VNew failed");
+  // Stage and solution sums in one pass each (fused operations are off by default).
+  check(threads_ > 1 ? N_VEnableFusedOps_OpenMP(v, SUNTRUE) : N_VEnableFusedOps_Serial(v, SUNTRUE), "N_VEnableFusedOps");
+  installFastVectorOps(v, threads_ > 1, true);
   std::copy(values.begin(), values.end(), N_VGetArrayPointer(v));
   return v;
 }
