@@ -118,8 +118,24 @@ int ShallowModel::heldFaces() const {
 void ShallowModel::rhs(double t, const double* U, double* dUdt) {
   const int n = mesh_.cells;
   fillGhosts(t, U);
-  // MUSCL: limited slopes of h and u in cells next to every face.
-  for (int e = 1; e < n + 2 * kGhost - 1; ++e) {
+  // Only faces next to material carry a flux (a dry cell between dry or wet neighbours
+  // reconstructs h = 0 at its faces), so the work is limited to the wet range of the extended
+  // arrays and one cell around it; the rest of dU/dt is zero. The results are those of the full
+  // sweep, bit for bit.
+  const int ne = n + 2 * kGhost;
+  int eLo = ne, eHi = -1;
+  for (int e = 0; e < ne; ++e)
+    if (h_[static_cast<std::size_t>(e)] != 0.0) {  // a round-off negative depth counts as material
+      eLo = std::min(eLo, e);
+      eHi = e;
+    }
+  StateView d(dUdt, n);
+  if (eHi < 0) {
+    std::fill(dUdt, dUdt + 2 * n + 1, 0.0);
+    return;
+  }
+  // MUSCL: limited slopes of h and u in the cells next to those faces.
+  for (int e = std::max(1, eLo - 1); e <= std::min(ne - 2, eHi + 1); ++e) {
     const std::size_t c = static_cast<std::size_t>(e);
     const double sh = limitedSlope(scheme_.limiter, h_[c] - h_[c - 1], h_[c + 1] - h_[c]);
     const double su = limitedSlope(scheme_.limiter, u_[c] - u_[c - 1], u_[c + 1] - u_[c]);
@@ -129,7 +145,14 @@ void ShallowModel::rhs(double t, const double* U, double* dUdt) {
     um_[c] = hm_[c] > 0.0 ? u_[c] - 0.5 * su : 0.0;
     up_[c] = hp_[c] > 0.0 ? u_[c] + 0.5 * su : 0.0;
   }
+  // Faces j between extended cells l = j + kGhost - 1 and l + 1, for l in [eLo - 1, eHi].
+  const int jLo = std::max(0, eLo - kGhost), jHi = std::min(n, eHi - kGhost + 1);
   for (int j = 0; j <= n; ++j) {
+    if (j >= jLo && j <= jHi) continue;
+    const std::size_t f = static_cast<std::size_t>(j);
+    mass_[f] = momL_[f] = momR_[f] = 0.0;
+  }
+  for (int j = jLo; j <= jHi; ++j) {
     const std::size_t l = static_cast<std::size_t>(j + kGhost - 1), r = l + 1, f = static_cast<std::size_t>(j);
     const FaceState L{hp_[l], up_[l]}, R{hm_[r], um_[r]};
     if (held_[f]) {
@@ -145,7 +168,6 @@ void ShallowModel::rhs(double t, const double* U, double* dUdt) {
     momL_[f] = F.momentum + 0.5 * (gPrime_[l] - fp.gPrime) * L.h * L.h;
     momR_[f] = F.momentum + 0.5 * (gPrime_[r] - fp.gPrime) * R.h * R.h;
   }
-  StateView d(dUdt, n);
   const double inv = 1.0 / mesh_.ds;
   const double g = params_.gravity;
   for (int i = 0; i < n; ++i) {
