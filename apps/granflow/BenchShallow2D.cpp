@@ -111,7 +111,7 @@ ThroughputRow throughput(int n, int threads, int steps, bool withBare) {
 
 // The cap released at rest on a 30 deg plane, run to 0.5 s, on a square grid of side `side`
 // cells of 0.05 m (its path lies near the grid's centre) or on the grid cropped to the path.
-double capOnGrid(int side, bool crop, long& cells) {
+double capOnGrid(int side, bool crop, long& cells, int& tiles, long& resizes) {
   const double dx = 0.05, theta = 30.0 * kDeg;
   const shallow::SurfaceFrame frame{0.0, 0.0, 0.0};
   const shallow::InclinedPlaneSurface plane(theta, std::numeric_limits<double>::infinity(), 0.0, frame);
@@ -136,7 +136,12 @@ double capOnGrid(int side, bool crop, long& cells) {
   const auto start = Clock::now();
   const std::vector<double> U0 = model.initialState(h);
   shallow::ErkIntegrator2D integ(model, U0, 0.0, shallow::TimeOptions{});
-  while (integ.time() < 0.5 - 1e-12) integ.step(0.5);
+  tiles = 0;
+  while (integ.time() < 0.5 - 1e-12) {
+    integ.step(0.5);
+    tiles = std::max(tiles, model.activeTileCount());
+  }
+  resizes = integ.resizes();
   return seconds(start);
 }
 
@@ -198,15 +203,17 @@ int runBenchShallow2D(const std::string& out, bool quick) {
   record.write(as);
   omp_set_num_threads(1);
   const int side = quick ? 1000 : 3163;  // 1e6 or 1e7 cells
-  long big = 0, small = 0;
+  long big = 0, small = 0, resizesBig = 0, resizesSmall = 0;
+  int tilesBig = 0, tilesSmall = 0;
   // Interleaved: cropped, large, cropped, large; the best of each.
   double tBig = 1e300, tSmall = 1e300;
   for (int k = 0; k < 2; ++k) {
-    tSmall = std::min(tSmall, capOnGrid(side, true, small));
-    tBig = std::min(tBig, capOnGrid(side, false, big));
+    tSmall = std::min(tSmall, capOnGrid(side, true, small, tilesSmall, resizesSmall));
+    tBig = std::min(tBig, capOnGrid(side, false, big, tilesBig, resizesBig));
   }
-  std::cout << "   " << big << " cells: " << std::setprecision(3) << tBig << " s; cropped to " << small << " cells: "
-            << tSmall << " s; ratio " << tBig / tSmall << "\n";
+  std::cout << "   " << big << " cells: " << std::setprecision(3) << tBig << " s (at most " << tilesBig << " active tiles, "
+            << resizesBig << " resizes); cropped to " << small << " cells: " << tSmall << " s (" << tilesSmall << " tiles, "
+            << resizesSmall << " resizes); ratio " << tBig / tSmall << "\n";
   as.row({static_cast<double>(big), tBig, static_cast<double>(small), tSmall, tBig / tSmall});
   omp_set_num_threads(maxThreads);
   stage.writeText("bench_shallow2d_active.csv", as.str());

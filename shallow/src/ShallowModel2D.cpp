@@ -30,6 +30,7 @@ struct ShallowModel2D::Patch {
   std::vector<char> rest;
   std::vector<const CellGeometry*> geo;
   bool wet = false;
+  int aLo = 0, aHi = -1, bLo = 0, bHi = -1;  // bounding box of the patch cells with material
   // Face fluxes of the tile: (T + 1) T normal to x, T (T + 1) normal to y.
   std::vector<double> mX, lX, rX, tX, mY, lY, rY, tY;
   explicit Patch(int T) : w(T + 4) {
@@ -136,13 +137,18 @@ std::vector<double> ShallowModel2D::initialState(const std::vector<double>& thic
   if (!ux.empty() && (ux.size() != n || uy.size() != n))
     throw ShallowError("initial state: the velocity fields have the wrong size");
   const int T = layout_.size;
+  // One pass over the field, cheap where it is zero (most of a large grid).
   std::vector<char> wet(static_cast<std::size_t>(layout_.tiles()), 0);
-  for (int j = 0; j < grid_.ny; ++j)
+  for (int j = 0; j < grid_.ny; ++j) {
+    const double* row = thickness.data() + grid_.index(0, j);
+    const int rowTiles = (j / T) * layout_.tilesX;
     for (int i = 0; i < grid_.nx; ++i) {
-      const double h = thickness[static_cast<std::size_t>(grid_.index(i, j))];
-      if (!(h >= 0.0) || !std::isfinite(h)) throw ShallowError("initial state: thickness must be finite and >= 0");
-      if (h > 0.0) wet[static_cast<std::size_t>(layout_.tileOf(i, j))] = 1;
+      const double h = row[i];
+      if (h == 0.0) continue;
+      if (!(h > 0.0) || !std::isfinite(h)) throw ShallowError("initial state: thickness must be finite and >= 0");
+      wet[static_cast<std::size_t>(rowTiles + i / T)] = 1;
     }
+  }
   std::vector<int> tiles;
   for (int t = 0; t < layout_.tiles(); ++t) {
     bool need = !activeOptions_.enabled;
@@ -183,16 +189,30 @@ void ShallowModel2D::gatherPatch(int slot, const double* U, Patch& p) const {
   const int i0 = (tile % layout_.tilesX) * T - 2, j0 = (tile / layout_.tilesX) * T - 2;
   const std::size_t cpt = static_cast<std::size_t>(layout_.cellsPerTile());
   p.wet = false;
-  for (int b = 0; b < p.w; ++b)
+  p.aLo = p.bLo = p.w;
+  p.aHi = p.bHi = -1;
+  // Row by row: a patch row spans at most three tiles (two cells of the left neighbour, the
+  // tile, two of the right one), so the tile and slot lookups are made per segment, not per cell.
+  for (int b = 0; b < p.w; ++b) {
+    const int j = j0 + b, jc = std::clamp(j, 0, grid_.ny - 1);
+    const int tileRow = (jc / T) * layout_.tilesX;
+    const std::size_t rowInTile = static_cast<std::size_t>((jc % T) * T);
+    int segTile = -1, segSlot = -1;
+    const CellGeometry* segGeo = nullptr;
+    std::size_t base = 0;
     for (int a = 0; a < p.w; ++a) {
-      const int i = i0 + a, j = j0 + b;
-      const int ic = std::clamp(i, 0, grid_.nx - 1), jc = std::clamp(j, 0, grid_.ny - 1);
-      const int t = layout_.tileOf(ic, jc), s = slotOf(t);
-      const std::size_t l = static_cast<std::size_t>((jc % T) * T + ic % T);
+      const int i = i0 + a, ic = std::clamp(i, 0, grid_.nx - 1);
+      const int t = tileRow + ic / T;
+      if (t != segTile) {
+        segTile = t;
+        segSlot = slotOf(t);
+        segGeo = geometry_[static_cast<std::size_t>(t)]->cell.data();
+        base = 3 * static_cast<std::size_t>(std::max(segSlot, 0)) * cpt;
+      }
+      const std::size_t l = rowInTile + static_cast<std::size_t>(ic % T);
       const std::size_t e = p.at(a, b);
       double H = 0.0, Mx = 0.0, My = 0.0;
-      if (s >= 0) {
-        const std::size_t base = 3 * static_cast<std::size_t>(s) * cpt;
+      if (segSlot >= 0) {
         H = U[base + l];
         Mx = U[base + cpt + l];
         My = U[base + 2 * cpt + l];
@@ -202,21 +222,36 @@ void ShallowModel2D::gatherPatch(int slot, const double* U, Patch& p) const {
       if (i >= grid_.nx) Mx = std::max(Mx, 0.0);
       if (j < 0) My = std::min(My, 0.0);
       if (j >= grid_.ny) My = std::max(My, 0.0);
-      const CellGeometry* g = &geometry_[static_cast<std::size_t>(t)]->cell[l];
+      const CellGeometry* g = segGeo + l;
       p.geo[e] = g;
       p.H[e] = H;
       p.Mx[e] = Mx;
       p.My[e] = My;
+      p.rest[e] = classify_ && Mx == 0.0 && My == 0.0 ? 1 : 0;
+      if (H == 0.0) {
+        p.h[e] = p.ux[e] = p.uy[e] = 0.0;
+        continue;
+      }
       const double h = g->c * H;
       p.h[e] = h;
       p.ux[e] = velocityOf(h, Mx, g->c);
       p.uy[e] = velocityOf(h, My, g->c);
-      p.rest[e] = classify_ && Mx == 0.0 && My == 0.0 ? 1 : 0;
-      if (H > 0.0) p.wet = true;
+      // a round-off negative depth counts as material
+      p.wet = true;
+      p.aLo = std::min(p.aLo, a);
+      p.aHi = std::max(p.aHi, a);
+      p.bLo = std::min(p.bLo, b);
+      p.bHi = std::max(p.bHi, b);
     }
+  }
+  // Slopes where a face can carry a flux: two cells around the material (a dry cell between dry
+  // or wet neighbours has zero slope of h, so faces farther out carry nothing). A tile at the
+  // edge of the flow pays for the cells the flow reaches, not for the whole tile.
+  for (auto* v : {&p.shx, &p.shy, &p.suxx, &p.suxy, &p.suyx, &p.suyy}) std::fill(v->begin(), v->end(), 0.0);
+  if (!p.wet) return;
   const Limiter lim = scheme_.limiter;
-  for (int b = 1; b < p.w - 1; ++b)
-    for (int a = 1; a < p.w - 1; ++a) {
+  for (int b = std::max(1, p.bLo - 2); b <= std::min(p.w - 2, p.bHi + 2); ++b)
+    for (int a = std::max(1, p.aLo - 2); a <= std::min(p.w - 2, p.aHi + 2); ++a) {
       const std::size_t c = p.at(a, b), w = p.at(a - 1, b), e = p.at(a + 1, b), s = p.at(a, b - 1), n = p.at(a, b + 1);
       p.shx[c] = limitedSlope(lim, p.h[c] - p.h[w], p.h[e] - p.h[c]);
       p.shy[c] = limitedSlope(lim, p.h[c] - p.h[s], p.h[n] - p.h[c]);
@@ -225,6 +260,32 @@ void ShallowModel2D::gatherPatch(int slot, const double* U, Patch& p) const {
       p.suxy[c] = limitedSlope(lim, p.ux[c] - p.ux[s], p.ux[n] - p.ux[c]);
       p.suyy[c] = limitedSlope(lim, p.uy[c] - p.uy[s], p.uy[n] - p.uy[c]);
     }
+}
+
+std::vector<char> ShallowModel2D::quietSlots(const double* U) const {
+  // A tile whose 3 x 3 neighbourhood holds no material (the ring of the active set, mostly)
+  // needs no patch: its faces carry nothing and its cells are at rest.
+  const std::size_t cpt = static_cast<std::size_t>(layout_.cellsPerTile());
+  const int slots = static_cast<int>(active_.size());
+  std::vector<char> material(static_cast<std::size_t>(slots), 0), quiet(static_cast<std::size_t>(slots), 1);
+#pragma omp parallel for schedule(static)
+  for (int s = 0; s < slots; ++s) {
+    const double* v = U + 3 * static_cast<std::size_t>(s) * cpt;
+    char any = 0;
+    for (std::size_t l = 0; l < 3 * cpt && !any; ++l) any = v[l] != 0.0;
+    material[static_cast<std::size_t>(s)] = any;
+  }
+  for (int s = 0; s < slots; ++s) {
+    const int t = active_[static_cast<std::size_t>(s)], tx = t % layout_.tilesX, ty = t / layout_.tilesX;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = tx + dx, y = ty + dy;
+        if (x < 0 || y < 0 || x >= layout_.tilesX || y >= layout_.tilesY) continue;
+        const int n = slotOf(y * layout_.tilesX + x);
+        if (n >= 0 && material[static_cast<std::size_t>(n)]) quiet[static_cast<std::size_t>(s)] = 0;
+      }
+  }
+  return quiet;
 }
 
 void ShallowModel2D::prepare(double, const double* U) {
@@ -258,13 +319,22 @@ void ShallowModel2D::prepare(double, const double* U) {
     }
     return 1;
   };
+  const std::vector<char> quiet = quietSlots(U);
 #pragma omp parallel
   {
     Patch p(T);
 #pragma omp for schedule(static)
     for (int s = 0; s < slots; ++s) {
-      gatherPatch(s, U, p);
       const std::size_t cb = static_cast<std::size_t>(s) * cpt, fb = static_cast<std::size_t>(s) * fpt;
+      if (quiet[static_cast<std::size_t>(s)]) {  // what the patch would give: at rest, faces held
+        std::fill(rest_.begin() + static_cast<std::ptrdiff_t>(cb), rest_.begin() + static_cast<std::ptrdiff_t>(cb + cpt), classify_ ? 1 : 0);
+        for (auto* v : {&uStartX_, &uStartY_, &mStartX_, &mStartY_})
+          std::fill(v->begin() + static_cast<std::ptrdiff_t>(cb), v->begin() + static_cast<std::ptrdiff_t>(cb + cpt), 0.0);
+        std::fill(heldX_.begin() + static_cast<std::ptrdiff_t>(fb), heldX_.begin() + static_cast<std::ptrdiff_t>(fb + fpt), classify_ ? 1 : 0);
+        std::fill(heldY_.begin() + static_cast<std::ptrdiff_t>(fb), heldY_.begin() + static_cast<std::ptrdiff_t>(fb + fpt), classify_ ? 1 : 0);
+        continue;
+      }
+      gatherPatch(s, U, p);
       for (int b = 0; b < T; ++b)
         for (int a = 0; a < T; ++a) {
           const std::size_t e = p.at(a + 2, b + 2), l = cb + static_cast<std::size_t>(b * T + a);
@@ -302,6 +372,7 @@ void ShallowModel2D::rhs(double, const double* U, double* dUdt) {
   const double g = params_.gravity, alpha = params_.alpha;
   const double invX = 1.0 / grid_.dx, invY = 1.0 / grid_.dy;
   std::vector<double> outflow(static_cast<std::size_t>(slots) * kGridEdges, 0.0);
+  const std::vector<char> quiet = quietSlots(U);
 #pragma omp parallel
   {
     Patch p(T);
@@ -341,15 +412,28 @@ void ShallowModel2D::rhs(double, const double* U, double* dUdt) {
 #pragma omp for schedule(static)
     for (int s = 0; s < slots; ++s) {
       const std::size_t base = 3 * static_cast<std::size_t>(s) * cpt, fb = static_cast<std::size_t>(s) * fpt;
+      if (quiet[static_cast<std::size_t>(s)]) {
+        std::fill(dUdt + base, dUdt + base + 3 * cpt, 0.0);
+        continue;
+      }
       gatherPatch(s, U, p);
       if (!p.wet) {  // nothing in or next to the tile moves
         std::fill(dUdt + base, dUdt + base + 3 * cpt, 0.0);
         continue;
       }
-      for (int b = 0; b < T; ++b)
-        for (int f = 0; f <= T; ++f) {
-          const std::size_t kx = static_cast<std::size_t>(b * (T + 1) + f), ky = static_cast<std::size_t>(f * T + b);
+      // Faces with material on a side (patch cells f + 1, f + 2 along the normal); the others
+      // carry nothing.
+      for (auto* v : {&p.mX, &p.lX, &p.rX, &p.tX, &p.mY, &p.lY, &p.rY, &p.tY}) std::fill(v->begin(), v->end(), 0.0);
+      const int fxLo = std::max(0, p.aLo - 2), fxHi = std::min(T, p.aHi - 1);
+      const int fyLo = std::max(0, p.bLo - 2), fyHi = std::min(T, p.bHi - 1);
+      for (int b = std::max(0, p.bLo - 2); b <= std::min(T - 1, p.bHi - 2); ++b)
+        for (int f = fxLo; f <= fxHi; ++f) {
+          const std::size_t kx = static_cast<std::size_t>(b * (T + 1) + f);
           face(p.at(f + 1, b + 2), p.at(f + 2, b + 2), true, heldX_[fb + kx], p.mX[kx], p.lX[kx], p.rX[kx], p.tX[kx]);
+        }
+      for (int f = fyLo; f <= fyHi; ++f)
+        for (int b = std::max(0, p.aLo - 2); b <= std::min(T - 1, p.aHi - 2); ++b) {
+          const std::size_t ky = static_cast<std::size_t>(f * T + b);
           face(p.at(b + 2, f + 1), p.at(b + 2, f + 2), false, heldY_[fb + ky], p.mY[ky], p.lY[ky], p.rY[ky], p.tY[ky]);
         }
       const int tile = active_[static_cast<std::size_t>(s)];

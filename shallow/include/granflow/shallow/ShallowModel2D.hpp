@@ -119,6 +119,7 @@ class ShallowModel2D {
   void setLayout(std::vector<int> tiles);
   void gatherPatch(int slot, const double* U, Patch& p) const;
   std::vector<int> neededTiles(const double* U) const;
+  std::vector<char> quietSlots(const double* U) const;
   int slotOf(int tile) const { return slot_[static_cast<std::size_t>(tile)]; }
 
   Grid2D grid_;
