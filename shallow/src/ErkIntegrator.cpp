@@ -8,6 +8,7 @@
 #include "granflow/shallow/Integrator.hpp"
 #include "granflow/shallow/ShallowError.hpp"
 #include "FastVectorOps.hpp"
+#include "ProjectionCallbacks.hpp"
 #include "SspTables.hpp"
 
 namespace granflow::shallow {
@@ -17,35 +18,10 @@ void check(int flag, const char* call) {
   if (flag < 0) throw ShallowError(std::string("SUNDIALS ") + call + " failed with flag " + std::to_string(flag));
 }
 
-// Fixed steps have no error control: the error weights ARKODE recomputes from y after every
-// step are never read (the vectors' WRMS norm is zero, FastVectorOps.hpp), so they are left alone.
-int noWeights(N_Vector, N_Vector, void*) { return 0; }
-
 }  // namespace
 
-// SUNDIALS callbacks: user_data is the integrator.
-struct ErkCallbacks {
-  static int rhs(realtype t, N_Vector y, N_Vector ydot, void* self) {
-    auto* me = static_cast<ErkIntegrator*>(self);
-    me->model_.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-    return 0;
-  }
-  // The step just accepted ran from lastPost_ to t: friction over that interval.
-  static int post(realtype t, N_Vector y, void* self) {
-    auto* me = static_cast<ErkIntegrator*>(self);
-    me->model_.applyFriction(t, t - me->lastPost_, N_VGetArrayPointer(y));
-    me->lastPost_ = t;
-    return 0;
-  }
-  // Stage values carry the friction impulse of the time since the step began, so the mass
-  // fluxes of later stages see frictional, not free-fall, velocities (otherwise flows near
-  // the friction threshold drift by g sin(theta) dt^2 / 2 per step).
-  static int stage(realtype t, N_Vector y, void* self) {
-    auto* me = static_cast<ErkIntegrator*>(self);
-    const double dt = t - me->lastPost_;
-    if (dt > 0.0) me->model_.applyFrictionImpulse(dt, N_VGetArrayPointer(y));
-    return 0;
-  }
+// SUNDIALS callbacks: user_data is the integrator; the adaptive method adds its CFL stability limit.
+struct ErkCallbacks : ProjectionCallbacks<ErkIntegrator> {
   static int stability(N_Vector y, realtype, realtype* hstab, void* self) {
     auto* me = static_cast<ErkIntegrator*>(self);
     const double speed = me->model_.maxWaveSpeed(N_VGetArrayPointer(y));
@@ -92,13 +68,7 @@ ErkIntegrator::ErkIntegrator(ShallowModel& model, const std::vector<double>& ini
     check(ERKStepSetStabilityFn(arkode_, ErkCallbacks::stability, this), "ERKStepSetStabilityFn");
     check(ERKStepSetMaxStep(arkode_, options.maxStep), "ERKStepSetMaxStep");
   } else {
-    check(ERKStepWFtolerances(arkode_, noWeights), "ERKStepWFtolerances");
-    check(ERKStepSetInterpolantType(arkode_, ARK_INTERP_LAGRANGE), "ERKStepSetInterpolantType");
-    check(ERKStepSetInterpolantDegree(arkode_, 0), "ERKStepSetInterpolantDegree");
-    ARKodeButcherTable table = makeSspTable(options.method);
-    if (!table) throw ShallowError("SUNDIALS ARKodeButcherTable_Create failed");
-    table_ = table;
-    check(ERKStepSetTable(arkode_, table), "ERKStepSetTable");
+    table_ = configureFixedStep(arkode_, options.method, ErkCallbacks::noWeights);
   }
 }
 

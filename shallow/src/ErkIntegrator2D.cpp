@@ -11,6 +11,7 @@
 #include "granflow/shallow/Integrator2D.hpp"
 #include "granflow/shallow/ShallowError.hpp"
 #include "FastVectorOps.hpp"
+#include "ProjectionCallbacks.hpp"
 #include "SspTables.hpp"
 
 namespace granflow::shallow {
@@ -20,34 +21,11 @@ void check(int flag, const char* call) {
   if (flag < 0) throw ShallowError(std::string("SUNDIALS ") + call + " failed with flag " + std::to_string(flag));
 }
 
-
 double* data(void* v) { return N_VGetArrayPointer(static_cast<N_Vector>(v)); }
-
-// Fixed steps have no error control: the error weights ARKODE recomputes from y after every
-// step are never read (the vectors' WRMS norm is zero, FastVectorOps.hpp), so they are left alone.
-int noWeights(N_Vector, N_Vector, void*) { return 0; }
 
 }  // namespace
 
-struct Erk2DCallbacks {
-  static int rhs(realtype t, N_Vector y, N_Vector ydot, void* self) {
-    auto* me = static_cast<ErkIntegrator2D*>(self);
-    me->model_.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-    return 0;
-  }
-  static int post(realtype t, N_Vector y, void* self) {
-    auto* me = static_cast<ErkIntegrator2D*>(self);
-    me->model_.applyFriction(t, t - me->lastPost_, N_VGetArrayPointer(y));
-    me->lastPost_ = t;
-    return 0;
-  }
-  static int stage(realtype t, N_Vector y, void* self) {
-    auto* me = static_cast<ErkIntegrator2D*>(self);
-    const double dt = t - me->lastPost_;
-    if (dt > 0.0) me->model_.applyFrictionImpulse(dt, N_VGetArrayPointer(y));
-    return 0;
-  }
-};
+using Erk2DCallbacks = ProjectionCallbacks<ErkIntegrator2D>;
 
 ErkIntegrator2D::ErkIntegrator2D(ShallowModel2D& model, const std::vector<double>& initial, double t0,
                                  const TimeOptions& options, int threads)
@@ -71,13 +49,7 @@ ErkIntegrator2D::ErkIntegrator2D(ShallowModel2D& model, const std::vector<double
   check(ERKStepSetPostprocessStepFn(arkode_, Erk2DCallbacks::post), "ERKStepSetPostprocessStepFn");
   check(ERKStepSetPostprocessStageFn(arkode_, Erk2DCallbacks::stage), "ERKStepSetPostprocessStageFn");
   check(ERKStepSetMaxNumSteps(arkode_, -1), "ERKStepSetMaxNumSteps");
-  check(ERKStepWFtolerances(arkode_, noWeights), "ERKStepWFtolerances");
-  check(ERKStepSetInterpolantType(arkode_, ARK_INTERP_LAGRANGE), "ERKStepSetInterpolantType");
-  check(ERKStepSetInterpolantDegree(arkode_, 0), "ERKStepSetInterpolantDegree");
-  ARKodeButcherTable table = makeSspTable(options.method);
-  if (!table) throw ShallowError("SUNDIALS ARKodeButcherTable_Create failed");
-  table_ = table;
-  check(ERKStepSetTable(arkode_, table), "ERKStepSetTable");
+  table_ = configureFixedStep(arkode_, options.method, Erk2DCallbacks::noWeights);
 }
 
 ErkIntegrator2D::~ErkIntegrator2D() {

@@ -3,8 +3,12 @@
 // integrators: Shu-Osher SSPRK(3,3), Heun SSPRK(2,2) and forward Euler (ARKODE 6.4.1 has no
 // SSP tables of its own). nullptr for any other method.
 #include <arkode/arkode_butcher.h>
+#include <arkode/arkode_erkstep.h>
+
+#include <string>
 
 #include "granflow/shallow/Integrator.hpp"
+#include "granflow/shallow/ShallowError.hpp"
 
 namespace granflow::shallow {
 
@@ -30,6 +34,24 @@ inline ARKodeButcherTable makeSspTable(TimeMethod m) {
     }
     default: return nullptr;
   }
+}
+
+/// An ERKStep set up for a fixed-step projection method: its table, no error weights (nothing
+/// reads them at fixed steps), the cheapest interpolant (the runs step to their output times).
+/// Returns the table, which the caller frees after ERKStepFree.
+inline ARKodeButcherTable configureFixedStep(void* arkode, TimeMethod m, ARKEwtFn noWeights) {
+  auto check = [](int flag, const char* call) {
+    if (flag < 0) throw ShallowError(std::string("SUNDIALS ") + call + " failed with flag " + std::to_string(flag));
+  };
+  check(ERKStepWFtolerances(arkode, noWeights), "ERKStepWFtolerances");
+  check(ERKStepSetInterpolantType(arkode, ARK_INTERP_LAGRANGE), "ERKStepSetInterpolantType");
+  check(ERKStepSetInterpolantDegree(arkode, 0), "ERKStepSetInterpolantDegree");
+  ARKodeButcherTable table = makeSspTable(m);
+  if (!table) throw ShallowError("SUNDIALS ARKodeButcherTable_Create failed");
+  const int flag = ERKStepSetTable(arkode, table);
+  if (flag < 0) ARKodeButcherTable_Free(table);
+  check(flag, "ERKStepSetTable");
+  return table;
 }
 
 }  // namespace granflow::shallow

@@ -210,11 +210,7 @@ std::string honestStops2D(const Runout2DResult& res) {
   const auto& s = res.summary;
   const auto& r = res.record;
   std::ostringstream m;
-  m << std::setprecision(3);
-  if (s.atRest) m << "at rest (" << r.stopReason << ") at t = " << s.stopTime << " s";
-  else
-    m << "NOT AT REST at t_end_s = " << s.stopTime << " s: max speed " << s.finalMaxSpeed << " m/s, kinetic energy "
-      << s.finalKineticFraction << " of its peak; the runout is where the front was then, not where it stops";
+  m << std::setprecision(3) << restSentence(s.atRest, r.stopReason, s.stopTime, s.finalMaxSpeed, s.finalKineticFraction);
   if (s.lowerBound) {
     m << "; " << 100.0 * s.outflowFraction << " % of the release LEFT THE GRID from t = " << r.outflowStart << " s (";
     bool first = true;

@@ -164,15 +164,22 @@ RunoutResult runScenario(const RunoutScenario& sc, bool showProgress) {
   return r;
 }
 
+std::string restSentence(bool atRest, const std::string& stopReason, double stopTime, double finalMaxSpeed,
+                         double finalKineticFraction) {
+  std::ostringstream m;
+  m << std::setprecision(3);
+  if (atRest) m << "at rest (" << stopReason << ") at t = " << stopTime << " s";
+  else
+    m << "NOT AT REST at t_end_s = " << stopTime << " s: max speed " << finalMaxSpeed << " m/s, kinetic energy "
+      << finalKineticFraction << " of its peak; the runout is where the front was then, not where it stops";
+  return m.str();
+}
+
 std::string honestStops(const RunoutResult& res) {
   const auto& s = res.summary;
   const auto& r = res.record;
   std::ostringstream m;
-  m << std::setprecision(3);
-  if (s.atRest) m << "at rest (" << r.stopReason << ") at t = " << s.stopTime << " s";
-  else
-    m << "NOT AT REST at t_end_s = " << s.stopTime << " s: max speed " << s.finalMaxSpeed << " m/s, kinetic energy "
-      << s.finalKineticFraction << " of its peak; the runout is where the front was then, not where it stops";
+  m << std::setprecision(3) << restSentence(s.atRest, r.stopReason, s.stopTime, s.finalMaxSpeed, s.finalKineticFraction);
   if (s.lowerBound)
     m << "; " << 100.0 * s.outflowFraction << " % of the release LEFT THE MESH through the " << r.outflowThrough << " end from t = "
       << r.outflowStart << " s: the runout is a lower bound (extend the topography)";

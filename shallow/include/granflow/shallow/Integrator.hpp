@@ -24,6 +24,8 @@
 
 namespace granflow::shallow {
 
+template <class> struct ProjectionCallbacks;
+
 enum class TimeMethod { SspRk3, SspRk2, ForwardEuler, ErkAdaptive, Imex, Cvode };
 TimeMethod parseTimeMethod(const std::string& name);  ///< ssprk3, ssprk2, euler, erk_adaptive, imex, cvode
 const char* timeMethodName(TimeMethod m);
@@ -96,6 +98,7 @@ class ErkIntegrator final : public TimeIntegrator {
 
  private:
   friend struct ErkCallbacks;
+  template <class> friend struct ProjectionCallbacks;
   void* arkode_ = nullptr;
   void* table_ = nullptr;
   double lastPost_ = 0.0;  // time of the last post-step projection

@@ -16,6 +16,8 @@
 
 namespace granflow::shallow {
 
+template <class> struct ProjectionCallbacks;
+
 class ErkIntegrator2D {
  public:
   /// Throws ShallowError for a method 2-D does not run (naming the allowed ones).
@@ -37,7 +39,7 @@ class ErkIntegrator2D {
   long resizes() const { return resizes_; }
 
  private:
-  friend struct Erk2DCallbacks;
+  template <class> friend struct ProjectionCallbacks;
   void* newVector(const std::vector<double>& values) const;
   ShallowModel2D& model_;
   TimeOptions options_;

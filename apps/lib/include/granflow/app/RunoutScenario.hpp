@@ -67,6 +67,10 @@ RunoutResult runScenario(const RunoutScenario& scenario, bool showProgress);
 /// One sentence on how the run ended: at rest or not (speed, kinetic energy), and the mass that
 /// left the mesh (how much, when, through which end), which makes the runout a lower bound.
 std::string honestStops(const RunoutResult& result);
+/// The first half of that sentence, shared by 1-D and 2-D runs: at rest (and why), or NOT AT REST
+/// at t_end_s with its speed and kinetic energy.
+std::string restSentence(bool atRest, const std::string& stopReason, double stopTime, double finalMaxSpeed,
+                         double finalKineticFraction);
 
 void writeRunout(OutputStage& stage, const RunoutScenario& scenario, const RunoutResult& result,
                  const RunRecord& record);
