@@ -32,6 +32,9 @@ TEST_CASE("granflow runout runs the 2-D example and writes a self-consistent rec
   CHECK(dims[1] == y.size());
   CHECK(dims[2] == x.size());
   CHECK(x.size() == 74);
+  // Distinct, increasing snapshot times (ParaView's XDMF reader drops a grid whose time repeats).
+  const auto times = h5.dataset("/snapshots/t");
+  for (std::size_t k = 1; k < times.size(); ++k) CHECK(times[k] > times[k - 1] + 1e-6);
   CHECK(y.size() == 60);
   const auto peak = h5.dataset("/peak/depth", &mdims);
   CHECK(mdims == std::vector<unsigned long long>{dims[1], dims[2]});

@@ -78,7 +78,10 @@ RunoutRecord2D runRunout2D(ErkIntegrator2D& integ, const RunoutOptions& o, const
   double nextSample = integ.time() + sampleInterval, nextSnapshot = integ.time() + o.outputInterval;
   double peakKE = d.kineticEnergy;
   r.stopReason = "end time";
-  while (integ.time() < o.endTime) {
+  // ERKStep can land a hair short of a stop time; within a billionth of the output interval of
+  // the end (or of a snapshot time) counts as there, so no sliver step follows.
+  const double slack = 1e-9 * o.outputInterval;
+  while (integ.time() < o.endTime - slack) {
     integ.step(std::min(o.endTime, nextSnapshot));
     d = diagnose2D(model, integ.state(), path, o.coveredDepth);
     observe(integ.state(), d);
@@ -86,8 +89,7 @@ RunoutRecord2D runRunout2D(ErkIntegrator2D& integ, const RunoutOptions& o, const
       nextSample = integ.time() + sampleInterval;
       sample(d);
     }
-    // Within a billionth of the interval counts as reached: no sliver step to the snapshot time.
-    if (integ.time() >= nextSnapshot - 1e-9 * o.outputInterval) {
+    if (integ.time() >= nextSnapshot - slack) {
       snapshot(integ.state());
       nextSnapshot += o.outputInterval;
     }
@@ -104,7 +106,7 @@ RunoutRecord2D runRunout2D(ErkIntegrator2D& integ, const RunoutOptions& o, const
     }
   }
   if (r.time.back() != integ.time()) sample(d);
-  if (r.snapshotTimes.back() != integ.time()) snapshot(integ.state());
+  if (integ.time() - r.snapshotTimes.back() > slack) snapshot(integ.state());
   for (int k = 0; k < kGridEdges; ++k) r.outflowByEdge[static_cast<std::size_t>(k)] = integ.state()[model.outflowOffset() + k];
   r.stopTime = integ.time();
   r.statistics = integ.statistics();

@@ -243,8 +243,8 @@ std::string xdmf(const Runout2DScenario& sc, const Runout2DResult& res) {
       << "<DataItem Format=\"XML\" Dimensions=\"2\">" << g.y0 << " " << g.x0 << "</DataItem>\n"
       << "<DataItem Format=\"XML\" Dimensions=\"2\">" << g.dy << " " << g.dx << "</DataItem>\n</Geometry>\n";
     for (const char* f : {"h", "u", "v"}) {
-      x << "<Attribute Name=\"" << f << "\" Center=\"Cell\">\n"
-        << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << g.ny << " " << g.nx << "\">\n"
+      x << "<Attribute Name=\"" << f << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+        << "<DataItem ItemType=\"HyperSlab\" Type=\"HyperSlab\" Dimensions=\"" << g.ny << " " << g.nx << "\">\n"
         << "<DataItem Format=\"XML\" Dimensions=\"3 3\">" << k << " 0 0 1 1 1 1 " << g.ny << " " << g.nx << "</DataItem>\n"
         << "<DataItem Format=\"HDF\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"" << nt << " " << g.ny << " " << g.nx
         << "\">runout.h5:/snapshots/" << f << "</DataItem>\n</DataItem>\n</Attribute>\n";
@@ -253,7 +253,7 @@ std::string xdmf(const Runout2DScenario& sc, const Runout2DResult& res) {
       std::string name(f);
       for (char& c : name)
         if (c == '/') c = '_';
-      x << "<Attribute Name=\"" << name << "\" Center=\"Cell\">\n<DataItem Format=\"HDF\" NumberType=\"Float\" "
+      x << "<Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n<DataItem Format=\"HDF\" NumberType=\"Float\" "
         << "Precision=\"8\" Dimensions=\"" << g.ny << " " << g.nx << "\">runout.h5:/" << f << "</DataItem>\n</Attribute>\n";
     }
     x << "</Grid>\n";
