@@ -619,18 +619,31 @@ double ShallowModel2D::stableStep(const double* U, double cfl) const {
 }
 
 std::vector<int> ShallowModel2D::neededTiles(const double* U) const {
-  // Work over the active tiles only (a large grid must not cost a sweep per step): the wet
-  // ones and their 8 neighbours.
+  // Work over the active tiles only (a large grid must not cost a sweep per step): each tile
+  // with material, and those of its 8 neighbours that its material comes within kReach cells
+  // of. Within a step material moves at most one cell per Runge-Kutta stage (three), so a
+  // neighbour farther than that stays dry until the next update.
+  constexpr int kReach = 4;
+  const int T = layout_.size;
   const std::size_t cpt = static_cast<std::size_t>(layout_.cellsPerTile());
   std::vector<int> need;
   for (std::size_t s = 0; s < active_.size(); ++s) {
     const double* H = U + 3 * s * cpt;
-    bool wet = false;
-    for (std::size_t l = 0; l < cpt && !wet; ++l) wet = H[l] > 0.0;
-    if (!wet) continue;
+    int aLo = T, aHi = -1, bLo = T, bHi = -1;
+    for (int b = 0; b < T; ++b)
+      for (int a = 0; a < T; ++a)
+        if (H[b * T + a] > 0.0) {
+          aLo = std::min(aLo, a);
+          aHi = std::max(aHi, a);
+          bLo = std::min(bLo, b);
+          bHi = std::max(bHi, b);
+        }
+    if (aHi < 0) continue;
+    const bool west = aLo < kReach, east = aHi >= T - kReach, south = bLo < kReach, north = bHi >= T - kReach;
     const int t = active_[s], tx = t % layout_.tilesX, ty = t / layout_.tilesX;
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx < 0 && !west) || (dx > 0 && !east) || (dy < 0 && !south) || (dy > 0 && !north)) continue;
         const int x = tx + dx, y = ty + dy;
         if (x >= 0 && y >= 0 && x < layout_.tilesX && y < layout_.tilesY) need.push_back(y * layout_.tilesX + x);
       }

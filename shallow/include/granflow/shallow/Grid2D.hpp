@@ -1,7 +1,7 @@
 #pragma once
 // A uniform horizontal raster for the 2-D solver, cut into square tiles of T x T cells. The
-// state vector holds only the active tiles (those with material and a ring of tiles around
-// them), so a release on a large grid pays for the cells it reaches, not for the grid.
+// state vector holds only the active tiles (those with material and the neighbours it comes
+// near), so a release on a large grid pays for the cells it reaches, not for the grid.
 #include <cstdint>
 
 namespace granflow::shallow {

@@ -103,8 +103,8 @@ class ShallowModel2D {
   /// speeds, 2c at a front) and A the matching bound on acceleration within the step (1-D's
   /// rule with the two directions added, as the unsplit update needs). Infinity if all is dry.
   double stableStep(const double* U, double cfl) const;
-  /// After a step: the tiles the next step needs (tiles holding material and the ring
-  /// around them). If that set differs from the layout (it grows, or shrinks by a quarter),
+  /// After a step: the tiles the next step needs (tiles holding material and the neighbours
+  /// it comes within 4 cells of). If that set differs from the layout (it grows, or shrinks by a quarter),
   /// the layout changes, `next` receives the state in it and true is returned.
   bool updateActiveSet(const double* U, std::vector<double>& next);
   int heldFaces() const;
