@@ -7,19 +7,12 @@
 
 #include "granflow/shallow/Integrator.hpp"
 #include "granflow/shallow/ShallowError.hpp"
+#include "SundialsCheck.hpp"
 #include "FastVectorOps.hpp"
 #include "ProjectionCallbacks.hpp"
 #include "SspTables.hpp"
 
 namespace granflow::shallow {
-namespace {
-
-void check(int flag, const char* call) {
-  if (flag < 0) throw ShallowError(std::string("SUNDIALS ") + call + " failed with flag " + std::to_string(flag));
-}
-
-}  // namespace
-
 // SUNDIALS callbacks: user_data is the integrator; the adaptive method adds its CFL stability limit.
 struct ErkCallbacks : ProjectionCallbacks<ErkIntegrator> {
   static int stability(N_Vector y, realtype, realtype* hstab, void* self) {
@@ -52,21 +45,21 @@ ErkIntegrator::ErkIntegrator(ShallowModel& model, const std::vector<double>& ini
     : TimeIntegrator(model, initial, t0, options), lastPost_(t0) {
   if (!isProjectionMethod(options.method)) throw ShallowError("ERKStep: not an explicit projection method");
   N_Vector y = static_cast<N_Vector>(y_);
-  // Stage and solution sums in one pass each (SUNDIALS leaves its fused operations off by
-  // default and builds a linear combination from a scale and one sum per term).
-  check(N_VEnableFusedOps_Serial(y, SUNTRUE), "N_VEnableFusedOps_Serial");
-  installFastVectorOps(y, false, options.method != TimeMethod::ErkAdaptive);
+  // SUNDIALS' fused operations on (off by default); the linear combinations ERKStep uses are
+  // then replaced by our own loops (FastVectorOps.hpp).
+  checkSundials(N_VEnableFusedOps_Serial(y, SUNTRUE), "N_VEnableFusedOps_Serial");
+  installFastVectorOps(y, false, isFixedStepMethod(options.method));
   arkode_ = ERKStepCreate(ErkCallbacks::rhs, t0, y, static_cast<SUNContext>(sunctx_));
   if (!arkode_) throw ShallowError("SUNDIALS ERKStepCreate failed");
-  check(ERKStepSetUserData(arkode_, this), "ERKStepSetUserData");
-  check(ERKStepSetPostprocessStepFn(arkode_, ErkCallbacks::post), "ERKStepSetPostprocessStepFn");
-  check(ERKStepSetPostprocessStageFn(arkode_, ErkCallbacks::stage), "ERKStepSetPostprocessStageFn");
-  check(ERKStepSetMaxNumSteps(arkode_, -1), "ERKStepSetMaxNumSteps");
+  checkSundials(ERKStepSetUserData(arkode_, this), "ERKStepSetUserData");
+  checkSundials(ERKStepSetPostprocessStepFn(arkode_, ErkCallbacks::post), "ERKStepSetPostprocessStepFn");
+  checkSundials(ERKStepSetPostprocessStageFn(arkode_, ErkCallbacks::stage), "ERKStepSetPostprocessStageFn");
+  checkSundials(ERKStepSetMaxNumSteps(arkode_, -1), "ERKStepSetMaxNumSteps");
   if (options.method == TimeMethod::ErkAdaptive) {
-    check(ERKStepSetTableNum(arkode_, ARKODE_BOGACKI_SHAMPINE_4_2_3), "ERKStepSetTableNum");
-    check(ERKStepSStolerances(arkode_, options.relativeTolerance, options.absoluteTolerance), "ERKStepSStolerances");
-    check(ERKStepSetStabilityFn(arkode_, ErkCallbacks::stability, this), "ERKStepSetStabilityFn");
-    check(ERKStepSetMaxStep(arkode_, options.maxStep), "ERKStepSetMaxStep");
+    checkSundials(ERKStepSetTableNum(arkode_, ARKODE_BOGACKI_SHAMPINE_4_2_3), "ERKStepSetTableNum");
+    checkSundials(ERKStepSStolerances(arkode_, options.relativeTolerance, options.absoluteTolerance), "ERKStepSStolerances");
+    checkSundials(ERKStepSetStabilityFn(arkode_, ErkCallbacks::stability, this), "ERKStepSetStabilityFn");
+    checkSundials(ERKStepSetMaxStep(arkode_, options.maxStep), "ERKStepSetMaxStep");
   } else {
     table_ = configureFixedStep(arkode_, options.method, ErkCallbacks::noWeights);
   }
@@ -88,11 +81,11 @@ double ErkIntegrator::step(double tLimit) {
     double dt = accel > 0.0 ? 2.0 * reach / (speed + std::sqrt(speed * speed + 4.0 * accel * reach))
                 : speed > 0.0 ? reach / speed : options_.maxStep;
     dt = std::min({dt, options_.maxStep, tLimit - t_});
-    check(ERKStepSetFixedStep(arkode_, dt), "ERKStepSetFixedStep");
+    checkSundials(ERKStepSetFixedStep(arkode_, dt), "ERKStepSetFixedStep");
   }
-  check(ERKStepSetStopTime(arkode_, tLimit), "ERKStepSetStopTime");
+  checkSundials(ERKStepSetStopTime(arkode_, tLimit), "ERKStepSetStopTime");
   realtype tret = t_;
-  check(ERKStepEvolve(arkode_, tLimit, static_cast<N_Vector>(y_), &tret, ARK_ONE_STEP), "ERKStepEvolve");
+  checkSundials(ERKStepEvolve(arkode_, tLimit, static_cast<N_Vector>(y_), &tret, ARK_ONE_STEP), "ERKStepEvolve");
   t_ = tret;
   checkFinite();
   recordStep(t_ - t0);
@@ -102,9 +95,9 @@ double ErkIntegrator::step(double tLimit) {
 IntegratorStatistics ErkIntegrator::statistics() const {
   IntegratorStatistics s = stats_;
   long nst = 0, nfe = 0, netf = 0;
-  check(ERKStepGetNumSteps(arkode_, &nst), "ERKStepGetNumSteps");
-  check(ERKStepGetNumRhsEvals(arkode_, &nfe), "ERKStepGetNumRhsEvals");
-  check(ERKStepGetNumErrTestFails(arkode_, &netf), "ERKStepGetNumErrTestFails");
+  checkSundials(ERKStepGetNumSteps(arkode_, &nst), "ERKStepGetNumSteps");
+  checkSundials(ERKStepGetNumRhsEvals(arkode_, &nfe), "ERKStepGetNumRhsEvals");
+  checkSundials(ERKStepGetNumErrTestFails(arkode_, &netf), "ERKStepGetNumErrTestFails");
   s.steps = nst;
   s.rhsEvaluations = nfe;
   s.errorTestFailures = netf;

@@ -10,6 +10,7 @@
 
 #include "granflow/shallow/Integrator2D.hpp"
 #include "granflow/shallow/ShallowError.hpp"
+#include "SundialsCheck.hpp"
 #include "FastVectorOps.hpp"
 #include "ProjectionCallbacks.hpp"
 #include "SspTables.hpp"
@@ -17,9 +18,6 @@
 namespace granflow::shallow {
 namespace {
 
-void check(int flag, const char* call) {
-  if (flag < 0) throw ShallowError(std::string("SUNDIALS ") + call + " failed with flag " + std::to_string(flag));
-}
 
 double* data(void* v) { return N_VGetArrayPointer(static_cast<N_Vector>(v)); }
 
@@ -30,8 +28,7 @@ using Erk2DCallbacks = ProjectionCallbacks<ErkIntegrator2D>;
 ErkIntegrator2D::ErkIntegrator2D(ShallowModel2D& model, const std::vector<double>& initial, double t0,
                                  const TimeOptions& options, int threads)
     : model_(model), options_(options), threads_(std::max(1, threads)), t_(t0), lastPost_(t0) {
-  if (options.method != TimeMethod::SspRk3 && options.method != TimeMethod::SspRk2 &&
-      options.method != TimeMethod::ForwardEuler)
+  if (!isFixedStepMethod(options.method))
     throw ShallowError(std::string("time stepping: 2-D runs use ssprk3, ssprk2 or euler, not ") +
                        timeMethodName(options.method));
   if (!(options.cfl > 0.0 && options.cfl <= 1.0)) throw ShallowError("time stepping: CFL number must be in (0, 1]");
@@ -45,10 +42,10 @@ ErkIntegrator2D::ErkIntegrator2D(ShallowModel2D& model, const std::vector<double
   model_.prepare(t0, data(y_));
   arkode_ = ERKStepCreate(Erk2DCallbacks::rhs, t0, static_cast<N_Vector>(y_), ctx);
   if (!arkode_) throw ShallowError("SUNDIALS ERKStepCreate failed");
-  check(ERKStepSetUserData(arkode_, this), "ERKStepSetUserData");
-  check(ERKStepSetPostprocessStepFn(arkode_, Erk2DCallbacks::post), "ERKStepSetPostprocessStepFn");
-  check(ERKStepSetPostprocessStageFn(arkode_, Erk2DCallbacks::stage), "ERKStepSetPostprocessStageFn");
-  check(ERKStepSetMaxNumSteps(arkode_, -1), "ERKStepSetMaxNumSteps");
+  checkSundials(ERKStepSetUserData(arkode_, this), "ERKStepSetUserData");
+  checkSundials(ERKStepSetPostprocessStepFn(arkode_, Erk2DCallbacks::post), "ERKStepSetPostprocessStepFn");
+  checkSundials(ERKStepSetPostprocessStageFn(arkode_, Erk2DCallbacks::stage), "ERKStepSetPostprocessStageFn");
+  checkSundials(ERKStepSetMaxNumSteps(arkode_, -1), "ERKStepSetMaxNumSteps");
   table_ = configureFixedStep(arkode_, options.method, Erk2DCallbacks::noWeights);
 }
 
@@ -67,8 +64,9 @@ void* ErkIntegrator2D::newVector(const std::vector<double>& values) const {
   SUNContext ctx = static_cast<SUNContext>(sunctx_);
   N_Vector v = threads_ > 1 ? N_VNew_OpenMP(n, threads_, ctx) : N_VNew_Serial(n, ctx);
   if (!v) throw ShallowError("SUNDIALS N_VNew failed");
-  // Stage and solution sums in one pass each (fused operations are off by default).
-  check(threads_ > 1 ? N_VEnableFusedOps_OpenMP(v, SUNTRUE) : N_VEnableFusedOps_Serial(v, SUNTRUE), "N_VEnableFusedOps");
+  // SUNDIALS' fused operations on (off by default); the linear combinations ERKStep uses are
+  // then replaced by our own loops (FastVectorOps.hpp).
+  checkSundials(threads_ > 1 ? N_VEnableFusedOps_OpenMP(v, SUNTRUE) : N_VEnableFusedOps_Serial(v, SUNTRUE), "N_VEnableFusedOps");
   installFastVectorOps(v, threads_ > 1, true);
   std::copy(values.begin(), values.end(), N_VGetArrayPointer(v));
   return v;
@@ -86,10 +84,10 @@ double ErkIntegrator2D::step(double tLimit) {
   const double t0 = t_;
   double dt = model_.stableStep(state(), options_.cfl);
   dt = std::min({dt, options_.maxStep, tLimit - t_});
-  check(ERKStepSetFixedStep(arkode_, dt), "ERKStepSetFixedStep");
-  check(ERKStepSetStopTime(arkode_, tLimit), "ERKStepSetStopTime");
+  checkSundials(ERKStepSetFixedStep(arkode_, dt), "ERKStepSetFixedStep");
+  checkSundials(ERKStepSetStopTime(arkode_, tLimit), "ERKStepSetStopTime");
   realtype tret = t_;
-  check(ERKStepEvolve(arkode_, tLimit, static_cast<N_Vector>(y_), &tret, ARK_ONE_STEP), "ERKStepEvolve");
+  checkSundials(ERKStepEvolve(arkode_, tLimit, static_cast<N_Vector>(y_), &tret, ARK_ONE_STEP), "ERKStepEvolve");
   t_ = tret;
   const double* u = state();
   for (int k = 0; k < model_.size(); ++k)
@@ -101,7 +99,7 @@ double ErkIntegrator2D::step(double tLimit) {
     const int flag = ERKStepResize(arkode_, static_cast<N_Vector>(y), 1.0, t_, nullptr, nullptr);
     if (flag < 0) {
       N_VDestroy(static_cast<N_Vector>(y));
-      check(flag, "ERKStepResize");
+      checkSundials(flag, "ERKStepResize");
     }
     N_VDestroy(static_cast<N_Vector>(y_));
     y_ = y;
@@ -117,8 +115,8 @@ double ErkIntegrator2D::step(double tLimit) {
 IntegratorStatistics ErkIntegrator2D::statistics() const {
   IntegratorStatistics s = stats_;
   long nst = 0, nfe = 0;
-  check(ERKStepGetNumSteps(arkode_, &nst), "ERKStepGetNumSteps");
-  check(ERKStepGetNumRhsEvals(arkode_, &nfe), "ERKStepGetNumRhsEvals");
+  checkSundials(ERKStepGetNumSteps(arkode_, &nst), "ERKStepGetNumSteps");
+  checkSundials(ERKStepGetNumRhsEvals(arkode_, &nfe), "ERKStepGetNumRhsEvals");
   s.steps = nst;
   s.rhsEvaluations = nfe;
   if (nst == 0) s.minStep = 0.0;

@@ -3,7 +3,8 @@
 // integrators (user_data is the integrator; it has model_ and lastPost_): the frictionless
 // right-hand side, the friction projection over the step just accepted (post-step), and the
 // friction impulse since the step began on every stage value (post-stage), so that the mass
-// fluxes of later stages see frictional, not free-fall, velocities.
+// fluxes of later stages see frictional, not free-fall, velocities (otherwise flows near the
+// friction threshold drift by g sin(theta) dt^2 / 2 per step).
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_types.h>
 

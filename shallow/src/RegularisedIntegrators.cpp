@@ -9,12 +9,10 @@
 
 #include "granflow/shallow/Integrator.hpp"
 #include "granflow/shallow/ShallowError.hpp"
+#include "SundialsCheck.hpp"
 
 namespace granflow::shallow {
 namespace {
-void check(int flag, const char* call) {
-  if (flag < 0) throw ShallowError(std::string("SUNDIALS ") + call + " failed with flag " + std::to_string(flag));
-}
 }  // namespace
 
 struct RegularisedCallbacks {
@@ -51,15 +49,15 @@ ImexIntegrator::ImexIntegrator(ShallowModel& model, const std::vector<double>& i
   SUNContext ctx = static_cast<SUNContext>(sunctx_);
   arkode_ = ARKStepCreate(RegularisedCallbacks::explicitPart, RegularisedCallbacks::implicitPart, t0, y, ctx);
   if (!arkode_) throw ShallowError("SUNDIALS ARKStepCreate failed");
-  check(ARKStepSetUserData(arkode_, this), "ARKStepSetUserData");
-  check(ARKStepSStolerances(arkode_, options.relativeTolerance, options.absoluteTolerance), "ARKStepSStolerances");
+  checkSundials(ARKStepSetUserData(arkode_, this), "ARKStepSetUserData");
+  checkSundials(ARKStepSStolerances(arkode_, options.relativeTolerance, options.absoluteTolerance), "ARKStepSStolerances");
   SUNLinearSolver ls = SUNLinSol_SPGMR(y, SUN_PREC_NONE, 10, ctx);
   if (!ls) throw ShallowError("SUNDIALS SUNLinSol_SPGMR failed");
   solver_ = ls;
-  check(ARKStepSetLinearSolver(arkode_, ls, nullptr), "ARKStepSetLinearSolver");
-  check(ARKStepSetStabilityFn(arkode_, RegularisedCallbacks::imexStability, this), "ARKStepSetStabilityFn");
-  check(ARKStepSetMaxStep(arkode_, options.maxStep), "ARKStepSetMaxStep");
-  check(ARKStepSetMaxNumSteps(arkode_, -1), "ARKStepSetMaxNumSteps");
+  checkSundials(ARKStepSetLinearSolver(arkode_, ls, nullptr), "ARKStepSetLinearSolver");
+  checkSundials(ARKStepSetStabilityFn(arkode_, RegularisedCallbacks::imexStability, this), "ARKStepSetStabilityFn");
+  checkSundials(ARKStepSetMaxStep(arkode_, options.maxStep), "ARKStepSetMaxStep");
+  checkSundials(ARKStepSetMaxNumSteps(arkode_, -1), "ARKStepSetMaxNumSteps");
 }
 
 ImexIntegrator::~ImexIntegrator() {
@@ -70,9 +68,9 @@ ImexIntegrator::~ImexIntegrator() {
 double ImexIntegrator::step(double tLimit) {
   if (!(tLimit > t_)) throw ShallowError("time stepping: no time left to step");
   const double t0 = t_;
-  check(ARKStepSetStopTime(arkode_, tLimit), "ARKStepSetStopTime");
+  checkSundials(ARKStepSetStopTime(arkode_, tLimit), "ARKStepSetStopTime");
   realtype tret = t_;
-  check(ARKStepEvolve(arkode_, tLimit, static_cast<N_Vector>(y_), &tret, ARK_ONE_STEP), "ARKStepEvolve");
+  checkSundials(ARKStepEvolve(arkode_, tLimit, static_cast<N_Vector>(y_), &tret, ARK_ONE_STEP), "ARKStepEvolve");
   t_ = tret;
   clampNegativeDepths();
   checkFinite();
@@ -83,11 +81,11 @@ double ImexIntegrator::step(double tLimit) {
 IntegratorStatistics ImexIntegrator::statistics() const {
   IntegratorStatistics s = stats_;
   long nst = 0, nfe = 0, nfi = 0, nni = 0, nli = 0, netf = 0;
-  check(ARKStepGetNumSteps(arkode_, &nst), "ARKStepGetNumSteps");
-  check(ARKStepGetNumRhsEvals(arkode_, &nfe, &nfi), "ARKStepGetNumRhsEvals");
-  check(ARKStepGetNumNonlinSolvIters(arkode_, &nni), "ARKStepGetNumNonlinSolvIters");
-  check(ARKStepGetNumLinIters(arkode_, &nli), "ARKStepGetNumLinIters");
-  check(ARKStepGetNumErrTestFails(arkode_, &netf), "ARKStepGetNumErrTestFails");
+  checkSundials(ARKStepGetNumSteps(arkode_, &nst), "ARKStepGetNumSteps");
+  checkSundials(ARKStepGetNumRhsEvals(arkode_, &nfe, &nfi), "ARKStepGetNumRhsEvals");
+  checkSundials(ARKStepGetNumNonlinSolvIters(arkode_, &nni), "ARKStepGetNumNonlinSolvIters");
+  checkSundials(ARKStepGetNumLinIters(arkode_, &nli), "ARKStepGetNumLinIters");
+  checkSundials(ARKStepGetNumErrTestFails(arkode_, &netf), "ARKStepGetNumErrTestFails");
   s.steps = nst;
   s.rhsEvaluations = nfe;
   s.implicitRhsEvaluations = nfi;
@@ -105,15 +103,15 @@ CvodeIntegrator::CvodeIntegrator(ShallowModel& model, const std::vector<double>&
   SUNContext ctx = static_cast<SUNContext>(sunctx_);
   cvode_ = CVodeCreate(CV_BDF, ctx);
   if (!cvode_) throw ShallowError("SUNDIALS CVodeCreate failed");
-  check(CVodeInit(cvode_, RegularisedCallbacks::total, t0, y), "CVodeInit");
-  check(CVodeSetUserData(cvode_, this), "CVodeSetUserData");
-  check(CVodeSStolerances(cvode_, options.relativeTolerance, options.absoluteTolerance), "CVodeSStolerances");
+  checkSundials(CVodeInit(cvode_, RegularisedCallbacks::total, t0, y), "CVodeInit");
+  checkSundials(CVodeSetUserData(cvode_, this), "CVodeSetUserData");
+  checkSundials(CVodeSStolerances(cvode_, options.relativeTolerance, options.absoluteTolerance), "CVodeSStolerances");
   SUNLinearSolver ls = SUNLinSol_SPGMR(y, SUN_PREC_NONE, 10, ctx);
   if (!ls) throw ShallowError("SUNDIALS SUNLinSol_SPGMR failed");
   solver_ = ls;
-  check(CVodeSetLinearSolver(cvode_, ls, nullptr), "CVodeSetLinearSolver");
-  check(CVodeSetMaxStep(cvode_, options.maxStep), "CVodeSetMaxStep");
-  check(CVodeSetMaxNumSteps(cvode_, -1), "CVodeSetMaxNumSteps");
+  checkSundials(CVodeSetLinearSolver(cvode_, ls, nullptr), "CVodeSetLinearSolver");
+  checkSundials(CVodeSetMaxStep(cvode_, options.maxStep), "CVodeSetMaxStep");
+  checkSundials(CVodeSetMaxNumSteps(cvode_, -1), "CVodeSetMaxNumSteps");
 }
 
 CvodeIntegrator::~CvodeIntegrator() {
@@ -124,9 +122,9 @@ CvodeIntegrator::~CvodeIntegrator() {
 double CvodeIntegrator::step(double tLimit) {
   if (!(tLimit > t_)) throw ShallowError("time stepping: no time left to step");
   const double t0 = t_;
-  check(CVodeSetStopTime(cvode_, tLimit), "CVodeSetStopTime");
+  checkSundials(CVodeSetStopTime(cvode_, tLimit), "CVodeSetStopTime");
   realtype tret = t_;
-  check(CVode(cvode_, tLimit, static_cast<N_Vector>(y_), &tret, CV_ONE_STEP), "CVode");
+  checkSundials(CVode(cvode_, tLimit, static_cast<N_Vector>(y_), &tret, CV_ONE_STEP), "CVode");
   t_ = tret;
   clampNegativeDepths();
   checkFinite();
@@ -137,12 +135,12 @@ double CvodeIntegrator::step(double tLimit) {
 IntegratorStatistics CvodeIntegrator::statistics() const {
   IntegratorStatistics s = stats_;
   long nst = 0, nfe = 0, nfeLS = 0, nni = 0, nli = 0, netf = 0;
-  check(CVodeGetNumSteps(cvode_, &nst), "CVodeGetNumSteps");
-  check(CVodeGetNumRhsEvals(cvode_, &nfe), "CVodeGetNumRhsEvals");
-  check(CVodeGetNumLinRhsEvals(cvode_, &nfeLS), "CVodeGetNumLinRhsEvals");
-  check(CVodeGetNumNonlinSolvIters(cvode_, &nni), "CVodeGetNumNonlinSolvIters");
-  check(CVodeGetNumLinIters(cvode_, &nli), "CVodeGetNumLinIters");
-  check(CVodeGetNumErrTestFails(cvode_, &netf), "CVodeGetNumErrTestFails");
+  checkSundials(CVodeGetNumSteps(cvode_, &nst), "CVodeGetNumSteps");
+  checkSundials(CVodeGetNumRhsEvals(cvode_, &nfe), "CVodeGetNumRhsEvals");
+  checkSundials(CVodeGetNumLinRhsEvals(cvode_, &nfeLS), "CVodeGetNumLinRhsEvals");
+  checkSundials(CVodeGetNumNonlinSolvIters(cvode_, &nni), "CVodeGetNumNonlinSolvIters");
+  checkSundials(CVodeGetNumLinIters(cvode_, &nli), "CVodeGetNumLinIters");
+  checkSundials(CVodeGetNumErrTestFails(cvode_, &netf), "CVodeGetNumErrTestFails");
   s.steps = nst;
   s.rhsEvaluations = nfe + nfeLS;
   s.nonlinearIterations = nni;

@@ -7,27 +7,42 @@
 
 namespace granflow::shallow {
 
-FlowDiagnostics2D diagnose2D(const ShallowModel2D& model, const double* U, const RunoutPath& path, double threshold) {
+namespace {
+
+// The diagnostics of one pass over the active cells, and (with peaks) the peak maps of the same
+// pass: a run takes both at every step, from one sweep.
+FlowDiagnostics2D sweep(const ShallowModel2D& model, const double* U, const RunoutPath& path, double threshold,
+                        std::vector<double>* peakDepth, std::vector<double>* peakSpeed) {
   const Grid2D& g = model.grid();
   const double dA = g.dx * g.dy;
   FlowDiagnostics2D d;
   d.front = -std::numeric_limits<double>::infinity();
+  bool empty = true;
   model.forEachCell(U, [&](const CellState& c) {
-    if (c.Mx != 0.0 || c.My != 0.0) d.allAtRest = false;
     if (!(c.H > 0.0)) return;
     d.volume += c.H * dA;
     d.kineticEnergy += 0.5 * c.H * c.speed * c.speed * dA;
     d.maxSpeed = std::max(d.maxSpeed, c.speed);
-    d.maxDepth = std::max(d.maxDepth, c.h);
+    if (peakDepth) {
+      const std::size_t k = static_cast<std::size_t>(g.index(c.i, c.j));
+      (*peakDepth)[k] = std::max((*peakDepth)[k], c.h);
+      (*peakSpeed)[k] = std::max((*peakSpeed)[k], c.speed);
+    }
     if (c.h > threshold) {
-      d.empty = false;
+      empty = false;
       d.wetArea += dA;
       d.front = std::max(d.front, path.along(g.xc(c.i), g.yc(c.j)));
     }
   });
   for (int k = 0; k < kGridEdges; ++k) d.outflow += U[model.outflowOffset() + k];
-  if (d.empty) d.front = 0.0;
+  if (empty) d.front = 0.0;
   return d;
+}
+
+}  // namespace
+
+FlowDiagnostics2D diagnose2D(const ShallowModel2D& model, const double* U, const RunoutPath& path, double threshold) {
+  return sweep(model, U, path, threshold, nullptr, nullptr);
 }
 
 RunoutRecord2D runRunout2D(ErkIntegrator2D& integ, const RunoutOptions& o, const RunoutPath& path,
@@ -51,15 +66,11 @@ RunoutRecord2D runRunout2D(ErkIntegrator2D& integ, const RunoutOptions& o, const
     r.wetArea.push_back(d.wetArea);
     r.activeTiles.push_back(model.activeTileCount());
   };
-  // Peak maps over the active cells only: the rest of the grid is dry.
-  auto observe = [&](const double* U, const FlowDiagnostics2D& d) {
-    model.forEachCell(U, [&](const CellState& c) {
-      if (!(c.H > 0.0)) return;
-      const std::size_t k = static_cast<std::size_t>(g.index(c.i, c.j));
-      r.peakDepth[k] = std::max(r.peakDepth[k], c.h);
-      r.peakSpeed[k] = std::max(r.peakSpeed[k], c.speed);
-    });
-    if (std::isnan(r.outflowStart) && d.outflow > 1e-12 * std::max(v0, 1e-300)) r.outflowStart = integ.time();
+  // Diagnostics and peak maps in one sweep of the active cells (the rest of the grid is dry).
+  auto observe = [&](const double* U) {
+    const FlowDiagnostics2D now = sweep(model, U, path, o.coveredDepth, &r.peakDepth, &r.peakSpeed);
+    if (std::isnan(r.outflowStart) && now.outflow > 1e-12 * std::max(v0, 1e-300)) r.outflowStart = integ.time();
+    return now;
   };
   auto snapshot = [&](const double* U) {
     std::vector<double> h, u, v;
@@ -69,9 +80,8 @@ RunoutRecord2D runRunout2D(ErkIntegrator2D& integ, const RunoutOptions& o, const
     r.snapshotU.push_back(std::move(u));
     r.snapshotV.push_back(std::move(v));
   };
-  FlowDiagnostics2D d = diagnose2D(model, integ.state(), path, o.coveredDepth);
+  FlowDiagnostics2D d = observe(integ.state());
   v0 = d.volume;
-  observe(integ.state(), d);
   sample(d);
   snapshot(integ.state());
   const double sampleInterval = o.outputInterval / 20.0;
@@ -83,8 +93,7 @@ RunoutRecord2D runRunout2D(ErkIntegrator2D& integ, const RunoutOptions& o, const
   const double slack = 1e-9 * o.outputInterval;
   while (integ.time() < o.endTime - slack) {
     integ.step(std::min(o.endTime, nextSnapshot));
-    d = diagnose2D(model, integ.state(), path, o.coveredDepth);
-    observe(integ.state(), d);
+    d = observe(integ.state());
     if (integ.time() >= nextSample - 1e-12) {
       nextSample = integ.time() + sampleInterval;
       sample(d);
@@ -131,7 +140,7 @@ RunoutSummary2D summarize2D(const Grid2D& grid, const Surface& surface, const Ru
         if (!(v > 0.0)) continue;
         const double x = grid.xc(i), y = grid.yc(j);
         const SurfacePoint p = surface.at(x, y);
-        const double H = v * std::sqrt(1.0 + p.bx * p.bx + p.by * p.by);
+        const double H = v * p.secTheta();
         m.volume += H * dA;
         m.normal += v * dA;
         m.along += H * dA * path.along(x, y);

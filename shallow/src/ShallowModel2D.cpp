@@ -74,7 +74,7 @@ void ShallowModel2D::ensureGeometry(int tile) {
   g = std::make_unique<TileGeometry>();
   const int T = layout_.size;
   g->cell.resize(static_cast<std::size_t>(T * T));
-  const int i0 = (tile % layout_.tilesX) * T, j0 = (tile / layout_.tilesX) * T;
+  const int i0 = layout_.originX(tile), j0 = layout_.originY(tile);
   const double kg = params_.K * params_.gravity;
   for (int b = 0; b < T; ++b)
     for (int a = 0; a < T; ++a) {
@@ -87,7 +87,7 @@ void ShallowModel2D::ensureGeometry(int tile) {
       cg.bxx = s.bxx;
       cg.bxy = s.bxy;
       cg.byy = s.byy;
-      cg.c = 1.0 / std::sqrt(1.0 + s.bx * s.bx + s.by * s.by);
+      cg.c = 1.0 / s.secTheta();
       const double c2 = cg.c * cg.c;
       // (g'/c) G^-1 with g' = K g c: K g (I - c^2 grad b grad b^T).
       cg.axx = kg * (1.0 - c2 * s.bx * s.bx);
@@ -110,14 +110,7 @@ void ShallowModel2D::setLayout(std::vector<int> tiles) {
   active_ = std::move(tiles);
   for (std::size_t s = 0; s < active_.size(); ++s) slot_[static_cast<std::size_t>(active_[s])] = static_cast<int>(s);
   // Geometry for the active tiles and their neighbours (the patches read one ring of them).
-  for (int t : active_) {
-    const int tx = t % layout_.tilesX, ty = t / layout_.tilesX;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int x = tx + dx, y = ty + dy;
-        if (x >= 0 && y >= 0 && x < layout_.tilesX && y < layout_.tilesY) ensureGeometry(y * layout_.tilesX + x);
-      }
-  }
+  for (int t : active_) layout_.forEachNeighbour(t, [&](int n, int, int) { ensureGeometry(n); });
   const std::size_t cells = active_.size() * static_cast<std::size_t>(layout_.cellsPerTile());
   const std::size_t faces = active_.size() * static_cast<std::size_t>((layout_.size + 1) * layout_.size);
   rest_.assign(cells, 1);
@@ -152,12 +145,7 @@ std::vector<double> ShallowModel2D::initialState(const std::vector<double>& thic
   std::vector<int> tiles;
   for (int t = 0; t < layout_.tiles(); ++t) {
     bool need = !activeOptions_.enabled;
-    const int tx = t % layout_.tilesX, ty = t / layout_.tilesX;
-    for (int dy = -1; dy <= 1 && !need; ++dy)
-      for (int dx = -1; dx <= 1 && !need; ++dx) {
-        const int x = tx + dx, y = ty + dy;
-        need = x >= 0 && y >= 0 && x < layout_.tilesX && y < layout_.tilesY && wet[static_cast<std::size_t>(y * layout_.tilesX + x)];
-      }
+    layout_.forEachNeighbour(t, [&](int nb, int, int) { need = need || wet[static_cast<std::size_t>(nb)]; });
     if (need) tiles.push_back(t);
   }
   setLayout(std::move(tiles));
@@ -165,7 +153,7 @@ std::vector<double> ShallowModel2D::initialState(const std::vector<double>& thic
   const std::size_t cpt = static_cast<std::size_t>(layout_.cellsPerTile());
   for (std::size_t s = 0; s < active_.size(); ++s) {
     const int t = active_[s];
-    const int i0 = (t % layout_.tilesX) * T, j0 = (t / layout_.tilesX) * T;
+    const int i0 = layout_.originX(t), j0 = layout_.originY(t);
     for (int b = 0; b < T; ++b)
       for (int a = 0; a < T; ++a) {
         const int i = i0 + a, j = j0 + b;
@@ -186,7 +174,7 @@ std::vector<double> ShallowModel2D::initialState(const std::vector<double>& thic
 void ShallowModel2D::gatherPatch(int slot, const double* U, Patch& p) const {
   const int T = layout_.size;
   const int tile = active_[static_cast<std::size_t>(slot)];
-  const int i0 = (tile % layout_.tilesX) * T - 2, j0 = (tile / layout_.tilesX) * T - 2;
+  const int i0 = layout_.originX(tile) - 2, j0 = layout_.originY(tile) - 2;
   const std::size_t cpt = static_cast<std::size_t>(layout_.cellsPerTile());
   p.wet = false;
   p.aLo = p.bLo = p.w;
@@ -236,8 +224,7 @@ void ShallowModel2D::gatherPatch(int slot, const double* U, Patch& p) const {
       p.h[e] = h;
       p.ux[e] = velocityOf(h, Mx, g->c);
       p.uy[e] = velocityOf(h, My, g->c);
-      // a round-off negative depth counts as material
-      p.wet = true;
+      p.wet = true;  // a round-off negative depth counts as material
       p.aLo = std::min(p.aLo, a);
       p.aHi = std::max(p.aHi, a);
       p.bLo = std::min(p.bLo, b);
@@ -262,40 +249,14 @@ void ShallowModel2D::gatherPatch(int slot, const double* U, Patch& p) const {
     }
 }
 
-std::vector<char> ShallowModel2D::quietSlots(const double* U) const {
-  // A tile whose 3 x 3 neighbourhood holds no material (the ring of the active set, mostly)
-  // needs no patch: its faces carry nothing and its cells are at rest.
-  const std::size_t cpt = static_cast<std::size_t>(layout_.cellsPerTile());
-  const int slots = static_cast<int>(active_.size());
-  std::vector<char> material(static_cast<std::size_t>(slots), 0), quiet(static_cast<std::size_t>(slots), 1);
-#pragma omp parallel for schedule(static)
-  for (int s = 0; s < slots; ++s) {
-    const double* v = U + 3 * static_cast<std::size_t>(s) * cpt;
-    char any = 0;
-    for (std::size_t l = 0; l < 3 * cpt && !any; ++l) any = v[l] != 0.0;
-    material[static_cast<std::size_t>(s)] = any;
-  }
-  for (int s = 0; s < slots; ++s) {
-    const int t = active_[static_cast<std::size_t>(s)], tx = t % layout_.tilesX, ty = t / layout_.tilesX;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int x = tx + dx, y = ty + dy;
-        if (x < 0 || y < 0 || x >= layout_.tilesX || y >= layout_.tilesY) continue;
-        const int n = slotOf(y * layout_.tilesX + x);
-        if (n >= 0 && material[static_cast<std::size_t>(n)]) quiet[static_cast<std::size_t>(s)] = 0;
-      }
-  }
-  return quiet;
-}
-
 void ShallowModel2D::prepare(double, const double* U) {
   const int T = layout_.size;
   const int slots = static_cast<int>(active_.size());
   const std::size_t cpt = static_cast<std::size_t>(layout_.cellsPerTile());
   const std::size_t fpt = static_cast<std::size_t>((T + 1) * T);
   const double g = params_.gravity, d = params_.particleDiameter, K = params_.K;
-  // Is the face between patch cells l and r (a step `step` apart along direction x or y)
-  // held by friction on both sides?
+  // Is the face between patch cells l and r (neighbours along x or along y) held by friction
+  // on both sides?
   auto heldFace = [&](const Patch& p, std::size_t l, std::size_t r, bool alongX) -> char {
     if (!p.rest[l] || !p.rest[r]) return 0;
     const double hl = p.h[l], hr = p.h[r];
@@ -319,21 +280,12 @@ void ShallowModel2D::prepare(double, const double* U) {
     }
     return 1;
   };
-  const std::vector<char> quiet = quietSlots(U);
 #pragma omp parallel
   {
     Patch p(T);
 #pragma omp for schedule(static)
     for (int s = 0; s < slots; ++s) {
       const std::size_t cb = static_cast<std::size_t>(s) * cpt, fb = static_cast<std::size_t>(s) * fpt;
-      if (quiet[static_cast<std::size_t>(s)]) {  // what the patch would give: at rest, faces held
-        std::fill(rest_.begin() + static_cast<std::ptrdiff_t>(cb), rest_.begin() + static_cast<std::ptrdiff_t>(cb + cpt), classify_ ? 1 : 0);
-        for (auto* v : {&uStartX_, &uStartY_, &mStartX_, &mStartY_})
-          std::fill(v->begin() + static_cast<std::ptrdiff_t>(cb), v->begin() + static_cast<std::ptrdiff_t>(cb + cpt), 0.0);
-        std::fill(heldX_.begin() + static_cast<std::ptrdiff_t>(fb), heldX_.begin() + static_cast<std::ptrdiff_t>(fb + fpt), classify_ ? 1 : 0);
-        std::fill(heldY_.begin() + static_cast<std::ptrdiff_t>(fb), heldY_.begin() + static_cast<std::ptrdiff_t>(fb + fpt), classify_ ? 1 : 0);
-        continue;
-      }
       gatherPatch(s, U, p);
       for (int b = 0; b < T; ++b)
         for (int a = 0; a < T; ++a) {
@@ -372,7 +324,6 @@ void ShallowModel2D::rhs(double, const double* U, double* dUdt) {
   const double g = params_.gravity, alpha = params_.alpha;
   const double invX = 1.0 / grid_.dx, invY = 1.0 / grid_.dy;
   std::vector<double> outflow(static_cast<std::size_t>(slots) * kGridEdges, 0.0);
-  const std::vector<char> quiet = quietSlots(U);
 #pragma omp parallel
   {
     Patch p(T);
@@ -412,10 +363,6 @@ void ShallowModel2D::rhs(double, const double* U, double* dUdt) {
 #pragma omp for schedule(static)
     for (int s = 0; s < slots; ++s) {
       const std::size_t base = 3 * static_cast<std::size_t>(s) * cpt, fb = static_cast<std::size_t>(s) * fpt;
-      if (quiet[static_cast<std::size_t>(s)]) {
-        std::fill(dUdt + base, dUdt + base + 3 * cpt, 0.0);
-        continue;
-      }
       gatherPatch(s, U, p);
       if (!p.wet) {  // nothing in or next to the tile moves
         std::fill(dUdt + base, dUdt + base + 3 * cpt, 0.0);
@@ -437,44 +384,28 @@ void ShallowModel2D::rhs(double, const double* U, double* dUdt) {
           face(p.at(b + 2, f + 1), p.at(b + 2, f + 2), false, heldY_[fb + ky], p.mY[ky], p.lY[ky], p.rY[ky], p.tY[ky]);
         }
       const int tile = active_[static_cast<std::size_t>(s)];
-      const int i0 = (tile % layout_.tilesX) * T, j0 = (tile / layout_.tilesX) * T;
+      const int i0 = layout_.originX(tile), j0 = layout_.originY(tile);
       // Outflow edges let nothing in: the ghost copies the edge cell with its velocity clipped,
       // but HLL's averaging would still carry ghost mass inwards from an edge the flow moves
-      // away from. Such a face becomes a wall: no mass, the inner side's own pressure.
+      // away from. Such a face becomes a wall: no mass, the inner cell's own pressure (its
+      // reconstructed depth at the face, `side` = -1 for its lower face, +1 for its upper one).
+      auto wall = [&](double& mass, double& trans, double& innerMomentum, std::size_t cell, bool alongX, double side) {
+        const double H = (p.h[cell] + 0.5 * side * (alongX ? p.shx[cell] : p.shy[cell])) / p.geo[cell]->c;
+        mass = trans = 0.0;
+        innerMomentum = 0.5 * (alongX ? p.geo[cell]->gEffX() : p.geo[cell]->gEffY()) * H * H;
+      };
+      const int fe = grid_.nx - i0, fn = grid_.ny - j0;  // the east and north edge faces, if in this tile
       for (int b = 0; b < T; ++b) {
-        const std::size_t west = static_cast<std::size_t>(b * (T + 1));
-        if (i0 == 0 && p.mX[west] > 0.0) {
-          const std::size_t r = p.at(2, b + 2);
-          const double H = (p.h[r] - 0.5 * p.shx[r]) / p.geo[r]->c;
-          p.mX[west] = p.tX[west] = 0.0;
-          p.rX[west] = 0.5 * p.geo[r]->gEffX() * H * H;
-        }
-        const int fe = grid_.nx - i0;
+        const std::size_t west = static_cast<std::size_t>(b * (T + 1)), south = static_cast<std::size_t>(b);
+        if (i0 == 0 && p.mX[west] > 0.0) wall(p.mX[west], p.tX[west], p.rX[west], p.at(2, b + 2), true, -1.0);
+        if (j0 == 0 && p.mY[south] > 0.0) wall(p.mY[south], p.tY[south], p.rY[south], p.at(b + 2, 2), false, -1.0);
         if (fe >= 1 && fe <= T) {
           const std::size_t east = static_cast<std::size_t>(b * (T + 1) + fe);
-          if (p.mX[east] < 0.0) {
-            const std::size_t l = p.at(fe + 1, b + 2);
-            const double H = (p.h[l] + 0.5 * p.shx[l]) / p.geo[l]->c;
-            p.mX[east] = p.tX[east] = 0.0;
-            p.lX[east] = 0.5 * p.geo[l]->gEffX() * H * H;
-          }
+          if (p.mX[east] < 0.0) wall(p.mX[east], p.tX[east], p.lX[east], p.at(fe + 1, b + 2), true, 1.0);
         }
-        const std::size_t south = static_cast<std::size_t>(b);
-        if (j0 == 0 && p.mY[south] > 0.0) {
-          const std::size_t r = p.at(b + 2, 2);
-          const double H = (p.h[r] - 0.5 * p.shy[r]) / p.geo[r]->c;
-          p.mY[south] = p.tY[south] = 0.0;
-          p.rY[south] = 0.5 * p.geo[r]->gEffY() * H * H;
-        }
-        const int fn = grid_.ny - j0;
         if (fn >= 1 && fn <= T) {
           const std::size_t north = static_cast<std::size_t>(fn * T + b);
-          if (p.mY[north] < 0.0) {
-            const std::size_t l = p.at(b + 2, fn + 1);
-            const double H = (p.h[l] + 0.5 * p.shy[l]) / p.geo[l]->c;
-            p.mY[north] = p.tY[north] = 0.0;
-            p.lY[north] = 0.5 * p.geo[l]->gEffY() * H * H;
-          }
+          if (p.mY[north] < 0.0) wall(p.mY[north], p.tY[north], p.lY[north], p.at(b + 2, fn + 1), false, 1.0);
         }
       }
       double* out = &outflow[static_cast<std::size_t>(s) * kGridEdges];
@@ -491,8 +422,7 @@ void ShallowModel2D::rhs(double, const double* U, double* dUdt) {
           const std::size_t ys = static_cast<std::size_t>(b * T + a), yn = ys + static_cast<std::size_t>(T);
           const CellGeometry& cg = *p.geo[e];
           const double H = p.H[e], h = p.h[e], ux = p.ux[e], uy = p.uy[e];
-          const double kappa = ux * ux * cg.bxx + 2.0 * ux * uy * cg.bxy + uy * uy * cg.byy;
-          const double weight = H * cg.c * cg.c * (g + kappa);
+          const double weight = H * cg.c * cg.c * (g + cg.curvature(ux, uy));
           dUdt[base + l] = -(p.mX[xr] - p.mX[xl]) * invX - (p.mY[yn] - p.mY[ys]) * invY;
           dUdt[base + cpt + l] = -(p.lX[xr] - p.rX[xl]) * invX - (p.tY[yn] - p.tY[ys]) * invY -
                                  cg.axy * h * p.shy[e] * invY - weight * cg.bx;
@@ -525,7 +455,7 @@ void ShallowModel2D::applyFrictionImpulse(double dt, double* U) const {
   for (int s = 0; s < slots; ++s) {
     const std::size_t base = 3 * static_cast<std::size_t>(s) * cpt, cb = static_cast<std::size_t>(s) * cpt;
     const int tile = active_[static_cast<std::size_t>(s)];
-    const int i0 = (tile % layout_.tilesX) * T, j0 = (tile / layout_.tilesX) * T;
+    const int i0 = layout_.originX(tile), j0 = layout_.originY(tile);
     const TileGeometry& tg = *geometry_[static_cast<std::size_t>(tile)];
     for (int b = 0; b < T; ++b)
       for (int a = 0; a < T; ++a) {
@@ -543,24 +473,20 @@ void ShallowModel2D::applyFrictionImpulse(double dt, double* U) const {
         const CellGeometry& cg = tg.cell[l];
         const double h = cg.c * H;
         const double ux = uStartX_[cb + l], uy = uStartY_[cb + l];
-        const double ub = cg.bx * ux + cg.by * uy;
-        const double speed = std::sqrt(ux * ux + uy * uy + ub * ub);
-        const double froude = speed / std::sqrt(g * h);
-        const double kappa = params_.curvature ? ux * ux * cg.bxx + 2.0 * ux * uy * cg.bxy + uy * uy * cg.byy : 0.0;
+        const double froude = cg.bedLength(ux, uy) / std::sqrt(g * h);
+        const double kappa = params_.curvature ? cg.curvature(ux, uy) : 0.0;
         const double n = cg.c * (g + kappa);
         const double normal = n > 0.0 ? n : 0.0;
         const bool rest = rest_[cb + l] != 0;
         if (!rest && froude < params_.stickFroude) {
-          const double ex = Mx - mStartX_[cb + l], ey = My - mStartY_[cb + l], eb = cg.bx * ex + cg.by * ey;
-          if (std::sqrt(ex * ex + ey * ey + eb * eb) <= dt * friction_.muStatic(h / d) * normal * H) {
+          if (cg.bedLength(Mx - mStartX_[cb + l], My - mStartY_[cb + l]) <= dt * friction_.muStatic(h / d) * normal * H) {
             Mx = My = 0.0;  // stick
             continue;
           }
         }
         const double mu = rest ? friction_.muStatic(h / d) : friction_.mu({h / d, froude, cg.c});
         const double reduction = dt * mu * normal * H;
-        const double mb = cg.bx * Mx + cg.by * My;
-        const double magnitude = std::sqrt(Mx * Mx + My * My + mb * mb);
+        const double magnitude = cg.bedLength(Mx, My);
         if (magnitude <= reduction) {
           Mx = My = 0.0;
         } else {
@@ -588,7 +514,7 @@ double ShallowModel2D::stableStep(const double* U, double cfl) const {
   for (int s = 0; s < slots; ++s) {
     const std::size_t base = 3 * static_cast<std::size_t>(s) * cpt;
     const int tile = active_[static_cast<std::size_t>(s)];
-    const int i0 = (tile % layout_.tilesX) * T, j0 = (tile / layout_.tilesX) * T;
+    const int i0 = layout_.originX(tile), j0 = layout_.originY(tile);
     const TileGeometry& tg = *geometry_[static_cast<std::size_t>(tile)];
     for (int b = 0; b < T; ++b)
       for (int a = 0; a < T; ++a) {
@@ -640,13 +566,10 @@ std::vector<int> ShallowModel2D::neededTiles(const double* U) const {
         }
     if (aHi < 0) continue;
     const bool west = aLo < kReach, east = aHi >= T - kReach, south = bLo < kReach, north = bHi >= T - kReach;
-    const int t = active_[s], tx = t % layout_.tilesX, ty = t / layout_.tilesX;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        if ((dx < 0 && !west) || (dx > 0 && !east) || (dy < 0 && !south) || (dy > 0 && !north)) continue;
-        const int x = tx + dx, y = ty + dy;
-        if (x >= 0 && y >= 0 && x < layout_.tilesX && y < layout_.tilesY) need.push_back(y * layout_.tilesX + x);
-      }
+    layout_.forEachNeighbour(active_[s], [&](int n, int dx, int dy) {
+      if ((dx < 0 && !west) || (dx > 0 && !east) || (dy < 0 && !south) || (dy > 0 && !north)) return;
+      need.push_back(n);
+    });
   }
   std::sort(need.begin(), need.end());
   need.erase(std::unique(need.begin(), need.end()), need.end());
@@ -685,7 +608,7 @@ void ShallowModel2D::forEachCell(const double* U, const std::function<void(const
   const std::size_t cpt = static_cast<std::size_t>(layout_.cellsPerTile());
   for (std::size_t s = 0; s < active_.size(); ++s) {
     const int tile = active_[s];
-    const int i0 = (tile % layout_.tilesX) * T, j0 = (tile / layout_.tilesX) * T;
+    const int i0 = layout_.originX(tile), j0 = layout_.originY(tile);
     const TileGeometry& tg = *geometry_[static_cast<std::size_t>(tile)];
     for (int b = 0; b < T; ++b)
       for (int a = 0; a < T; ++a) {
@@ -702,8 +625,7 @@ void ShallowModel2D::forEachCell(const double* U, const std::function<void(const
         c.h = c.geometry->c * c.H;
         c.ux = velocityOf(c.h, c.Mx, c.geometry->c);
         c.uy = velocityOf(c.h, c.My, c.geometry->c);
-        const double ub = c.geometry->bx * c.ux + c.geometry->by * c.uy;
-        c.speed = std::sqrt(c.ux * c.ux + c.uy * c.uy + ub * ub);
+        c.speed = c.geometry->bedLength(c.ux, c.uy);
         f(c);
       }
   }

@@ -5,10 +5,10 @@
 #include <arkode/arkode_butcher.h>
 #include <arkode/arkode_erkstep.h>
 
-#include <string>
 
 #include "granflow/shallow/Integrator.hpp"
 #include "granflow/shallow/ShallowError.hpp"
+#include "SundialsCheck.hpp"
 
 namespace granflow::shallow {
 
@@ -40,17 +40,14 @@ inline ARKodeButcherTable makeSspTable(TimeMethod m) {
 /// reads them at fixed steps), the cheapest interpolant (the runs step to their output times).
 /// Returns the table, which the caller frees after ERKStepFree.
 inline ARKodeButcherTable configureFixedStep(void* arkode, TimeMethod m, ARKEwtFn noWeights) {
-  auto check = [](int flag, const char* call) {
-    if (flag < 0) throw ShallowError(std::string("SUNDIALS ") + call + " failed with flag " + std::to_string(flag));
-  };
-  check(ERKStepWFtolerances(arkode, noWeights), "ERKStepWFtolerances");
-  check(ERKStepSetInterpolantType(arkode, ARK_INTERP_LAGRANGE), "ERKStepSetInterpolantType");
-  check(ERKStepSetInterpolantDegree(arkode, 0), "ERKStepSetInterpolantDegree");
+  checkSundials(ERKStepWFtolerances(arkode, noWeights), "ERKStepWFtolerances");
+  checkSundials(ERKStepSetInterpolantType(arkode, ARK_INTERP_LAGRANGE), "ERKStepSetInterpolantType");
+  checkSundials(ERKStepSetInterpolantDegree(arkode, 0), "ERKStepSetInterpolantDegree");
   ARKodeButcherTable table = makeSspTable(m);
   if (!table) throw ShallowError("SUNDIALS ARKodeButcherTable_Create failed");
   const int flag = ERKStepSetTable(arkode, table);
   if (flag < 0) ARKodeButcherTable_Free(table);
-  check(flag, "ERKStepSetTable");
+  checkSundials(flag, "ERKStepSetTable");
   return table;
 }
 

@@ -8,6 +8,8 @@
 
 namespace granflow::shallow {
 
+double SurfacePoint::secTheta() const { return std::sqrt(1.0 + bx * bx + by * by); }
+
 double SurfaceFrame::xi(double x, double y) const {
   return (x - x0) * std::cos(azimuth) + (y - y0) * std::sin(azimuth);
 }

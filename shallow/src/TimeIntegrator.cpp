@@ -26,6 +26,10 @@ const char* timeMethodName(TimeMethod m) { return kNames[static_cast<std::size_t
 
 bool isProjectionMethod(TimeMethod m) { return m != TimeMethod::Imex && m != TimeMethod::Cvode; }
 
+bool isFixedStepMethod(TimeMethod m) {
+  return m == TimeMethod::SspRk3 || m == TimeMethod::SspRk2 || m == TimeMethod::ForwardEuler;
+}
+
 TimeIntegrator::TimeIntegrator(ShallowModel& model, const std::vector<double>& initial, double t0,
                                const TimeOptions& options)
     : model_(model), options_(options), t_(t0) {

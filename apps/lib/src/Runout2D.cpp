@@ -86,8 +86,7 @@ Runout2DScenario buildRunout2DScenario(const Scene& scene) {
     scene.fail("topography", "kind", e.what());
   }
   sc.physics = runoutPhysics(scene);
-  const shallow::TimeMethod m = sc.physics.time.method;
-  if (m != shallow::TimeMethod::SspRk3 && m != shallow::TimeMethod::SspRk2 && m != shallow::TimeMethod::ForwardEuler)
+  if (!shallow::isFixedStepMethod(sc.physics.time.method))
     scene.fail("numerics", "method", "2-D runs use ssprk3, ssprk2 or euler (the adaptive and regularised methods "
                                      "cannot follow the active set; docs/shallow-2d.md)");
 
@@ -141,9 +140,8 @@ Runout2DScenario buildRunout2DScenario(const Scene& scene) {
       if (cap) h = r < 1.0 ? 1.0 - r : 0.0;
       else h = std::fabs(s) <= 1.0 && std::fabs(e) <= 1.0 ? 1.0 : 0.0;
       if (!(h > 0.0)) continue;
-      const shallow::SurfacePoint p = sc.surface->at(x, y);
       sc.releaseDepth[static_cast<std::size_t>(sc.grid.index(i, j))] = h;
-      raw += h * std::sqrt(1.0 + p.bx * p.bx + p.by * p.by);
+      raw += h * sc.surface->at(x, y).secTheta();
       rawNormal += h;
       ++covered;
       if (i < 2 || j < 2 || i >= sc.grid.nx - 2 || j >= sc.grid.ny - 2) touchesEdge = true;
@@ -316,7 +314,7 @@ void writeRunout2D(OutputStage& stage, const Runout2DScenario& sc, const Runout2
     for (int i = 0; i < g.nx; ++i) {
       const shallow::SurfacePoint p = sc.surface->at(g.xc(i), g.yc(j));
       z.push_back(p.b);
-      cosTheta.push_back(1.0 / std::sqrt(1.0 + p.bx * p.bx + p.by * p.by));
+      cosTheta.push_back(1.0 / p.secTheta());
     }
   const unsigned long long nt = r.snapshotTimes.size(), ny = static_cast<unsigned long long>(g.ny),
                            nx = static_cast<unsigned long long>(g.nx);

@@ -30,6 +30,19 @@ struct TileLayout {
   int tiles() const { return tilesX * tilesY; }
   int tileOf(int i, int j) const { return (j / size) * tilesX + i / size; }
   int cellsPerTile() const { return size * size; }
+  /// Grid indices of a tile's first cell.
+  int originX(int tile) const { return (tile % tilesX) * size; }
+  int originY(int tile) const { return (tile / tilesX) * size; }
+  /// Calls f(neighbour, dx, dy) for the tile itself and its 8 neighbours that lie in the grid.
+  template <class F>
+  void forEachNeighbour(int tile, F f) const {
+    const int tx = tile % tilesX, ty = tile / tilesX;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = tx + dx, y = ty + dy;
+        if (x >= 0 && y >= 0 && x < tilesX && y < tilesY) f(y * tilesX + x, dx, dy);
+      }
+  }
 };
 
 }  // namespace granflow::shallow

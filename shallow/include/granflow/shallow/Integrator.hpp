@@ -31,6 +31,8 @@ TimeMethod parseTimeMethod(const std::string& name);  ///< ssprk3, ssprk2, euler
 const char* timeMethodName(TimeMethod m);
 const std::vector<std::string>& timeMethodNames();
 bool isProjectionMethod(TimeMethod m);
+/// ssprk3, ssprk2, euler: a fixed CFL step, no error control (the only methods 2-D runs).
+bool isFixedStepMethod(TimeMethod m);
 
 struct TimeOptions {
   TimeMethod method = TimeMethod::SspRk3;

@@ -40,8 +40,6 @@ struct RunoutRecord2D {
 /// than `threshold`), the largest speed along the bed, the wet area (m^2, horizontal).
 struct FlowDiagnostics2D {
   double volume = 0.0, outflow = 0.0, kineticEnergy = 0.0, front = 0.0, maxSpeed = 0.0, wetArea = 0.0;
-  double maxDepth = 0.0;
-  bool allAtRest = true, empty = true;
 };
 FlowDiagnostics2D diagnose2D(const ShallowModel2D& model, const double* U, const RunoutPath& path, double threshold);
 

@@ -26,6 +26,7 @@
 //
 // State vector: per active tile (in increasing tile order) T^2 values of H, then of M_x, then
 // of M_y, then 4 outflow volumes (GridEdge order). Boundaries: outflow on every edge.
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -50,6 +51,14 @@ struct CellGeometry {
   double axx = 0.0, axy = 0.0, ayy = 0.0;  ///< (g'/c) G^-1
   double gEffX() const { return axx * c * c; }
   double gEffY() const { return ayy * c * c; }
+  /// u^T Hess(b) u for a horizontal velocity u (1/m times m^2/s^2).
+  double curvature(double ux, double uy) const { return ux * ux * bxx + 2.0 * ux * uy * bxy + uy * uy * byy; }
+  /// Length along the bed of a tangent vector given by its horizontal projection (x, y):
+  /// sqrt(x^T G x) = sqrt(x^2 + y^2 + (grad b . (x, y))^2).
+  double bedLength(double x, double y) const {
+    const double z = bx * x + by * y;
+    return std::sqrt(x * x + y * y + z * z);
+  }
 };
 
 /// A cell's state for diagnostics: H (m), M (m^2/s), h = c H, horizontal velocity u (m/s) and
@@ -119,7 +128,6 @@ class ShallowModel2D {
   void setLayout(std::vector<int> tiles);
   void gatherPatch(int slot, const double* U, Patch& p) const;
   std::vector<int> neededTiles(const double* U) const;
-  std::vector<char> quietSlots(const double* U) const;
   int slotOf(int tile) const { return slot_[static_cast<std::size_t>(tile)]; }
 
   Grid2D grid_;

@@ -15,6 +15,8 @@ struct SurfacePoint {
   double b = 0.0;                       ///< elevation, m
   double bx = 0.0, by = 0.0;            ///< gradient
   double bxx = 0.0, bxy = 0.0, byy = 0.0;  ///< Hessian, 1/m
+  /// 1 / cos(theta) = sqrt(1 + |grad b|^2): a normal thickness h is h / cos(theta) of vertical extent.
+  double secTheta() const;
 };
 
 class Surface {
