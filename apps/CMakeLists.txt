@@ -24,6 +24,7 @@ add_library(granflow_app STATIC
   lib/src/RunCost.cpp
   lib/src/DemSnapshots.cpp
   lib/src/Figures.cpp
+  lib/src/GeoRaster.cpp
   lib/src/Hdf5File.cpp
   lib/src/LammpsDeck.cpp
   lib/src/OutputStage.cpp
@@ -34,6 +35,8 @@ add_library(granflow_app STATIC
   lib/src/Scene.cpp
   lib/src/SceneSchema.cpp
   lib/src/Subprocess.cpp
+  lib/src/Terrain.cpp
+  lib/src/TerrainMaps.cpp
   "${GRANFLOW_VERSION_CPP}")
 add_dependencies(granflow_app granflow_version_stamp)
 target_include_directories(granflow_app PUBLIC lib/include)
@@ -43,7 +46,7 @@ target_compile_definitions(granflow_app PRIVATE
   GRANFLOW_FIGURE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts/figures")
 target_link_libraries(granflow_app
   PUBLIC granflow::flowrule granflow::shallow granflow::dem tomlplusplus::tomlplusplus
-  PRIVATE ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX granflow_warnings)
+  PRIVATE ${HDF5_C_LIBRARIES} GDAL::GDAL OpenMP::OpenMP_CXX granflow_warnings)
 
 if(GRANFLOW_HAVE_MPI)
   # Only MpiWorld.cpp calls MPI; the rest of granflow does not see mpi.h.

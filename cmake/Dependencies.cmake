@@ -11,6 +11,8 @@ find_package(PkgConfig REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# Rasters and vector files of 2-D runs on real terrain (Debian libgdal-dev).
+find_package(GDAL 3.6 REQUIRED)
 
 if(GRANFLOW_TESTS)
   find_package(Catch2 2.13 REQUIRED)

@@ -11,6 +11,7 @@ packages=(
   catch2                 # tests (v2.13)
   libtomlplusplus-dev    # scene files
   libcli11-dev           # command line
+  libgdal-dev            # DEM rasters, release polygons, GeoTIFF/ASCII maps (2-D runs on terrain)
   libopenmpi-dev openmpi-bin   # campaigns under mpirun (optional at build time: GRANFLOW_MPI)
   python3 python3-matplotlib python3-h5py python3-numpy   # figures, python reader
 )

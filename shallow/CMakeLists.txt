@@ -8,6 +8,8 @@ add_library(granflow_shallow
   src/FastVectorOps.cpp
   src/HllFlux.cpp
   src/RegularisedIntegrators.cpp
+  src/PathLine.cpp
+  src/RasterSurface.cpp
   src/Release.cpp
   src/RunoutSimulation.cpp
   src/RunoutSimulation2D.cpp

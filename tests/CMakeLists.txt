@@ -15,6 +15,7 @@ add_executable(granflow_tests
   test_protocols_cli.cpp
   test_rod_shape.cpp
   test_friction_law.cpp
+  test_geo_raster.cpp
   test_froude_law.cpp
   test_hstop_curve.cpp
   test_hstop_verdict.cpp
@@ -33,8 +34,9 @@ add_executable(granflow_tests
   test_shallow_extreme.cpp
   test_shallow_rest.cpp
   test_statistics.cpp
+  test_terrain_cli.cpp
   test_protocol_checkpoints.cpp)
-target_link_libraries(granflow_tests PRIVATE granflow_app granflow::dem granflow::shallow granflow::flowrule Catch2::Catch2WithMain granflow_warnings)
+target_link_libraries(granflow_tests PRIVATE granflow_app granflow::dem granflow::shallow granflow::flowrule Catch2::Catch2WithMain GDAL::GDAL granflow_warnings)
 target_include_directories(granflow_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(granflow_tests PRIVATE
   GRANFLOW_BINARY="$<TARGET_FILE:granflow>"

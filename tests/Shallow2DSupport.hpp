@@ -25,7 +25,7 @@ inline double totalVolume(const shallow::ShallowModel2D& model, const double* U)
 
 inline double outflowVolume(const shallow::ShallowModel2D& model, const double* U) {
   double v = 0.0;
-  for (int k = 0; k < shallow::kGridEdges; ++k) v += U[model.outflowOffset() + k];
+  for (int k = 0; k < shallow::kBoundaries; ++k) v += U[model.outflowOffset() + k];
   return v;
 }
 

@@ -8,6 +8,7 @@
 
 #include "Shallow2DSupport.hpp"
 #include "ShallowSupport.hpp"
+#include "granflow/shallow/RasterSurface.hpp"
 #include "granflow/shallow/Release.hpp"
 
 using namespace granflow;
@@ -43,11 +44,60 @@ TEST_CASE("2-D mass balance closes to round-off with each edge's outflow, and h 
   CHECK(minH == 0.0);
   // It left through the east and north edges (the fall line points east-north-east) and
   // nothing came in through the others.
-  CHECK(out[static_cast<int>(GridEdge::East)] > 0.3 * V0);
-  CHECK(out[static_cast<int>(GridEdge::North)] > 0.1 * V0);
-  CHECK(out[static_cast<int>(GridEdge::West)] >= 0.0);
-  CHECK(out[static_cast<int>(GridEdge::South)] >= 0.0);
+  CHECK(out[static_cast<int>(OutflowBoundary::East)] > 0.3 * V0);
+  CHECK(out[static_cast<int>(OutflowBoundary::North)] > 0.1 * V0);
+  CHECK(out[static_cast<int>(OutflowBoundary::West)] >= 0.0);
+  CHECK(out[static_cast<int>(OutflowBoundary::South)] >= 0.0);
   CHECK(integ.resizes() > 0);
+}
+
+TEST_CASE("Cells outside the domain (a DEM's nodata) stay empty and take what flows in as outflow",
+          "[shallow][2d][conservation][terrain]") {
+  // The same cap and plane as above, sampled as a raster DEM whose cells east of x = 4 m have no
+  // data; against the analytic plane on a grid that ends at x = 4 m (an outflow edge). The flow
+  // leaves supercritically, where HLL into a dry cell is the upwind flux, as through the edge.
+  const SurfaceFrame frame{20.0 * kDeg, 1.0, 2.0};
+  const InclinedPlaneSurface plane(35.0 * kDeg, std::numeric_limits<double>::infinity(), 0.0, frame);
+  const flowrule::CoulombFriction coulomb(std::tan(25.0 * kDeg));
+  const Grid2D wide{0.0, 0.0, 0.1, 0.1, 60, 40}, cut{0.0, 0.0, 0.1, 0.1, 40, 40};
+  const RasterSurface dem(wide, test::sampleField(wide, [&](double x, double y) {
+                            return x > 4.0 ? std::numeric_limits<double>::quiet_NaN() : plane.at(x, y).b;
+                          }), "plane with a hole");
+  auto cap = [&](const Grid2D& g) {
+    return test::sampleField(g, [&](double x, double y) {
+      const double r = std::pow(frame.xi(x, y), 2) + std::pow(frame.eta(x, y), 2);
+      return r < 0.64 ? 0.4 * (1.0 - r / 0.64) : 0.0;
+    });
+  };
+  ShallowModel2D holed(wide, dem, coulomb, ModelParameters{}, {hllFlux, Limiter::Minmod}, {true, 8});
+  ShallowModel2D edged(cut, plane, coulomb, ModelParameters{}, {hllFlux, Limiter::Minmod}, {true, 8});
+  const std::vector<double> U0 = holed.initialState(cap(wide));
+  const double V0 = test::totalVolume(holed, U0.data());
+  ErkIntegrator2D a(holed, U0, 0.0, TimeOptions{}), b(edged, edged.initialState(cap(cut)), 0.0, TimeOptions{});
+  double worst = 0.0, outsideMass = 0.0;
+  while (a.time() < 1.5 - 1e-12) {
+    a.step(1.5);
+    const double V = test::totalVolume(holed, a.state()) + test::outflowVolume(holed, a.state());
+    worst = std::max(worst, std::fabs(V - V0) / V0);
+    holed.forEachCell(a.state(), [&](const CellState& c) {
+      if (c.geometry->outside) outsideMass += std::fabs(c.H);
+    });
+  }
+  while (b.time() < 1.5 - 1e-12) b.step(1.5);
+  const double* outA = a.state() + holed.outflowOffset();
+  const double* outB = b.state() + edged.outflowOffset();
+  const int east = static_cast<int>(OutflowBoundary::East), outside = static_cast<int>(OutflowBoundary::Outside);
+  CAPTURE(outA[east], outA[outside], outB[east]);
+  CHECK(worst < 1e-13);
+  CHECK(outsideMass == 0.0);
+  CHECK(outA[east] == 0.0);  // nothing reaches the grid's own east edge
+  CHECK(outA[outside] > 0.05 * V0);
+  CHECK(outA[outside] == Approx(outB[east]).epsilon(0.02));
+  CHECK(outB[outside] == 0.0);
+  // Material in a cell without data is refused.
+  std::vector<double> bad(static_cast<std::size_t>(wide.cells()), 0.0);
+  bad[static_cast<std::size_t>(wide.index(50, 20))] = 0.1;
+  CHECK_THROWS_WITH(holed.initialState(bad), Catch::Contains("outside the domain"));
 }
 
 TEST_CASE("Active set on and off give bitwise identical results", "[shallow][2d][conservation]") {
@@ -74,7 +124,7 @@ TEST_CASE("Active set on and off give bitwise identical results", "[shallow][2d]
     model.fields(integ.state(), h, ux, uy);
     h.insert(h.end(), ux.begin(), ux.end());
     h.insert(h.end(), uy.begin(), uy.end());
-    for (int k = 0; k < kGridEdges; ++k) h.push_back(integ.state()[model.outflowOffset() + k]);
+    for (int k = 0; k < kBoundaries; ++k) h.push_back(integ.state()[model.outflowOffset() + k]);
     results.push_back(h);
   }
   CAPTURE(tiles[0], tiles[1]);

@@ -24,6 +24,8 @@ int runRunout2D(const app::Scene& scene, const app::RunRecord& record) {
   const auto& g = sc.grid;
   out << "runout (2-D): " << sc.physics.friction->describe() << ", d = " << sc.physics.model.particleDiameter << " m\n"
       << "        " << sc.surface->describe() << "\n"
+      << (sc.terrain ? "        release: " + sc.terrain->releaseSource + "\n        path: " + sc.terrain->pathSource + "\n"
+                     : std::string())
       << "        " << g.nx << " x " << g.ny << " cells of " << g.dx << " m (" << g.cells() << "), tiles of "
       << sc.active.tileSize << (sc.active.enabled ? " (active set)" : " (whole grid)") << ", "
       << shallow::timeMethodName(sc.physics.time.method) << " at CFL " << sc.physics.time.cfl << "\n"
@@ -35,13 +37,17 @@ int runRunout2D(const app::Scene& scene, const app::RunRecord& record) {
   if (!s.atRest || s.lowerBound) log.err() << "granflow: warning: " << app::honestStops2D(res) << "\n";
   out << std::setprecision(4) << "stopped: " << res.record.stopReason << " at t = " << s.stopTime << " s"
       << (s.atRest ? "" : " (NOT AT REST: the mass still moves)") << "\n"
-      << "  runout distance (front along the fall line, horizontal) " << s.runoutDistance << " m"
+      << "  runout distance (front along the " << (sc.terrain ? "path" : "fall line") << ", horizontal) " << s.runoutDistance << " m"
       << (s.lowerBound ? " (a lower bound: mass left the grid)" : "") << "\n"
+      << "  farthest point reached              " << s.reachLength << " m along the path from the top of the release, "
+      << s.releaseTopZ - s.reachZ << " m lower\n"
       << "  deposit area                        " << s.depositArea << " m^2\n"
       << "  maximum thickness                   " << s.maxThickness * 1e3 << " mm ("
       << s.maxThickness / sc.physics.model.particleDiameter << " d)\n"
       << "  centre-of-mass travel (horizontal)  " << s.comTravel << " m\n"
-      << "  angle of reach                      " << s.angleOfReachDeg << " deg\n"
+      << "  angle of reach (top of release)     " << s.angleOfReachDeg << " deg\n"
+      << "  travel angle (centre of mass)       " << s.travelAngleDeg << " deg\n"
+      << "  deposit volume                      " << s.depositVolume << " m^3 of " << s.volume << " m^3 released\n"
       << "  volume balance error                " << s.volumeError << "\n"
       << "SUNDIALS (" << shallow::timeMethodName(sc.physics.time.method) << ", ERKStep): " << st.steps << " steps, "
       << st.rhsEvaluations << " RHS evaluations, " << res.record.resizes << " resizes, step " << st.minStep << " .. "
@@ -50,8 +56,12 @@ int runRunout2D(const app::Scene& scene, const app::RunRecord& record) {
   app::OutputStage stage(dir);
   app::writeRunout2D(stage, sc, res, record);
   for (const auto& p : stage.commit()) out << "wrote " << p.string() << "\n";
-  if (scene.flag("output", "figures") && app::drawFigure("runout2d_figures.py", {dir}, log.err()))
+  if (!scene.flag("output", "figures")) return 0;
+  if (sc.terrain) {
+    if (app::drawFigure("terrain_figures.py", {dir}, log.err())) out << "figures: " << dir << "/hazard_maps.png, path_profile.png\n";
+  } else if (app::drawFigure("runout2d_figures.py", {dir}, log.err())) {
     out << "figures: " << dir << "/peak_depth.png, thalweg.png\n";
+  }
   return 0;
 }
 

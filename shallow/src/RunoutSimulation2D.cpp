@@ -12,7 +12,8 @@ namespace {
 // The diagnostics of one pass over the active cells, and (with peaks) the peak maps of the same
 // pass: a run takes both at every step, from one sweep.
 FlowDiagnostics2D sweep(const ShallowModel2D& model, const double* U, const RunoutPath& path, double threshold,
-                        std::vector<double>* peakDepth, std::vector<double>* peakSpeed) {
+                        std::vector<double>* peakDepth, std::vector<double>* peakSpeed, std::vector<double>* arrival,
+                        double t) {
   const Grid2D& g = model.grid();
   const double dA = g.dx * g.dy;
   FlowDiagnostics2D d;
@@ -26,7 +27,10 @@ FlowDiagnostics2D sweep(const ShallowModel2D& model, const double* U, const Runo
     if (peakDepth) {
       const std::size_t k = static_cast<std::size_t>(g.index(c.i, c.j));
       (*peakDepth)[k] = std::max((*peakDepth)[k], c.h);
-      (*peakSpeed)[k] = std::max((*peakSpeed)[k], c.speed);
+      if (c.h > threshold) {
+        (*peakSpeed)[k] = std::max((*peakSpeed)[k], c.speed);
+        if (std::isnan((*arrival)[k])) (*arrival)[k] = t;
+      }
     }
     if (c.h > threshold) {
       empty = false;
@@ -34,7 +38,7 @@ FlowDiagnostics2D sweep(const ShallowModel2D& model, const double* U, const Runo
       d.front = std::max(d.front, path.along(g.xc(c.i), g.yc(c.j)));
     }
   });
-  for (int k = 0; k < kGridEdges; ++k) d.outflow += U[model.outflowOffset() + k];
+  for (int k = 0; k < kBoundaries; ++k) d.outflow += U[model.outflowOffset() + k];
   if (empty) d.front = 0.0;
   return d;
 }
@@ -42,7 +46,7 @@ FlowDiagnostics2D sweep(const ShallowModel2D& model, const double* U, const Runo
 }  // namespace
 
 FlowDiagnostics2D diagnose2D(const ShallowModel2D& model, const double* U, const RunoutPath& path, double threshold) {
-  return sweep(model, U, path, threshold, nullptr, nullptr);
+  return sweep(model, U, path, threshold, nullptr, nullptr, nullptr, 0.0);
 }
 
 RunoutRecord2D runRunout2D(ErkIntegrator2D& integ, const RunoutOptions& o, const RunoutPath& path,
@@ -55,6 +59,7 @@ RunoutRecord2D runRunout2D(ErkIntegrator2D& integ, const RunoutOptions& o, const
   RunoutRecord2D r;
   r.peakDepth.assign(n, 0.0);
   r.peakSpeed.assign(n, 0.0);
+  r.arrivalTime.assign(n, std::numeric_limits<double>::quiet_NaN());
   double v0 = 0.0;
   auto sample = [&](const FlowDiagnostics2D& d) {
     r.time.push_back(integ.time());
@@ -68,7 +73,7 @@ RunoutRecord2D runRunout2D(ErkIntegrator2D& integ, const RunoutOptions& o, const
   };
   // Diagnostics and peak maps in one sweep of the active cells (the rest of the grid is dry).
   auto observe = [&](const double* U) {
-    const FlowDiagnostics2D now = sweep(model, U, path, o.coveredDepth, &r.peakDepth, &r.peakSpeed);
+    const FlowDiagnostics2D now = sweep(model, U, path, o.coveredDepth, &r.peakDepth, &r.peakSpeed, &r.arrivalTime, integ.time());
     if (std::isnan(r.outflowStart) && now.outflow > 1e-12 * std::max(v0, 1e-300)) r.outflowStart = integ.time();
     return now;
   };
@@ -116,7 +121,7 @@ RunoutRecord2D runRunout2D(ErkIntegrator2D& integ, const RunoutOptions& o, const
   }
   if (r.time.back() != integ.time()) sample(d);
   if (integ.time() - r.snapshotTimes.back() > slack) snapshot(integ.state());
-  for (int k = 0; k < kGridEdges; ++k) r.outflowByEdge[static_cast<std::size_t>(k)] = integ.state()[model.outflowOffset() + k];
+  for (int k = 0; k < kBoundaries; ++k) r.outflowByBoundary[static_cast<std::size_t>(k)] = integ.state()[model.outflowOffset() + k];
   r.stopTime = integ.time();
   r.statistics = integ.statistics();
   r.peakKineticEnergy = peakKE;
@@ -130,7 +135,8 @@ RunoutSummary2D summarize2D(const Grid2D& grid, const Surface& surface, const Ru
   RunoutSummary2D s;
   const double dA = grid.dx * grid.dy;
   struct Moments {
-    double volume = 0.0, normal = 0.0, along = 0.0, front = -1e300, frontZ = 0.0, area = 0.0, maxH = 0.0;
+    double volume = 0.0, normal = 0.0, along = 0.0, z = 0.0, front = -1e300, frontZ = 0.0, area = 0.0, maxH = 0.0;
+    double topZ = -1e300, topAlong = 0.0;
   };
   auto moments = [&](const std::vector<double>& h) {
     Moments m;
@@ -144,7 +150,12 @@ RunoutSummary2D summarize2D(const Grid2D& grid, const Surface& surface, const Ru
         m.volume += H * dA;
         m.normal += v * dA;
         m.along += H * dA * path.along(x, y);
+        m.z += H * dA * p.b;
         m.maxH = std::max(m.maxH, v);
+        if (p.b > m.topZ) {
+          m.topZ = p.b;
+          m.topAlong = path.along(x, y);
+        }
         if (v > threshold) {
           m.area += dA;
           const double a = path.along(x, y);
@@ -154,7 +165,10 @@ RunoutSummary2D summarize2D(const Grid2D& grid, const Surface& surface, const Ru
           }
         }
       }
-    if (m.volume > 0.0) m.along /= m.volume;
+    if (m.volume > 0.0) {
+      m.along /= m.volume;
+      m.z /= m.volume;
+    }
     return m;
   };
   const Moments m0 = moments(h0), m1 = moments(h1);
@@ -166,8 +180,28 @@ RunoutSummary2D summarize2D(const Grid2D& grid, const Surface& surface, const Ru
   s.maxThickness = m1.maxH;
   s.depositArea = m1.area;
   s.comTravel = m1.volume > 0.0 ? m1.along - m0.along : 0.0;
-  const double drop = m0.frontZ - m1.frontZ;
-  s.angleOfReachDeg = s.runoutDistance > 0.0 ? std::atan2(drop, s.runoutDistance) * 180.0 / M_PI : 0.0;
+  s.depositVolume = m1.volume;
+  // The farthest point reached: the cell farthest along the path whose peak depth exceeded the
+  // threshold (the release counts: a flow that never moves reaches its own front).
+  s.releaseTopAlong = m0.topAlong;
+  s.releaseTopZ = m0.topZ;
+  s.reachAlong = -1e300;
+  for (int j = 0; j < grid.ny; ++j)
+    for (int i = 0; i < grid.nx; ++i) {
+      const std::size_t k = static_cast<std::size_t>(grid.index(i, j));
+      const double peak = r.peakDepth.empty() ? h1[k] : r.peakDepth[k];
+      if (!(std::max(peak, h0[k]) > threshold)) continue;
+      const double a = path.along(grid.xc(i), grid.yc(j));
+      if (a > s.reachAlong) {
+        s.reachAlong = a;
+        s.reachZ = surface.at(grid.xc(i), grid.yc(j)).b;
+      }
+    }
+  if (s.reachAlong < -1e299) s.reachAlong = s.releaseTopAlong, s.reachZ = s.releaseTopZ;
+  s.reachLength = s.reachAlong - s.releaseTopAlong;
+  s.angleOfReachDeg = s.reachLength > 0.0 ? std::atan2(s.releaseTopZ - s.reachZ, s.reachLength) * 180.0 / M_PI : 0.0;
+  s.comDrop = m1.volume > 0.0 ? m0.z - m1.z : 0.0;
+  s.travelAngleDeg = s.comTravel > 0.0 ? std::atan2(s.comDrop, s.comTravel) * 180.0 / M_PI : 0.0;
   s.stopTime = r.stopTime;
   const double out = r.outflow.empty() ? 0.0 : r.outflow.back();
   const double vEnd = r.volume.empty() ? m1.volume : r.volume.back();

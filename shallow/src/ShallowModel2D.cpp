@@ -3,17 +3,19 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "granflow/shallow/ShallowError.hpp"
 
 namespace granflow::shallow {
 
-const char* gridEdgeName(GridEdge e) {
+const char* boundaryName(OutflowBoundary e) {
   switch (e) {
-    case GridEdge::West: return "west";
-    case GridEdge::East: return "east";
-    case GridEdge::South: return "south";
-    case GridEdge::North: return "north";
+    case OutflowBoundary::West: return "west";
+    case OutflowBoundary::East: return "east";
+    case OutflowBoundary::South: return "south";
+    case OutflowBoundary::North: return "north";
+    case OutflowBoundary::Outside: return "outside";
   }
   return "?";
 }
@@ -59,7 +61,7 @@ ShallowModel2D::ShallowModel2D(const Grid2D& grid, const Surface& surface, const
 ShallowModel2D::~ShallowModel2D() = default;
 
 int ShallowModel2D::size() const {
-  return static_cast<int>(active_.size()) * 3 * layout_.cellsPerTile() + kGridEdges;
+  return static_cast<int>(active_.size()) * 3 * layout_.cellsPerTile() + kBoundaries;
 }
 
 double ShallowModel2D::velocityOf(double h, double M, double c) const {
@@ -82,6 +84,7 @@ void ShallowModel2D::ensureGeometry(int tile) {
       const int i = std::min(i0 + a, grid_.nx - 1), j = std::min(j0 + b, grid_.ny - 1);
       const SurfacePoint s = surface_.at(grid_.xc(i), grid_.yc(j));
       CellGeometry& cg = g->cell[static_cast<std::size_t>(b * T + a)];
+      cg.outside = !surface_.inside(grid_.xc(i), grid_.yc(j));
       cg.bx = s.bx;
       cg.by = s.by;
       cg.bxx = s.bxx;
@@ -159,8 +162,11 @@ std::vector<double> ShallowModel2D::initialState(const std::vector<double>& thic
         const int i = i0 + a, j = j0 + b;
         if (i >= grid_.nx || j >= grid_.ny) continue;
         const std::size_t k = static_cast<std::size_t>(grid_.index(i, j)), l = static_cast<std::size_t>(b * T + a);
-        const double c = geometry(i, j).c;
-        const double H = thickness[k] / c;
+        const CellGeometry& cg = geometry(i, j);
+        if (cg.outside && thickness[k] > 0.0)
+          throw ShallowError("initial state: material in a cell outside the domain (i = " + std::to_string(i) +
+                             ", j = " + std::to_string(j) + ")");
+        const double H = thickness[k] / cg.c;
         U[3 * s * cpt + l] = H;
         if (!ux.empty()) {
           U[(3 * s + 1) * cpt + l] = H * ux[k];
@@ -323,7 +329,7 @@ void ShallowModel2D::rhs(double, const double* U, double* dUdt) {
   const std::size_t fpt = static_cast<std::size_t>((T + 1) * T);
   const double g = params_.gravity, alpha = params_.alpha;
   const double invX = 1.0 / grid_.dx, invY = 1.0 / grid_.dy;
-  std::vector<double> outflow(static_cast<std::size_t>(slots) * kGridEdges, 0.0);
+  std::vector<double> outflow(static_cast<std::size_t>(slots) * kBoundaries, 0.0);
 #pragma omp parallel
   {
     Patch p(T);
@@ -408,7 +414,7 @@ void ShallowModel2D::rhs(double, const double* U, double* dUdt) {
           if (p.mY[north] < 0.0) wall(p.mY[north], p.tY[north], p.lY[north], p.at(b + 2, fn + 1), false, 1.0);
         }
       }
-      double* out = &outflow[static_cast<std::size_t>(s) * kGridEdges];
+      double* out = &outflow[static_cast<std::size_t>(s) * kBoundaries];
       for (int b = 0; b < T; ++b)
         for (int a = 0; a < T; ++a) {
           const std::size_t l = static_cast<std::size_t>(b * T + a);
@@ -422,8 +428,14 @@ void ShallowModel2D::rhs(double, const double* U, double* dUdt) {
           const std::size_t ys = static_cast<std::size_t>(b * T + a), yn = ys + static_cast<std::size_t>(T);
           const CellGeometry& cg = *p.geo[e];
           const double H = p.H[e], h = p.h[e], ux = p.ux[e], uy = p.uy[e];
+          const double dH = -(p.mX[xr] - p.mX[xl]) * invX - (p.mY[yn] - p.mY[ys]) * invY;
+          if (cg.outside) {  // what flows in leaves the run; the cell stays an empty neighbour
+            out[static_cast<int>(OutflowBoundary::Outside)] += dH * grid_.dx * grid_.dy;
+            dUdt[base + l] = dUdt[base + cpt + l] = dUdt[base + 2 * cpt + l] = 0.0;
+            continue;
+          }
           const double weight = H * cg.c * cg.c * (g + cg.curvature(ux, uy));
-          dUdt[base + l] = -(p.mX[xr] - p.mX[xl]) * invX - (p.mY[yn] - p.mY[ys]) * invY;
+          dUdt[base + l] = dH;
           dUdt[base + cpt + l] = -(p.lX[xr] - p.rX[xl]) * invX - (p.tY[yn] - p.tY[ys]) * invY -
                                  cg.axy * h * p.shy[e] * invY - weight * cg.bx;
           dUdt[base + 2 * cpt + l] = -(p.tX[xr] - p.tX[xl]) * invX - (p.lY[yn] - p.rY[ys]) * invY -
@@ -435,10 +447,10 @@ void ShallowModel2D::rhs(double, const double* U, double* dUdt) {
         }
     }
   }
-  double* dOut = dUdt + (size() - kGridEdges);
-  for (int k = 0; k < kGridEdges; ++k) dOut[k] = 0.0;
+  double* dOut = dUdt + (size() - kBoundaries);
+  for (int k = 0; k < kBoundaries; ++k) dOut[k] = 0.0;
   for (int s = 0; s < slots; ++s)
-    for (int k = 0; k < kGridEdges; ++k) dOut[k] += outflow[static_cast<std::size_t>(s * kGridEdges + k)];
+    for (int k = 0; k < kBoundaries; ++k) dOut[k] += outflow[static_cast<std::size_t>(s * kBoundaries + k)];
 }
 
 void ShallowModel2D::applyFriction(double t, double dt, double* U) {
@@ -599,7 +611,7 @@ bool ShallowModel2D::updateActiveSet(const double* U, std::vector<double>& next)
     std::copy(U + 3 * static_cast<std::size_t>(o) * cpt, U + 3 * (static_cast<std::size_t>(o) + 1) * cpt,
               next.begin() + static_cast<std::ptrdiff_t>(3 * k * cpt));
   }
-  std::copy(U + oldSize - kGridEdges, U + oldSize, next.end() - kGridEdges);
+  std::copy(U + oldSize - kBoundaries, U + oldSize, next.end() - kBoundaries);
   return true;
 }
 

@@ -1,5 +1,7 @@
 #include "granflow/app/Hdf5File.hpp"
 
+#include <algorithm>
+
 #include <hdf5.h>
 
 #include <cstdio>
@@ -73,7 +75,20 @@ void Hdf5Writer::dataset(const std::string& path, const std::vector<double>& dat
   if (count != data.size()) throw InputError(errorOf(file_, path + ": dimensions do not match the data"));
   std::vector<hsize_t> hd(dims.begin(), dims.end());
   const hid_t space = H5Screate_simple(static_cast<int>(hd.size()), hd.data(), nullptr);
-  const hid_t ds = H5Dcreate2(f, path.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  // Large datasets (2-D maps and snapshots: mostly zeros outside the flow) are stored
+  // deflated, in chunks of one snapshot (or of 64 Ki values for a 1-D array).
+  hid_t create = H5P_DEFAULT;
+  if (count >= (1ull << 16)) {
+    std::vector<hsize_t> chunk(hd);
+    if (chunk.size() == 1) chunk[0] = std::min<hsize_t>(chunk[0], 1u << 16);
+    for (std::size_t k = 0; k + 2 < chunk.size(); ++k) chunk[k] = 1;
+    create = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(create, static_cast<int>(chunk.size()), chunk.data());
+    H5Pset_shuffle(create);
+    H5Pset_deflate(create, 4);
+  }
+  const hid_t ds = H5Dcreate2(f, path.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, create, H5P_DEFAULT);
+  if (create != H5P_DEFAULT) H5Pclose(create);
   herr_t st = ds < 0 ? -1 : 0;
   if (ds >= 0 && count > 0)
     st = H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());

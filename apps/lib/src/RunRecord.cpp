@@ -1,5 +1,7 @@
 #include "granflow/app/RunRecord.hpp"
 
+#include <map>
+
 #include <ctime>
 #include <sstream>
 
@@ -33,6 +35,14 @@ RunRecord::RunRecord(std::string command, std::string sceneToml)
 
 double RunRecord::wallSeconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+std::map<std::string, std::string> RunRecord::fields() const {
+  std::ostringstream wall;
+  wall << wallSeconds();
+  return {{"command", command_},   {"scene", scene_},
+          {"code_version", std::string(codeVersion())}, {"threads", std::to_string(threadCount())},
+          {"wall_time_s", wall.str()}, {"created", created_}};
 }
 
 void RunRecord::write(Hdf5Writer& h5, const std::string& object) const {

@@ -1,5 +1,6 @@
 #include "granflow/app/Runout2D.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -30,38 +31,148 @@ const std::vector<std::pair<const char*, const char*>>& oneDimensionalKeys() {
   return k;
 }
 
-const std::vector<std::pair<const char*, const char*>>& twoDimensionalKeys() {
-  static const std::vector<std::pair<const char*, const char*>> k{
-      {"release", "volume_m3"}, {"release", "center_across_m"}, {"release", "width_m"}, {"topography", "azimuth_deg"},
-      {"topography", "drop_m"}, {"topography", "chute_length_m"}, {"topography", "channel_radius_m"},
-      {"topography", "bowl_radius_x_m"}, {"topography", "bowl_radius_y_m"}, {"grid", "cell_size_m"},
-      {"grid", "x_min_m"}, {"grid", "x_max_m"}, {"grid", "y_min_m"}, {"grid", "y_max_m"}, {"grid", "tile_size"},
-      {"grid", "active_set"}};
+using KeyList = std::vector<std::pair<const char*, const char*>>;
+
+// Keys of 2-D runs on analytic surfaces only.
+const KeyList& analyticKeys() {
+  static const KeyList k{{"release", "volume_m3"},         {"release", "center_across_m"},   {"release", "width_m"},
+                         {"topography", "azimuth_deg"},    {"topography", "drop_m"},          {"topography", "chute_length_m"},
+                         {"topography", "channel_radius_m"}, {"topography", "bowl_radius_x_m"}, {"topography", "bowl_radius_y_m"}};
   return k;
 }
+
+// Keys a raster DEM's run does not read although 1-D and analytic 2-D runs do.
+const KeyList& notOnTerrainKeys() {
+  static const KeyList k{{"release", "center_m"}, {"release", "length_m"}, {"run", "arrival_depth_fraction"},
+                         {"topography", "slope_angle_deg"}, {"topography", "slope_length_m"},
+                         {"topography", "transition_radius_m"}, {"topography", "runout_length_m"}};
+  return k;
+}
+
+// Keys of 2-D runs on a raster DEM only.
+const KeyList& terrainKeys() {
+  static const KeyList k{{"topography", "dem_file"},         {"release", "file"},           {"release", "thickness_attribute"},
+                         {"release", "thickness_m"},         {"maps", "depth_threshold_m"}, {"maps", "density_kg_m3"},
+                         {"maps", "path_file"}};
+  return k;
+}
+
+// Keys of every 2-D run.
+const KeyList& gridKeys() {
+  static const KeyList k{{"grid", "cell_size_m"}, {"grid", "x_min_m"},     {"grid", "x_max_m"},   {"grid", "y_min_m"},
+                         {"grid", "y_max_m"},     {"grid", "tile_size"},   {"grid", "active_set"}};
+  return k;
+}
+
+bool isTerrain(const Scene& scene) { return scene.text("topography", "kind") == "raster"; }
 
 }  // namespace
 
 bool isRunout2D(const Scene& scene) {
   const std::string& k = scene.text("topography", "kind");
-  return k == "inclined_plane" || k == "parabolic_chute" || k == "bowl";
+  return k == "inclined_plane" || k == "parabolic_chute" || k == "bowl" || k == "raster";
 }
 
 void checkRunoutDimension(const Scene& scene, bool twoD) {
   const std::string& kind = scene.text("topography", "kind");
-  for (const auto& [s, k] : twoD ? oneDimensionalKeys() : twoDimensionalKeys())
-    if (scene.isSet(s, k))
-      scene.fail(s, k, std::string("a ") + (twoD ? "1-D" : "2-D") + " key, but topography.kind = \"" + kind +
-                           "\" is a " + (twoD ? "2-D surface" : "1-D profile") + ": remove it");
+  const bool terrain = twoD && isTerrain(scene);
+  auto refuse = [&](const KeyList& keys, const std::string& what, const std::string& because) {
+    for (const auto& [s, k] : keys)
+      if (scene.isSet(s, k)) scene.fail(s, k, what + ", but topography.kind = \"" + kind + "\" " + because + ": remove it");
+  };
+  if (twoD) {
+    refuse(oneDimensionalKeys(), "a 1-D key", "is a 2-D surface");
+    if (terrain) {
+      refuse(analyticKeys(), "a key of analytic 2-D surfaces", "is a DEM");
+      refuse(notOnTerrainKeys(), "a key of analytic surfaces (maps.depth_threshold_m sets the arrival depth on a DEM)", "is a DEM");
+    }
+    else refuse(terrainKeys(), "a key of 2-D runs on a raster DEM", "is an analytic surface");
+  } else {
+    refuse(analyticKeys(), "a 2-D key", "is a 1-D profile");
+    refuse(terrainKeys(), "a 2-D key", "is a 1-D profile");
+    refuse(gridKeys(), "a 2-D key", "is a 1-D profile");
+  }
   const std::string& shape = scene.text("release", "shape");
-  const bool shape2D = shape == "elliptic_cap" || shape == "rectangle";
-  if (shape2D != twoD)
-    scene.fail("release", "shape", "\"" + shape + "\" is a " + (shape2D ? "2-D" : "1-D") + " release, but topography.kind = \"" +
-                                       kind + "\" is " + (twoD ? "2-D (elliptic_cap, rectangle)" : "1-D (cap, box)"));
+  const std::string kindOfShape = shape == "elliptic_cap" || shape == "rectangle" ? "analytic"
+                                  : shape == "polygon" || shape == "raster"       ? "terrain"
+                                                                                   : "1-D";
+  const std::string want = !twoD ? "1-D" : terrain ? "terrain" : "analytic";
+  if (kindOfShape != want)
+    scene.fail("release", "shape", "\"" + shape + "\" does not go with topography.kind = \"" + kind + "\": use " +
+                                       (want == "1-D" ? "cap or box" : want == "terrain" ? "polygon or raster" : "elliptic_cap or rectangle"));
 }
+
+shallow::RunoutPath Runout2DScenario::path() const {
+  if (terrain) {
+    const std::shared_ptr<const Terrain> t = terrain;
+    return shallow::RunoutPath{[t](double x, double y) {
+      const auto& g = t->geo.grid;
+      const int i = std::clamp(static_cast<int>(std::floor((x - g.x0) / g.dx)), 0, g.nx - 1);
+      const int j = std::clamp(static_cast<int>(std::floor((y - g.y0) / g.dy)), 0, g.ny - 1);
+      return t->along[static_cast<std::size_t>(g.index(i, j))];
+    }};
+  }
+  const shallow::SurfaceFrame f = frame;
+  return shallow::RunoutPath{[f](double x, double y) { return f.xi(x, y); }};
+}
+
+namespace {
+
+// What every 2-D run shares once the grid and release are known: numerics, stopping, limits.
+void finishScenario(const Scene& scene, Runout2DScenario& sc) {
+  sc.active.tileSize = static_cast<int>(scene.integer("grid", "tile_size"));
+  sc.active.enabled = scene.flag("grid", "active_set");
+  sc.releaseMaxDepth = 0.0;
+  for (double h : sc.releaseDepth) sc.releaseMaxDepth = std::max(sc.releaseMaxDepth, h);
+  sc.physics.model.velocityEpsilon = 1e-8 * sc.releaseMaxDepth;
+  sc.physics.time.absoluteTolerance = scene.real("numerics", "atol_fraction") * sc.releaseMaxDepth;
+  sc.run = runoutStopping(scene);
+  sc.snapshotValues = 3.0 * static_cast<double>(sc.grid.cells()) * (std::floor(sc.run.endTime / sc.run.outputInterval) + 2.0);
+  if (sc.snapshotValues > kMaxSnapshotValues2D) {
+    std::ostringstream msg;
+    msg << std::setprecision(3) << "snapshots every " << sc.run.outputInterval << " s to t_end_s would keep "
+        << sc.snapshotValues * 8.0 / 1e9 << " GB; allowed: output_interval_s >= "
+        << 3.0 * static_cast<double>(sc.grid.cells()) * sc.run.endTime / kMaxSnapshotValues2D << " s on this grid";
+    scene.fail("run", "output_interval_s", msg.str());
+  }
+}
+
+RunoutPhysics physics2D(const Scene& scene) {
+  RunoutPhysics p = runoutPhysics(scene);
+  if (!shallow::isFixedStepMethod(p.time.method))
+    scene.fail("numerics", "method", "2-D runs use ssprk3, ssprk2 or euler (the adaptive and regularised methods "
+                                     "cannot follow the active set; docs/shallow-2d.md)");
+  return p;
+}
+
+Runout2DScenario buildTerrainScenario(const Scene& scene) {
+  Runout2DScenario sc;
+  auto t = std::make_shared<Terrain>(loadTerrain(scene));
+  sc.physics = physics2D(scene);
+  sc.surface = t->surface;
+  sc.grid = t->geo.grid;
+  sc.releaseDepth = terrainRelease(scene, *t);
+  const double dA = sc.grid.dx * sc.grid.dy;
+  sc.releaseVolume = sc.releaseVolumeNormal = 0.0;
+  for (int j = 0; j < sc.grid.ny; ++j)
+    for (int i = 0; i < sc.grid.nx; ++i) {
+      const double h = sc.releaseDepth[static_cast<std::size_t>(sc.grid.index(i, j))];
+      if (!(h > 0.0)) continue;
+      sc.releaseVolume += h * t->surface->at(sc.grid.xc(i), sc.grid.yc(j)).secTheta() * dA;
+      sc.releaseVolumeNormal += h * dA;
+    }
+  terrainPath(scene, *t, sc.releaseDepth);
+  sc.terrain = t;
+  finishScenario(scene, sc);
+  sc.run.coveredDepth = t->depthThreshold;
+  return sc;
+}
+
+}  // namespace
 
 Runout2DScenario buildRunout2DScenario(const Scene& scene) {
   checkRunoutDimension(scene, true);
+  if (isTerrain(scene)) return buildTerrainScenario(scene);
   Runout2DScenario sc;
   const std::string& kind = scene.text("topography", "kind");
   sc.frame.azimuth = scene.real("topography", "azimuth_deg") * kDeg;
@@ -85,10 +196,7 @@ Runout2DScenario buildRunout2DScenario(const Scene& scene) {
   } catch (const shallow::ShallowError& e) {
     scene.fail("topography", "kind", e.what());
   }
-  sc.physics = runoutPhysics(scene);
-  if (!shallow::isFixedStepMethod(sc.physics.time.method))
-    scene.fail("numerics", "method", "2-D runs use ssprk3, ssprk2 or euler (the adaptive and regularised methods "
-                                     "cannot follow the active set; docs/shallow-2d.md)");
+  sc.physics = physics2D(scene);
 
   const double dx = scene.real("grid", "cell_size_m");
   const double x0 = scene.real("grid", "x_min_m"), x1 = scene.real("grid", "x_max_m");
@@ -98,8 +206,6 @@ Runout2DScenario buildRunout2DScenario(const Scene& scene) {
   const double nx = std::round((x1 - x0) / dx), ny = std::round((y1 - y0) / dx);
   if (nx * ny > 2e9) scene.fail("grid", "cell_size_m", "the grid would have " + std::to_string(nx * ny) + " cells (at most 2e9)");
   sc.grid = shallow::Grid2D{x0, y0, dx, dx, static_cast<int>(nx), static_cast<int>(ny)};
-  sc.active.tileSize = static_cast<int>(scene.integer("grid", "tile_size"));
-  sc.active.enabled = scene.flag("grid", "active_set");
 
   // The release: an ellipse (or rectangle) in arc length s down the fall line from its centre
   // and distance eta across, thickness normal to the bed, scaled to volume_m3.
@@ -156,21 +262,8 @@ Runout2DScenario buildRunout2DScenario(const Scene& scene) {
   for (double& h : sc.releaseDepth) h *= scale;
   sc.releaseVolume = volume;
   sc.releaseVolumeNormal = rawNormal * scale * dA;
-  sc.releaseMaxDepth = 0.0;
-  for (double h : sc.releaseDepth) sc.releaseMaxDepth = std::max(sc.releaseMaxDepth, h);
-  sc.physics.model.velocityEpsilon = 1e-8 * sc.releaseMaxDepth;
-  sc.physics.time.absoluteTolerance = scene.real("numerics", "atol_fraction") * sc.releaseMaxDepth;
-
-  sc.run = runoutStopping(scene);
+  finishScenario(scene, sc);
   sc.run.coveredDepth = scene.real("run", "arrival_depth_fraction") * sc.releaseMaxDepth;
-  sc.snapshotValues = 3.0 * static_cast<double>(sc.grid.cells()) * (std::floor(sc.run.endTime / sc.run.outputInterval) + 2.0);
-  if (sc.snapshotValues > kMaxSnapshotValues2D) {
-    std::ostringstream msg;
-    msg << std::setprecision(3) << "snapshots every " << sc.run.outputInterval << " s to t_end_s would keep "
-        << sc.snapshotValues * 8.0 / 1e9 << " GB; allowed: output_interval_s >= "
-        << 3.0 * static_cast<double>(sc.grid.cells()) * sc.run.endTime / kMaxSnapshotValues2D << " s on this grid";
-    scene.fail("run", "output_interval_s", msg.str());
-  }
   return sc;
 }
 
@@ -179,8 +272,7 @@ Runout2DResult runScenario2D(const Runout2DScenario& sc, bool showProgress) {
   shallow::ShallowModel2D model(sc.grid, *sc.surface, *sc.physics.friction, sc.physics.model, sc.physics.scheme, sc.active);
   const std::vector<double> U0 = model.initialState(sc.releaseDepth);
   shallow::ErkIntegrator2D integ(model, U0, 0.0, sc.physics.time);
-  const shallow::SurfaceFrame frame = sc.frame;
-  const shallow::RunoutPath path{[frame](double x, double y) { return frame.xi(x, y); }};
+  const shallow::RunoutPath path = sc.path();
   Progress progress("runout", sc.run.endTime, "sim s");
   Runout2DResult r;
   r.record = shallow::runRunout2D(integ, sc.run, path, [&](double t, const shallow::FlowDiagnostics2D& d) {
@@ -189,7 +281,7 @@ Runout2DResult runScenario2D(const Runout2DScenario& sc, bool showProgress) {
     if (!showProgress) return;
     progress.update(t, std::function<std::string()>([&] {
       std::ostringstream now;
-      now << std::setprecision(4) << "front xi = " << d.front << " m, volume " << d.volume / sc.releaseVolume * 100.0
+      now << std::setprecision(4) << (sc.terrain ? "front along the path " : "front xi = ") << d.front << " m, volume " << d.volume / sc.releaseVolume * 100.0
           << " % of the release";
       if (d.outflow > 0.0) now << " (" << d.outflow / sc.releaseVolume * 100.0 << " % out)";
       now << ", max speed " << d.maxSpeed << " m/s, " << model.activeTileCount() << " of " << model.layout().tiles() << " tiles";
@@ -212,10 +304,10 @@ std::string honestStops2D(const Runout2DResult& res) {
   if (s.lowerBound) {
     m << "; " << 100.0 * s.outflowFraction << " % of the release LEFT THE GRID from t = " << r.outflowStart << " s (";
     bool first = true;
-    for (int k = 0; k < shallow::kGridEdges; ++k)
-      if (r.outflowByEdge[static_cast<std::size_t>(k)] > 1e-9 * r.volume.front()) {  // round-off aside
-        m << (first ? "" : ", ") << shallow::gridEdgeName(static_cast<shallow::GridEdge>(k)) << " "
-          << 100.0 * r.outflowByEdge[static_cast<std::size_t>(k)] / std::max(1e-300, r.volume.front()) << " %";
+    for (int k = 0; k < shallow::kBoundaries; ++k)
+      if (r.outflowByBoundary[static_cast<std::size_t>(k)] > 1e-9 * r.volume.front()) {  // round-off aside
+        m << (first ? "" : ", ") << shallow::boundaryName(static_cast<shallow::OutflowBoundary>(k)) << " "
+          << 100.0 * r.outflowByBoundary[static_cast<std::size_t>(k)] / std::max(1e-300, r.volume.front()) << " %";
         first = false;
       }
     m << "): the runout is a lower bound (enlarge [grid])";
@@ -276,23 +368,32 @@ void writeRunout2D(OutputStage& stage, const Runout2DScenario& sc, const Runout2
       {"runout_distance_m", s.runoutDistance},       {"front_initial_xi_m", s.frontInitial},
       {"front_final_xi_m", s.frontFinal},            {"deposit_area_m2", s.depositArea},
       {"max_thickness_m", s.maxThickness},           {"com_travel_m", s.comTravel},
-      {"angle_of_reach_deg", s.angleOfReachDeg},     {"stop_time_s", s.stopTime},
+      {"release_top_along_m", s.releaseTopAlong},    {"release_top_z_m", s.releaseTopZ},
+      {"reach_along_m", s.reachAlong},               {"reach_z_m", s.reachZ},
+      {"reach_length_m", s.reachLength},             {"angle_of_reach_deg", s.angleOfReachDeg},
+      {"com_drop_m", s.comDrop},                     {"travel_angle_deg", s.travelAngleDeg},
+      {"deposit_volume_m3", s.depositVolume},        {"stop_time_s", s.stopTime},
       {"release_volume_m3", s.volume},               {"release_volume_normal_m3", s.volumeNormal},
       {"volume_balance_error", s.volumeError},       {"steps", static_cast<double>(r.statistics.steps)},
       {"rhs_evaluations", static_cast<double>(r.statistics.rhsEvaluations)}, {"resizes", static_cast<double>(r.resizes)},
       {"wall_time_s", res.wallSeconds},              {"at_rest", s.atRest ? 1.0 : 0.0},
       {"final_max_speed_m_s", s.finalMaxSpeed},      {"final_kinetic_energy_fraction", s.finalKineticFraction},
       {"outflow_fraction", s.outflowFraction},       {"outflow_start_s", r.outflowStart},
-      {"outflow_west_m3", r.outflowByEdge[0]},       {"outflow_east_m3", r.outflowByEdge[1]},
-      {"outflow_south_m3", r.outflowByEdge[2]},      {"outflow_north_m3", r.outflowByEdge[3]},
+      {"outflow_west_m3", r.outflowByBoundary[0]},       {"outflow_east_m3", r.outflowByBoundary[1]},
+      {"outflow_south_m3", r.outflowByBoundary[2]},      {"outflow_north_m3", r.outflowByBoundary[3]},
+      {"outflow_outside_m3", r.outflowByBoundary[4]},
       {"runout_is_lower_bound", s.lowerBound ? 1.0 : 0.0}};
   {
     std::ostringstream csv;
     csv << "# granflow runout (2-D) summary: " << record.command() << "\n"
         << "# stop reason: " << r.stopReason << "; law: " << sc.physics.friction->describe() << "\n"
         << "# " << honestStops2D(res) << "\n"
-        << "# lengths in m (horizontal; xi along the fall line), thickness in m normal to the bed, volumes in m^3, "
-           "areas in m^2 (horizontal)\n"
+        << (sc.terrain ? "# DEM: " + sc.terrain->demDescription + "\n# release: " + sc.terrain->releaseSource +
+                             "\n# path: " + sc.terrain->pathSource + "\n"
+                       : std::string())
+        << "# lengths in m (horizontal; " << (sc.terrain ? "along: arc length of the path" : "xi along the fall line")
+        << "), thickness in m normal to the bed, volumes in m^3, areas in m^2 (horizontal); angle of reach: from the "
+           "top of the release to the farthest point reached; travel angle: of the centre of mass\n"
         << "key,value\n" << std::setprecision(10);
     for (const auto& [k, v] : summary) csv << k << "," << v << "\n";
     stage.writeText("summary.csv", csv.str());
@@ -359,8 +460,10 @@ void writeRunout2D(OutputStage& stage, const Runout2DScenario& sc, const Runout2
   h5.attribute("/solver", "rhs_evaluations", static_cast<double>(r.statistics.rhsEvaluations));
   h5.attribute("/solver", "min_step_s", r.statistics.minStep);
   h5.attribute("/solver", "max_step_s", r.statistics.maxStep);
+  if (sc.terrain) writeTerrainData(h5, sc, res);
   h5.close();
   stage.writeText("runout.xdmf", xdmf(sc, res));
+  if (sc.terrain) writeTerrainMaps(stage, sc, res, record);
 }
 
 }  // namespace granflow::app

@@ -22,7 +22,7 @@ namespace granflow::app {
 
 const std::vector<std::string>& RunoutScenario::sections() {
   static const std::vector<std::string> s{"calibration", "material", "topography", "grid", "release",
-                                          "model", "numerics", "run", "output"};
+                                          "model", "numerics", "run", "maps", "output"};
   return s;
 }
 

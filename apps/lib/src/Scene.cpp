@@ -387,6 +387,14 @@ const std::string& Scene::text(std::string_view s, std::string_view k) const {
 const std::vector<double>& Scene::reals(std::string_view s, std::string_view k) const {
   return std::get<std::vector<double>>(entry(s, k).value);
 }
+std::filesystem::path Scene::inputPath(std::string_view s, std::string_view k) const {
+  const std::filesystem::path p(text(s, k));
+  if (p.empty() || p.is_absolute() || file_.empty()) return p;
+  const std::string& where = entry(s, k).location;
+  if (where == "default" || where.rfind("--set", 0) == 0) return p;
+  return file_.parent_path() / p;
+}
+
 std::optional<double> Scene::optionalReal(std::string_view s, std::string_view k) const {
   if (!has(s, k)) return std::nullopt;
   return real(s, k);

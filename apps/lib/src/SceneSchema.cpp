@@ -103,13 +103,13 @@ std::vector<SectionSpec> build() {
                      "largest slope angle of the h_stop figure", true, true)}});
   s.push_back({"topography",
                "The bed along the slope-aligned coordinate s (m from the top of the domain).",
-               {choice("kind", "slope_to_plane", {"slope_to_plane", "profile", "inclined_plane", "parabolic_chute", "bowl"},
+               {choice("kind", "slope_to_plane", {"slope_to_plane", "profile", "inclined_plane", "parabolic_chute", "bowl", "raster"},
                        "1-D: slope_to_plane: a plane slope, a circular transition, a horizontal "
                        "runout plane; profile: a terrain profile from profile_file. 2-D (with [grid]): "
                        "inclined_plane: slope_to_plane as a surface (runout_length_m 0: no runout plane); "
                        "parabolic_chute: z = drop_m (1 - xi/chute_length_m)^2, flat beyond, with a lateral "
                        "parabolic channel; bowl: an elliptic paraboloid. The fall line (xi) runs from the "
-                       "grid origin at azimuth_deg to the x axis"),
+                       "grid origin at azimuth_deg to the x axis; raster: a DEM (dem_file) on its own grid and CRS"),
                 real("slope_angle_deg", "32.0", 0.0, 89.0, "deg", "slope angle theta_s", true, false),
                 real("slope_length_m", "1.5", 0.0, 1e6, "m", "length of the plane slope along s", true),
                 real("transition_radius_m", "0.2", 0.0, 1e6, "m",
@@ -124,31 +124,42 @@ std::vector<SectionSpec> build() {
                 real("channel_radius_m", "0.0", 0.0, 1e9, "m",
                      "parabolic_chute: radius of curvature of the lateral channel at its axis (0: no channel)"),
                 real("bowl_radius_x_m", "20.0", 0.0, 1e9, "m", "bowl: radius of curvature along the fall line", true),
-                real("bowl_radius_y_m", "20.0", 0.0, 1e9, "m", "bowl: radius of curvature across it", true)}});
+                real("bowl_radius_y_m", "20.0", 0.0, 1e9, "m", "bowl: radius of curvature across it", true),
+                text("dem_file", "",
+                     "raster: the DEM, any raster GDAL reads (GeoTIFF, ESRI ASCII grid .asc), band 1, elevations "
+                     "in m; nodata cells are outside the domain (mass reaching them leaves the run and is "
+                     "reported). A relative path is relative to the scene file")}});
   s.push_back({"grid",
-               "2-D runs: the horizontal raster (grid coordinates; the fall line starts at the origin).",
+               "2-D runs: the horizontal raster (grid coordinates; the fall line starts at the origin). "
+               "For topography.kind = \"raster\" the grid is the DEM's, in its CRS: cell_size_m resamples it "
+               "(GDAL, average) and the four edges, if all set, crop it; unset, the DEM's own.",
                {real("cell_size_m", "0.05", 0.0, 1e4, "m", "cell size (square cells)", true),
-                real("x_min_m", "-1.0", -1e7, 1e7, "m", "west edge"),
-                real("x_max_m", "4.0", -1e7, 1e7, "m", "east edge"),
-                real("y_min_m", "-1.5", -1e7, 1e7, "m", "south edge"),
-                real("y_max_m", "1.5", -1e7, 1e7, "m", "north edge"),
+                real("x_min_m", "-1.0", -1e9, 1e9, "m", "west edge"),
+                real("x_max_m", "4.0", -1e9, 1e9, "m", "east edge"),
+                real("y_min_m", "-1.5", -1e9, 1e9, "m", "south edge"),
+                real("y_max_m", "1.5", -1e9, 1e9, "m", "north edge"),
                 integer("tile_size", "16", 8, 1024,
                         "cells per side of a tile; only tiles with material and a ring around them are computed"),
                 flag("active_set", true, "compute only the active tiles (false: the whole grid; same results, bitwise)")}});
   s.push_back({"release",
                "The released mass (per unit width).",
-               {choice("shape", "cap", {"cap", "box", "elliptic_cap", "rectangle"},
+               {choice("shape", "cap", {"cap", "box", "elliptic_cap", "rectangle", "polygon", "raster"},
                        "1-D: cap: Savage-Hutter parabolic cap h = (3V/4l)(1 - xi^2); box: uniform depth "
                        "V/length. 2-D: elliptic_cap: h = h0 (1 - (s/a)^2 - (eta/b)^2) with s the arc length "
-                       "down the fall line from the centre, eta across; rectangle: uniform depth. Thickness "
-                       "normal to the bed"),
+                       "down the fall line from the centre, eta across; rectangle: uniform depth. On a raster "
+                       "DEM: polygon: the polygons of file (any OGR vector format, reprojected to the DEM's CRS), "
+                       "every cell whose centre lies inside taking the thickness; raster: a thickness raster "
+                       "(file) warped onto the DEM's grid. Thickness normal to the bed"),
                 real("volume_m2", "0.00133", 0.0, 1e9, "m^2", "1-D: released volume per unit width V", true),
                 real("volume_m3", "0.1", 0.0, 1e12, "m^3",
                      "2-D: released volume (sum of h / cos(theta) over the cells; the rasterised release is scaled to it)", true),
                 real("center_m", "0.2", 0.0, 1e7, "m", "position of the release centre along s (2-D: arc length down the fall line)"),
                 real("center_across_m", "0.0", -1e7, 1e7, "m", "2-D: position of the centre across the fall line"),
                 real("length_m", "0.2", 0.0, 1e6, "m", "release length along s (cap: 2 l; elliptic_cap: 2 a)", true),
-                real("width_m", "0.2", 0.0, 1e6, "m", "2-D: release width across the fall line (elliptic_cap: 2 b)", true)}});
+                real("width_m", "0.2", 0.0, 1e6, "m", "2-D: release width across the fall line (elliptic_cap: 2 b)", true),
+                text("file", "", "polygon, raster: the release file (relative to the scene file)"),
+                text("thickness_attribute", "thickness", "polygon: the attribute holding each polygon's thickness (m)"),
+                real("thickness_m", "0.0", 0.0, 1e4, "m", "polygon: one thickness for every polygon (0: from thickness_attribute)")}});
   s.push_back({"model",
                "Depth-averaged model parameters (paper Eq. 6).",
                {real("alpha", "1.0", 1.0, 2.0, "", "momentum shape factor (1: plug flow, 1.25: Bagnold profile)"),
@@ -308,6 +319,17 @@ std::vector<SectionSpec> build() {
     ar.repeated = true;
     s.push_back(std::move(ar));
   }
+  s.push_back({"maps",
+               "2-D runs on a raster DEM: the hazard maps (GeoTIFF and ESRI ASCII grid in the DEM's georeference) "
+               "and the runout along a path.",
+               {real("depth_threshold_m", "0.05", 0.0, 1e3, "m",
+                     "a cell is reached when h exceeds this (arrival_time, the farthest point reached, deposit "
+                     "area); peak speed and pressure count only while h exceeds it", true),
+                real("density_kg_m3", "200.0", 0.0, 1e5, "kg/m^3",
+                     "flow density for peak_pressure = rho u^2 (200: AvaFrame's snow; 1500-2000 for debris or rock)", true),
+                text("path_file", "",
+                     "a polyline (OGR vector file, relative to the scene file) along which runout is measured; "
+                     "empty: the steepest-descent line from the top of the release")}});
   s.push_back({"output",
                "Where results go.",
                {text("dir", "out", "output directory (created; files are written to temporary "
@@ -324,7 +346,7 @@ const char* sectionReaders(std::string_view section) {
   // Named in the refusal of a section a command does not read, and in docs/scene-keys.md.
   static const std::pair<const char*, const char*> readers[] = {
       {"calibration", "granflow runout, compare, friction"}, {"material", "granflow runout, compare, friction"},
-      {"calibration_report", "granflow calibration"},        {"topography", "granflow runout, compare"},     {"grid", "granflow runout (2-D)"},
+      {"calibration_report", "granflow calibration"},        {"topography", "granflow runout, compare"},     {"grid", "granflow runout (2-D)"}, {"maps", "granflow runout (2-D, raster DEM)"},
       {"release", "granflow runout, compare"},               {"model", "granflow runout, compare"},
       {"numerics", "granflow runout, compare"},              {"run", "granflow runout, compare"},
       {"compare", "granflow compare"},                       {"chute", "granflow dem, hstop, steady, campaign"},

@@ -16,10 +16,12 @@ struct Grid2D {
   std::int64_t index(int i, int j) const { return static_cast<std::int64_t>(j) * nx + i; }  ///< row-major, x fastest
 };
 
-/// Edges of the grid, in the order the state vector records their outflow.
-enum class GridEdge : int { West = 0, East = 1, South = 2, North = 3 };
-inline constexpr int kGridEdges = 4;
-const char* gridEdgeName(GridEdge e);  ///< "west" (-x), "east" (+x), "south" (-y), "north" (+y)
+/// Where material leaves the domain, in the order the state vector records its outflow: the four
+/// edges of the grid, and the cells outside the domain inside it (a DEM's nodata).
+enum class OutflowBoundary : int { West = 0, East = 1, South = 2, North = 3, Outside = 4 };
+inline constexpr int kBoundaries = 5;
+/// "west" (-x), "east" (+x), "south" (-y), "north" (+y), "outside" (cells outside the domain)
+const char* boundaryName(OutflowBoundary e);
 
 struct TileLayout {
   int size = 16;  ///< T

@@ -25,8 +25,12 @@ struct RunoutRecord2D {
   // Time series at outputInterval / 20 and at the end.
   std::vector<double> time, front, volume, outflow, kineticEnergy, maxSpeed, wetArea;
   std::vector<int> activeTiles;
-  std::vector<double> peakDepth, peakSpeed;  ///< per grid cell
-  std::array<double, kGridEdges> outflowByEdge{};
+  /// Per grid cell: the largest h (m), and the largest speed along the bed (m/s) while h exceeds
+  /// the arrival depth (RunoutOptions::coveredDepth: a thin film's speed is no hazard).
+  std::vector<double> peakDepth, peakSpeed;
+  /// Per grid cell: the first time (s) h exceeded the arrival depth; NaN if never.
+  std::vector<double> arrivalTime;
+  std::array<double, kBoundaries> outflowByBoundary{};
   double stopTime = 0.0;
   std::string stopReason;  ///< "static equilibrium", "kinetic energy", "end time"
   double outflowStart = std::numeric_limits<double>::quiet_NaN();
@@ -46,13 +50,24 @@ FlowDiagnostics2D diagnose2D(const ShallowModel2D& model, const double* U, const
 RunoutRecord2D runRunout2D(ErkIntegrator2D& integrator, const RunoutOptions& options, const RunoutPath& path,
                            const std::function<void(double t, const FlowDiagnostics2D& now)>& progress = {});
 
+// The angles of a runout, one definition for 1-D and 2-D (docs/runout-output.md):
+//   angle of reach (Heim's Fahrboeschung) = atan(drop from the top of the release to the farthest
+//     point the flow reached / the horizontal distance between them along the path);
+//   travel angle = atan(drop of the centre of mass / its horizontal travel along the path), whose
+//     tangent is the mean effective friction coefficient of the run.
 struct RunoutSummary2D {
   double frontInitial = 0.0, frontFinal = 0.0;  ///< along the path, m (horizontal)
   double runoutDistance = 0.0;                   ///< front travel, m (horizontal)
+  double releaseTopAlong = 0.0, releaseTopZ = 0.0;  ///< the highest release cell: along the path (m), elevation (m)
+  double reachAlong = 0.0, reachZ = 0.0;  ///< the farthest cell along the path whose peak depth exceeded the threshold
+  double reachLength = 0.0;               ///< reachAlong - releaseTopAlong, m (horizontal)
+  double travelAngleDeg = 0.0;            ///< the centre of mass's
+  double comDrop = 0.0;                   ///< m
+  double depositVolume = 0.0;             ///< true volume left on the grid at the end, m^3
   double maxThickness = 0.0;                     ///< m, normal to the bed
   double depositArea = 0.0;                      ///< m^2 (horizontal) deeper than the threshold
   double comTravel = 0.0;                        ///< horizontal travel of the centre of mass, m
-  double angleOfReachDeg = 0.0;  ///< atan(drop of the front / its horizontal travel)
+  double angleOfReachDeg = 0.0;  ///< from the top of the release to the farthest point reached
   double stopTime = 0.0;
   double volumeError = 0.0;      ///< (V_final + V_out - V_0) / V_0
   double volume = 0.0;           ///< released volume, m^3 (true volume, sum h / cos(theta) dA)

@@ -25,7 +25,10 @@
 // has magnitude <= mu_static R; it then carries no mass and each side's own pressure.
 //
 // State vector: per active tile (in increasing tile order) T^2 values of H, then of M_x, then
-// of M_y, then 4 outflow volumes (GridEdge order). Boundaries: outflow on every edge.
+// of M_y, then 5 outflow volumes (OutflowBoundary order). Boundaries: outflow on every edge of
+// the grid, and on the cells outside the domain (Surface::inside false, a DEM's nodata): such a
+// cell stays empty, a dry neighbour to the flow, and the volume that the faces carry into it
+// is the Outside outflow.
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -49,6 +52,7 @@ struct CellGeometry {
   double bx = 0.0, by = 0.0;               ///< grad b
   double bxx = 0.0, bxy = 0.0, byy = 0.0;  ///< Hess b
   double axx = 0.0, axy = 0.0, ayy = 0.0;  ///< (g'/c) G^-1
+  bool outside = false;                    ///< outside the domain: stays empty, its inflow leaves the run
   double gEffX() const { return axx * c * c; }
   double gEffY() const { return ayy * c * c; }
   /// u^T Hess(b) u for a horizontal velocity u (1/m times m^2/s^2).
@@ -87,8 +91,8 @@ class ShallowModel2D {
   int size() const;
   int activeTileCount() const { return static_cast<int>(active_.size()); }
   const std::vector<int>& activeTiles() const { return active_; }
-  /// Offset of the outflow volumes (4, GridEdge order) in the state vector.
-  int outflowOffset() const { return size() - kGridEdges; }
+  /// Offset of the outflow volumes (kBoundaries, OutflowBoundary order) in the state vector.
+  int outflowOffset() const { return size() - kBoundaries; }
 
   /// Sets the layout for an initial field of normal thickness h (nx * ny, row-major, m) at
   /// rest and returns the state vector (H = h / c, M = 0, no outflow).

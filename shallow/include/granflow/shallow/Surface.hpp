@@ -23,6 +23,9 @@ class Surface {
  public:
   virtual ~Surface() = default;
   virtual SurfacePoint at(double x, double y) const = 0;
+  /// Whether (x, y) belongs to the domain: false where a DEM has no data. Material reaching a
+  /// cell outside leaves the run there (an outflow boundary, OutflowBoundary::Outside).
+  virtual bool inside(double /*x*/, double /*y*/) const { return true; }
   /// One line for reports and output files.
   virtual std::string describe() const = 0;
 };

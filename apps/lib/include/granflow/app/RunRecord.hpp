@@ -2,6 +2,7 @@
 // What every output file records about the run that made it: the command, the resolved
 // scene, the code version, the thread count, the wall time and the date.
 #include <chrono>
+#include <map>
 #include <string>
 
 namespace granflow::app {
@@ -20,6 +21,8 @@ class RunRecord {
   double wallSeconds() const;
   /// Attributes on `object` (e.g. "/"): command, scene, code_version, threads, wall_time_s, created.
   void write(Hdf5Writer& h5, const std::string& object) const;
+  /// The same as text fields (for GeoTIFF tags and other key-value metadata).
+  std::map<std::string, std::string> fields() const;
   /// The same as '#' comment lines.
   void write(CsvWriter& csv) const;
   const std::string& command() const { return command_; }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "granflow/app/RunoutScenario.hpp"
+#include "granflow/app/Terrain.hpp"
 #include "granflow/shallow/RunoutSimulation2D.hpp"
 #include "granflow/shallow/Surface.hpp"
 
@@ -34,6 +35,10 @@ struct Runout2DScenario {
   double releaseVolumeNormal = 0.0;  ///< sum h dA, m^3
   double releaseMaxDepth = 0.0;
   double snapshotValues = 0.0;
+  /// topography.kind = "raster": the DEM, release polygons and path (null for analytic surfaces).
+  std::shared_ptr<const Terrain> terrain;
+  /// Where a cell lies along the path (m): the fall line xi, or the terrain path's arc length.
+  shallow::RunoutPath path() const;
 };
 
 Runout2DScenario buildRunout2DScenario(const Scene& scene);
@@ -47,6 +52,14 @@ struct Runout2DResult {
 
 Runout2DResult runScenario2D(const Runout2DScenario& scenario, bool showProgress);
 std::string honestStops2D(const Runout2DResult& result);
+class Hdf5Writer;
+/// A terrain run's extras in runout.h5: /terrain (CRS, geotransform, inside mask, release outline,
+/// path vertices), /peak/pressure, /peak/arrival_time.
+void writeTerrainData(Hdf5Writer& h5, const Runout2DScenario& scenario, const Runout2DResult& result);
+/// A terrain run's hazard maps in the DEM's georeference (GeoTIFF and .asc + .prj): peak_depth,
+/// peak_speed, peak_pressure, arrival_time, deposit_depth; and path_profile.csv.
+void writeTerrainMaps(OutputStage& stage, const Runout2DScenario& scenario, const Runout2DResult& result,
+                      const RunRecord& record);
 void writeRunout2D(OutputStage& stage, const Runout2DScenario& scenario, const Runout2DResult& result,
                    const RunRecord& record);
 

@@ -66,6 +66,9 @@ class Scene {
   /// String and Choice keys.
   const std::string& text(std::string_view section, std::string_view key) const;
   const std::vector<double>& reals(std::string_view section, std::string_view key) const;
+  /// A file named by a string key: a relative path given in the scene file is relative to the
+  /// scene file's directory; one given by --set (or a default) to the working directory.
+  std::filesystem::path inputPath(std::string_view section, std::string_view key) const;
   /// False for an optional key with no default that the scene does not set.
   bool has(std::string_view section, std::string_view key) const;
   /// Set by the file or --set (not left at its default).

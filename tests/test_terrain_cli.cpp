@@ -1,0 +1,121 @@
+// granflow runout on real terrain end to end (the avaAlr example at 20 m, resampled through
+// GDAL: the documented smoke size): maps in the DEM's georeference, the rasterised release volume,
+// the mass balance with the nodata outflow, the path quantities; and the refusals of releases off
+// the raster or on nodata and of analytic keys in a DEM scene.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+
+#include "TestSupport.hpp"
+#include "granflow/app/CsvTable.hpp"
+#include "granflow/app/GeoRaster.hpp"
+#include "granflow/app/Hdf5File.hpp"
+
+using namespace granflow;
+using namespace granflow::test;
+
+namespace {
+const std::string kExample = std::string(GRANFLOW_SOURCE_DIR) + "/examples/runout_avaAlr.toml";
+const std::string kData = std::string(GRANFLOW_SOURCE_DIR) + "/examples/data/avaAlr";
+
+std::map<std::string, double> summaryOf(const std::filesystem::path& file) {
+  std::ifstream f(file);
+  std::map<std::string, double> out;
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#' || line == "key,value") continue;
+    const auto comma = line.find(',');
+    out[line.substr(0, comma)] = std::stod(line.substr(comma + 1));
+  }
+  return out;
+}
+
+// A GeoJSON square (WGS84) of half-sides a, b degrees around (lon, lat).
+std::filesystem::path squareRelease(const TempDir& d, const std::string& name, double lon, double lat, double a, double b) {
+  const auto file = d / name;
+  std::ofstream f(file);
+  f.precision(15);
+  f << "{\"type\": \"FeatureCollection\", \"features\": [{\"type\": \"Feature\", \"properties\": {\"thickness\": 2.0}, "
+    << "\"geometry\": {\"type\": \"Polygon\", \"coordinates\": [[[" << lon - a << ", " << lat - b << "], [" << lon + a << ", "
+    << lat - b << "], [" << lon + a << ", " << lat + b << "], [" << lon - a << ", " << lat + b << "], [" << lon - a << ", "
+    << lat - b << "]]]}}]}\n";
+  return file;
+}
+}  // namespace
+
+TEST_CASE("granflow runout runs the avaAlr terrain example and writes georeferenced maps", "[cli][runout][terrain]") {
+  TempDir d;
+  const auto out = d / "run";
+  const auto r = runGranflow("runout " + kExample + " --set output.dir=" + out.string() +
+                             " --set output.figures=false --set grid.cell_size_m=20 --set run.t_end_s=30");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("EPSG:31287") && Catch::Contains("resampled by GDAL"));
+  const app::GeoField dem = app::readGeoRaster(kData + "/avaAlr.tif");
+  for (const char* name : {"peak_depth", "peak_speed", "peak_pressure", "arrival_time", "deposit_depth"})
+    for (const char* ext : {".tif", ".asc"}) {
+      INFO(name << ext);
+      REQUIRE(std::filesystem::exists(out / (std::string(name) + ext)));
+      const app::GeoField m = app::readGeoRaster(out / (std::string(name) + ext));
+      CHECK(m.geo.grid.dx == Approx(20.0));
+      // GDAL keeps the DEM's upper-left corner when it resamples.
+      CHECK(m.geo.grid.x0 == Approx(dem.geo.grid.x0).margin(1e-6));
+      CHECK(m.geo.grid.y0 + m.geo.grid.ny * 20.0 == Approx(dem.geo.grid.y0 + dem.geo.grid.ny * 5.0).margin(1e-6));
+      CHECK(m.geo.crsName() == dem.geo.crsName());
+      CHECK(std::filesystem::exists(out / (std::string(name) + ".prj")));
+    }
+  const auto s = summaryOf(out / "summary.csv");
+  // The release: the polygon's cells (centre inside) times 1.0 m times the cell area; within 10 %
+  // of the polygon's area (4.09e4 m^2 by the shoelace formula) at 20 m cells.
+  const app::GeoFeatures rel = app::readGeoFeatures(kData + "/REL/relAlr.shp", app::GeometryKind::Polygon, dem.geo.crsWkt);
+  double area = 0.0;
+  const auto& ring = rel.features.at(0).parts.at(0);
+  for (std::size_t k = 0; k + 1 < ring.size(); ++k) area += 0.5 * (ring[k][0] * ring[k + 1][1] - ring[k + 1][0] * ring[k][1]);
+  area = std::fabs(area);
+  CHECK(area == Approx(4.09e4).epsilon(0.01));
+  const double cells = s.at("release_volume_normal_m3") / 400.0;
+  CHECK(cells == Approx(std::round(cells)).margin(1e-9));
+  CHECK(s.at("release_volume_normal_m3") == Approx(area).epsilon(0.10));
+  // True volume: h / cos(theta) over the cells, so larger on the 30-40 deg release slope.
+  CHECK(s.at("release_volume_m3") / s.at("release_volume_normal_m3") > 1.1);
+  CHECK(s.at("release_volume_m3") / s.at("release_volume_normal_m3") < 1.4);
+  CHECK(std::fabs(s.at("volume_balance_error")) < 1e-12);
+  CHECK(s.at("release_top_z_m") > 2200.0);  // the release lies at the top of the path
+  CHECK(s.at("reach_along_m") > s.at("release_top_along_m"));
+  CHECK(s.at("angle_of_reach_deg") > 15.0);
+  CHECK(s.at("angle_of_reach_deg") < 45.0);
+  // The peak-depth map: the release itself at least (1.0 m) where the release was.
+  const app::GeoField peak = app::readGeoRaster(out / "peak_depth.tif");
+  double top = 0.0;
+  for (double v : peak.values)
+    if (std::isfinite(v)) top = std::max(top, v);
+  CHECK(top >= 1.0 - 1e-6);
+  CHECK(std::filesystem::exists(out / "path_profile.csv"));
+  app::Hdf5Reader h5(out / "runout.h5");
+  CHECK_THAT(h5.stringAttribute("/terrain", "crs"), Catch::Contains("EPSG:31287"));
+  CHECK_THAT(h5.stringAttribute("/terrain", "release"), Catch::Contains("centre lies inside"));
+}
+
+TEST_CASE("a terrain release off the raster, on nodata, or with analytic keys is refused", "[cli][runout][terrain]") {
+  TempDir d;
+  const std::string base = "runout " + kExample + " --set output.figures=false --set grid.cell_size_m=40 --set output.dir=" +
+                           (d / "out").string();
+  // West of the raster's edge (x < 255202 m).
+  const auto off = squareRelease(d, "off.geojson", 11.4139173890774, 47.3168599176625, 0.002, 0.001);
+  auto r = runGranflow(base + " --set release.file=" + off.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Catch::Contains("release.file") && Catch::Contains("leaves the DEM's grid"));
+  // Inside the raster, on its nodata (west of the catchment).
+  const auto hole = squareRelease(d, "hole.geojson", 11.4178854752763, 47.3169266173604, 0.0008, 0.0004);
+  r = runGranflow(base + " --set release.file=" + hole.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Catch::Contains("release.file") && Catch::Contains("without data"));
+  r = runGranflow(base + " --set topography.azimuth_deg=10");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Catch::Contains("topography.azimuth_deg") && Catch::Contains("is a DEM"));
+  r = runGranflow(base + " --set topography.dem_file=" + (d / "none.tif").string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Catch::Contains("topography.dem_file") && Catch::Contains("no such file"));
+  CHECK_FALSE(std::filesystem::exists(d / "out" / "summary.csv"));
+}
