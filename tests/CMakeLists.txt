@@ -13,6 +13,7 @@ add_executable(granflow_tests
   test_dem_contact.cpp
   test_dem_observables.cpp
   test_protocols_cli.cpp
+  test_raster_surface.cpp
   test_rod_shape.cpp
   test_friction_law.cpp
   test_geo_raster.cpp

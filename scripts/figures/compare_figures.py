@@ -21,8 +21,8 @@ def main(d):
     wet = np.zeros_like(dep["x"][first], dtype=bool)
     for a in ars:
         m = dep["AR"] == a
-        ax.plot(dep["x"][m], dep["h_final"][m] * 1e3, color=col[a], label=f"AR {a:g}")
-        wet |= dep["h_final"][m] > 1e-3 * dep["h_final"][m].max()
+        ax.plot(dep["x"][m], dep["deposit_depth"][m] * 1e3, color=col[a], label=f"AR {a:g}")
+        wet |= dep["deposit_depth"][m] > 1e-3 * dep["deposit_depth"][m].max()
     wet |= dep["h_initial"][first] > 0
     xs = dep["x"][first][wet]
     ax.set_xlim(xs.min() - 0.05, xs.max() + 0.05)

@@ -16,7 +16,7 @@ def main(d):
     def surface(h):
         return x - h * np.sin(th), z + h * np.cos(th)
 
-    exaggeration = 0.2 * (x.max() - x.min()) / max(dep["max_depth"].max(), 1e-12) / 10.0
+    exaggeration = 0.2 * (x.max() - x.min()) / max(dep["peak_depth"].max(), 1e-12) / 10.0
     fig, ax = plt.subplots(figsize=(8, 3.5))
     ax.plot(x, z, "k-", lw=1, label="bed")
     with h5py.File(os.path.join(d, "runout.h5"), "r") as f:
@@ -34,10 +34,10 @@ def main(d):
     save(fig, os.path.join(d, "snapshots.png"))
 
     fig, ax = plt.subplots(figsize=(7, 3))
-    m = (dep["h_final"] > 0) | (dep["h_initial"] > 0)
+    m = (dep["deposit_depth"] > 0) | (dep["h_initial"] > 0)
     lo, hi = (x[m].min(), x[m].max()) if m.any() else (x.min(), x.max())
     ax.fill_between(x, 0, dep["h_initial"] * 1e3, color="0.8", label="release")
-    ax.plot(x, dep["h_final"] * 1e3, "tab:red", label="deposit")
+    ax.plot(x, dep["deposit_depth"] * 1e3, "tab:red", label="deposit")
     ax.set_xlim(lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
     ax.set_xlabel("horizontal distance x (m)")
     ax.set_ylabel("thickness h (mm)")
@@ -46,10 +46,10 @@ def main(d):
     save(fig, os.path.join(d, "deposit.png"))
 
     fig, ax1 = plt.subplots(figsize=(7, 3))
-    ax1.plot(x, dep["max_depth"] * 1e3, "tab:blue")
+    ax1.plot(x, dep["peak_depth"] * 1e3, "tab:blue")
     ax1.set_ylabel("max depth (mm)", color="tab:blue")
     ax2 = ax1.twinx()
-    ax2.plot(x, dep["max_speed"], "tab:orange")
+    ax2.plot(x, dep["peak_speed"], "tab:orange")
     ax2.set_ylabel("max speed (m/s)", color="tab:orange")
     ax1.set_xlabel("horizontal distance x (m)")
     ax1.set_title("hazard envelopes")

@@ -70,7 +70,6 @@ RasterSurface::RasterSurface(const Grid2D& grid, std::vector<double> z, std::str
       const bool w = usable(i - 1, j), e = usable(i + 1, j), s = usable(i, j - 1), nn = usable(i, j + 1);
       if (w && e) {
         p.bx = (zz(i + 1, j) - zz(i - 1, j)) / (2.0 * dx);
-        p.bxx = (zz(i + 1, j) - 2.0 * z[k] + zz(i - 1, j)) / (dx * dx);
       } else if (e) {
         p.bx = (zz(i + 1, j) - z[k]) / dx;
       } else if (w) {
@@ -78,14 +77,35 @@ RasterSurface::RasterSurface(const Grid2D& grid, std::vector<double> z, std::str
       }
       if (s && nn) {
         p.by = (zz(i, j + 1) - zz(i, j - 1)) / (2.0 * dy);
-        p.byy = (zz(i, j + 1) - 2.0 * z[k] + zz(i, j - 1)) / (dy * dy);
       } else if (nn) {
         p.by = (zz(i, j + 1) - z[k]) / dy;
       } else if (s) {
         p.by = (z[k] - zz(i, j - 1)) / dy;
       }
-      if (usable(i - 1, j - 1) && usable(i + 1, j - 1) && usable(i - 1, j + 1) && usable(i + 1, j + 1))
-        p.bxy = (zz(i + 1, j + 1) - zz(i + 1, j - 1) - zz(i - 1, j + 1) + zz(i - 1, j - 1)) / (4.0 * dx * dy);
+    }
+  // The Hessian as the central difference of the gradient field (not the compact second
+  // difference): the model's metric G = I + grad b grad b^T changes from cell to cell with this
+  // gradient, and the curvature term u^T Hess(b) u keeps the kinetic energy only if it sees the
+  // same bed. The compact stencil responds most to the 2-dx mode of a DEM's noise, which the
+  // central gradient does not see at all; at 100 m/s that mismatch feeds energy into the flow.
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const std::size_t k = static_cast<std::size_t>(grid.index(i, j));
+      if (!inside_[k]) continue;  // outside cells keep no curvature: nothing flows there
+      auto usable = [&](int a, int b) {
+        return a >= 0 && b >= 0 && a < nx && b < ny && inside_[static_cast<std::size_t>(grid.index(a, b))] != 0;
+      };
+      auto at = [&](int a, int b) -> const SurfacePoint& { return point_[static_cast<std::size_t>(grid.index(a, b))]; };
+      SurfacePoint& p = point_[k];
+      if (usable(i - 1, j) && usable(i + 1, j)) {
+        p.bxx = (at(i + 1, j).bx - at(i - 1, j).bx) / (2.0 * dx);
+        p.bxy = 0.5 * (at(i + 1, j).by - at(i - 1, j).by) / (2.0 * dx);
+      }
+      if (usable(i, j - 1) && usable(i, j + 1)) {
+        p.byy = (at(i, j + 1).by - at(i, j - 1).by) / (2.0 * dy);
+        p.bxy += 0.5 * (at(i, j + 1).bx - at(i, j - 1).bx) / (2.0 * dy);
+      }
+      if (!(usable(i - 1, j) && usable(i + 1, j) && usable(i, j - 1) && usable(i, j + 1))) p.bxy = 0.0;
     }
 }
 

@@ -103,6 +103,10 @@ RunoutRecord runRunout(TimeIntegrator& integ, const RunoutOptions& o,
 
 namespace granflow::shallow {
 
+double runoutAngleDeg(double drop, double horizontal) {
+  return horizontal > 0.0 ? std::atan2(drop, horizontal) * 180.0 / M_PI : 0.0;
+}
+
 RunoutSummary summarize(const Topography& topo, const Mesh& mesh, const RunoutRecord& r,
                         const std::vector<double>& h0, const std::vector<double>& h1) {
   RunoutSummary s;
@@ -111,17 +115,21 @@ RunoutSummary summarize(const Topography& topo, const Mesh& mesh, const RunoutRe
   s.runoutDistance = topo.horizontal(s.frontFinal) - topo.horizontal(s.frontInitial);
   s.depositLength = r.final.front - r.final.rear;
   s.maxThickness = r.final.maxDepth;
-  auto comX = [&](const std::vector<double>& h) {
+  // The centre of mass: horizontal position and elevation.
+  auto com = [&](const std::vector<double>& h, bool elevation) {
     double m = 0.0, v = 0.0;
     for (int i = 0; i < mesh.cells; ++i) {
-      m += h[static_cast<std::size_t>(i)] * topo.horizontal(mesh.center(i));
+      const double c = mesh.center(i);
+      m += h[static_cast<std::size_t>(i)] * (elevation ? topo.elevation(c) : topo.horizontal(c));
       v += h[static_cast<std::size_t>(i)];
     }
     return v > 0.0 ? m / v : 0.0;
   };
-  s.comTravel = comX(h1) - comX(h0);
-  const double drop = topo.elevation(s.frontInitial) - topo.elevation(s.frontFinal);
-  s.angleOfReachDeg = s.runoutDistance > 0.0 ? std::atan2(drop, s.runoutDistance) * 180.0 / M_PI : 0.0;
+  s.comTravel = com(h1, false) - com(h0, false);
+  s.travelAngleDeg = runoutAngleDeg(com(h0, true) - com(h1, true), s.comTravel);
+  const double top = r.initial.rear;
+  s.angleOfReachDeg = runoutAngleDeg(topo.elevation(top) - topo.elevation(s.frontFinal),
+                                     topo.horizontal(s.frontFinal) - topo.horizontal(top));
   s.stopTime = r.stopTime;
   s.volumeError = (r.final.volume + r.final.outflow - r.initial.volume) / r.initial.volume;
   s.outflowFraction = r.initial.volume > 0.0 ? r.final.outflow / r.initial.volume : 0.0;

@@ -197,11 +197,14 @@ RunoutSummary2D summarize2D(const Grid2D& grid, const Surface& surface, const Ru
         s.reachZ = surface.at(grid.xc(i), grid.yc(j)).b;
       }
     }
-  if (s.reachAlong < -1e299) s.reachAlong = s.releaseTopAlong, s.reachZ = s.releaseTopZ;
+  if (s.reachAlong < -1e299) {
+    s.reachAlong = s.releaseTopAlong;
+    s.reachZ = s.releaseTopZ;
+  }
   s.reachLength = s.reachAlong - s.releaseTopAlong;
-  s.angleOfReachDeg = s.reachLength > 0.0 ? std::atan2(s.releaseTopZ - s.reachZ, s.reachLength) * 180.0 / M_PI : 0.0;
+  s.angleOfReachDeg = runoutAngleDeg(s.releaseTopZ - s.reachZ, s.reachLength);
   s.comDrop = m1.volume > 0.0 ? m0.z - m1.z : 0.0;
-  s.travelAngleDeg = s.comTravel > 0.0 ? std::atan2(s.comDrop, s.comTravel) * 180.0 / M_PI : 0.0;
+  s.travelAngleDeg = runoutAngleDeg(s.comDrop, s.comTravel);
   s.stopTime = r.stopTime;
   const double out = r.outflow.empty() ? 0.0 : r.outflow.back();
   const double vEnd = r.volume.empty() ? m1.volume : r.volume.back();

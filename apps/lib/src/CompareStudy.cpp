@@ -240,13 +240,15 @@ void writeCompare(OutputStage& stage, const RunoutScenario& base, const CompareO
   stage.writeText("compare.csv", csv.str());
 
   // Deposits and fronts of the nominal runs, for the figures.
-  CsvWriter dep({"AR", "x", "z", "h_initial", "h_final"});
+  CsvWriter dep({"AR", "x", "z", "h_initial", "deposit_depth", "h_final"});
+  dep.comment("h_final: deprecated, the same as deposit_depth (removed in the next release)");
   CsvWriter fronts({"AR", "t", "front_x"});
   for (const auto& ar : res.perAR) {
     for (int i = 0; i < base.mesh.cells; ++i) {
       const double s = base.mesh.center(i);
       dep.row({ar.AR, base.topography->horizontal(s), base.topography->elevation(s),
-               ar.nominal.initialDepth[static_cast<std::size_t>(i)], ar.nominal.finalDepth[static_cast<std::size_t>(i)]});
+               ar.nominal.initialDepth[static_cast<std::size_t>(i)], ar.nominal.finalDepth[static_cast<std::size_t>(i)],
+               ar.nominal.finalDepth[static_cast<std::size_t>(i)]});
     }
     const auto& r = ar.nominal.record;
     for (std::size_t k = 0; k < r.time.size(); ++k) fronts.row({ar.AR, r.time[k], base.topography->horizontal(r.front[k])});

@@ -202,7 +202,7 @@ void writeRunout(OutputStage& stage, const RunoutScenario& sc, const RunoutResul
       {"runout_distance_m", s.runoutDistance}, {"front_initial_s_m", s.frontInitial},
       {"front_final_s_m", s.frontFinal}, {"deposit_length_m", s.depositLength},
       {"max_thickness_m", s.maxThickness}, {"com_travel_m", s.comTravel},
-      {"angle_of_reach_deg", s.angleOfReachDeg}, {"stop_time_s", s.stopTime},
+      {"angle_of_reach_deg", s.angleOfReachDeg}, {"travel_angle_deg", s.travelAngleDeg}, {"stop_time_s", s.stopTime},
       {"volume_balance_error", s.volumeError}, {"steps", static_cast<double>(r.statistics.steps)},
       {"rhs_evaluations", static_cast<double>(r.statistics.rhsEvaluations)}, {"wall_time_s", res.wallSeconds},
       {"at_rest", s.atRest ? 1.0 : 0.0}, {"final_max_speed_m_s", s.finalMaxSpeed},
@@ -222,12 +222,16 @@ void writeRunout(OutputStage& stage, const RunoutScenario& sc, const RunoutResul
   for (std::size_t k = 0; k < r.time.size(); ++k)
     ts.row({r.time[k], r.front[k], r.rear[k], r.volume[k], r.outflow[k], r.kineticEnergy[k], r.maxSpeed[k]});
   stage.writeText("timeseries.csv", ts.str());
-  CsvWriter dep({"s", "x", "z", "theta_deg", "h_initial", "h_final", "max_depth", "max_speed"});
+  // One vocabulary with the 2-D maps (peak_depth, peak_speed, deposit_depth); h_final, max_depth
+  // and max_speed repeat them under their old names for one release (docs/data-contracts.md).
+  CsvWriter dep({"s", "x", "z", "theta_deg", "h_initial", "deposit_depth", "peak_depth", "peak_speed", "h_final", "max_depth",
+                 "max_speed"});
   record.write(dep);
+  dep.comment("deprecated columns: h_final = deposit_depth, max_depth = peak_depth, max_speed = peak_speed (removed in the next release)");
   for (int i = 0; i < n; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
     dep.row({sPos[k], xPos[k], zPos[k], theta[k], res.initialDepth[k], res.finalDepth[k], r.maxDepthEnvelope[k],
-             r.maxSpeedEnvelope[k]});
+             r.maxSpeedEnvelope[k], res.finalDepth[k], r.maxDepthEnvelope[k], r.maxSpeedEnvelope[k]});
   }
   stage.writeText("deposit.csv", dep.str());
   CsvWriter st({"s", "x", "arrival_time"});
@@ -259,8 +263,12 @@ void writeRunout(OutputStage& stage, const RunoutScenario& sc, const RunoutResul
   h5.dataset("/time_series/outflow", r.outflow);
   h5.dataset("/time_series/kinetic_energy", r.kineticEnergy);
   h5.dataset("/time_series/max_speed", r.maxSpeed);
+  h5.dataset("/peak/depth", r.maxDepthEnvelope);
+  h5.dataset("/peak/speed", r.maxSpeedEnvelope);
+  // The old names, for one release.
   h5.dataset("/envelopes/max_depth", r.maxDepthEnvelope);
   h5.dataset("/envelopes/max_speed", r.maxSpeedEnvelope);
+  h5.attribute("/envelopes", "deprecated", "the same as /peak/depth and /peak/speed; removed in the next release");
   h5.dataset("/deposit/h", res.finalDepth);
   h5.dataset("/stations/s", sc.run.stations);
   h5.dataset("/stations/arrival_time", r.arrivalTime);

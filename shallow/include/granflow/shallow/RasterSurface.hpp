@@ -3,7 +3,7 @@
 // The 2-D model reads b and its derivatives at the centres of its own cells, which are the
 // raster's, so values there are the samples and their finite differences:
 //   grad b: central differences where both neighbours have data, one-sided where one has;
-//   Hess b: central second differences where the stencil has data, 0 elsewhere.
+//   Hess b: central differences of that gradient where both neighbours have data, 0 elsewhere.
 // Between centres the fields are interpolated bilinearly. Cells without data are outside the
 // domain (Surface::inside); their elevation is filled from the nearest cells with data (breadth
 // first, the mean of the neighbours already filled), so a face next to them sees a continued bed.

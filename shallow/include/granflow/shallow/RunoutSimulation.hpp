@@ -49,15 +49,25 @@ RunoutRecord runRunout(TimeIntegrator& integrator, const RunoutOptions& options,
 
 namespace granflow::shallow {
 
+/// The angles of a runout, one definition for 1-D and 2-D (docs/terrain.md):
+///   angle of reach (Heim's Fahrboeschung) = atan(drop from the top of the release to the
+///     farthest point the flow reached / the horizontal distance between them);
+///   travel angle = atan(drop of the centre of mass / its horizontal travel), whose tangent is
+///     the mean effective friction coefficient of the run.
+/// atan(drop / horizontal) in degrees; 0 for no horizontal travel.
+double runoutAngleDeg(double drop, double horizontal);
+
 /// The numbers a runout study reports. Horizontal distances and drops come from the
-/// topography's x(s) and z(s).
+/// topography's x(s) and z(s). The top of the release is its rear, the farthest point reached
+/// the deposit's front (both at the run's edge volume fraction, robust to a thin layer).
 struct RunoutSummary {
   double frontInitial = 0.0, frontFinal = 0.0;   ///< s, m
   double runoutDistance = 0.0;   ///< horizontal travel of the front, m
   double depositLength = 0.0;    ///< front - rear of the final deposit along s, m
   double maxThickness = 0.0;     ///< m
   double comTravel = 0.0;        ///< horizontal travel of the centre of mass, m
-  double angleOfReachDeg = 0.0;  ///< atan(drop of the front / its horizontal travel)
+  double angleOfReachDeg = 0.0;  ///< from the rear of the release to the front of the deposit
+  double travelAngleDeg = 0.0;   ///< of the centre of mass
   double stopTime = 0.0;         ///< s
   double volumeError = 0.0;      ///< (V_final + V_out - V_0) / V_0
   /// Honest stops: the fraction of the release that left the mesh (the runout is then a lower

@@ -50,11 +50,9 @@ FlowDiagnostics2D diagnose2D(const ShallowModel2D& model, const double* U, const
 RunoutRecord2D runRunout2D(ErkIntegrator2D& integrator, const RunoutOptions& options, const RunoutPath& path,
                            const std::function<void(double t, const FlowDiagnostics2D& now)>& progress = {});
 
-// The angles of a runout, one definition for 1-D and 2-D (docs/runout-output.md):
-//   angle of reach (Heim's Fahrboeschung) = atan(drop from the top of the release to the farthest
-//     point the flow reached / the horizontal distance between them along the path);
-//   travel angle = atan(drop of the centre of mass / its horizontal travel along the path), whose
-//     tangent is the mean effective friction coefficient of the run.
+// The angles of runoutAngleDeg (RunoutSimulation.hpp), distances along the path. The top of the
+// release is its highest cell; the farthest point reached, the cell farthest along the path whose
+// peak depth exceeded the arrival depth.
 struct RunoutSummary2D {
   double frontInitial = 0.0, frontFinal = 0.0;  ///< along the path, m (horizontal)
   double runoutDistance = 0.0;                   ///< front travel, m (horizontal)
