@@ -4,6 +4,7 @@ add_library(granflow_app STATIC
   lib/src/CalibrationIO.cpp
   lib/src/CalibrationReport.cpp
   lib/src/CompareStudy.cpp
+  lib/src/CompareStudy2D.cpp
   lib/src/ContractTables.cpp
   lib/src/CsvTable.cpp
   lib/src/DemCheckpoint.cpp

@@ -49,6 +49,7 @@ TEST_CASE("Every example scene runs (shortened)", "[cli][examples]") {
       {"runout", "runout_cap_2d.toml", " --set grid.cell_size_m=0.1 --set run.t_end_s=0.2"},
       {"runout", "runout_avaAlr.toml", " --set grid.cell_size_m=40 --set run.t_end_s=5"},
       {"compare", "compare_ar.toml", " --set numerics.cells=300 --set compare.samples=1 --set compare.ar_list=[1.0,3.0]"},
+      {"compare", "compare_avaAlr.toml", " --set grid.cell_size_m=40 --set compare.samples=1 --set compare.ar_list=[1.0] --set run.t_end_s=5"},
       {"compare", "compare_field.toml", " --set numerics.cells=200 --set compare.samples=1 --set compare.ar_list=[1.0,3.0]"},
       {"steady", "chute_steady.toml", " --set contact.preset=smoke --set chute.length_d=8 --set chute.width_d=4 --set chute.thickness_d=4"
                                       " --set chute.settle_max_tau=20 --set steady.max_tau=5"},

@@ -5,7 +5,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 
 #include "TestSupport.hpp"
 #include "granflow/app/CsvTable.hpp"
@@ -118,4 +120,54 @@ TEST_CASE("a terrain release off the raster, on nodata, or with analytic keys is
   CHECK(r.status == 2);
   CHECK_THAT(r.output, Catch::Contains("topography.dem_file") && Catch::Contains("no such file"));
   CHECK_FALSE(std::filesystem::exists(d / "out" / "summary.csv"));
+}
+
+TEST_CASE("granflow compare on the terrain example: per-AR bands and exceedance maps", "[cli][compare][terrain]") {
+  TempDir d;
+  const auto out = d / "cmp";
+  const auto r = runGranflow("compare " + std::string(GRANFLOW_SOURCE_DIR) + "/examples/compare_avaAlr.toml --set output.dir=" +
+                             out.string() + " --set output.figures=false --set grid.cell_size_m=40 --set compare.samples=3 " +
+                             "--set compare.ar_list=[1.0,3.0] --set run.t_end_s=200");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("compare (2-D)") && Catch::Contains("8 runs"));
+  // compare.csv: '#' comments, a header, one row per AR.
+  std::ifstream f(out / "compare.csv");
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(f, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream ss(line);
+    std::vector<std::string> cells;
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (header.empty()) {
+      header = cells;
+    } else {
+      rows.emplace_back();
+      for (const auto& c : cells) rows.back().push_back(std::stod(c));
+    }
+  }
+  REQUIRE(rows.size() == 2);
+  const auto col = [&](const std::string& c, std::size_t row) {
+    const auto it = std::find(header.begin(), header.end(), c);
+    REQUIRE(it != header.end());
+    return rows[row][static_cast<std::size_t>(it - header.begin())];
+  };
+  // Elongated particles stop sooner (paper: beta and theta1 rise with AR): AR 3 reaches less far
+  // and at a steeper angle of reach than spheres.
+  CHECK(col("reach_length_m", 1) < col("reach_length_m", 0));
+  CHECK(col("angle_of_reach_deg", 1) > col("angle_of_reach_deg", 0));
+  CHECK(col("reach_length_m_p05", 0) <= col("reach_length_m_p95", 0));
+  for (const char* ar : {"1.00", "3.00"}) {
+    const app::GeoField e = app::readGeoRaster(out / ("exceedance_AR" + std::string(ar) + ".tif"));
+    double lo = 1.0, hi = 0.0;
+    for (double v : e.values)
+      if (std::isfinite(v)) {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+    CHECK(lo >= 0.0);
+    CHECK(hi == Approx(1.0));  // every sample covers its own release
+    CHECK(e.geo.crsName() == "MGI / Austria Lambert (EPSG:31287)");
+  }
 }

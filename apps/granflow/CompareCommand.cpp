@@ -7,6 +7,7 @@
 #include "Commands.hpp"
 #include "granflow/app/CommandLog.hpp"
 #include "granflow/app/CompareStudy.hpp"
+#include "granflow/app/CompareStudy2D.hpp"
 #include "granflow/app/RunCost.hpp"
 #include "granflow/app/Figures.hpp"
 #include "granflow/app/OutputStage.hpp"
@@ -22,11 +23,49 @@ std::string pm(double v, double e, int prec) {
   return s.str();
 }
 
+int runCompare2DCommand(const app::Scene& scene, const app::RunRecord& record) {
+  const app::Runout2DScenario base = app::buildRunout2DScenario(scene);
+  const app::CompareOptions options = app::CompareOptions::fromScene(scene);
+  app::CommandLog log(std::cout, std::cerr);
+  std::ostream& out = log.out();
+  log.open(scene.text("output", "dir"), commandLine(), scene.resolvedToml());
+  const auto& g = base.grid;
+  out << "compare (2-D): law " << flowrule::frictionLawNames()[static_cast<std::size_t>(base.physics.frictionSpec.kind)]
+      << ", calibration " << base.physics.calibration.calibration->source() << "\n"
+      << "         " << base.surface->describe() << "\n         " << g.nx << " x " << g.ny << " cells of " << g.dx
+      << " m; release " << std::setprecision(4) << base.releaseVolume << " m^3; " << options.samples
+      << " Monte Carlo samples per AR; threshold " << base.run.coveredDepth << " m\n";
+  const app::CompareResult2D res = app::runCompare2D(scene, base, options, true);
+  out << "\n" << std::left << std::setw(6) << "AR" << std::setw(22) << "reach (m)" << std::setw(20) << "angle of reach"
+      << std::setw(20) << "travel angle" << std::setw(24) << "deposit area (m^2)" << std::setw(18) << "time to rest (s)"
+      << "out of the domain\n";
+  for (const auto& ar : res.perAR) {
+    const auto v = ar.nominal.values();
+    const auto& st = ar.statistics;
+    std::ostringstream a;
+    a << std::fixed << std::setprecision(2) << ar.AR;
+    out << std::setw(6) << a.str() << std::setw(22) << pm(v[0], st[0].sd, 0) << std::setw(20) << pm(v[1], st[1].sd, 1)
+        << std::setw(20) << pm(v[2], st[2].sd, 1) << std::setw(24) << pm(v[3], st[3].sd, 0) << std::setw(18)
+        << pm(v[5], st[5].sd, 0) << pm(100.0 * v[6], 100.0 * st[6].sd, 1) << " %"
+        << (ar.notAtRest ? "  (" + std::to_string(ar.notAtRest) + " runs hit t_end still moving)" : "") << "\n";
+  }
+  out << "values: nominal calibration; ± one standard deviation over the Monte Carlo samples\n"
+      << res.runs << " runs on " << res.threads << " threads in " << std::setprecision(3) << res.wallSeconds << " s\n";
+  const std::string dir = scene.text("output", "dir");
+  app::OutputStage stage(dir);
+  app::writeCompare2D(stage, base, options, res, record);
+  for (const auto& p : stage.commit()) out << "wrote " << p.string() << "\n";
+  if (scene.flag("output", "figures") && app::drawFigure("compare2d_figures.py", {dir}, log.err()))
+    out << "figures: " << dir << "/compare_exceedance.png, compare_reach.png\n";
+  return 0;
+}
+
 int runCompareCommand(const SceneOptions& o) {
   std::vector<std::string> sections = app::RunoutScenario::sections();
   sections.push_back("compare");
   const app::Scene scene = app::Scene::load(o.scene, sections, o.overrides);
   const app::RunRecord record(commandLine(), scene.resolvedToml());
+  if (app::isRunout2D(scene)) return runCompare2DCommand(scene, record);
   const app::RunoutScenario base = app::buildRunoutScenario(scene);
   const app::CompareOptions options = app::CompareOptions::fromScene(scene);
   app::CommandLog log(std::cout, std::cerr);

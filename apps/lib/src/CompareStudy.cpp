@@ -56,7 +56,9 @@ CompareMetrics metricsOf(const shallow::RunoutSummary& s) {
   return {s.runoutDistance, s.depositLength, s.maxThickness, s.comTravel, s.angleOfReachDeg, s.stopTime};
 }
 
-MetricStatistics statisticsOf(std::vector<double> v) {
+}  // namespace
+
+MetricStatistics metricStatistics(std::vector<double> v) {
   MetricStatistics st;
   if (v.empty()) return st;
   double sum = 0.0;
@@ -77,7 +79,22 @@ MetricStatistics statisticsOf(std::vector<double> v) {
   return st;
 }
 
-}  // namespace
+std::vector<CompareDraw> compareDraws(const CompareOptions& o, const std::shared_ptr<const flowrule::Calibration>& nominal) {
+  std::vector<CompareDraw> draws(static_cast<std::size_t>(o.samples));
+  const flowrule::CalibrationSampler sampler(*nominal);
+  for (int k = 0; k < o.samples; ++k) {
+    std::seed_seq seq{o.seed, static_cast<unsigned long long>(k)};
+    std::mt19937_64 rng(seq);
+    std::normal_distribution<double> unit(0.0, 1.0);
+    CompareDraw& d = draws[static_cast<std::size_t>(k)];
+    d.calibration = o.calibrationUncertainty ? std::make_shared<flowrule::Calibration>(sampler.draw(rng)) : nominal;
+    // Lognormal factors with mean 1 and the given relative spread (log-sd = rel err).
+    const double zv = unit(rng), zd = unit(rng);
+    d.volumeFactor = std::exp(o.volumeRelErr * zv - 0.5 * o.volumeRelErr * o.volumeRelErr);
+    d.dFactor = std::exp(o.dRelErr * zd - 0.5 * o.dRelErr * o.dRelErr);
+  }
+  return draws;
+}
 
 CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const CompareOptions& o, bool showProgress) {
   const auto start = std::chrono::steady_clock::now();
@@ -90,24 +107,7 @@ CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const C
     }
   }
   // Draw k: a calibration and the release/particle factors, shared by every AR.
-  struct Draw {
-    std::shared_ptr<const flowrule::Calibration> calibration;
-    double volumeFactor = 1.0, dFactor = 1.0;
-  };
-  std::vector<Draw> draws(static_cast<std::size_t>(o.samples));
-  const flowrule::CalibrationSampler sampler(nominalCal);
-  for (int k = 0; k < o.samples; ++k) {
-    std::seed_seq seq{o.seed, static_cast<unsigned long long>(k)};
-    std::mt19937_64 rng(seq);
-    std::normal_distribution<double> unit(0.0, 1.0);
-    Draw& d = draws[static_cast<std::size_t>(k)];
-    d.calibration = o.calibrationUncertainty ? std::make_shared<flowrule::Calibration>(sampler.draw(rng))
-                                             : base.calibration.calibration;
-    // Lognormal factors with mean 1 and the given relative spread (log-sd = rel err).
-    const double zv = unit(rng), zd = unit(rng);
-    d.volumeFactor = std::exp(o.volumeRelErr * zv - 0.5 * o.volumeRelErr * o.volumeRelErr);
-    d.dFactor = std::exp(o.dRelErr * zd - 0.5 * o.dRelErr * o.dRelErr);
-  }
+  const std::vector<CompareDraw> draws = compareDraws(o, base.calibration.calibration);
 
   CompareResult result;
   result.threads = threadCount();
@@ -138,7 +138,7 @@ CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const C
       spec.AR = o.ars[static_cast<std::size_t>(a)];
       const flowrule::Calibration* cal = &nominalCal;
       if (k >= 0) {
-        const Draw& d = draws[static_cast<std::size_t>(k)];
+        const CompareDraw& d = draws[static_cast<std::size_t>(k)];
         cal = d.calibration.get();
         sc.release.volume *= d.volumeFactor;
         sc.model.particleDiameter *= d.dFactor;
@@ -195,7 +195,7 @@ CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const C
     for (std::size_t m = 0; m < CompareMetrics::names().size(); ++m) {
       std::vector<double> v;
       for (const auto& s : ar.samples) v.push_back(s.values()[m]);
-      ar.statistics.push_back(statisticsOf(v));
+      ar.statistics.push_back(metricStatistics(v));
     }
   }
   result.runs = tasks;

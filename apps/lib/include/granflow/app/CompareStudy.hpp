@@ -3,6 +3,7 @@
 // Monte Carlo error bars over the calibration's uncertainty and the user's uncertainty in
 // release volume and particle diameter. Draw k uses the same random numbers for every AR
 // (common random numbers), so differences between ARs are not blurred by sampling noise.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,16 @@ struct CompareMetrics {
 struct MetricStatistics {
   double mean = 0.0, sd = 0.0, p05 = 0.0, p95 = 0.0;
 };
+/// Mean, sample standard deviation and the 5th and 95th percentiles (linear interpolation).
+MetricStatistics metricStatistics(std::vector<double> values);
+
+/// Monte Carlo draw k: a calibration and the release volume and particle diameter factors
+/// (lognormal, mean 1), the same for every AR (common random numbers).
+struct CompareDraw {
+  std::shared_ptr<const flowrule::Calibration> calibration;
+  double volumeFactor = 1.0, dFactor = 1.0;
+};
+std::vector<CompareDraw> compareDraws(const CompareOptions& options, const std::shared_ptr<const flowrule::Calibration>& nominal);
 
 struct CompareArResult {
   double AR = 1.0;

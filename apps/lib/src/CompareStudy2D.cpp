@@ -1,0 +1,229 @@
+#include "granflow/app/CompareStudy2D.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "granflow/app/CsvTable.hpp"
+#include "granflow/app/Hdf5File.hpp"
+#include "granflow/app/InputError.hpp"
+#include "granflow/app/Interrupt.hpp"
+#include "granflow/app/OutputStage.hpp"
+#include "granflow/app/Progress.hpp"
+#include "granflow/app/RunRecord.hpp"
+#include "granflow/app/Scene.hpp"
+#include "granflow/flowrule/Error.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace granflow::app {
+
+const std::vector<std::string>& CompareMetrics2D::names() {
+  static const std::vector<std::string> n{"reach_length_m", "angle_of_reach_deg", "travel_angle_deg", "deposit_area_m2",
+                                          "max_thickness_m", "stop_time_s", "outflow_fraction"};
+  return n;
+}
+
+std::vector<double> CompareMetrics2D::values() const {
+  return {reachLength, angleOfReach, travelAngle, depositArea, maxThickness, stopTime, outflowFraction};
+}
+
+CompareMetrics2D CompareMetrics2D::of(const shallow::RunoutSummary2D& s) {
+  return {s.reachLength, s.angleOfReachDeg, s.travelAngleDeg, s.depositArea, s.maxThickness, s.stopTime, s.outflowFraction};
+}
+
+CompareResult2D runCompare2D(const Scene& scene, const Runout2DScenario& base, const CompareOptions& o, bool showProgress) {
+  const auto start = std::chrono::steady_clock::now();
+  const flowrule::Calibration& nominalCal = *base.physics.calibration.calibration;
+  for (double ar : o.ars) {
+    try {
+      (void)nominalCal.at(ar, base.physics.calibration.options);
+    } catch (const flowrule::FlowruleError& e) {
+      scene.fail("compare", "ar_list", e.what());
+    }
+  }
+  const std::vector<CompareDraw> draws = compareDraws(o, base.physics.calibration.calibration);
+  const bool shapeLaw = base.physics.frictionSpec.kind == flowrule::FrictionLawKind::Eq7 ||
+                        base.physics.frictionSpec.kind == flowrule::FrictionLawKind::PouliquenForterre;
+  CompareResult2D result;
+  result.threads = threadCount();
+  result.threshold = base.run.coveredDepth;
+  const int nar = static_cast<int>(o.ars.size());
+  const std::size_t cells = static_cast<std::size_t>(base.grid.cells());
+  result.perAR.resize(static_cast<std::size_t>(nar));
+  for (int a = 0; a < nar; ++a) {
+    auto& r = result.perAR[static_cast<std::size_t>(a)];
+    r.AR = o.ars[static_cast<std::size_t>(a)];
+    r.samples.resize(static_cast<std::size_t>(o.samples));
+    r.exceedance.assign(cells, 0.0);
+    if (shapeLaw) r.beta = nominalCal.at(r.AR, base.physics.calibration.options).beta();
+  }
+  // Tasks: k = -1 nominal, k >= 0 Monte Carlo draws. Snapshots are not kept: one at the start and
+  // one at the end (output_interval = t_end).
+  const long tasks = static_cast<long>(nar) * (o.samples + 1);
+  std::vector<char> hitEnd(static_cast<std::size_t>(tasks), 0), lost(static_cast<std::size_t>(tasks), 0);
+  std::atomic<long> done{0};
+  std::string error;
+  Progress progress("compare", static_cast<double>(tasks), "runs");
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long task = 0; task < tasks; ++task) {
+    if (interruptSignal()) continue;
+    const int a = static_cast<int>(task % nar);
+    const int k = static_cast<int>(task / nar) - 1;
+    try {
+      Runout2DScenario sc = base;
+      sc.run.outputInterval = sc.run.endTime;
+      flowrule::FrictionLawSpec spec = base.physics.frictionSpec;
+      spec.AR = o.ars[static_cast<std::size_t>(a)];
+      const flowrule::Calibration* cal = &nominalCal;
+      if (k >= 0) {
+        const CompareDraw& d = draws[static_cast<std::size_t>(k)];
+        cal = d.calibration.get();
+        for (double& h : sc.releaseDepth) h *= d.volumeFactor;
+        sc.releaseVolume *= d.volumeFactor;
+        sc.releaseVolumeNormal *= d.volumeFactor;
+        sc.releaseMaxDepth *= d.volumeFactor;
+        sc.physics.model.particleDiameter *= d.dFactor;
+        sc.physics.model.velocityEpsilon *= d.volumeFactor;
+      }
+      sc.physics.friction = flowrule::makeFrictionLaw(spec, *cal);
+      const Runout2DResult r = runScenario2D(sc, false);
+      auto& out = result.perAR[static_cast<std::size_t>(a)];
+      hitEnd[static_cast<std::size_t>(task)] = r.summary.atRest ? 0 : 1;
+      lost[static_cast<std::size_t>(task)] = r.summary.lowerBound ? 1 : 0;
+      if (k < 0) {
+        out.nominal = CompareMetrics2D::of(r.summary);
+        out.nominalPeakDepth = r.record.peakDepth;
+      } else {
+        out.samples[static_cast<std::size_t>(k)] = CompareMetrics2D::of(r.summary);
+        const double w = 1.0 / o.samples;
+#pragma omp critical(exceedance)
+        for (std::size_t c = 0; c < cells; ++c)
+          if (r.record.peakDepth[c] > result.threshold) out.exceedance[c] += w;
+      }
+    } catch (const Interrupted&) {
+    } catch (const std::exception& e) {
+#pragma omp critical
+      if (error.empty()) error = e.what();
+    }
+    const long finished = ++done;
+#ifdef _OPENMP
+    if (showProgress && omp_get_thread_num() == 0) progress.update(static_cast<double>(finished));
+#else
+    if (showProgress) progress.update(static_cast<double>(finished));
+#endif
+  }
+  progress.finish();
+  throwIfInterrupted("compare stopped after " + std::to_string(done.load()) + " of " + std::to_string(tasks) +
+                     " runs; it keeps no checkpoint, so run it again. No output was written");
+  if (!error.empty()) throw InputError("compare: a run failed: " + error);
+  for (long task = 0; task < tasks; ++task) {
+    auto& ar = result.perAR[static_cast<std::size_t>(task % nar)];
+    ar.notAtRest += hitEnd[static_cast<std::size_t>(task)];
+    ar.lostMass += lost[static_cast<std::size_t>(task)];
+  }
+  for (auto& ar : result.perAR)
+    for (std::size_t m = 0; m < CompareMetrics2D::names().size(); ++m) {
+      std::vector<double> v;
+      for (const auto& s : ar.samples) v.push_back(s.values()[m]);
+      ar.statistics.push_back(metricStatistics(v));
+    }
+  result.runs = tasks;
+  result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+void writeCompare2D(OutputStage& stage, const Runout2DScenario& base, const CompareOptions& o, const CompareResult2D& res,
+                    const RunRecord& record) {
+  const auto& names = CompareMetrics2D::names();
+  std::vector<std::string> cols{"AR", "beta", "runs_not_at_rest", "runs_lost_mass"};
+  for (const auto& n : names)
+    for (const char* suffix : {"", "_sd", "_p05", "_p95"}) cols.push_back(n + suffix);
+  CsvWriter csv(cols);
+  record.write(csv);
+  std::ostringstream how;
+  how << "value: nominal calibration; _sd, _p05, _p95: over " << o.samples << " Monte Carlo samples (seed " << o.seed
+      << "; calibration " << (o.calibrationUncertainty ? "sampled" : "fixed") << ", release volume +-" << o.volumeRelErr * 100
+      << " %, d +-" << o.dRelErr * 100 << " %)";
+  csv.comment(how.str());
+  csv.comment("lengths in m along the path (horizontal), angles in deg, area in m^2; reach: the farthest cell whose peak depth "
+              "exceeded " + std::to_string(res.threshold) + " m, from the top of the release; runs_not_at_rest, runs_lost_mass: of "
+              "the nominal run and the samples (their metrics stay in the statistics, which are then lower bounds)");
+  for (const auto& ar : res.perAR) {
+    std::vector<double> row{ar.AR, ar.beta, static_cast<double>(ar.notAtRest), static_cast<double>(ar.lostMass)};
+    const auto v = ar.nominal.values();
+    for (std::size_t m = 0; m < names.size(); ++m) {
+      const auto& st = ar.statistics[m];
+      row.insert(row.end(), {v[m], st.sd, st.p05, st.p95});
+    }
+    csv.row(row);
+  }
+  stage.writeText("compare.csv", csv.str());
+
+  const auto& g = base.grid;
+  const unsigned long long ny = static_cast<unsigned long long>(g.ny), nx = static_cast<unsigned long long>(g.nx);
+  const unsigned long long nar = res.perAR.size(), ns = static_cast<unsigned long long>(o.samples);
+  Hdf5Writer h5(stage.stage("compare.h5"));
+  record.write(h5, "/");
+  h5.attribute("/", "dimensions", 2.0);
+  h5.attribute("/", "uncertainty", how.str());
+  h5.attribute("/", "runs", static_cast<double>(res.runs));
+  h5.attribute("/", "threshold_m", res.threshold);
+  h5.dataset("/AR", o.ars);
+  std::vector<double> xs, ys, z, inside;
+  for (int i = 0; i < g.nx; ++i) xs.push_back(g.xc(i));
+  for (int j = 0; j < g.ny; ++j) ys.push_back(g.yc(j));
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      z.push_back(base.surface->at(g.xc(i), g.yc(j)).b);
+      inside.push_back(base.surface->inside(g.xc(i), g.yc(j)) ? 1.0 : 0.0);
+    }
+  h5.dataset("/mesh/x", xs);
+  h5.dataset("/mesh/y", ys);
+  h5.dataset("/mesh/z", z, {ny, nx});
+  h5.dataset("/mesh/inside", inside, {ny, nx});
+  h5.dataset("/initial/h", base.releaseDepth, {ny, nx});
+  for (std::size_t m = 0; m < names.size(); ++m) {
+    std::vector<double> nominal, samples;
+    for (const auto& ar : res.perAR) {
+      nominal.push_back(ar.nominal.values()[m]);
+      for (const auto& s : ar.samples) samples.push_back(s.values()[m]);
+    }
+    h5.dataset("/nominal/" + names[m], nominal);
+    h5.dataset("/samples/" + names[m], samples, {nar, ns});
+  }
+  for (const auto& ar : res.perAR) {
+    std::ostringstream tag;
+    tag << std::fixed << std::setprecision(2) << ar.AR;
+    h5.dataset("/runs/AR_" + tag.str() + "/peak_depth", ar.nominalPeakDepth, {ny, nx});
+    h5.dataset("/runs/AR_" + tag.str() + "/exceedance", ar.exceedance, {ny, nx});
+  }
+  h5.close();
+  if (!base.terrain) return;
+  std::map<std::string, std::string> meta = record.fields();
+  meta.erase("scene");
+  meta["uncertainty"] = how.str();
+  for (const auto& ar : res.perAR) {
+    std::ostringstream tag;
+    tag << std::fixed << std::setprecision(2) << ar.AR;
+    std::vector<double> e = ar.exceedance, p = ar.nominalPeakDepth;
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i)
+        if (!base.terrain->surface->hasData(i, j)) {
+          e[static_cast<std::size_t>(g.index(i, j))] = std::nan("");
+          p[static_cast<std::size_t>(g.index(i, j))] = std::nan("");
+        }
+    std::map<std::string, std::string> m = meta;
+    m["quantity"] = "fraction of the " + std::to_string(o.samples) + " samples at AR " + tag.str() + " whose peak depth exceeded " +
+                    std::to_string(res.threshold) + " m";
+    writeGeoMaps(stage, "exceedance_AR" + tag.str(), base.terrain->geo, e, m);
+    m["quantity"] = "peak depth of the nominal run at AR " + tag.str() + ", m";
+    writeGeoMaps(stage, "peak_depth_AR" + tag.str(), base.terrain->geo, p, m);
+  }
+}
+
+}  // namespace granflow::app
