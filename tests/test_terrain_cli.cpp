@@ -4,8 +4,8 @@
 // the raster or on nodata and of analytic keys in a DEM scene.
 #include <catch2/catch.hpp>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -13,6 +13,7 @@
 #include "granflow/app/CsvTable.hpp"
 #include "granflow/app/GeoRaster.hpp"
 #include "granflow/app/Hdf5File.hpp"
+#include "granflow/app/OutputStage.hpp"
 
 using namespace granflow;
 using namespace granflow::test;
@@ -170,4 +171,31 @@ TEST_CASE("granflow compare on the terrain example: per-AR bands and exceedance 
     CHECK(hi == Approx(1.0));  // every sample covers its own release
     CHECK(e.geo.crsName() == "MGI / Austria Lambert (EPSG:31287)");
   }
+}
+
+TEST_CASE("a release given as a thickness raster is warped onto the DEM's grid", "[cli][runout][terrain]") {
+  TempDir d;
+  // A 200 m x 200 m block of 2.0 m inside the avaAlr release area, on its own 10 m raster in the
+  // DEM's CRS, with a margin of zeros.
+  const app::GeoField dem = app::readGeoRaster(kData + "/avaAlr.tif");
+  app::GeoGrid geo;
+  geo.crsWkt = dem.geo.crsWkt;
+  geo.grid = shallow::Grid2D{255820.0, 381440.0, 10.0, 10.0, 28, 28};
+  std::vector<double> h(static_cast<std::size_t>(geo.grid.cells()), 0.0);
+  for (int j = 4; j < 24; ++j)
+    for (int i = 4; i < 24; ++i) h[static_cast<std::size_t>(geo.grid.index(i, j))] = 2.0;
+  {
+    app::OutputStage stage(d.path());
+    app::writeGeoMaps(stage, "thickness", geo, h, {});
+    stage.commit();
+  }
+  const auto out = d / "run";
+  const auto r = runGranflow("runout " + kExample + " --set output.dir=" + out.string() + " --set output.figures=false " +
+                             "--set grid.cell_size_m=20 --set run.t_end_s=1 --set release.shape=raster --set release.file=" +
+                             (d / "thickness.tif").string());
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("thickness raster warped"));
+  const auto s = summaryOf(out / "summary.csv");
+  CHECK(s.at("release_volume_normal_m3") == Approx(2.0 * 200.0 * 200.0).epsilon(0.05));
 }
