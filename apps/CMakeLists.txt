@@ -24,6 +24,7 @@ add_library(granflow_app STATIC
   lib/src/FidelityPresets.cpp
   lib/src/RunCost.cpp
   lib/src/DemSnapshots.cpp
+  lib/src/FileDigest.cpp
   lib/src/Figures.cpp
   lib/src/GeoRaster.cpp
   lib/src/Hdf5File.cpp

@@ -12,6 +12,7 @@
 #include <ogr_spatialref.h>
 
 #include "TestSupport.hpp"
+#include "granflow/app/FileDigest.hpp"
 #include "granflow/app/GeoRaster.hpp"
 #include "granflow/app/InputError.hpp"
 #include "granflow/app/OutputStage.hpp"
@@ -155,4 +156,17 @@ TEST_CASE("unreadable rasters and vector files are refused with the file's name"
   CHECK_THROWS_WITH(app::readGeoRaster(bad), Catch::Contains("not_a_dem.tif") && Catch::Contains("not a raster"));
   CHECK_THROWS_WITH(app::readGeoRaster(d / "missing.tif"), Catch::Contains("missing.tif: no such file"));
   CHECK_THROWS_WITH(app::readGeoFeatures(bad, app::GeometryKind::Polygon, ""), Catch::Contains("not_a_dem.tif"));
+}
+
+TEST_CASE("input files are recorded by an FNV-1a digest, a shapefile with its sidecars", "[terrain]") {
+  TempDir d;
+  std::ofstream(d / "a.txt") << "a";
+  // The FNV-1a 64-bit test vector: "a" -> af63dc4c8601ec8c.
+  CHECK(app::fileDigest(d / "a.txt") == "fnv1a64:af63dc4c8601ec8c, 1 bytes");
+  std::ofstream(d / "r.shp") << "a";
+  const std::string alone = app::fileDigest(d / "r.shp");
+  std::ofstream(d / "r.dbf") << "attributes";
+  CHECK(app::fileDigest(d / "r.shp") != alone);  // the attributes (thickness) are part of it
+  CHECK_THAT(app::fileDigest(d / "r.shp"), Catch::EndsWith(", 11 bytes"));
+  CHECK_THROWS_WITH(app::fileDigest(d / "none.tif"), Catch::Contains("none.tif: cannot read"));
 }

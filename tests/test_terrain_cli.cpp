@@ -11,6 +11,7 @@
 
 #include "TestSupport.hpp"
 #include "granflow/app/CsvTable.hpp"
+#include "granflow/app/FileDigest.hpp"
 #include "granflow/app/GeoRaster.hpp"
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/OutputStage.hpp"
@@ -98,6 +99,9 @@ TEST_CASE("granflow runout runs the avaAlr terrain example and writes georeferen
   app::Hdf5Reader h5(out / "runout.h5");
   CHECK_THAT(h5.stringAttribute("/terrain", "crs"), Catch::Contains("EPSG:31287"));
   CHECK_THAT(h5.stringAttribute("/terrain", "release"), Catch::Contains("centre lies inside"));
+  // The inputs by digest: the DEM's bytes, the release shapefile with its sidecars.
+  CHECK(h5.stringAttribute("/terrain", "dem_file_digest") == app::fileDigest(kData + "/avaAlr.tif"));
+  CHECK_THAT(h5.stringAttribute("/terrain", "release_file_digest"), Catch::StartsWith("fnv1a64:"));
 }
 
 TEST_CASE("a terrain release off the raster, on nodata, or with analytic keys is refused", "[cli][runout][terrain]") {
@@ -131,7 +135,7 @@ TEST_CASE("granflow compare on the terrain example: per-AR bands and exceedance 
                              "--set compare.ar_list=[1.0,3.0] --set run.t_end_s=200");
   INFO(r.output);
   REQUIRE(r.status == 0);
-  CHECK_THAT(r.output, Catch::Contains("compare (2-D)") && Catch::Contains("8 runs"));
+  CHECK_THAT(r.output, Catch::Contains("compare (2-D)") && Catch::Contains("10 runs"));
   // compare.csv: '#' comments, a header, one row per AR.
   std::ifstream f(out / "compare.csv");
   std::vector<std::string> header;
@@ -159,6 +163,9 @@ TEST_CASE("granflow compare on the terrain example: per-AR bands and exceedance 
   CHECK(col("reach_length_m", 1) < col("reach_length_m", 0));
   CHECK(col("angle_of_reach_deg", 1) > col("angle_of_reach_deg", 0));
   CHECK(col("reach_length_m_p05", 0) <= col("reach_length_m_p95", 0));
+  // Beta held at the first AR's value is the first AR's own run, and moves AR 3's reach.
+  CHECK(col("reach_length_m_beta_fixed", 0) == col("reach_length_m", 0));
+  CHECK(col("beta", 1) > col("beta", 0));
   for (const char* ar : {"1.00", "3.00"}) {
     const app::GeoField e = app::readGeoRaster(out / ("exceedance_AR" + std::string(ar) + ".tif"));
     double lo = 1.0, hi = 0.0;

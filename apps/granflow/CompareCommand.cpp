@@ -38,18 +38,22 @@ int runCompare2DCommand(const app::Scene& scene, const app::RunRecord& record) {
   const app::CompareResult2D res = app::runCompare2D(scene, base, options, true);
   out << "\n" << std::left << std::setw(6) << "AR" << std::setw(22) << "reach (m)" << std::setw(20) << "angle of reach"
       << std::setw(20) << "travel angle" << std::setw(24) << "deposit area (m^2)" << std::setw(18) << "time to rest (s)"
-      << "out of the domain\n";
+      << std::setw(18) << "out of the domain" << "beta   reach at beta(AR0) (m)\n";
   for (const auto& ar : res.perAR) {
     const auto v = ar.nominal.values();
     const auto& st = ar.statistics;
-    std::ostringstream a;
+    std::ostringstream a, b;
     a << std::fixed << std::setprecision(2) << ar.AR;
+    b << std::fixed << std::setprecision(3) << ar.beta;
     out << std::setw(6) << a.str() << std::setw(22) << pm(v[0], st[0].sd, 0) << std::setw(20) << pm(v[1], st[1].sd, 1)
         << std::setw(20) << pm(v[2], st[2].sd, 1) << std::setw(24) << pm(v[3], st[3].sd, 0) << std::setw(18)
-        << pm(v[5], st[5].sd, 0) << pm(100.0 * v[6], 100.0 * st[6].sd, 1) << " %"
+        << pm(v[5], st[5].sd, 0) << std::setw(18) << pm(100.0 * v[6], 100.0 * st[6].sd, 1) + " %" << std::setw(7) << b.str()
+        << std::fixed << std::setprecision(0) << ar.fixedBeta.reachLength << std::defaultfloat
         << (ar.notAtRest ? "  (" + std::to_string(ar.notAtRest) + " runs hit t_end still moving)" : "") << "\n";
   }
-  out << "values: nominal calibration; ± one standard deviation over the Monte Carlo samples\n"
+  out << "values: nominal calibration; ± one standard deviation over the Monte Carlo samples;\n"
+      << "reach@beta(AR0): the same run with beta held at the first AR's value (the rest of the AR\n"
+      << "effect comes through theta1, theta2, A)\n"
       << res.runs << " runs on " << res.threads << " threads in " << std::setprecision(3) << res.wallSeconds << " s\n";
   const std::string dir = scene.text("output", "dir");
   app::OutputStage stage(dir);

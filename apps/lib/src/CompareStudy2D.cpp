@@ -62,9 +62,10 @@ CompareResult2D runCompare2D(const Scene& scene, const Runout2DScenario& base, c
     r.exceedance.assign(cells, 0.0);
     if (shapeLaw) r.beta = nominalCal.at(r.AR, base.physics.calibration.options).beta();
   }
-  // Tasks: k = -1 nominal, k >= 0 Monte Carlo draws. Snapshots are not kept: one at the start and
-  // one at the end (output_interval = t_end).
-  const long tasks = static_cast<long>(nar) * (o.samples + 1);
+  // Tasks: k = -2 nominal with beta held at the first AR's, k = -1 nominal, k >= 0 Monte Carlo
+  // draws. Snapshots are not kept: one at the start and one at the end (output_interval = t_end).
+  const double firstBeta = nominalCal.at(o.ars.front(), base.physics.calibration.options).beta();
+  const long tasks = static_cast<long>(nar) * (o.samples + 2);
   std::vector<char> hitEnd(static_cast<std::size_t>(tasks), 0), lost(static_cast<std::size_t>(tasks), 0);
   std::atomic<long> done{0};
   std::string error;
@@ -73,7 +74,7 @@ CompareResult2D runCompare2D(const Scene& scene, const Runout2DScenario& base, c
   for (long task = 0; task < tasks; ++task) {
     if (interruptSignal()) continue;
     const int a = static_cast<int>(task % nar);
-    const int k = static_cast<int>(task / nar) - 1;
+    const int k = static_cast<int>(task / nar) - 2;
     try {
       Runout2DScenario sc = base;
       sc.run.outputInterval = sc.run.endTime;
@@ -90,12 +91,16 @@ CompareResult2D runCompare2D(const Scene& scene, const Runout2DScenario& base, c
         sc.physics.model.particleDiameter *= d.dFactor;
         sc.physics.model.velocityEpsilon *= d.volumeFactor;
       }
+      if (k == -2 && shapeLaw) spec.flowRule.betaOverride = firstBeta;
       sc.physics.friction = flowrule::makeFrictionLaw(spec, *cal);
       const Runout2DResult r = runScenario2D(sc, false);
       auto& out = result.perAR[static_cast<std::size_t>(a)];
       hitEnd[static_cast<std::size_t>(task)] = r.summary.atRest ? 0 : 1;
       lost[static_cast<std::size_t>(task)] = r.summary.lowerBound ? 1 : 0;
-      if (k < 0) {
+      if (k == -2) {
+        out.fixedBeta = CompareMetrics2D::of(r.summary);
+        out.betaFixed = shapeLaw ? firstBeta : 0.0;
+      } else if (k == -1) {
         out.nominal = CompareMetrics2D::of(r.summary);
         out.nominalPeakDepth = r.record.peakDepth;
       } else {
@@ -123,6 +128,7 @@ CompareResult2D runCompare2D(const Scene& scene, const Runout2DScenario& base, c
   if (!error.empty()) throw InputError("compare: a run failed: " + error);
   for (long task = 0; task < tasks; ++task) {
     auto& ar = result.perAR[static_cast<std::size_t>(task % nar)];
+    if (task / nar == 0) continue;  // the fixed-beta run is a diagnostic, not a sample
     ar.notAtRest += hitEnd[static_cast<std::size_t>(task)];
     ar.lostMass += lost[static_cast<std::size_t>(task)];
   }
@@ -140,7 +146,7 @@ CompareResult2D runCompare2D(const Scene& scene, const Runout2DScenario& base, c
 void writeCompare2D(OutputStage& stage, const Runout2DScenario& base, const CompareOptions& o, const CompareResult2D& res,
                     const RunRecord& record) {
   const auto& names = CompareMetrics2D::names();
-  std::vector<std::string> cols{"AR", "beta", "runs_not_at_rest", "runs_lost_mass"};
+  std::vector<std::string> cols{"AR", "beta", "reach_length_m_beta_fixed", "runs_not_at_rest", "runs_lost_mass"};
   for (const auto& n : names)
     for (const char* suffix : {"", "_sd", "_p05", "_p95"}) cols.push_back(n + suffix);
   CsvWriter csv(cols);
@@ -151,10 +157,13 @@ void writeCompare2D(OutputStage& stage, const Runout2DScenario& base, const Comp
       << " %, d +-" << o.dRelErr * 100 << " %)";
   csv.comment(how.str());
   csv.comment("lengths in m along the path (horizontal), angles in deg, area in m^2; reach: the farthest cell whose peak depth "
-              "exceeded " + std::to_string(res.threshold) + " m, from the top of the release; runs_not_at_rest, runs_lost_mass: of "
+              "exceeded " + std::to_string(res.threshold) + " m, from the top of the release; reach_length_m_beta_fixed: the nominal "
+              "run with beta held at the first AR's value (the beta effect is reach_length_m - reach_length_m_beta_fixed); "
+              "runs_not_at_rest, runs_lost_mass: of "
               "the nominal run and the samples (their metrics stay in the statistics, which are then lower bounds)");
   for (const auto& ar : res.perAR) {
-    std::vector<double> row{ar.AR, ar.beta, static_cast<double>(ar.notAtRest), static_cast<double>(ar.lostMass)};
+    std::vector<double> row{ar.AR, ar.beta, ar.fixedBeta.reachLength, static_cast<double>(ar.notAtRest),
+                            static_cast<double>(ar.lostMass)};
     const auto v = ar.nominal.values();
     for (std::size_t m = 0; m < names.size(); ++m) {
       const auto& st = ar.statistics[m];
@@ -174,6 +183,19 @@ void writeCompare2D(OutputStage& stage, const Runout2DScenario& base, const Comp
   h5.attribute("/", "runs", static_cast<double>(res.runs));
   h5.attribute("/", "threshold_m", res.threshold);
   h5.dataset("/AR", o.ars);
+  {
+    std::vector<double> beta, fixed, notAtRest, lostMass;
+    for (const auto& ar : res.perAR) {
+      beta.push_back(ar.beta);
+      fixed.push_back(ar.fixedBeta.reachLength);
+      notAtRest.push_back(ar.notAtRest);
+      lostMass.push_back(ar.lostMass);
+    }
+    h5.dataset("/beta", beta);
+    h5.dataset("/nominal/reach_length_m_beta_fixed", fixed);
+    h5.dataset("/runs_not_at_rest", notAtRest);
+    h5.dataset("/runs_lost_mass", lostMass);
+  }
   std::vector<double> xs, ys, z, inside;
   for (int i = 0; i < g.nx; ++i) xs.push_back(g.xc(i));
   for (int j = 0; j < g.ny; ++j) ys.push_back(g.yc(j));

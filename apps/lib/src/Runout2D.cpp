@@ -365,8 +365,9 @@ void writeRunout2D(OutputStage& stage, const Runout2DScenario& sc, const Runout2
   const auto& s = res.summary;
   const auto& g = sc.grid;
   const std::vector<std::pair<std::string, double>> summary{
-      {"runout_distance_m", s.runoutDistance},       {"front_initial_xi_m", s.frontInitial},
-      {"front_final_xi_m", s.frontFinal},            {"deposit_area_m2", s.depositArea},
+      {"runout_distance_m", s.runoutDistance},
+      {sc.terrain ? "front_initial_along_m" : "front_initial_xi_m", s.frontInitial},
+      {sc.terrain ? "front_final_along_m" : "front_final_xi_m", s.frontFinal},            {"deposit_area_m2", s.depositArea},
       {"max_thickness_m", s.maxThickness},           {"com_travel_m", s.comTravel},
       {"release_top_along_m", s.releaseTopAlong},    {"release_top_z_m", s.releaseTopZ},
       {"reach_along_m", s.reachAlong},               {"reach_z_m", s.reachZ},
@@ -390,7 +391,10 @@ void writeRunout2D(OutputStage& stage, const Runout2DScenario& sc, const Runout2
         << "# " << honestStops2D(res) << "\n"
         << (sc.terrain ? "# DEM: " + sc.terrain->demDescription + "\n# release: " + sc.terrain->releaseSource +
                              "\n# path: " + sc.terrain->pathSource + "\n"
-                       : std::string())
+                       : std::string());
+    if (sc.terrain)
+      for (const auto& [what, digest] : sc.terrain->inputDigests) csv << "# " << what << " file: " << digest << "\n";
+    csv
         << "# lengths in m (horizontal; " << (sc.terrain ? "along: arc length of the path" : "xi along the fall line")
         << "), thickness in m normal to the bed, volumes in m^3, areas in m^2 (horizontal); angle of reach: from the "
            "top of the release to the farthest point reached; travel angle: of the centre of mass\n"

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "granflow/app/CsvTable.hpp"
+#include "granflow/app/FileDigest.hpp"
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/InputError.hpp"
 #include "granflow/app/Interrupt.hpp"
@@ -76,6 +77,7 @@ RunoutScenario buildRunoutScenario(const Scene& scene) {
       CsvTable t;
       try {
         t = readCsv(file, {"x", "z"});
+        sc.profileDigest = fileDigest(file);
       } catch (const InputError& e) {
         scene.fail("topography", "profile_file", e.what());
       }
@@ -243,6 +245,7 @@ void writeRunout(OutputStage& stage, const RunoutScenario& sc, const RunoutResul
   record.write(h5, "/");
   h5.attribute("/", "friction_law", sc.friction->describe());
   h5.attribute("/", "stop_reason", r.stopReason);
+  if (!sc.profileDigest.empty()) h5.attribute("/", "profile_file_digest", sc.profileDigest);
   h5.dataset("/mesh/s", sPos);
   h5.dataset("/mesh/x", xPos);
   h5.dataset("/mesh/z", zPos);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "granflow/app/FileDigest.hpp"
 #include "granflow/app/InputError.hpp"
 #include "granflow/app/Scene.hpp"
 #include "granflow/shallow/ShallowError.hpp"
@@ -52,6 +53,7 @@ Terrain loadTerrain(const Scene& scene) {
   if (std::fabs(g.dx - g.dy) > 1e-9 * g.dx)
     scene.fail("grid", "cell_size_m", "the DEM's cells are " + fmt(g.dx) + " x " + fmt(g.dy) + " m; set cell_size_m to resample to square cells");
   t.geo = f.geo;
+  t.inputDigests["dem"] = fileDigest(dem);
   std::ostringstream d;
   d << "raster DEM " << dem.filename().string() << " (" << f.geo.crsName() << "), " << g.nx << " x " << g.ny << " cells of "
     << fmt(g.dx) << " m";
@@ -135,6 +137,7 @@ std::vector<double> terrainRelease(const Scene& scene, Terrain& t) {
     }
     t.releaseSource = file.filename().string() + ", thickness raster warped (bilinear) onto the DEM's grid";
   }
+  t.inputDigests["release"] = fileDigest(file);
   int covered = 0;
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
@@ -171,6 +174,7 @@ void terrainPath(const Scene& scene, Terrain& t, const std::vector<double>& h) {
       scene.fail("maps", "path_file", file.string() + ": " + e.what());
     }
     t.pathSource = file.filename().string() + " (first line feature, CRS " + fs.sourceCrs + ")";
+    t.inputDigests["path"] = fileDigest(file);
   } else {
     // From the highest release cell, down the steepest descent of the DEM, in steps of a cell.
     int top = -1;

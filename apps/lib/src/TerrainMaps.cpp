@@ -49,6 +49,7 @@ void writeTerrainData(Hdf5Writer& h5, const Runout2DScenario& sc, const Runout2D
   h5.attribute("/terrain", "release", t.releaseSource);
   h5.attribute("/terrain", "path", t.pathSource);
   h5.attribute("/terrain", "depth_threshold_m", t.depthThreshold);
+  for (const auto& [what, digest] : t.inputDigests) h5.attribute("/terrain", what + "_file_digest", digest);
   h5.attribute("/terrain", "density_kg_m3", t.density);
   std::vector<double> inside(static_cast<std::size_t>(g.cells()));
   for (int j = 0; j < g.ny; ++j)
@@ -86,6 +87,7 @@ void writeTerrainMaps(OutputStage& stage, const Runout2DScenario& sc, const Runo
   meta["friction_law"] = sc.physics.friction->describe();
   meta["dem"] = t.demDescription;
   meta["release"] = t.releaseSource;
+  for (const auto& [what, digest] : t.inputDigests) meta[what + "_file_digest"] = digest;
   std::ostringstream thr;
   thr << t.depthThreshold;
   meta["depth_threshold_m"] = thr.str();

@@ -21,8 +21,11 @@ struct CompareMetrics2D {
 };
 
 struct CompareArResult2D {
-  double AR = 1.0, beta = 0.0;
+  double AR = 1.0, beta = 0.0, betaFixed = 0.0;
   CompareMetrics2D nominal;
+  /// The nominal run with beta held at the first AR's value: the difference to `nominal` is what
+  /// beta(AR) does; the rest of the change from the first AR is theta1, theta2, A.
+  CompareMetrics2D fixedBeta;
   std::vector<double> nominalPeakDepth;   ///< per cell, m
   std::vector<CompareMetrics2D> samples;
   std::vector<MetricStatistics> statistics;  ///< per metric, over the samples

@@ -20,6 +20,7 @@ class Scene;
 
 struct RunoutScenario {
   std::shared_ptr<const shallow::Topography> topography;
+  std::string profileDigest;  ///< kind = "profile": fileDigest of the profile CSV (recorded in outputs)
   SceneCalibration calibration;
   flowrule::FrictionLawSpec frictionSpec;
   std::shared_ptr<const flowrule::FrictionLaw> friction;

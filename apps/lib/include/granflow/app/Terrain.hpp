@@ -3,6 +3,7 @@
 // solver's grid, the release rasterised from polygons or warped from a thickness raster, and the
 // path along which runout is measured. docs/terrain.md describes the rules.
 #include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,6 +20,8 @@ struct Terrain {
   GeoGrid geo;  ///< the solver's grid in the DEM's georeference
   std::shared_ptr<const shallow::RasterSurface> surface;
   std::string demFile, demDescription;  ///< the file, and what was done to it (crop, resampling)
+  /// fileDigest of each input, for the record: "dem", "release", "path" (when a file).
+  std::map<std::string, std::string> inputDigests;
   // The release.
   std::string releaseSource;                                  ///< file, rule, thickness
   std::vector<std::vector<std::array<double, 2>>> releaseRings;  ///< polygon outlines in the DEM's CRS
