@@ -8,8 +8,7 @@ import sys
 import h5py
 import numpy as np
 
-from figlib import plt, save
-from terrain_figures import hillshade
+from figlib import crop_limits, hillshade, plt, save
 
 
 def main(d):
@@ -33,13 +32,7 @@ def main(d):
     reached = np.zeros_like(z, dtype=bool)
     for e, p in runs.values():
         reached |= (e > 0) | (p > thr)
-    if reached.any():
-        jj, ii = np.nonzero(reached)
-        pad = 8
-        xlim = (x[max(ii.min() - pad, 0)], x[min(ii.max() + pad, len(x) - 1)])
-        ylim = (y[max(jj.min() - pad, 0)], y[min(jj.max() + pad, len(y) - 1)])
-    else:
-        xlim, ylim = (x[0], x[-1]), (y[0], y[-1])
+    xlim, ylim = crop_limits(reached, x, y, 8)
     aspect = (ylim[1] - ylim[0]) / max(xlim[1] - xlim[0], 1e-9)
     w = 3.4
     fig, axes = plt.subplots(1, len(ars), figsize=(w * len(ars), min(w * aspect + 1.3, 11)), constrained_layout=True,

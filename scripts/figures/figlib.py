@@ -30,3 +30,23 @@ def ar_colors(ars):
     cmap = plt.get_cmap("viridis")
     lo, hi = min(ars), max(ars)
     return {a: cmap(0.0 if hi == lo else (a - lo) / (hi - lo) * 0.9) for a in ars}
+
+
+def crop_limits(mask, x, y, pad):
+    """x and y limits around the True cells of a (ny, nx) mask, `pad` cells wider (clamped to the
+    grid); the whole grid if no cell is True."""
+    if not mask.any():
+        return (x[0], x[-1]), (y[0], y[-1])
+    jj, ii = np.nonzero(mask)
+    return ((x[max(ii.min() - pad, 0)], x[min(ii.max() + pad, len(x) - 1)]),
+            (y[max(jj.min() - pad, 0)], y[min(jj.max() + pad, len(y) - 1)]))
+
+
+def hillshade(z, dx, azimuth=315.0, altitude=45.0):
+    """Lambert shading of a bed z (rows from the south) lit from the north-west."""
+    gy, gx = np.gradient(z, dx)
+    slope = np.arctan(np.hypot(gx, gy))
+    aspect = np.arctan2(-gx, gy)
+    az, alt = np.radians(360.0 - azimuth + 90.0), np.radians(altitude)
+    shade = np.sin(alt) * np.cos(slope) + np.cos(alt) * np.sin(slope) * np.cos(az - aspect)
+    return np.clip(shade, 0, 1)

@@ -7,7 +7,7 @@ import sys
 import h5py
 import numpy as np
 
-from figlib import plt, save
+from figlib import crop_limits, plt, save
 
 
 def depth_unit(values_m):
@@ -28,13 +28,7 @@ def main(d):
     dx = x[1] - x[0]
     extent = [x[0] - dx / 2, x[-1] + dx / 2, y[0] - dx / 2, y[-1] + dx / 2]
     wet = peak > 0
-    if wet.any():
-        jj, ii = np.nonzero(wet)
-        pad = 5
-        xlim = (x[max(ii.min() - pad, 0)], x[min(ii.max() + pad, len(x) - 1)])
-        ylim = (y[max(jj.min() - pad, 0)], y[min(jj.max() + pad, len(y) - 1)])
-    else:
-        xlim, ylim = (x[0], x[-1]), (y[0], y[-1])
+    xlim, ylim = crop_limits(wet, x, y, 5)
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), constrained_layout=True)
     for ax, field, label, s in ((axes[0], peak, f"peak flow thickness ({unit}, normal to the bed)", scale),

@@ -8,21 +8,11 @@ import sys
 import h5py
 import numpy as np
 
-from figlib import plt, save
+from figlib import crop_limits, hillshade, plt, save
 
 
 def text(v):
     return v.decode() if isinstance(v, bytes) else str(v)
-
-
-def hillshade(z, dx, azimuth=315.0, altitude=45.0):
-    """Lambert shading of the bed lit from the north-west (rows from the south)."""
-    gy, gx = np.gradient(z, dx)
-    slope = np.arctan(np.hypot(gx, gy))
-    aspect = np.arctan2(-gx, gy)
-    az, alt = np.radians(360.0 - azimuth + 90.0), np.radians(altitude)
-    shade = np.sin(alt) * np.cos(slope) + np.cos(alt) * np.sin(slope) * np.cos(az - aspect)
-    return np.clip(shade, 0, 1)
 
 
 def read_summary(d):
@@ -37,7 +27,7 @@ def read_summary(d):
 def main(d):
     with h5py.File(os.path.join(d, "runout.h5"), "r") as f:
         x, y, z = f["/mesh/x"][:], f["/mesh/y"][:], f["/mesh/z"][:]
-        inside = f["/terrain/inside"][:] > 0
+        inside = f["/mesh/inside"][:] > 0
         fields = [
             (f["/peak/depth"][:], "peak thickness (m)", "viridis"),
             (f["/peak/speed"][:], "peak speed (m/s)", "plasma"),
@@ -56,13 +46,8 @@ def main(d):
     zf = np.where(inside, z, np.nan)
     shade = np.where(inside, hillshade(z, dx), np.nan)
     reached = fields[0][0] > threshold
-    if reached.any():
-        jj, ii = np.nonzero(reached | (fields[4][0] > 0))
-        pad = 15
-        xlim = (x[max(ii.min() - pad, 0)], x[min(ii.max() + pad, len(x) - 1)])
-        ylim = (y[max(jj.min() - pad, 0)], y[min(jj.max() + pad, len(y) - 1)])
-    else:
-        xlim, ylim = (x[0], x[-1]), (y[0], y[-1])
+    # The view: what the flow reached and the deposit (the whole grid if the flow reached nothing).
+    xlim, ylim = crop_limits((reached | (fields[4][0] > 0)) if reached.any() else reached, x, y, 15)
     aspect = (ylim[1] - ylim[0]) / max(xlim[1] - xlim[0], 1e-9)
     width = 3.3
     fig, axes = plt.subplots(1, len(fields), figsize=(width * len(fields), min(width * aspect + 1.2, 11)),

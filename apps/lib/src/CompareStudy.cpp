@@ -96,71 +96,29 @@ std::vector<CompareDraw> compareDraws(const CompareOptions& o, const std::shared
   return draws;
 }
 
-CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const CompareOptions& o, bool showProgress) {
-  const auto start = std::chrono::steady_clock::now();
-  const flowrule::Calibration& nominalCal = *base.calibration.calibration;
+void checkCompareArs(const Scene& scene, const SceneCalibration& calibration, const CompareOptions& o) {
   for (double ar : o.ars) {
     try {
-      (void)nominalCal.at(ar, base.calibration.options);
+      (void)calibration.calibration->at(ar, calibration.options);
     } catch (const flowrule::FlowruleError& e) {
       scene.fail("compare", "ar_list", e.what());
     }
   }
-  // Draw k: a calibration and the release/particle factors, shared by every AR.
-  const std::vector<CompareDraw> draws = compareDraws(o, base.calibration.calibration);
+}
 
-  CompareResult result;
-  result.threads = threadCount();
-  const int nar = static_cast<int>(o.ars.size());
-  result.perAR.resize(static_cast<std::size_t>(nar));
-  for (int a = 0; a < nar; ++a) {
-    result.perAR[static_cast<std::size_t>(a)].AR = o.ars[static_cast<std::size_t>(a)];
-    result.perAR[static_cast<std::size_t>(a)].samples.resize(static_cast<std::size_t>(o.samples));
-  }
-  // Tasks: k = -2 fixed-beta nominal, k = -1 nominal, k >= 0 Monte Carlo draws.
-  const long tasks = static_cast<long>(nar) * (o.samples + 2);
-  const bool shapeLaw = base.frictionSpec.kind == flowrule::FrictionLawKind::Eq7 ||
-                        base.frictionSpec.kind == flowrule::FrictionLawKind::PouliquenForterre;
-  const double firstBeta = nominalCal.at(o.ars.front(), base.calibration.options).beta();
-  std::vector<char> hitEnd(static_cast<std::size_t>(tasks), 0), lost(static_cast<std::size_t>(tasks), 0);
+bool hasFlowRuleBeta(const flowrule::FrictionLawSpec& spec) {
+  return spec.kind == flowrule::FrictionLawKind::Eq7 || spec.kind == flowrule::FrictionLawKind::PouliquenForterre;
+}
+
+void runCompareTasks(long tasks, bool showProgress, const std::function<void(long)>& task) {
   std::atomic<long> done{0};
   std::string error;
   Progress progress("compare", static_cast<double>(tasks), "runs");
-
 #pragma omp parallel for schedule(dynamic, 1)
-  for (long task = 0; task < tasks; ++task) {
+  for (long t = 0; t < tasks; ++t) {
     if (interruptSignal()) continue;  // stopping: the tasks left are skipped
-    const int a = static_cast<int>(task % nar);
-    const int k = static_cast<int>(task / nar) - 2;
     try {
-      RunoutScenario sc = base;
-      flowrule::FrictionLawSpec spec = base.frictionSpec;
-      spec.AR = o.ars[static_cast<std::size_t>(a)];
-      const flowrule::Calibration* cal = &nominalCal;
-      if (k >= 0) {
-        const CompareDraw& d = draws[static_cast<std::size_t>(k)];
-        cal = d.calibration.get();
-        sc.release.volume *= d.volumeFactor;
-        sc.model.particleDiameter *= d.dFactor;
-        sc.model.velocityEpsilon *= d.volumeFactor;
-        sc.run.coveredDepth *= d.volumeFactor;
-      }
-      if (k == -2 && shapeLaw) spec.flowRule.betaOverride = firstBeta;
-      sc.friction = flowrule::makeFrictionLaw(spec, *cal);
-      RunoutResult r = runScenario(sc, false);
-      CompareArResult& out = result.perAR[static_cast<std::size_t>(a)];
-      hitEnd[static_cast<std::size_t>(task)] = r.summary.atRest ? 0 : 1;
-      lost[static_cast<std::size_t>(task)] = r.summary.lowerBound ? 1 : 0;
-      if (k == -2) {
-        out.fixedBetaMetrics = metricsOf(r.summary);
-        out.betaFixed = firstBeta;
-      } else if (k == -1) {
-        out.nominalMetrics = metricsOf(r.summary);
-        out.nominal = std::move(r);
-        if (shapeLaw) out.beta = nominalCal.at(spec.AR, base.calibration.options).beta();
-      } else {
-        out.samples[static_cast<std::size_t>(k)] = metricsOf(r.summary);
-      }
+      task(t);
     } catch (const Interrupted&) {
       // Reported once, after the loop.
     } catch (const std::exception& e) {
@@ -178,6 +136,60 @@ CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const C
   throwIfInterrupted("compare stopped after " + std::to_string(done.load()) + " of " + std::to_string(tasks) +
                      " runs; it keeps no checkpoint, so run it again. No output was written");
   if (!error.empty()) throw InputError("compare: a run failed: " + error);
+}
+
+CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const CompareOptions& o, bool showProgress) {
+  const auto start = std::chrono::steady_clock::now();
+  const flowrule::Calibration& nominalCal = *base.calibration.calibration;
+  checkCompareArs(scene, base.calibration, o);
+  // Draw k: a calibration and the release/particle factors, shared by every AR.
+  const std::vector<CompareDraw> draws = compareDraws(o, base.calibration.calibration);
+
+  CompareResult result;
+  result.threads = threadCount();
+  const int nar = static_cast<int>(o.ars.size());
+  result.perAR.resize(static_cast<std::size_t>(nar));
+  for (int a = 0; a < nar; ++a) {
+    result.perAR[static_cast<std::size_t>(a)].AR = o.ars[static_cast<std::size_t>(a)];
+    result.perAR[static_cast<std::size_t>(a)].samples.resize(static_cast<std::size_t>(o.samples));
+  }
+  // Tasks: k = -2 fixed-beta nominal, k = -1 nominal, k >= 0 Monte Carlo draws.
+  const long tasks = static_cast<long>(nar) * (o.samples + 2);
+  const bool shapeLaw = hasFlowRuleBeta(base.frictionSpec);
+  const double firstBeta = nominalCal.at(o.ars.front(), base.calibration.options).beta();
+  std::vector<char> hitEnd(static_cast<std::size_t>(tasks), 0), lost(static_cast<std::size_t>(tasks), 0);
+  runCompareTasks(tasks, showProgress, [&](long task) {
+    const int a = static_cast<int>(task % nar);
+    const int k = static_cast<int>(task / nar) - 2;
+    RunoutScenario sc = base;
+    flowrule::FrictionLawSpec spec = base.frictionSpec;
+    spec.AR = o.ars[static_cast<std::size_t>(a)];
+    const flowrule::Calibration* cal = &nominalCal;
+    if (k >= 0) {
+      const CompareDraw& d = draws[static_cast<std::size_t>(k)];
+      cal = d.calibration.get();
+      sc.release.volume *= d.volumeFactor;
+      sc.model.particleDiameter *= d.dFactor;
+      sc.model.velocityEpsilon *= d.volumeFactor;
+      sc.run.coveredDepth *= d.volumeFactor;
+    }
+    if (k == -2 && shapeLaw) spec.flowRule.betaOverride = firstBeta;
+    sc.friction = flowrule::makeFrictionLaw(spec, *cal);
+    RunoutResult r = runScenario(sc, false);
+    CompareArResult& out = result.perAR[static_cast<std::size_t>(a)];
+    hitEnd[static_cast<std::size_t>(task)] = r.summary.atRest ? 0 : 1;
+    lost[static_cast<std::size_t>(task)] = r.summary.lowerBound ? 1 : 0;
+    if (k == -2) {
+      out.fixedBetaMetrics = metricsOf(r.summary);
+      out.betaFixed = firstBeta;
+    } else if (k == -1) {
+      out.nominalMetrics = metricsOf(r.summary);
+      out.nominal = std::move(r);
+      if (shapeLaw) out.beta = nominalCal.at(spec.AR, base.calibration.options).beta();
+    } else {
+      out.samples[static_cast<std::size_t>(k)] = metricsOf(r.summary);
+    }
+  });
   for (long task = 0; task < tasks; ++task) {
     auto& ar = result.perAR[static_cast<std::size_t>(task % nar)];
     const long k = task / nar - 2;  // -2: beta held, -1: nominal, >= 0: sample k
@@ -191,13 +203,7 @@ CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const C
       ar.sampleLostMass[static_cast<std::size_t>(k)] = lost[static_cast<std::size_t>(task)];
     }
   }
-  for (auto& ar : result.perAR) {
-    for (std::size_t m = 0; m < CompareMetrics::names().size(); ++m) {
-      std::vector<double> v;
-      for (const auto& s : ar.samples) v.push_back(s.values()[m]);
-      ar.statistics.push_back(metricStatistics(v));
-    }
-  }
+  for (auto& ar : result.perAR) ar.statistics = statisticsPerMetric(ar.samples);
   result.runs = tasks;
   result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

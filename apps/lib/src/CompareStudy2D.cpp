@@ -1,6 +1,5 @@
 #include "granflow/app/CompareStudy2D.hpp"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -9,16 +8,9 @@
 #include "granflow/app/CsvTable.hpp"
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/InputError.hpp"
-#include "granflow/app/Interrupt.hpp"
 #include "granflow/app/OutputStage.hpp"
-#include "granflow/app/Progress.hpp"
 #include "granflow/app/RunRecord.hpp"
 #include "granflow/app/Scene.hpp"
-#include "granflow/flowrule/Error.hpp"
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace granflow::app {
 
@@ -39,16 +31,9 @@ CompareMetrics2D CompareMetrics2D::of(const shallow::RunoutSummary2D& s) {
 CompareResult2D runCompare2D(const Scene& scene, const Runout2DScenario& base, const CompareOptions& o, bool showProgress) {
   const auto start = std::chrono::steady_clock::now();
   const flowrule::Calibration& nominalCal = *base.physics.calibration.calibration;
-  for (double ar : o.ars) {
-    try {
-      (void)nominalCal.at(ar, base.physics.calibration.options);
-    } catch (const flowrule::FlowruleError& e) {
-      scene.fail("compare", "ar_list", e.what());
-    }
-  }
+  checkCompareArs(scene, base.physics.calibration, o);
   const std::vector<CompareDraw> draws = compareDraws(o, base.physics.calibration.calibration);
-  const bool shapeLaw = base.physics.frictionSpec.kind == flowrule::FrictionLawKind::Eq7 ||
-                        base.physics.frictionSpec.kind == flowrule::FrictionLawKind::PouliquenForterre;
+  const bool shapeLaw = hasFlowRuleBeta(base.physics.frictionSpec);
   CompareResult2D result;
   result.threads = threadCount();
   result.threshold = base.run.coveredDepth;
@@ -67,77 +52,51 @@ CompareResult2D runCompare2D(const Scene& scene, const Runout2DScenario& base, c
   const double firstBeta = nominalCal.at(o.ars.front(), base.physics.calibration.options).beta();
   const long tasks = static_cast<long>(nar) * (o.samples + 2);
   std::vector<char> hitEnd(static_cast<std::size_t>(tasks), 0), lost(static_cast<std::size_t>(tasks), 0);
-  std::atomic<long> done{0};
-  std::string error;
-  Progress progress("compare", static_cast<double>(tasks), "runs");
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long task = 0; task < tasks; ++task) {
-    if (interruptSignal()) continue;
+  runCompareTasks(tasks, showProgress, [&](long task) {
     const int a = static_cast<int>(task % nar);
     const int k = static_cast<int>(task / nar) - 2;
-    try {
-      Runout2DScenario sc = base;
-      sc.run.outputInterval = sc.run.endTime;
-      flowrule::FrictionLawSpec spec = base.physics.frictionSpec;
-      spec.AR = o.ars[static_cast<std::size_t>(a)];
-      const flowrule::Calibration* cal = &nominalCal;
-      if (k >= 0) {
-        const CompareDraw& d = draws[static_cast<std::size_t>(k)];
-        cal = d.calibration.get();
-        for (double& h : sc.releaseDepth) h *= d.volumeFactor;
-        sc.releaseVolume *= d.volumeFactor;
-        sc.releaseVolumeNormal *= d.volumeFactor;
-        sc.releaseMaxDepth *= d.volumeFactor;
-        sc.physics.model.particleDiameter *= d.dFactor;
-        sc.physics.model.velocityEpsilon *= d.volumeFactor;
-      }
-      if (k == -2 && shapeLaw) spec.flowRule.betaOverride = firstBeta;
-      sc.physics.friction = flowrule::makeFrictionLaw(spec, *cal);
-      const Runout2DResult r = runScenario2D(sc, false);
-      auto& out = result.perAR[static_cast<std::size_t>(a)];
-      hitEnd[static_cast<std::size_t>(task)] = r.summary.atRest ? 0 : 1;
-      lost[static_cast<std::size_t>(task)] = r.summary.lowerBound ? 1 : 0;
-      if (k == -2) {
-        out.fixedBeta = CompareMetrics2D::of(r.summary);
-        out.betaFixed = shapeLaw ? firstBeta : 0.0;
-      } else if (k == -1) {
-        out.nominal = CompareMetrics2D::of(r.summary);
-        out.nominalPeakDepth = r.record.peakDepth;
-      } else {
-        out.samples[static_cast<std::size_t>(k)] = CompareMetrics2D::of(r.summary);
-        const double w = 1.0 / o.samples;
-#pragma omp critical(exceedance)
-        for (std::size_t c = 0; c < cells; ++c)
-          if (r.record.peakDepth[c] > result.threshold) out.exceedance[c] += w;
-      }
-    } catch (const Interrupted&) {
-    } catch (const std::exception& e) {
-#pragma omp critical
-      if (error.empty()) error = e.what();
+    Runout2DScenario sc = base;
+    sc.run.outputInterval = sc.run.endTime;
+    flowrule::FrictionLawSpec spec = base.physics.frictionSpec;
+    spec.AR = o.ars[static_cast<std::size_t>(a)];
+    const flowrule::Calibration* cal = &nominalCal;
+    if (k >= 0) {
+      const CompareDraw& d = draws[static_cast<std::size_t>(k)];
+      cal = d.calibration.get();
+      for (double& h : sc.releaseDepth) h *= d.volumeFactor;
+      sc.releaseVolume *= d.volumeFactor;
+      sc.releaseVolumeNormal *= d.volumeFactor;
+      sc.releaseMaxDepth *= d.volumeFactor;
+      sc.physics.model.particleDiameter *= d.dFactor;
+      sc.physics.model.velocityEpsilon *= d.volumeFactor;
     }
-    const long finished = ++done;
-#ifdef _OPENMP
-    if (showProgress && omp_get_thread_num() == 0) progress.update(static_cast<double>(finished));
-#else
-    if (showProgress) progress.update(static_cast<double>(finished));
-#endif
-  }
-  progress.finish();
-  throwIfInterrupted("compare stopped after " + std::to_string(done.load()) + " of " + std::to_string(tasks) +
-                     " runs; it keeps no checkpoint, so run it again. No output was written");
-  if (!error.empty()) throw InputError("compare: a run failed: " + error);
+    if (k == -2 && shapeLaw) spec.flowRule.betaOverride = firstBeta;
+    sc.physics.friction = flowrule::makeFrictionLaw(spec, *cal);
+    const Runout2DResult r = runScenario2D(sc, false);
+    auto& out = result.perAR[static_cast<std::size_t>(a)];
+    hitEnd[static_cast<std::size_t>(task)] = r.summary.atRest ? 0 : 1;
+    lost[static_cast<std::size_t>(task)] = r.summary.lowerBound ? 1 : 0;
+    if (k == -2) {
+      out.fixedBeta = CompareMetrics2D::of(r.summary);
+      out.betaFixed = shapeLaw ? firstBeta : 0.0;
+    } else if (k == -1) {
+      out.nominal = CompareMetrics2D::of(r.summary);
+      out.nominalPeakDepth = r.record.peakDepth;
+    } else {
+      out.samples[static_cast<std::size_t>(k)] = CompareMetrics2D::of(r.summary);
+      const double w = 1.0 / o.samples;
+#pragma omp critical(exceedance)
+      for (std::size_t c = 0; c < cells; ++c)
+        if (r.record.peakDepth[c] > result.threshold) out.exceedance[c] += w;
+    }
+  });
   for (long task = 0; task < tasks; ++task) {
     auto& ar = result.perAR[static_cast<std::size_t>(task % nar)];
     if (task / nar == 0) continue;  // the fixed-beta run is a diagnostic, not a sample
     ar.notAtRest += hitEnd[static_cast<std::size_t>(task)];
     ar.lostMass += lost[static_cast<std::size_t>(task)];
   }
-  for (auto& ar : result.perAR)
-    for (std::size_t m = 0; m < CompareMetrics2D::names().size(); ++m) {
-      std::vector<double> v;
-      for (const auto& s : ar.samples) v.push_back(s.values()[m]);
-      ar.statistics.push_back(metricStatistics(v));
-    }
+  for (auto& ar : result.perAR) ar.statistics = statisticsPerMetric(ar.samples);
   result.runs = tasks;
   result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
@@ -196,18 +155,7 @@ void writeCompare2D(OutputStage& stage, const Runout2DScenario& base, const Comp
     h5.dataset("/runs_not_at_rest", notAtRest);
     h5.dataset("/runs_lost_mass", lostMass);
   }
-  std::vector<double> xs, ys, z, inside;
-  for (int i = 0; i < g.nx; ++i) xs.push_back(g.xc(i));
-  for (int j = 0; j < g.ny; ++j) ys.push_back(g.yc(j));
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) {
-      z.push_back(base.surface->at(g.xc(i), g.yc(j)).b);
-      inside.push_back(base.surface->inside(g.xc(i), g.yc(j)) ? 1.0 : 0.0);
-    }
-  h5.dataset("/mesh/x", xs);
-  h5.dataset("/mesh/y", ys);
-  h5.dataset("/mesh/z", z, {ny, nx});
-  h5.dataset("/mesh/inside", inside, {ny, nx});
+  writeMesh2D(h5, g, *base.surface);
   h5.dataset("/initial/h", base.releaseDepth, {ny, nx});
   for (std::size_t m = 0; m < names.size(); ++m) {
     std::vector<double> nominal, samples;
@@ -232,19 +180,12 @@ void writeCompare2D(OutputStage& stage, const Runout2DScenario& base, const Comp
   for (const auto& ar : res.perAR) {
     std::ostringstream tag;
     tag << std::fixed << std::setprecision(2) << ar.AR;
-    std::vector<double> e = ar.exceedance, p = ar.nominalPeakDepth;
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i)
-        if (!base.terrain->surface->hasData(i, j)) {
-          e[static_cast<std::size_t>(g.index(i, j))] = std::nan("");
-          p[static_cast<std::size_t>(g.index(i, j))] = std::nan("");
-        }
     std::map<std::string, std::string> m = meta;
     m["quantity"] = "fraction of the " + std::to_string(o.samples) + " samples at AR " + tag.str() + " whose peak depth exceeded " +
                     std::to_string(res.threshold) + " m";
-    writeGeoMaps(stage, "exceedance_AR" + tag.str(), base.terrain->geo, e, m);
+    writeGeoMaps(stage, "exceedance_AR" + tag.str(), base.terrain->geo, base.terrain->withNoData(ar.exceedance), m);
     m["quantity"] = "peak depth of the nominal run at AR " + tag.str() + ", m";
-    writeGeoMaps(stage, "peak_depth_AR" + tag.str(), base.terrain->geo, p, m);
+    writeGeoMaps(stage, "peak_depth_AR" + tag.str(), base.terrain->geo, base.terrain->withNoData(ar.nominalPeakDepth), m);
   }
 }
 

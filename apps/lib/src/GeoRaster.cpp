@@ -116,13 +116,8 @@ OGRSpatialReference traditional(const std::string& wkt) {
   return s;
 }
 
-}  // namespace
-
-std::string GeoGrid::crsName() const {
-  if (crsWkt.empty()) return "no CRS";
-  ensureGdal();
-  OGRSpatialReference s;
-  if (s.importFromWkt(crsWkt.c_str()) != OGRERR_NONE) return "unreadable CRS";
+// "name (AUTHORITY:code)" of a CRS, the code from PROJ's database when the CRS lacks one.
+std::string crsNameOf(const OGRSpatialReference& s) {
   std::string name = s.GetName() ? s.GetName() : "unnamed CRS";
   const char* auth = s.GetAuthorityName(nullptr);
   const char* code = s.GetAuthorityCode(nullptr);
@@ -140,6 +135,16 @@ std::string GeoGrid::crsName() const {
   OSRFreeSRSArray(matches);
   CPLFree(confidence);
   return name;
+}
+
+}  // namespace
+
+std::string GeoGrid::crsName() const {
+  if (crsWkt.empty()) return "no CRS";
+  ensureGdal();
+  OGRSpatialReference s;
+  if (s.importFromWkt(crsWkt.c_str()) != OGRERR_NONE) return "unreadable CRS";
+  return crsNameOf(s);
 }
 
 GeoField readGeoRaster(const std::filesystem::path& file, const RasterRequest& q) {
@@ -210,13 +215,7 @@ GeoFeatures readGeoFeatures(const std::filesystem::path& file, GeometryKind kind
   if (const OGRSpatialReference* s = layer->GetSpatialRef()) {
     OGRSpatialReference source(*s);
     source.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-    out.sourceCrs = GeoGrid{{}, [&] {
-                              char* w = nullptr;
-                              source.exportToWkt(&w);
-                              std::string t = w ? w : "";
-                              CPLFree(w);
-                              return t;
-                            }()}.crsName();
+    out.sourceCrs = crsNameOf(source);
     if (!targetWkt.empty() && !source.IsSame(&target)) {
       transform.reset(OGRCreateCoordinateTransformation(&source, &target));
       if (!transform) throw InputError(file.string() + ": cannot reproject from " + out.sourceCrs + " to the DEM's CRS (" + lastError() + ")");

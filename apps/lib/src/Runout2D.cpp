@@ -360,6 +360,26 @@ std::vector<double> flatten(const std::vector<std::vector<double>>& v) {
 
 }  // namespace
 
+void writeMesh2D(Hdf5Writer& h5, const shallow::Grid2D& g, const shallow::Surface& surface) {
+  std::vector<double> xs, ys, z, cosTheta, inside;
+  for (int i = 0; i < g.nx; ++i) xs.push_back(g.xc(i));
+  for (int j = 0; j < g.ny; ++j) ys.push_back(g.yc(j));
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const shallow::SurfacePoint p = surface.at(g.xc(i), g.yc(j));
+      z.push_back(p.b);
+      cosTheta.push_back(1.0 / p.secTheta());
+      inside.push_back(surface.inside(g.xc(i), g.yc(j)) ? 1.0 : 0.0);
+    }
+  const unsigned long long ny = static_cast<unsigned long long>(g.ny), nx = static_cast<unsigned long long>(g.nx);
+  h5.dataset("/mesh/x", xs);
+  h5.dataset("/mesh/y", ys);
+  h5.dataset("/mesh/z", z, {ny, nx});
+  h5.dataset("/mesh/cos_theta", cosTheta, {ny, nx});
+  h5.dataset("/mesh/inside", inside, {ny, nx});
+  h5.attribute("/mesh", "cell_size_m", g.dx);
+}
+
 void writeRunout2D(OutputStage& stage, const Runout2DScenario& sc, const Runout2DResult& res, const RunRecord& record) {
   const auto& r = res.record;
   const auto& s = res.summary;
@@ -412,15 +432,6 @@ void writeRunout2D(OutputStage& stage, const Runout2DScenario& sc, const Runout2
             static_cast<double>(r.activeTiles[k])});
   stage.writeText("timeseries.csv", ts.str());
 
-  std::vector<double> xs, ys, z, cosTheta;
-  for (int i = 0; i < g.nx; ++i) xs.push_back(g.xc(i));
-  for (int j = 0; j < g.ny; ++j) ys.push_back(g.yc(j));
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) {
-      const shallow::SurfacePoint p = sc.surface->at(g.xc(i), g.yc(j));
-      z.push_back(p.b);
-      cosTheta.push_back(1.0 / p.secTheta());
-    }
   const unsigned long long nt = r.snapshotTimes.size(), ny = static_cast<unsigned long long>(g.ny),
                            nx = static_cast<unsigned long long>(g.nx);
   Hdf5Writer h5(stage.stage("runout.h5"));
@@ -429,11 +440,7 @@ void writeRunout2D(OutputStage& stage, const Runout2DScenario& sc, const Runout2
   h5.attribute("/", "friction_law", sc.physics.friction->describe());
   h5.attribute("/", "surface", sc.surface->describe());
   h5.attribute("/", "stop_reason", r.stopReason);
-  h5.dataset("/mesh/x", xs);
-  h5.dataset("/mesh/y", ys);
-  h5.dataset("/mesh/z", z, {ny, nx});
-  h5.dataset("/mesh/cos_theta", cosTheta, {ny, nx});
-  h5.attribute("/mesh", "cell_size_m", g.dx);
+  writeMesh2D(h5, g, *sc.surface);
   h5.dataset("/snapshots/t", r.snapshotTimes);
   h5.dataset("/snapshots/h", flatten(r.snapshotDepth), {nt, ny, nx});
   h5.dataset("/snapshots/u", flatten(r.snapshotU), {nt, ny, nx});

@@ -21,6 +21,14 @@ std::string fmt(double v, int precision = 6) {
 
 }  // namespace
 
+std::vector<double> Terrain::withNoData(std::vector<double> v) const {
+  const auto& g = geo.grid;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      if (!surface->hasData(i, j)) v[static_cast<std::size_t>(g.index(i, j))] = std::numeric_limits<double>::quiet_NaN();
+  return v;
+}
+
 Terrain loadTerrain(const Scene& scene) {
   Terrain t;
   const std::filesystem::path dem = scene.inputPath("topography", "dem_file");

@@ -16,15 +16,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// A field with the cells outside the domain as no data.
-std::vector<double> masked(const Terrain& t, std::vector<double> v) {
-  const auto& g = t.geo.grid;
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i)
-      if (!t.surface->hasData(i, j)) v[static_cast<std::size_t>(g.index(i, j))] = kNaN;
-  return v;
-}
-
 std::vector<double> peakPressureKPa(const Runout2DScenario& sc, const Runout2DResult& res) {
   std::vector<double> p(res.record.peakSpeed.size());
   for (std::size_t k = 0; k < p.size(); ++k) p[k] = sc.terrain->density * res.record.peakSpeed[k] * res.record.peakSpeed[k] / 1000.0;
@@ -51,10 +42,6 @@ void writeTerrainData(Hdf5Writer& h5, const Runout2DScenario& sc, const Runout2D
   h5.attribute("/terrain", "depth_threshold_m", t.depthThreshold);
   for (const auto& [what, digest] : t.inputDigests) h5.attribute("/terrain", what + "_file_digest", digest);
   h5.attribute("/terrain", "density_kg_m3", t.density);
-  std::vector<double> inside(static_cast<std::size_t>(g.cells()));
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) inside[static_cast<std::size_t>(g.index(i, j))] = t.surface->hasData(i, j) ? 1.0 : 0.0;
-  h5.dataset("/terrain/inside", inside, {ny, nx});
   // Release outline: the rings' vertices, and where each ring starts.
   std::vector<double> rx, ry, start;
   for (const auto& ring : t.releaseRings) {
@@ -94,7 +81,7 @@ void writeTerrainMaps(OutputStage& stage, const Runout2DScenario& sc, const Runo
   auto map = [&](const std::string& name, const std::vector<double>& v, const std::string& what) {
     std::map<std::string, std::string> m = meta;
     m["quantity"] = what;
-    writeGeoMaps(stage, name, t.geo, masked(t, v), m);
+    writeGeoMaps(stage, name, t.geo, t.withNoData(v), m);
   };
   map("peak_depth", res.record.peakDepth, "largest flow thickness over the run, m, normal to the bed");
   map("peak_speed", res.record.peakSpeed, "largest speed along the bed while h > depth_threshold_m, m/s");

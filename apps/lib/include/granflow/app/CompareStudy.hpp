@@ -3,6 +3,7 @@
 // Monte Carlo error bars over the calibration's uncertainty and the user's uncertainty in
 // release volume and particle diameter. Draw k uses the same random numbers for every AR
 // (common random numbers), so differences between ARs are not blurred by sampling noise.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,6 +44,26 @@ struct CompareDraw {
   double volumeFactor = 1.0, dFactor = 1.0;
 };
 std::vector<CompareDraw> compareDraws(const CompareOptions& options, const std::shared_ptr<const flowrule::Calibration>& nominal);
+
+/// Refuses (compare.ar_list) an AR the calibration does not cover (unless calibration.extrapolate).
+void checkCompareArs(const Scene& scene, const SceneCalibration& calibration, const CompareOptions& options);
+/// Whether the law has a beta to hold fixed (eq7, pouliquen_forterre).
+bool hasFlowRuleBeta(const flowrule::FrictionLawSpec& spec);
+/// Runs task(0) .. task(tasks - 1) in parallel (OpenMP, one task at a time per thread) with a
+/// progress line; after the loop throws Interrupted if a signal stopped it (the tasks left are
+/// skipped), or InputError with the first task's failure.
+void runCompareTasks(long tasks, bool showProgress, const std::function<void(long task)>& task);
+/// Per metric (in the order of Metrics::names()), the statistics over the samples.
+template <class Metrics>
+std::vector<MetricStatistics> statisticsPerMetric(const std::vector<Metrics>& samples) {
+  std::vector<MetricStatistics> out;
+  for (std::size_t m = 0; m < Metrics::names().size(); ++m) {
+    std::vector<double> v;
+    for (const auto& s : samples) v.push_back(s.values()[m]);
+    out.push_back(metricStatistics(v));
+  }
+  return out;
+}
 
 struct CompareArResult {
   double AR = 1.0;

@@ -53,6 +53,9 @@ struct Runout2DResult {
 Runout2DResult runScenario2D(const Runout2DScenario& scenario, bool showProgress);
 std::string honestStops2D(const Runout2DResult& result);
 class Hdf5Writer;
+/// The 2-D grid in an HDF5 file: /mesh/x (nx), /mesh/y (ny) cell centres, and (ny, nx) /mesh/z,
+/// /mesh/cos_theta, /mesh/inside (1 in the domain, 0 outside: a DEM's nodata).
+void writeMesh2D(Hdf5Writer& h5, const shallow::Grid2D& grid, const shallow::Surface& surface);
 /// A terrain run's extras in runout.h5: /terrain (CRS, geotransform, inside mask, release outline,
 /// path vertices), /peak/pressure, /peak/arrival_time.
 void writeTerrainData(Hdf5Writer& h5, const Runout2DScenario& scenario, const Runout2DResult& result);

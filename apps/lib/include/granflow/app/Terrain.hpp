@@ -30,6 +30,8 @@ struct Terrain {
   std::string pathSource;
   std::vector<double> along;  ///< per cell: path.along at its centre (m), looked up by the run
   double depthThreshold = 0.05, density = 200.0;
+  /// A field (per cell) with NaN, GeoTIFF's nodata, on the cells outside the domain.
+  std::vector<double> withNoData(std::vector<double> field) const;
 };
 
 /// topography.dem_file with [grid]'s crop and cell size. Throws InputError naming the key.
