@@ -18,6 +18,7 @@ include(cmake/Warnings.cmake)
 include(cmake/Sanitizers.cmake)
 include(cmake/Dependencies.cmake)
 include(cmake/Version.cmake)
+include(cmake/TargetArch.cmake)
 
 add_subdirectory(dem)
 add_subdirectory(flowrule)

@@ -24,3 +24,7 @@ target_include_directories(granflow_shallow PUBLIC include)
 target_link_libraries(granflow_shallow
   PUBLIC granflow::flowrule OpenMP::OpenMP_CXX
   PRIVATE SUNDIALS::arkode_shared SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::nvecopenmp_shared granflow_warnings)
+# x86-64-v3 where the building machine runs it (measured 1.05x on `granflow compare`), with
+# contraction off: the results are bitwise those of a baseline build (cmake/TargetArch.cmake).
+set(GRANFLOW_SHALLOW_ARCH "auto" CACHE STRING "-march for the shallow solver: auto, baseline, or a -march value")
+granflow_target_arch(granflow_shallow "${GRANFLOW_SHALLOW_ARCH}" off)

@@ -27,6 +27,7 @@ add_executable(granflow_tests
   test_runout_2d_cli.cpp
   test_runout_cli.cpp
   test_scene.cpp
+  test_shallow_active_range.cpp
   test_shallow_2d_cap.cpp
   test_shallow_2d_conservation.cpp
   test_shallow_2d_plane.cpp

@@ -114,25 +114,34 @@ struct CostRow {
   double sundials = 0.0, bare = 0.0;
 };
 
-// The default scheme (SSPRK3 + stage/step friction projections) as a plain loop.
+// The default scheme (SSPRK3 + stage/step friction projections) as a plain loop, over the
+// active range as the SUNDIALS path is.
 double bareLoop(shallow::ShallowModel& model, std::vector<double> U, int steps, double cfl) {
   const std::size_t n = U.size();
   std::vector<double> k(n), u1(n), u2(n);
   const auto start = Clock::now();
   double t = 0.0;
+  model.trackActiveRange(true, U.data());
   model.prepare(0.0, U.data());
+  const shallow::ShallowModel::CellRange& active = model.activeRange();
+  const int cells = model.mesh().cells;
+  auto each = [&](auto body) {  // h and q of the active cells, then the outflow volume
+    for (int i = active.begin; i < active.end; ++i) {
+      body(static_cast<std::size_t>(i));
+      body(static_cast<std::size_t>(cells + i));
+    }
+    body(static_cast<std::size_t>(2 * cells));
+  };
   for (int s = 0; s < steps; ++s) {
-    const double speed = model.maxWaveSpeed(U.data()), accel = model.maxAcceleration(U.data());
-    const double reach = cfl * model.mesh().ds;
-    const double dt = 2.0 * reach / (speed + std::sqrt(speed * speed + 4.0 * accel * reach));
+    const double dt = model.stableStep(U.data(), cfl, 1.0);
     model.rhs(t, U.data(), k.data());
-    for (std::size_t i = 0; i < n; ++i) u1[i] = U[i] + dt * k[i];
+    each([&](std::size_t i) { u1[i] = U[i] + dt * k[i]; });
     model.applyFrictionImpulse(dt, u1.data());
     model.rhs(t + dt, u1.data(), k.data());
-    for (std::size_t i = 0; i < n; ++i) u2[i] = 0.75 * U[i] + 0.25 * (u1[i] + dt * k[i]);
+    each([&](std::size_t i) { u2[i] = 0.75 * U[i] + 0.25 * (u1[i] + dt * k[i]); });
     model.applyFrictionImpulse(0.5 * dt, u2.data());
     model.rhs(t + 0.5 * dt, u2.data(), k.data());
-    for (std::size_t i = 0; i < n; ++i) U[i] = U[i] / 3.0 + 2.0 / 3.0 * (u2[i] + dt * k[i]);
+    each([&](std::size_t i) { U[i] = U[i] / 3.0 + 2.0 / 3.0 * (u2[i] + dt * k[i]); });
     t += dt;
     model.applyFriction(t, dt, U.data());
   }

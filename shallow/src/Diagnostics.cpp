@@ -12,7 +12,9 @@ FlowDiagnostics diagnose(const ShallowModel& model, const double* U, double thre
   d.allAtRest = true;
   double moment = 0.0;
   int first = -1, last = -1;
-  for (int i = 0; i < m.cells; ++i) {
+  // Cells outside the active range are dry: leaving them out changes no sum by a bit.
+  const ShallowModel::CellRange& active = model.activeRange();
+  for (int i = active.begin; i < active.end; ++i) {
     const double h = s.h[i];
     const double u = model.velocity(h, s.q[i]);
     d.volume += h * m.ds;
@@ -38,8 +40,8 @@ FlowDiagnostics diagnose(const ShallowModel& model, const double* U, double thre
     const double target = edgeFraction * d.volume;
     auto edge = [&](bool fromRight) {
       double acc = 0.0;
-      for (int k = 0; k < m.cells; ++k) {
-        const int i = fromRight ? m.cells - 1 - k : k;
+      for (int k = 0; k < active.end - active.begin; ++k) {
+        const int i = fromRight ? active.end - 1 - k : active.begin + k;
         const double v = s.h[i] * m.ds;
         if (acc + v >= target) {
           const double w = v > 0.0 ? (target - acc) / v : 0.0;  // fraction of this cell beyond the edge

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "granflow/shallow/Integrator.hpp"
 #include "granflow/shallow/ShallowError.hpp"
@@ -17,11 +18,7 @@ namespace granflow::shallow {
 struct ErkCallbacks : ProjectionCallbacks<ErkIntegrator> {
   static int stability(N_Vector y, realtype, realtype* hstab, void* self) {
     auto* me = static_cast<ErkIntegrator*>(self);
-    const double speed = me->model_.maxWaveSpeed(N_VGetArrayPointer(y));
-    const double accel = me->model_.maxAcceleration(N_VGetArrayPointer(y));
-    const double reach = me->options_.cfl * me->model_.mesh().ds;
-    *hstab = accel > 0.0 ? 2.0 * reach / (speed + std::sqrt(speed * speed + 4.0 * accel * reach))
-             : speed > 0.0 ? reach / speed : me->options_.maxStep;
+    *hstab = me->model_.stableStep(N_VGetArrayPointer(y), me->options_.cfl, me->options_.maxStep);
     return 0;
   }
 };
@@ -75,17 +72,19 @@ double ErkIntegrator::step(double tLimit) {
   const double t0 = t_;
   if (options_.method != TimeMethod::ErkAdaptive) {
     // CFL: (speed + a dt) dt <= cfl ds, with a the acceleration bound within the step.
-    const double speed = model_.maxWaveSpeed(state());
-    const double accel = model_.maxAcceleration(state());
-    const double reach = options_.cfl * model_.mesh().ds;
-    double dt = accel > 0.0 ? 2.0 * reach / (speed + std::sqrt(speed * speed + 4.0 * accel * reach))
-                : speed > 0.0 ? reach / speed : options_.maxStep;
-    dt = std::min({dt, options_.maxStep, tLimit - t_});
+    const double dt = std::min({model_.stableStep(state(), options_.cfl, options_.maxStep), options_.maxStep, tLimit - t_});
     checkSundials(ERKStepSetFixedStep(arkode_, dt), "ERKStepSetFixedStep");
   }
   checkSundials(ERKStepSetStopTime(arkode_, tLimit), "ERKStepSetStopTime");
   realtype tret = t_;
-  checkSundials(ERKStepEvolve(arkode_, tLimit, static_cast<N_Vector>(y_), &tret, ARK_ONE_STEP), "ERKStepEvolve");
+  {
+    // Fixed steps: the vector operations skip the cells that are dry in every vector.
+    const ShallowModel::CellRange& active = model_.activeRange();
+    const int n = model_.mesh().cells;
+    std::optional<ScopedVectorWindow> window;
+    if (isFixedStepMethod(options_.method)) window.emplace(VectorWindow{model_.size(), n, 2, &active.begin, &active.end});
+    checkSundials(ERKStepEvolve(arkode_, tLimit, static_cast<N_Vector>(y_), &tret, ARK_ONE_STEP), "ERKStepEvolve");
+  }
   t_ = tret;
   checkFinite();
   recordStep(t_ - t0);

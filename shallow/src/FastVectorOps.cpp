@@ -3,8 +3,12 @@
 #include <nvector/nvector_openmp.h>
 #include <nvector/nvector_serial.h>
 
+#include <algorithm>
+
 namespace granflow::shallow {
 namespace {
+
+thread_local const VectorWindow* tWindow = nullptr;
 
 // One element-wise loop, threaded or not. A serial vector must not enter OpenMP at all: an
 // `if (false)` parallel region still goes through libgomp, which measured as a tenth of the
@@ -15,6 +19,16 @@ inline void forEach(sunindextype n, Body body) {
 #pragma omp parallel for schedule(static)
     for (sunindextype i = 0; i < n; ++i) body(i);
   } else {
+    const VectorWindow* w = tWindow;
+    if (w && w->length == n) {
+      for (int b = 0; b < w->blocks; ++b) {
+        const sunindextype lo = b * w->blockSize + *w->begin, hi = b * w->blockSize + *w->end;
+#pragma omp simd
+        for (sunindextype i = lo; i < hi; ++i) body(i);
+      }
+      for (sunindextype i = w->blocks * w->blockSize; i < n; ++i) body(i);
+      return;
+    }
 #pragma omp simd
     for (sunindextype i = 0; i < n; ++i) body(i);
   }
@@ -76,6 +90,13 @@ void scale(realtype c, N_Vector x, N_Vector z) {
 
 realtype noNorm(N_Vector, N_Vector) { return 0.0; }
 
+// Clones start as zeros (SUNDIALS leaves them uninitialised): outside a window nothing writes them.
+N_Vector cloneZeroed(N_Vector w) {
+  N_Vector v = N_VClone_Serial(w);
+  if (v) std::fill(data(v), data(v) + length(v), 0.0);
+  return v;
+}
+
 }  // namespace
 
 void installFastVectorOps(N_Vector v, bool threaded, bool fixedStep) {
@@ -87,8 +108,15 @@ void installFastVectorOps(N_Vector v, bool threaded, bool fixedStep) {
     v->ops->nvlinearcombination = linearCombination<false>;
     v->ops->nvlinearsum = linearSum<false>;
     v->ops->nvscale = scale<false>;
+    v->ops->nvclone = cloneZeroed;
   }
   if (fixedStep) v->ops->nvwrmsnorm = noNorm;
 }
+
+ScopedVectorWindow::ScopedVectorWindow(const VectorWindow& window) : previous_(tWindow), window_(window) {
+  tWindow = &window_;
+}
+
+ScopedVectorWindow::~ScopedVectorWindow() { tWindow = previous_; }
 
 }  // namespace granflow::shallow

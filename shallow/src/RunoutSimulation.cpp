@@ -45,7 +45,7 @@ RunoutRecord runRunout(TimeIntegrator& integ, const RunoutOptions& o,
       r.outflowThrough = r.outflowThrough.empty() || r.outflowThrough == end ? end : "both";
       outflowSeen = d.outflow;
     }
-    for (int i = 0; i < n; ++i) {
+    for (int i = model.activeRange().begin; i < model.activeRange().end; ++i) {  // dry outside it
       const std::size_t k = static_cast<std::size_t>(i);
       r.maxDepthEnvelope[k] = std::max(r.maxDepthEnvelope[k], s.h[i]);
       r.maxSpeedEnvelope[k] = std::max(r.maxSpeedEnvelope[k], std::fabs(model.velocity(s.h[i], s.q[i])));
@@ -55,6 +55,7 @@ RunoutRecord runRunout(TimeIntegrator& integ, const RunoutOptions& o,
     if (sample) sampleSeries(d);
   };
   auto snapshot = [&](const double* U) {
+    if (!o.recordSnapshots) return;
     const ConstStateView s(U, n);
     r.snapshotTimes.push_back(integ.time());
     r.snapshotDepth.emplace_back(s.h, s.h + n);
@@ -91,7 +92,7 @@ RunoutRecord runRunout(TimeIntegrator& integ, const RunoutOptions& o,
     }
   }
   if (r.time.empty() || r.time.back() != integ.time()) sampleSeries(d);
-  if (r.snapshotTimes.back() != integ.time()) snapshot(integ.state());
+  if (o.recordSnapshots && r.snapshotTimes.back() != integ.time()) snapshot(integ.state());
   r.final = d;
   r.stopTime = integ.time();
   r.statistics = integ.statistics();

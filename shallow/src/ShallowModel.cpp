@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "granflow/shallow/ShallowError.hpp"
+#include "FluxKernels.hpp"
 
 namespace granflow::shallow {
 
@@ -24,8 +25,11 @@ ShallowModel::ShallowModel(const Mesh& mesh, const Topography& topo, const flowr
   rest_.assign(ne, 1);
   uStart_.assign(static_cast<std::size_t>(mesh.cells), 0.0);
   qStart_.assign(static_cast<std::size_t>(mesh.cells), 0.0);
+  hStart_.assign(static_cast<std::size_t>(mesh.cells), 0.0);
+  muStaticStart_.assign(static_cast<std::size_t>(mesh.cells), 0.0);
   held_.assign(static_cast<std::size_t>(mesh.cells + 1), 0);
   for (auto* v : {&mass_, &momL_, &momR_}) v->assign(static_cast<std::size_t>(mesh.cells + 1), 0.0);
+  active_ = {0, mesh.cells};
   for (std::size_t e = 0; e < ne; ++e) {
     const int i = std::clamp(static_cast<int>(e) - kGhost, 0, mesh.cells - 1);
     const double s = mesh.center(i);
@@ -47,7 +51,7 @@ double ShallowModel::velocity(double h, double q) const {
 void ShallowModel::fillGhosts(double t, const double* U) {
   const int n = mesh_.cells;
   const ConstStateView s(U, n);
-  for (int i = 0; i < n; ++i) {
+  for (int i = active_.begin; i < active_.end; ++i) {
     h_[static_cast<std::size_t>(i + kGhost)] = s.h[i];
     q_[static_cast<std::size_t>(i + kGhost)] = s.q[i];
   }
@@ -82,27 +86,80 @@ void ShallowModel::fillGhosts(double t, const double* U) {
   };
   side(left_, true);
   side(right_, false);
-  for (std::size_t e = 0; e < h_.size(); ++e) u_[e] = velocity(h_[e], q_[e]);
+  const auto [eb, ee] = activeExtended();
+  for (std::size_t e = eb; e < ee; ++e) u_[e] = velocity(h_[e], q_[e]);
+}
+
+std::pair<std::size_t, std::size_t> ShallowModel::activeExtended() const {
+  const int n = mesh_.cells;
+  const std::size_t b = active_.begin == 0 ? 0 : static_cast<std::size_t>(active_.begin + kGhost);
+  const std::size_t e = active_.end == n ? static_cast<std::size_t>(n + 2 * kGhost) : static_cast<std::size_t>(active_.end + kGhost);
+  return {b, std::max(b, e)};
+}
+
+void ShallowModel::trackActiveRange(bool on, const double* U) {
+  const int n = mesh_.cells;
+  auto local = [](const Boundary& b) { return b.kind == BoundaryKind::Outflow || b.kind == BoundaryKind::Wall; };
+  tracking_ = on && local(left_) && local(right_);
+  // A full pass first, so that every internal array holds U's values outside the range too.
+  active_ = {0, n};
+  prepare(0.0, U);
+  if (!tracking_) return;
+  const ConstStateView s(U, n);
+  int lo = n, hi = -1;
+  for (int i = 0; i < n; ++i)
+    if (s.h[i] != 0.0 || s.q[i] != 0.0) {
+      lo = std::min(lo, i);
+      hi = i;
+    }
+  active_ = hi < 0 ? CellRange{0, 0} : CellRange{std::max(0, lo - kActiveMargin), std::min(n, hi + 1 + kActiveMargin)};
+}
+
+void ShallowModel::growActiveRange(const double* U) {
+  if (!tracking_) return;
+  const int n = mesh_.cells;
+  const ConstStateView s(U, n);
+  auto wet = [&](int i) { return s.h[i] != 0.0 || s.q[i] != 0.0; };
+  const int lowEnd = std::min(active_.end, active_.begin + kActiveMargin);
+  for (int i = active_.begin; i < lowEnd; ++i)
+    if (wet(i)) {
+      active_.begin = std::max(0, i - kActiveMargin);
+      break;
+    }
+  const int highEnd = std::max(active_.begin, active_.end - kActiveMargin);
+  for (int i = active_.end - 1; i >= highEnd; --i)
+    if (wet(i)) {
+      active_.end = std::min(n, i + 1 + kActiveMargin);
+      break;
+    }
 }
 
 void ShallowModel::prepare(double t, const double* U) {
+  growActiveRange(U);
   fillGhosts(t, U);
-  const int n = mesh_.cells;
-  for (std::size_t e = 0; e < h_.size(); ++e) rest_[e] = classify_ && q_[e] == 0.0 ? 1 : 0;
-  for (int i = 0; i < n; ++i) {
-    uStart_[static_cast<std::size_t>(i)] = u_[static_cast<std::size_t>(i + kGhost)];
-    qStart_[static_cast<std::size_t>(i)] = q_[static_cast<std::size_t>(i + kGhost)];
+  const auto [eb, ee] = activeExtended();
+  for (std::size_t e = eb; e < ee; ++e) rest_[e] = classify_ && q_[e] == 0.0 ? 1 : 0;
+  const double d = params_.particleDiameter;
+  for (int i = active_.begin; i < active_.end; ++i) {
+    const std::size_t c = static_cast<std::size_t>(i), e = c + kGhost;
+    uStart_[c] = u_[e];
+    qStart_[c] = q_[e];
+    hStart_[c] = h_[e];
+    muStaticStart_[c] = h_[e] > 0.0 ? friction_.muStatic(h_[e] / d) : 0.0;
   }
-  for (int j = 0; j <= n; ++j) {
+  for (int j = active_.begin; j <= active_.end; ++j) {
     const std::size_t l = static_cast<std::size_t>(j + kGhost - 1), r = l + 1;
     held_[static_cast<std::size_t>(j)] = 0;
     if (!classify_ || !rest_[l] || !rest_[r]) continue;
     const double hl = h_[l], hr = h_[r];
     if (hl <= 0.0 && hr <= 0.0) { held_[static_cast<std::size_t>(j)] = 1; continue; }
-    const double d = params_.particleDiameter;
+    // The cells' static friction from above; a ghost cell's is evaluated here.
+    auto muOf = [&](int cell, double h) {
+      return cell >= 0 && cell < mesh_.cells ? muStaticStart_[static_cast<std::size_t>(cell)] : friction_.muStatic(h / d);
+    };
     double muStatic = 1e300;
-    if (hl > 0.0) muStatic = std::min(muStatic, friction_.muStatic(hl / d));
-    if (hr > 0.0) muStatic = std::min(muStatic, friction_.muStatic(hr / d));
+    if (hl > 0.0) muStatic = std::min(muStatic, muOf(j - 1, hl));
+    if (hr > 0.0) muStatic = std::min(muStatic, muOf(j, hr));
     // Tested with each neighbour's own slope: then the limited slope inside every cell that
     // only has held faces also passes, so the projection removes the whole net force there.
     const double gradient = params_.K * (hr - hl) / mesh_.ds;
@@ -112,7 +169,10 @@ void ShallowModel::prepare(double t, const double* U) {
 }
 
 int ShallowModel::heldFaces() const {
-  return static_cast<int>(std::count(held_.begin(), held_.end(), 1));
+  // Faces outside the active range lie between dry cells at rest: held whenever faces are classified.
+  const int inside = active_.end - active_.begin + 1;
+  const int outside = classify_ ? mesh_.cells + 1 - inside : 0;
+  return outside + static_cast<int>(std::count(held_.begin() + active_.begin, held_.begin() + active_.end + 1, 1));
 }
 
 void ShallowModel::rhs(double t, const double* U, double* dUdt) {
@@ -124,7 +184,8 @@ void ShallowModel::rhs(double t, const double* U, double* dUdt) {
   // sweep, bit for bit.
   const int ne = n + 2 * kGhost;
   int eLo = ne, eHi = -1;
-  for (int e = 0; e < ne; ++e)
+  const auto [eb, ee] = activeExtended();
+  for (int e = static_cast<int>(eb); e < static_cast<int>(ee); ++e)
     if (h_[static_cast<std::size_t>(e)] != 0.0) {  // a round-off negative depth counts as material
       eLo = std::min(eLo, e);
       eHi = e;
@@ -147,30 +208,32 @@ void ShallowModel::rhs(double t, const double* U, double* dUdt) {
   }
   // Faces j between extended cells l = j + kGhost - 1 and l + 1, for l in [eLo - 1, eHi].
   const int jLo = std::max(0, eLo - kGhost), jHi = std::min(n, eHi - kGhost + 1);
-  for (int j = 0; j <= n; ++j) {
+  for (int j = active_.begin; j <= active_.end; ++j) {
     if (j >= jLo && j <= jHi) continue;
     const std::size_t f = static_cast<std::size_t>(j);
     mass_[f] = momL_[f] = momR_[f] = 0.0;
   }
-  for (int j = jLo; j <= jHi; ++j) {
-    const std::size_t l = static_cast<std::size_t>(j + kGhost - 1), r = l + 1, f = static_cast<std::size_t>(j);
-    const FaceState L{hp_[l], up_[l]}, R{hm_[r], um_[r]};
-    if (held_[f]) {
-      // Lake at rest on the apparent topography: no mass, each side's own pressure.
-      mass_[f] = 0.0;
-      momL_[f] = 0.5 * gPrime_[l] * L.h * L.h;
-      momR_[f] = 0.5 * gPrime_[r] * R.h * R.h;
-      continue;
+  kernels::withRiemannSolver(scheme_.flux, [&](auto flux) {
+    for (int j = jLo; j <= jHi; ++j) {
+      const std::size_t l = static_cast<std::size_t>(j + kGhost - 1), r = l + 1, f = static_cast<std::size_t>(j);
+      const FaceState L{hp_[l], up_[l]}, R{hm_[r], um_[r]};
+      if (held_[f]) {
+        // Lake at rest on the apparent topography: no mass, each side's own pressure.
+        mass_[f] = 0.0;
+        momL_[f] = 0.5 * gPrime_[l] * L.h * L.h;
+        momR_[f] = 0.5 * gPrime_[r] * R.h * R.h;
+        continue;
+      }
+      const FluxParameters fp{0.5 * (gPrime_[l] + gPrime_[r]), params_.alpha};
+      const FaceFlux F = flux(L, R, fp);
+      mass_[f] = F.mass;
+      momL_[f] = F.momentum + 0.5 * (gPrime_[l] - fp.gPrime) * L.h * L.h;
+      momR_[f] = F.momentum + 0.5 * (gPrime_[r] - fp.gPrime) * R.h * R.h;
     }
-    const FluxParameters fp{0.5 * (gPrime_[l] + gPrime_[r]), params_.alpha};
-    const FaceFlux F = scheme_.flux(L, R, fp);
-    mass_[f] = F.mass;
-    momL_[f] = F.momentum + 0.5 * (gPrime_[l] - fp.gPrime) * L.h * L.h;
-    momR_[f] = F.momentum + 0.5 * (gPrime_[r] - fp.gPrime) * R.h * R.h;
-  }
+  });
   const double inv = 1.0 / mesh_.ds;
   const double g = params_.gravity;
-  for (int i = 0; i < n; ++i) {
+  for (int i = active_.begin; i < active_.end; ++i) {
     const std::size_t e = static_cast<std::size_t>(i + kGhost), fl = static_cast<std::size_t>(i), fr = fl + 1;
     d.h[i] = -(mass_[fr] - mass_[fl]) * inv;
     d.q[i] = -(momL_[fr] - momR_[fl]) * inv + g * sin_[e] * h_[e];
@@ -188,7 +251,7 @@ void ShallowModel::applyFrictionImpulse(double dt, double* U) const {
   const int n = mesh_.cells;
   StateView s(U, n);
   const double g = params_.gravity, d = params_.particleDiameter;
-  for (int i = 0; i < n; ++i) {
+  for (int i = active_.begin; i < active_.end; ++i) {
     const std::size_t e = static_cast<std::size_t>(i + kGhost);
     if (!(s.h[i] > 0.0)) {  // dry (a negative round-off depth is removed)
       s.h[i] = 0.0;
@@ -202,11 +265,11 @@ void ShallowModel::applyFrictionImpulse(double dt, double* U) const {
     const double normal = basalNormal(e, u);
     const double froude = std::fabs(u) / std::sqrt(g * h);
     if (!rest_[e] && froude < params_.stickFroude &&
-        std::fabs(q - qStart_[static_cast<std::size_t>(i)]) <= dt * friction_.muStatic(h / d) * normal * h) {
+        std::fabs(q - qStart_[static_cast<std::size_t>(i)]) <= dt * muStaticAt(i, h) * normal * h) {
       s.q[i] = 0.0;  // stick
       continue;
     }
-    const double mu = rest_[e] ? friction_.muStatic(h / d) : friction_.mu({h / d, froude, cos_[e]});
+    const double mu = rest_[e] ? muStaticAt(i, h) : friction_.mu({h / d, froude, cos_[e]});
     const double reduction = dt * mu * normal * h;
     s.q[i] = std::fabs(q) <= reduction ? 0.0 : q - std::copysign(reduction, q);
   }
@@ -230,35 +293,57 @@ void ShallowModel::regularisedFriction(const double* U, double* dUdt, double eps
   dUdt[2 * n] = 0.0;
 }
 
-double ShallowModel::maxAcceleration(const double* U) const {
+namespace {
+// Next to a dry cell the HLL front speed is u + 2c: the CFL bound (and with it h >= 0) must
+// hold for that speed too.
+bool atFront(const ConstStateView& s, int i, int n) {
+  return (i == 0 || !(s.h[i - 1] > 0.0)) || (i == n - 1 || !(s.h[i + 1] > 0.0));
+}
+}  // namespace
+
+double ShallowModel::cellAcceleration(const ConstStateView& s, int i) const {
   const int n = mesh_.cells;
-  const ConstStateView s(U, n);
+  const std::size_t e = static_cast<std::size_t>(i + kGhost);
+  const double hl = i > 0 ? s.h[i - 1] : s.h[i], hr = i < n - 1 ? s.h[i + 1] : s.h[i];
+  const double grad = std::max(std::fabs(s.h[i] - hl), std::fabs(hr - s.h[i])) / mesh_.ds;
+  return params_.gravity * std::fabs(sin_[e]) + gPrime_[e] * grad;
+}
+
+double ShallowModel::cellWaveSpeed(const ConstStateView& s, int i) const {
+  const std::size_t e = static_cast<std::size_t>(i + kGhost);
+  const double u = velocity(s.h[i], s.q[i]);
+  const FluxParameters fp{gPrime_[e], params_.alpha};
+  return std::fabs(params_.alpha * u) + (atFront(s, i, mesh_.cells) ? 2.0 : 1.0) * soundSpeed({s.h[i], u}, fp);
+}
+
+double ShallowModel::maxAcceleration(const double* U) const {
+  const ConstStateView s(U, mesh_.cells);
   double a = 0.0;
-  for (int i = 0; i < n; ++i) {
-    if (!(s.h[i] > 0.0)) continue;
-    const std::size_t e = static_cast<std::size_t>(i + kGhost);
-    const double hl = i > 0 ? s.h[i - 1] : s.h[i], hr = i < n - 1 ? s.h[i + 1] : s.h[i];
-    const double grad = std::max(std::fabs(s.h[i] - hl), std::fabs(hr - s.h[i])) / mesh_.ds;
-    a = std::max(a, params_.gravity * std::fabs(sin_[e]) + gPrime_[e] * grad);
-  }
+  for (int i = active_.begin; i < active_.end; ++i)
+    if (s.h[i] > 0.0) a = std::max(a, cellAcceleration(s, i));
   return a;
 }
 
 double ShallowModel::maxWaveSpeed(const double* U) const {
-  const int n = mesh_.cells;
-  const ConstStateView s(U, n);
+  const ConstStateView s(U, mesh_.cells);
   double a = 0.0;
-  for (int i = 0; i < n; ++i) {
-    if (!(s.h[i] > 0.0)) continue;
-    const std::size_t e = static_cast<std::size_t>(i + kGhost);
-    const double u = velocity(s.h[i], s.q[i]);
-    const FluxParameters fp{gPrime_[e], params_.alpha};
-    // Next to a dry cell the HLL front speed is u + 2c: the CFL bound (and with it h >= 0)
-    // must hold for that speed too.
-    const bool front = (i == 0 || !(s.h[i - 1] > 0.0)) || (i == n - 1 || !(s.h[i + 1] > 0.0));
-    a = std::max(a, std::fabs(params_.alpha * u) + (front ? 2.0 : 1.0) * soundSpeed({s.h[i], u}, fp));
-  }
+  for (int i = active_.begin; i < active_.end; ++i)
+    if (s.h[i] > 0.0) a = std::max(a, cellWaveSpeed(s, i));
   return a;
+}
+
+double ShallowModel::stableStep(const double* U, double cfl, double fallback) const {
+  const ConstStateView s(U, mesh_.cells);
+  double speed = 0.0, accel = 0.0;
+  for (int i = active_.begin; i < active_.end; ++i)
+    if (s.h[i] > 0.0) {
+      speed = std::max(speed, cellWaveSpeed(s, i));
+      accel = std::max(accel, cellAcceleration(s, i));
+    }
+  const double reach = cfl * mesh_.ds;
+  return accel > 0.0 ? 2.0 * reach / (speed + std::sqrt(speed * speed + 4.0 * accel * reach))
+         : speed > 0.0 ? reach / speed
+                       : fallback;
 }
 
 }  // namespace granflow::shallow

@@ -47,6 +47,9 @@ TimeIntegrator::TimeIntegrator(ShallowModel& model, const std::vector<double>& i
   std::copy(initial.begin(), initial.end(), N_VGetArrayPointer(y));
   stats_.minStep = std::numeric_limits<double>::infinity();
   model_.setRestClassification(isProjectionMethod(options.method));
+  // Explicit fixed steps move material by one cell per stage: only those track the wet range
+  // (error-controlled and implicit methods take norms and solves over the whole vector).
+  model_.trackActiveRange(options.activeRange && isFixedStepMethod(options.method), N_VGetArrayPointer(y));
   model_.prepare(t0, N_VGetArrayPointer(y));
 }
 
@@ -67,11 +70,19 @@ std::vector<double> TimeIntegrator::stateCopy() const {
 
 void TimeIntegrator::checkFinite() const {
   const double* u = state();
-  for (int k = 0; k < model_.size(); ++k)
-    if (!std::isfinite(u[k]))
+  const int n = model_.mesh().cells;
+  auto check = [&](int e) {
+    if (!std::isfinite(u[e]))
       throw ShallowError("time stepping (" + std::string(timeMethodName(options_.method)) +
                          "): the state is not finite at t = " + std::to_string(t_) + " s (cell " +
-                         std::to_string(k % model_.mesh().cells) + ")");
+                         std::to_string(e % n) + ")");
+  };
+  const ShallowModel::CellRange& active = model_.activeRange();  // zero outside it
+  for (int i = active.begin; i < active.end; ++i) {
+    check(i);
+    check(n + i);
+  }
+  check(2 * n);
 }
 
 void TimeIntegrator::clampNegativeDepths() {

@@ -162,6 +162,7 @@ CompareResult runCompare(const Scene& scene, const RunoutScenario& base, const C
     const int a = static_cast<int>(task % nar);
     const int k = static_cast<int>(task / nar) - 2;
     RunoutScenario sc = base;
+    sc.run.recordSnapshots = false;  // compare writes none
     flowrule::FrictionLawSpec spec = base.frictionSpec;
     spec.AR = o.ars[static_cast<std::size_t>(a)];
     const flowrule::Calibration* cal = &nominalCal;

@@ -41,6 +41,9 @@ struct TimeOptions {
   double relativeTolerance = 1e-4;  ///< adaptive methods
   double absoluteTolerance = 1e-8;  ///< adaptive methods, in the state's units (m, m^2/s)
   double regularisationVelocity = 1e-3;  ///< m/s, imex and cvode
+  /// Fixed-step methods work only on the cells that may hold material
+  /// (ShallowModel::trackActiveRange); off: every cell, with bitwise the same results.
+  bool activeRange = true;
 };
 
 struct IntegratorStatistics {

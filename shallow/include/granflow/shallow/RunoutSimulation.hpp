@@ -20,6 +20,9 @@ struct RunoutOptions {
   double coveredDepth = 1e-4;            ///< m: a station is reached when h exceeds this
   double edgeVolumeFraction = 0.01;      ///< volume beyond the front (behind the rear)
   std::vector<double> stations;          ///< s positions (m) for arrival times
+  /// Off: no snapshots are kept (a Monte Carlo study needs only the summary and the time
+  /// series; a lab run's 200 snapshots are megabytes allocated and freed per run).
+  bool recordSnapshots = true;
 };
 
 struct RunoutRecord {

@@ -26,6 +26,7 @@
 // The state vector is (h[0..n), q[0..n), V_out): V_out integrates the volume per unit width
 // that left through the boundaries, so the discrete volume balance closes to round-off.
 #include <functional>
+#include <utility>
 #include <vector>
 
 #include "granflow/flowrule/FrictionLaw.hpp"
@@ -103,7 +104,29 @@ class ShallowModel {
   /// taken from the speeds at its start must allow for it, or material starting from rest
   /// (speed ~ 0) gets a step that it outruns.
   double maxAcceleration(const double* U) const;
+  /// The explicit step: (speed + a dt) dt <= cfl ds with the largest wave speed and
+  /// acceleration bound above (one pass over the cells); `fallback` when no cell is wet.
+  double stableStep(const double* U, double cfl, double fallback) const;
   double velocity(double h, double q) const;
+  /// The cells that may hold material, [begin, end). Outside it every cell is dry in every
+  /// state the integrator holds, so each per-cell loop (and the integrator's vector
+  /// operations) runs over this range only; results are those of the full sweep, bit for
+  /// bit. The range only grows: a cell that dries keeps its place, so no vector can hold a
+  /// stale value outside it.
+  struct CellRange {
+    int begin = 0, end = 0;
+  };
+  const CellRange& activeRange() const { return active_; }
+  /// Tracking on: the range starts as the wet cells of U with a margin of kActiveMargin
+  /// cells and prepare() widens it whenever material comes within that margin of its ends.
+  /// For the explicit projection methods only: a face between two dry cells is held for
+  /// every stage of a step (prepare), so a step moves material into the next cell at most.
+  /// Periodic and inflow boundaries keep the full range. Off: the range is the whole mesh.
+  void trackActiveRange(bool on, const double* U);
+  /// Cells kept between the wet cells and the ends of the active range: one suffices (the
+  /// test with 0 fails); 8 leaves room should a scheme ever reach further within a step.
+  static constexpr int kActiveMargin = 8;
+
   /// Cells with q = 0 exactly at the start of the current step.
   bool atRest(int i) const { return rest_[static_cast<std::size_t>(i + kGhost)] != 0; }
   int heldFaces() const;
@@ -111,6 +134,13 @@ class ShallowModel {
  private:
   static constexpr int kGhost = 2;
   void fillGhosts(double t, const double* U);
+  double cellWaveSpeed(const ConstStateView& s, int i) const;
+  double cellAcceleration(const ConstStateView& s, int i) const;
+  /// Widens the active range so that the wet cells of U stay kActiveMargin cells inside it.
+  void growActiveRange(const double* U);
+  /// The extended-array entries [begin, end) that the active range covers, the boundary
+  /// ghosts included where it reaches an end of the mesh.
+  std::pair<std::size_t, std::size_t> activeExtended() const;
   /// Basal normal stress per unit density and depth: g cos(theta) (+ curvature u^2), >= 0.
   double basalNormal(std::size_t e, double u) const {
     const double n = params_.gravity * cos_[e] + (params_.curvature ? curvature_[e] * u * u : 0.0);
@@ -126,8 +156,17 @@ class ShallowModel {
   std::vector<double> cos_, sin_, tan_, gPrime_, curvature_;
   std::vector<double> h_, q_, u_, hm_, hp_, um_, up_;
   bool classify_ = true;
+  bool tracking_ = false;
+  CellRange active_;
   std::vector<char> rest_;
   std::vector<double> uStart_, qStart_;  // per cell, at the start of the step
+  // Static friction of each wet cell at its depth at the start of the step: a cell whose
+  // depth has not changed since (every cell of a held pile) reuses it at each stage.
+  std::vector<double> hStart_, muStaticStart_;
+  double muStaticAt(int i, double h) const {
+    const std::size_t c = static_cast<std::size_t>(i);
+    return h == hStart_[c] ? muStaticStart_[c] : friction_.muStatic(h / params_.particleDiameter);
+  }
   // Faces 0..n.
   std::vector<char> held_;
   std::vector<double> mass_, momL_, momR_;
