@@ -11,6 +11,7 @@
 #include "granflow/app/ContractTables.hpp"
 #include "granflow/app/InputError.hpp"
 #include "granflow/app/OutputStage.hpp"
+#include "granflow/app/RunRecord.hpp"
 
 namespace granflow::cli {
 namespace {
@@ -60,8 +61,9 @@ int runSynth(const SynthOptions& o) {
   app::OutputStage stage(o.out);
   const std::string note = "SYNTHETIC campaign from " + cal.source() + " (granflow synth, seed " +
                            std::to_string(o.seed) + "): not DEM data";
-  stage.writeText("steady.csv", app::steadyTableCsv(steady, note));
-  stage.writeText("hstop.csv", app::hstopTableCsv(hstop, note));
+  const app::RunRecord record(commandLine(), "");
+  stage.writeText("steady.csv", app::steadyTableCsv(steady, note, &record));
+  stage.writeText("hstop.csv", app::hstopTableCsv(hstop, note, &record));
   for (const auto& p : stage.commit()) std::cout << "wrote " << p.string() << "\n";
   std::cout << steady.size() << " steady flows, " << hstop.size() << " stopping points\n";
   return 0;

@@ -202,10 +202,11 @@ void collectAndFit(const CampaignPlan& plan, std::ostream& out, std::ostream& er
     }
   }
   const std::string origin = "granflow campaign of " + plan.sceneFile.string();
+  const RunRecord record("granflow campaign run " + plan.sceneFile.string(), plan.resolvedToml);
   {
     OutputStage stage(plan.dir);
-    stage.writeText("steady.csv", steadyTableCsv(steady, origin + ": the steady runs' rows, in plan order"));
-    stage.writeText("hstop.csv", hstopTableCsv(hstop, origin + ": the h_stop runs' rows, in plan order"));
+    stage.writeText("steady.csv", steadyTableCsv(steady, origin + ": the steady runs' rows, in plan order", &record));
+    stage.writeText("hstop.csv", hstopTableCsv(hstop, origin + ": the h_stop runs' rows, in plan order", &record));
     stage.commit();
   }
   out << "tables: " << steady.size() << " steady-flow rows in " << (plan.dir / "steady.csv").string() << ", " << hstop.size()
@@ -215,7 +216,6 @@ void collectAndFit(const CampaignPlan& plan, std::ostream& out, std::ostream& er
   req.gamma = plan.fitGamma;
   req.figures = plan.figures;
   req.origin = origin;
-  const RunRecord record("granflow campaign run " + plan.sceneFile.string(), plan.resolvedToml);
   fitAndWrite(readSteadyTable(plan.dir / "steady.csv"), readHstopTable(plan.dir / "hstop.csv"), plan.dir, req, record, out, err);
   // The paper's Table 2 beside the campaign's fit (figures in the style of its Figs. 2 and 3).
   writeFileAtomic(plan.dir / "table2_reference.csv",

@@ -248,8 +248,14 @@ void writeCompare(OutputStage& stage, const RunoutScenario& base, const CompareO
 
   // Deposits and fronts of the nominal runs, for the figures.
   CsvWriter dep({"AR", "x", "z", "h_initial", "deposit_depth", "h_final"});
+  record.write(dep);
+  dep.comment("the nominal run of each AR; x: horizontal position in m, z: bed elevation in m; h_initial, deposit_depth: "
+              "thickness normal to the bed in m");
   dep.comment("h_final: deprecated, the same as deposit_depth (removed in the next release)");
   CsvWriter fronts({"AR", "t", "front_x"});
+  record.write(fronts);
+  fronts.comment("the nominal run of each AR; t in s; front_x: horizontal position of the front in m (run.edge_volume_fraction "
+                 "of the volume beyond it)");
   for (const auto& ar : res.perAR) {
     for (int i = 0; i < base.mesh.cells; ++i) {
       const double s = base.mesh.center(i);

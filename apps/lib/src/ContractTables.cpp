@@ -1,4 +1,5 @@
 #include "granflow/app/ContractTables.hpp"
+#include "granflow/app/RunRecord.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -152,13 +153,17 @@ HstopTable readHstopTable(const std::filesystem::path& file) {
   return t;
 }
 
-std::string steadyTableCsv(const std::vector<flowrule::SteadyPoint>& points, const std::string& comment) {
+std::string steadyTableCsv(const std::vector<flowrule::SteadyPoint>& points, const std::string& comment,
+                           const RunRecord* record) {
   const bool errs = std::any_of(points.begin(), points.end(),
                                 [](const auto& p) { return p.hErr > 0.0 || p.uErr > 0.0; });
   std::vector<std::string> cols{"AR", "theta_deg", "H", "h", "u"};
   if (errs) { cols.push_back("h_err"); cols.push_back("u_err"); }
   CsvWriter w(cols);
+  if (record) record->write(w);
   if (!comment.empty()) w.comment(comment);
+  w.comment("theta in deg; H (settled thickness) and h (flow thickness) in particle diameters d; u in sqrt(g d); "
+            "_err: standard errors");
   for (const auto& p : points) {
     std::vector<double> r{p.AR, p.thetaDeg, p.H, p.h, p.u};
     if (errs) { r.push_back(p.hErr); r.push_back(p.uErr); }
@@ -167,12 +172,16 @@ std::string steadyTableCsv(const std::vector<flowrule::SteadyPoint>& points, con
   return w.str();
 }
 
-std::string hstopTableCsv(const std::vector<flowrule::HstopPoint>& points, const std::string& comment) {
+std::string hstopTableCsv(const std::vector<flowrule::HstopPoint>& points, const std::string& comment,
+                          const RunRecord* record) {
   const bool errs = std::any_of(points.begin(), points.end(), [](const auto& p) { return p.thetaStopErr > 0.0; });
   std::vector<std::string> cols{"AR", "H", "theta_stop_deg"};
   if (errs) cols.push_back("theta_stop_err");
   CsvWriter w(cols);
+  if (record) record->write(w);
   if (!comment.empty()) w.comment(comment);
+  w.comment("H (layer thickness, taken as h_stop) in particle diameters d; theta_stop in deg; theta_stop_err: half "
+            "the final bracket");
   for (const auto& p : points) {
     std::vector<double> r{p.AR, p.H, p.thetaStopDeg};
     if (errs) r.push_back(p.thetaStopErr);

@@ -106,7 +106,7 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
 
   const flowrule::HstopPoint point{scene.real("chute", "ar"), r.H, r.thetaStopDeg, r.thetaStopErr};
   OutputStage stage(scene.text("output", "dir"));
-  stage.writeText("hstop.csv", hstopTableCsv({point}, "granflow hstop, preset " + demPreset(scene)));
+  stage.writeText("hstop.csv", hstopTableCsv({point}, "granflow hstop, preset " + demPreset(scene), &record));
   CsvWriter trials({"theta_deg", "flowing", "still_decelerating", "creeping", "ke_per_particle", "u_window", "u", "h", "tau"});
   record.write(trials);
   trials.comment("one row per trial: flowing 1/0; still_decelerating 1: classified at observe_tau; creeping 1: not flowing, "

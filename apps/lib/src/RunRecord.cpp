@@ -4,6 +4,7 @@
 
 #include <ctime>
 #include <sstream>
+#include <vector>
 
 #include "granflow/app/CsvTable.hpp"
 #include "granflow/app/Hdf5File.hpp"
@@ -54,12 +55,22 @@ void RunRecord::write(Hdf5Writer& h5, const std::string& object) const {
   h5.attribute(object, "created", created_);
 }
 
-void RunRecord::write(CsvWriter& csv) const {
+namespace {
+std::vector<std::string> provenanceLines(const std::string& created, double wall, const std::string& command) {
   std::ostringstream s;
-  s << "granflow " << codeVersion() << ", " << created_ << ", threads " << threadCount()
-    << ", wall time " << wallSeconds() << " s";
-  csv.comment(s.str());
-  csv.comment("command: " + command_);
+  s << "granflow " << codeVersion() << ", " << created << ", threads " << threadCount() << ", wall time " << wall << " s";
+  return {s.str(), "command: " + command};
+}
+}  // namespace
+
+void RunRecord::write(CsvWriter& csv) const {
+  for (const auto& line : provenanceLines(created_, wallSeconds(), command_)) csv.comment(line);
+}
+
+std::string RunRecord::csvComments() const {
+  std::string text;
+  for (const auto& line : provenanceLines(created_, wallSeconds(), command_)) text += "# " + line + "\n";
+  return text;
 }
 
 }  // namespace granflow::app

@@ -406,7 +406,7 @@ void writeRunout2D(OutputStage& stage, const Runout2DScenario& sc, const Runout2
       {"runout_is_lower_bound", s.lowerBound ? 1.0 : 0.0}};
   {
     std::ostringstream csv;
-    csv << "# granflow runout (2-D) summary: " << record.command() << "\n"
+    csv << record.csvComments() << "# granflow runout (2-D) summary\n"
         << "# stop reason: " << r.stopReason << "; law: " << sc.physics.friction->describe() << "\n"
         << "# " << honestStops2D(res) << "\n"
         << (sc.terrain ? "# DEM: " + sc.terrain->demDescription + "\n# release: " + sc.terrain->releaseSource +

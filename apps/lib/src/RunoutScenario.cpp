@@ -212,8 +212,11 @@ void writeRunout(OutputStage& stage, const RunoutScenario& sc, const RunoutResul
       {"outflow_start_s", r.outflowStart}, {"runout_is_lower_bound", s.lowerBound ? 1.0 : 0.0}};
   {
     std::ostringstream csv;
-    csv << "# granflow runout summary; stop reason: " << r.stopReason << "; law: " << sc.friction->describe() << "\n"
+    csv << record.csvComments() << "# granflow runout summary; stop reason: " << r.stopReason
+        << "; law: " << sc.friction->describe() << "\n"
         << "# " << honestStops(res) << "\n"
+        << "# units in the key names: _m along s or horizontal as named, _s, _deg, _m_s; thickness normal to the bed; "
+           "fractions of the released volume per unit width\n"
         << "key,value\n" << std::setprecision(10);
     for (const auto& [k, v] : summary) csv << k << "," << v << "\n";
     stage.writeText("summary.csv", csv.str());
@@ -237,6 +240,9 @@ void writeRunout(OutputStage& stage, const RunoutScenario& sc, const RunoutResul
   }
   stage.writeText("deposit.csv", dep.str());
   CsvWriter st({"s", "x", "arrival_time"});
+  record.write(st);
+  st.comment("s: station along the bed in m; x: its horizontal position in m; arrival_time in s, when h first exceeded "
+             "run.arrival_depth_fraction of the release's maximum depth (nan: never)");
   for (std::size_t k = 0; k < sc.run.stations.size(); ++k)
     st.row({sc.run.stations[k], sc.topography->horizontal(sc.run.stations[k]), r.arrivalTime[k]});
   stage.writeText("stations.csv", st.str());

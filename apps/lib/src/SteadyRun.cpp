@@ -210,7 +210,7 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
   const double settledH = summary.settledH;
   const flowrule::SteadyPoint point{scene.real("chute", "ar"), spec.thetaDeg, settledH, r.h.mean, r.u.mean, r.h.stdError, r.u.stdError};
   if (r.status == dem::SteadyStatus::Steady)
-    stage.writeText("steady.csv", steadyTableCsv({point}, "granflow steady, preset " + demPreset(scene)));
+    stage.writeText("steady.csv", steadyTableCsv({point}, "granflow steady, preset " + demPreset(scene), &record));
   CsvWriter ts({"t", "u", "h", "kinetic_energy"});
   record.write(ts);
   ts.comment(std::string("status ") + steadyStatusName(r.status) + "; t in tau at theta (negative: acceleration); averaging window [" +

@@ -15,6 +15,8 @@
 
 namespace granflow::app {
 
+class RunRecord;
+
 class Hdf5Writer;
 
 struct SteadyTable {
@@ -34,9 +36,12 @@ struct HstopTable {
 SteadyTable readSteadyTable(const std::filesystem::path& file);
 HstopTable readHstopTable(const std::filesystem::path& file);
 
-/// CSV text of the tables (header + rows), optional columns included when any row has them.
-std::string steadyTableCsv(const std::vector<flowrule::SteadyPoint>& points, const std::string& comment);
-std::string hstopTableCsv(const std::vector<flowrule::HstopPoint>& points, const std::string& comment);
+/// CSV text of the tables (header + rows), optional columns included when any row has them,
+/// after the run's provenance (when a record is given), the comment and the units.
+std::string steadyTableCsv(const std::vector<flowrule::SteadyPoint>& points, const std::string& comment,
+                           const RunRecord* record = nullptr);
+std::string hstopTableCsv(const std::vector<flowrule::HstopPoint>& points, const std::string& comment,
+                          const RunRecord* record = nullptr);
 /// The same into an HDF5 file, under /steady or /hstop.
 void writeSteadyTable(Hdf5Writer& h5, const std::vector<flowrule::SteadyPoint>& points);
 void writeHstopTable(Hdf5Writer& h5, const std::vector<flowrule::HstopPoint>& points);

@@ -25,6 +25,8 @@ class RunRecord {
   std::map<std::string, std::string> fields() const;
   /// The same as '#' comment lines.
   void write(CsvWriter& csv) const;
+  /// Those lines as text ("# granflow ...\n# command: ...\n"), for CSVs built by hand.
+  std::string csvComments() const;
   const std::string& command() const { return command_; }
   const std::string& scene() const { return scene_; }
 
