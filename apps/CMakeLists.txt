@@ -29,6 +29,7 @@ add_library(granflow_app STATIC
   lib/src/GeoRaster.cpp
   lib/src/Hdf5File.cpp
   lib/src/LammpsDeck.cpp
+  lib/src/OutputLayout.cpp
   lib/src/OutputStage.cpp
   lib/src/Progress.cpp
   lib/src/RunRecord.cpp
@@ -71,6 +72,7 @@ add_executable(granflow
   granflow/SteadyCommand.cpp
   granflow/FrictionCommand.cpp
   granflow/KeysCommand.cpp
+  granflow/LayoutsCommand.cpp
   granflow/RunoutCommand.cpp
   granflow/SynthCommand.cpp)
 target_link_libraries(granflow PRIVATE granflow_app CLI11::CLI11 granflow_warnings)

@@ -23,6 +23,7 @@ add_executable(granflow_tests
   test_interrupt.cpp
   test_lammps_deck.cpp
   test_malformed_corpus.cpp
+  test_output_layouts.cpp
   test_output_stage.cpp
   test_runout_2d_cli.cpp
   test_runout_cli.cpp

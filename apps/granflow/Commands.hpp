@@ -28,6 +28,7 @@ void addHstopCommand(CLI::App& app, Runner& run);
 void addSteadyCommand(CLI::App& app, Runner& run);
 void addFrictionCommand(CLI::App& app, Runner& run);
 void addKeysCommand(CLI::App& app, Runner& run);
+void addLayoutsCommand(CLI::App& app, Runner& run);
 void addRunoutCommand(CLI::App& app, Runner& run);
 void addSynthCommand(CLI::App& app, Runner& run);
 

@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   cli::addSteadyCommand(app, run);
   cli::addFrictionCommand(app, run);
   cli::addKeysCommand(app, run);
+  cli::addLayoutsCommand(app, run);
   cli::addRunoutCommand(app, run);
   cli::addSynthCommand(app, run);
   try {

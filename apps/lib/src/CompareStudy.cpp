@@ -1,3 +1,4 @@
+#include "granflow/app/OutputLayout.hpp"
 #include "granflow/app/CompareStudy.hpp"
 
 #include <algorithm>
@@ -269,11 +270,25 @@ void writeCompare(OutputStage& stage, const RunoutScenario& base, const CompareO
   stage.writeText("compare_deposits.csv", dep.str());
   stage.writeText("compare_fronts.csv", fronts.str());
 
-  Hdf5Writer h5(stage.stage("compare.h5"));
+  Hdf5Writer h5(stage.stage("compare.h5"), compareLayout1D());
   record.write(h5, "/");
   h5.attribute("/", "uncertainty", how.str());
   h5.attribute("/", "runs", static_cast<double>(res.runs));
   h5.dataset("/AR", o.ars);
+  {
+    // As compare.csv's columns of the same names.
+    std::vector<double> beta, fixed, notAtRest, lostMass;
+    for (const auto& ar : res.perAR) {
+      beta.push_back(ar.beta);
+      fixed.push_back(ar.fixedBetaMetrics.runout);
+      notAtRest.push_back(static_cast<double>(ar.stoppedByEndTime));
+      lostMass.push_back(static_cast<double>(ar.lostMass));
+    }
+    h5.dataset("/beta", beta);
+    h5.dataset("/nominal/runout_m_beta_fixed", fixed);
+    h5.dataset("/runs_not_at_rest", notAtRest);
+    h5.dataset("/runs_lost_mass", lostMass);
+  }
   std::vector<double> x;
   for (int i = 0; i < base.mesh.cells; ++i) x.push_back(base.topography->horizontal(base.mesh.center(i)));
   h5.dataset("/mesh/x", x);

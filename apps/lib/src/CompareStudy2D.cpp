@@ -1,3 +1,4 @@
+#include "granflow/app/OutputLayout.hpp"
 #include "granflow/app/CompareStudy2D.hpp"
 
 #include <chrono>
@@ -135,7 +136,7 @@ void writeCompare2D(OutputStage& stage, const Runout2DScenario& base, const Comp
   const auto& g = base.grid;
   const unsigned long long ny = static_cast<unsigned long long>(g.ny), nx = static_cast<unsigned long long>(g.nx);
   const unsigned long long nar = res.perAR.size(), ns = static_cast<unsigned long long>(o.samples);
-  Hdf5Writer h5(stage.stage("compare.h5"));
+  Hdf5Writer h5(stage.stage("compare.h5"), compareLayout2D());
   record.write(h5, "/");
   h5.attribute("/", "dimensions", 2.0);
   h5.attribute("/", "uncertainty", how.str());

@@ -6,7 +6,10 @@
 
 #include <cstdio>
 
+#include <stdexcept>
+
 #include "granflow/app/InputError.hpp"
+#include "granflow/app/OutputLayout.hpp"
 
 namespace granflow::app {
 namespace {
@@ -41,6 +44,11 @@ Hdf5Writer::Hdf5Writer(const std::filesystem::path& file) : file_(file) {
   if (id_ < 0) throw InputError(errorOf(file, "cannot create file"));
 }
 
+Hdf5Writer::Hdf5Writer(const std::filesystem::path& file, const FileLayout& layout) : Hdf5Writer(file) {
+  layout_ = &layout;
+  attribute("/", "layout", layout.id + " (docs/output-layouts.md)");
+}
+
 Hdf5Writer::~Hdf5Writer() {
   if (id_ >= 0) H5Fclose(static_cast<hid_t>(id_));
 }
@@ -63,6 +71,10 @@ void Hdf5Writer::group(const std::string& path) {
 
 void Hdf5Writer::dataset(const std::string& path, const std::vector<double>& data,
                          std::vector<unsigned long long> dims) {
+  const DatasetDoc* doc = layout_ ? layout_->find(path) : nullptr;
+  if (layout_ && !doc)
+    throw std::logic_error(file_.string() + ": dataset " + path + " is not in the layout " + layout_->id +
+                           " (document it in apps/lib/src/OutputLayout.cpp)");
   const hid_t f = static_cast<hid_t>(id_);
   try {
     ensureParents(f, path, false);
@@ -95,6 +107,10 @@ void Hdf5Writer::dataset(const std::string& path, const std::vector<double>& dat
   if (ds >= 0) H5Dclose(ds);
   H5Sclose(space);
   if (st < 0) throw InputError(errorOf(file_, "cannot write dataset " + path));
+  if (doc) {
+    attribute(path, "units", doc->units);
+    attribute(path, "description", doc->description);
+  }
 }
 
 void Hdf5Writer::attribute(const std::string& object, const std::string& name, const std::string& value) {

@@ -1,3 +1,4 @@
+#include "granflow/app/OutputLayout.hpp"
 #include "granflow/app/Runout2D.hpp"
 
 #include <algorithm>
@@ -434,7 +435,7 @@ void writeRunout2D(OutputStage& stage, const Runout2DScenario& sc, const Runout2
 
   const unsigned long long nt = r.snapshotTimes.size(), ny = static_cast<unsigned long long>(g.ny),
                            nx = static_cast<unsigned long long>(g.nx);
-  Hdf5Writer h5(stage.stage("runout.h5"));
+  Hdf5Writer h5(stage.stage("runout.h5"), runoutLayout2D());
   record.write(h5, "/");
   h5.attribute("/", "dimensions", 2.0);
   h5.attribute("/", "friction_law", sc.physics.friction->describe());

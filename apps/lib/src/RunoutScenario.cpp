@@ -1,3 +1,4 @@
+#include "granflow/app/OutputLayout.hpp"
 #include "granflow/app/RunoutScenario.hpp"
 
 #include <chrono>
@@ -247,7 +248,7 @@ void writeRunout(OutputStage& stage, const RunoutScenario& sc, const RunoutResul
     st.row({sc.run.stations[k], sc.topography->horizontal(sc.run.stations[k]), r.arrivalTime[k]});
   stage.writeText("stations.csv", st.str());
 
-  Hdf5Writer h5(stage.stage("runout.h5"));
+  Hdf5Writer h5(stage.stage("runout.h5"), runoutLayout1D());
   record.write(h5, "/");
   h5.attribute("/", "friction_law", sc.friction->describe());
   h5.attribute("/", "stop_reason", r.stopReason);

@@ -29,9 +29,7 @@ void writeTerrainData(Hdf5Writer& h5, const Runout2DScenario& sc, const Runout2D
   const auto& g = t.geo.grid;
   const unsigned long long ny = static_cast<unsigned long long>(g.ny), nx = static_cast<unsigned long long>(g.nx);
   h5.dataset("/peak/pressure", peakPressureKPa(sc, res), {ny, nx});
-  h5.attribute("/peak/pressure", "units", "kPa (rho u^2, rho = maps.density_kg_m3)");
   h5.dataset("/peak/arrival_time", res.record.arrivalTime, {ny, nx});
-  h5.attribute("/peak/arrival_time", "units", "s (first time h > maps.depth_threshold_m; NaN: never)");
   h5.group("/terrain");
   h5.attribute("/terrain", "dem", t.demDescription);
   h5.attribute("/terrain", "dem_file", t.demFile);

@@ -7,10 +7,15 @@
 
 namespace granflow::app {
 
+struct FileLayout;
+
 class Hdf5Writer {
  public:
   /// Creates (truncates) the file.
   explicit Hdf5Writer(const std::filesystem::path& file);
+  /// The same for a documented output (OutputLayout.hpp): the root gets `layout`, every dataset
+  /// its `units` and `description`, and a dataset the layout does not list is a std::logic_error.
+  Hdf5Writer(const std::filesystem::path& file, const FileLayout& layout);
   ~Hdf5Writer();
   Hdf5Writer(const Hdf5Writer&) = delete;
   Hdf5Writer& operator=(const Hdf5Writer&) = delete;
@@ -27,6 +32,7 @@ class Hdf5Writer {
  private:
   std::filesystem::path file_;
   long long id_ = -1;
+  const FileLayout* layout_ = nullptr;
 };
 
 class Hdf5Reader {
