@@ -6,6 +6,7 @@
 #include <chrono>
 #include <regex>
 
+#include "LayoutCheck.hpp"
 #include "TestSupport.hpp"
 
 using namespace granflow::test;
@@ -40,6 +41,7 @@ TEST_CASE("synth -> fit recovers the calibration it was drawn from", "[cli][fit]
   INFO(r.output);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.output, Catch::Contains("A0 = 1.4"));
+  checkAgainstLayout(d / "fit" / "calibration.h5", granflow::app::calibrationFitLayout(), {"with a sigmoid"});
   for (const char* f : {"calibration.csv", "sigmoid.csv", "calibration.h5", "steady_points.csv"})
     CHECK(std::filesystem::exists(d / "fit" / f));
   // The fitted calibration is usable as a friction law source.
@@ -88,6 +90,7 @@ TEST_CASE("A figure script that hangs is abandoned with a warning and the data a
   CHECK(r.status == 0);
   CHECK_THAT(r.output, Catch::Contains("did not finish within 1 s and was abandoned") && Catch::Contains("data files are written"));
   CHECK(fs::exists(d / "p" / "mu_map.csv"));
+  checkAgainstLayout(d / "p" / "calibration.h5", granflow::app::calibrationReportLayout(), {"with a sigmoid"});
   CHECK(seconds < 60.0);
 }
 
@@ -114,6 +117,7 @@ TEST_CASE("granflow dem runs a smoke-size chute end to end", "[cli][dem]") {
   INFO(r.output);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.output, Catch::Contains("settled: H =") && Catch::Contains("atom-steps/s"));
+  checkAgainstLayout(d / "o" / "dem.h5", granflow::app::demLayout(), {});
   CHECK(std::filesystem::exists(d / "o" / "timeseries.csv"));
   CHECK(std::filesystem::exists(d / "o" / "dem.h5"));
   const auto bad = runGranflow("dem --set contact.dt_tau=0.01 --set output.dir=" + (d / "p").string());

@@ -5,6 +5,7 @@
 
 #include <set>
 
+#include "LayoutCheck.hpp"
 #include "TestSupport.hpp"
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/OutputLayout.hpp"
@@ -12,35 +13,6 @@
 using namespace granflow::test;
 namespace app = granflow::app;
 
-namespace {
-
-// `holds`: the `when` conditions true for this run (an empty `when` always holds).
-void checkAgainstLayout(const std::filesystem::path& file, const app::FileLayout& layout,
-                        const std::set<std::string>& holds) {
-  INFO(file.string() << " against " << layout.id);
-  app::Hdf5Reader h5(file);
-  CHECK_THAT(h5.stringAttribute("/", "layout"), Catch::StartsWith(layout.id + " "));
-  std::vector<std::string> written;
-  for (const auto& o : h5.objects()) {
-    if (!o.dataset) continue;
-    written.push_back(o.path);
-    INFO("dataset " << o.path);
-    const app::DatasetDoc* doc = layout.find(o.path);
-    REQUIRE(doc != nullptr);  // nothing undocumented
-    CHECK(h5.stringAttribute(o.path, "units") == doc->units);
-    CHECK(h5.stringAttribute(o.path, "description") == doc->description);
-    CHECK((doc->when.empty() || holds.count(doc->when) == 1));  // nor written where the docs say it is not
-  }
-  for (const auto& doc : layout.datasets) {
-    if (!doc.when.empty() && holds.count(doc.when) == 0) continue;
-    INFO("documented " << doc.path << " (" << (doc.when.empty() ? "always" : doc.when) << ")");
-    bool found = false;
-    for (const auto& p : written) found = found || app::FileLayout{"", "", "", {doc}}.find(p) != nullptr;
-    CHECK(found);  // nothing documented but missing
-  }
-}
-
-}  // namespace
 
 TEST_CASE("docs/output-layouts.md is the output of `granflow layouts`", "[docs][layouts]") {
   CHECK(slurp(std::filesystem::path(GRANFLOW_SOURCE_DIR) / "docs/output-layouts.md") == app::outputLayoutsMarkdown());

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <fstream>
 
+#include "LayoutCheck.hpp"
 #include "TestSupport.hpp"
 #include "granflow/app/ContractTables.hpp"
 #include "granflow/app/CsvTable.hpp"
@@ -24,6 +25,7 @@ TEST_CASE("granflow hstop bisects the stopping angle and writes an h_stop row", 
                              " --set hstop.resolution_deg=1.5 --set output.dir=" + (d / "o").string());
   INFO(r.output);
   REQUIRE(r.status == 0);
+  checkAgainstLayout(d / "o" / "hstop.h5", app::hstopLayout(), {});
   const auto table = app::readHstopTable(d / "o" / "hstop.csv");
   REQUIRE(table.points.size() == 1);
   const auto& p = table.points[0];
@@ -60,6 +62,7 @@ TEST_CASE("granflow steady averages a steady flow with error bars and profiles",
                              " --set observables.profiles=true --set observables.exclude_d=1 --set output.dir=" + (d / "o").string());
   INFO(r.output);
   REQUIRE(r.status == 0);
+  checkAgainstLayout(d / "o" / "steady.h5", app::steadyLayout(), {"when steady", "with profiles"});
   const auto table = app::readSteadyTable(d / "o" / "steady.csv");
   REQUIRE(table.points.size() == 1);
   const auto& p = table.points[0];
@@ -117,6 +120,7 @@ TEST_CASE("granflow steady with rods writes a contract row with their AR and ori
   INFO(r.output);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.output, Catch::Contains("rods (AR 1.5, 2 spheres each"));
+  checkAgainstLayout(d / "o" / "steady.h5", app::steadyLayout(), {"when steady", "with orientation"});
   const auto table = app::readSteadyTable(d / "o" / "steady.csv");
   REQUIRE(table.points.size() == 1);
   CHECK(table.points[0].AR == 1.5);

@@ -1,3 +1,4 @@
+#include "granflow/app/OutputLayout.hpp"
 #include "granflow/app/CalibrationReport.hpp"
 
 #include <cmath>
@@ -124,7 +125,7 @@ void runCalibrationReport(const Scene& scene, const RunIo& io) {
   stage.writeText("hstop_curves.csv", hsCsv.str());
   stage.writeText("mu_map.csv", muCsv.str());
   {
-    Hdf5Writer h5(stage.stage("calibration.h5"));
+    Hdf5Writer h5(stage.stage("calibration.h5"), calibrationReportLayout());
     writeCalibration(h5, c);
     h5.dataset("/report/beta/AR", gridAR);
     h5.dataset("/report/beta/beta", gridBeta);

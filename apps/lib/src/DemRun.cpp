@@ -1,3 +1,4 @@
+#include "granflow/app/OutputLayout.hpp"
 #include "granflow/app/DemRun.hpp"
 
 #include "granflow/app/Interrupt.hpp"
@@ -122,7 +123,7 @@ void runDemScene(const Scene& scene, bool resume, const RunIo& io) {
   for (std::size_t k = 0; k < series.t.size(); ++k) csv.row({series.t[k], series.ke[k], series.u[k], series.h[k], series.phaseOf[k]});
   stage.writeText("timeseries.csv", csv.str());
   {
-    Hdf5Writer h5(stage.stage("dem.h5"));
+    Hdf5Writer h5(stage.stage("dem.h5"), demLayout());
     record.write(h5, "/");
     h5.attribute("/", "particles", static_cast<double>(n));
     h5.attribute("/", "base_particles", static_cast<double>(chute.baseCount));

@@ -1,3 +1,4 @@
+#include "granflow/app/OutputLayout.hpp"
 #include "granflow/app/FitReport.hpp"
 
 #include <cmath>
@@ -102,7 +103,7 @@ flowrule::CampaignFit fitAndWrite(const SteadyTable& steady, const HstopTable& h
   stage.writeText("steady_points.csv", pts.str());
   stage.writeText("hstop_points.csv", hpts.str());
   {
-    Hdf5Writer h5(stage.stage("calibration.h5"));
+    Hdf5Writer h5(stage.stage("calibration.h5"), calibrationFitLayout());
     writeCalibration(h5, *fit.calibration);
     writeSteadyTable(h5, steady.points);
     writeHstopTable(h5, hstop.points);

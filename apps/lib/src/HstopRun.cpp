@@ -1,3 +1,4 @@
+#include "granflow/app/OutputLayout.hpp"
 #include "granflow/app/HstopRun.hpp"
 
 #include <algorithm>
@@ -117,7 +118,7 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
                 t.h, t.tau});
   stage.writeText("hstop_trials.csv", trials.str());
   {
-    Hdf5Writer h5(stage.stage("hstop.h5"));
+    Hdf5Writer h5(stage.stage("hstop.h5"), hstopLayout());
     record.write(h5, "/");
     h5.attribute("/", "steps", static_cast<double>(r.steps));
     h5.attribute("/", "particles", static_cast<double>(chute.flowing()));

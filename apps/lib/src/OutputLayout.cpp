@@ -166,8 +166,155 @@ const FileLayout& compareLayout2D() {
   return l;
 }
 
+namespace {
+
+// The contract tables (docs/data-contracts.md) as a steady.h5, hstop.h5 or calibration.h5 holds them.
+std::vector<DatasetDoc> steadyTableDocs(const std::string& when) {
+  return {{"/steady/AR", "1", "[row] aspect ratio", when},
+          {"/steady/theta_deg", "deg", "[row] slope angle", when},
+          {"/steady/H", "d", "[row] settled thickness", when},
+          {"/steady/h", "d", "[row] flow thickness h = 2 sum z_i / n", when},
+          {"/steady/u", "sqrt(g d)", "[row] mean velocity along the slope", when},
+          {"/steady/h_err", "d", "[row] standard error of h (0: unknown)", when},
+          {"/steady/u_err", "sqrt(g d)", "[row] standard error of u (0: unknown)", when}};
+}
+
+std::vector<DatasetDoc> hstopTableDocs(const std::string& when) {
+  return {{"/hstop/AR", "1", "[row] aspect ratio", when},
+          {"/hstop/H", "d", "[row] layer thickness, taken as h_stop", when},
+          {"/hstop/theta_stop_deg", "deg", "[row] stopping angle", when},
+          {"/hstop/theta_stop_err", "deg", "[row] its error: half the final bracket (0: unknown)", when}};
+}
+
+std::vector<DatasetDoc> calibrationDocs() {
+  return {{"/calibration/AR", "1", "[AR] aspect ratio", ""},
+          {"/calibration/theta1", "deg", "[AR] theta1 of h_stop(theta) (Eq. 1)", ""},
+          {"/calibration/theta1_err", "deg", "[AR] its standard error", ""},
+          {"/calibration/theta2", "deg", "[AR] theta2 of h_stop(theta) (Eq. 1)", ""},
+          {"/calibration/theta2_err", "deg", "[AR] its standard error", ""},
+          {"/calibration/A", "1", "[AR] A of h_stop/d = A (tan theta2 - tan theta)/(tan theta - tan theta1)", ""},
+          {"/calibration/A_err", "1", "[AR] its standard error", ""},
+          {"/calibration/beta", "1", "[AR] slope beta of Fr = beta h/h_stop - gamma (Eq. 2)", ""},
+          {"/calibration/beta_err", "1", "[AR] its standard error", ""},
+          {"/calibration/gamma", "1", "[AR] offset gamma of Eq. 2", ""},
+          {"/calibration/gamma_err", "1", "[AR] its standard error", ""},
+          {"/calibration/theta3", "deg", "[AR] start angle theta3 (NaN: unknown)", ""},
+          {"/calibration/theta3_err", "deg", "[AR] its error (NaN: unknown)", ""},
+          {"/calibration/hstop_covariance", "deg, deg, 1",
+           "[AR, 3, 3] covariance of (theta1, theta2, A); attributes order, full", ""},
+          {"/sigmoid/parameters", "1", "[4] A0, A1, A2, p of the beta(AR) sigmoid (Eq. 4)", "with a sigmoid"},
+          {"/sigmoid/covariance", "1", "[4, 4] their covariance", "with a sigmoid"}};
+}
+
+}  // namespace
+
+const FileLayout& demLayout() {
+  static const FileLayout l{
+      "dem",
+      "dem.h5",
+      "granflow dem (a chute run of the DEM engine; lengths in d, times in tau = sqrt(d/g))",
+      {{"/time_series/t", "tau", "[sample] time", ""},
+       {"/time_series/kinetic_energy", "m g d", "[sample] kinetic energy per flowing particle", ""},
+       {"/time_series/u", "sqrt(g d)", "[sample] mean velocity along the slope", ""},
+       {"/time_series/h", "d", "[sample] flow thickness h = 2 sum z / n", ""},
+       {"/time_series/phase", "1", "[sample] 0 pluviation, 1 acceleration, 2 flow at theta", ""},
+       {"/particles/all/position/value", "d", "[snapshot, particle, 3] sphere centres x, y, z", ""},
+       {"/particles/all/velocity/value", "sqrt(g d)", "[snapshot, particle, 3] sphere velocities", ""},
+       {"/particles/all/omega/value", "1/tau", "[snapshot, particle, 3] angular velocities", ""},
+       {"/particles/all/orientation/value", "1", "[snapshot, particle, 4] unit quaternion (w, x, y, z) of each sphere's body", "rods"},
+       {"/particles/all/*/time", "tau", "[snapshot] snapshot times", ""},
+       {"/particles/all/*/step", "1", "[snapshot] snapshot steps", ""},
+       {"/particles/all/radius", "d", "[particle] sphere radii", ""},
+       {"/particles/all/body", "1", "[particle] rigid body of each sphere (-1: the base)", ""},
+       {"/particles/all/fixed", "flag", "[particle] 1: a base sphere", ""},
+       {"/particles/all/box/edges", "d", "[3] periodic box L, W and height", ""}}};
+  return l;
+}
+
+const FileLayout& steadyLayout() {
+  static const FileLayout l = [] {
+    FileLayout f{"steady",
+                 "steady.h5",
+                 "granflow steady (a steady-flow run; lengths in d, times in tau = sqrt(d/g))",
+                 {{"/time_series/t", "tau", "[sample] time", ""},
+                  {"/time_series/u", "sqrt(g d)", "[sample] mean velocity along the slope", ""},
+                  {"/time_series/h", "d", "[sample] flow thickness h = 2 sum z / n", ""},
+                  {"/time_series/kinetic_energy", "m g d", "[sample] kinetic energy per flowing particle", ""},
+                  {"/profiles/z", "d", "[layer] layer centres above the base", "with profiles"},
+                  {"/profiles/u", "sqrt(g d)", "[layer] velocity along the slope", "with profiles"},
+                  {"/profiles/omega_y", "1/tau", "[layer] mean spin about y", "with profiles"},
+                  {"/profiles/gamma_dot", "1/tau", "[layer] shear rate du/dz", "with profiles"},
+                  {"/profiles/phi", "1", "[layer] solid volume fraction", "with profiles"},
+                  {"/profiles/temperature", "g d", "[layer] granular temperature", "with profiles"},
+                  {"/profiles/sxx", "m g / d^2", "[layer] stress xx, compressive positive", "with profiles"},
+                  {"/profiles/syy", "m g / d^2", "[layer] stress yy", "with profiles"},
+                  {"/profiles/szz", "m g / d^2", "[layer] stress zz", "with profiles"},
+                  {"/profiles/sxz", "m g / d^2", "[layer] shear stress xz", "with profiles"},
+                  {"/profiles/mu", "1", "[layer] |sxz| / szz", "with profiles"},
+                  {"/profiles/I", "1", "[layer] inertial number gamma_dot d / sqrt(szz / rho_p)", "with profiles"},
+                  {"/orientation/angle_deg", "deg", "[bin] bin centres on (-90, 90]", "with orientation"},
+                  {"/orientation/pdf_alpha_xz", "1/deg", "[bin] pdf of the director angle in the x-z plane",
+                   "with orientation"},
+                  {"/orientation/pdf_alpha_xy", "1/deg", "[bin] pdf of the director angle in the x-y plane",
+                   "with orientation"}}};
+    for (const auto& d : steadyTableDocs("when steady")) f.datasets.push_back(d);
+    return f;
+  }();
+  return l;
+}
+
+const FileLayout& hstopLayout() {
+  static const FileLayout l = [] {
+    FileLayout f{"hstop",
+                 "hstop.h5",
+                 "granflow hstop (an h_stop bisection; lengths in d, times in tau = sqrt(d/g))",
+                 {{"/trials/theta_deg", "deg", "[trial] slope angle", ""},
+                  {"/trials/flowing", "flag", "[trial] 1: the layer flowed", ""},
+                  {"/trials/still_decelerating", "flag", "[trial] 1: classified at observe_tau while decelerating", ""},
+                  {"/trials/creeping", "flag", "[trial] 1: not flowing, moving below creep_froude", ""},
+                  {"/trials/ke_per_particle", "m g d", "[trial] kinetic energy per flowing particle, last window", ""},
+                  {"/trials/u_window", "sqrt(g d)", "[trial] mean velocity over the last window", ""},
+                  {"/trials/u", "sqrt(g d)", "[trial] velocity at the decision", ""},
+                  {"/trials/h", "d", "[trial] flow thickness at the decision", ""},
+                  {"/trials/tau", "tau", "[trial] time spent at theta", ""}}};
+    for (const auto& d : hstopTableDocs("")) f.datasets.push_back(d);
+    return f;
+  }();
+  return l;
+}
+
+const FileLayout& calibrationFitLayout() {
+  static const FileLayout l = [] {
+    FileLayout f{"calibration-fit", "calibration.h5", "granflow fit and granflow campaign run (the fitted calibration)", {}};
+    f.datasets = calibrationDocs();
+    f.datasets.push_back({"/calibration/beta_pjfr", "1", "[AR] PJFR slope (Eq. 9)", ""});
+    f.datasets.push_back({"/calibration/beta_pjfr_err", "1", "[AR] its standard error", ""});
+    for (const auto& d : steadyTableDocs("")) f.datasets.push_back({d.path, d.units, "the fitted campaign: " + d.description, ""});
+    for (const auto& d : hstopTableDocs("")) f.datasets.push_back({d.path, d.units, "the fitted campaign: " + d.description, ""});
+    return f;
+  }();
+  return l;
+}
+
+const FileLayout& calibrationReportLayout() {
+  static const FileLayout l = [] {
+    FileLayout f{"calibration-report", "calibration.h5", "granflow calibration (a calibration and its curves)", {}};
+    f.datasets = calibrationDocs();
+    f.datasets.push_back({"/report/beta/AR", "1", "[point] AR grid of the beta(AR) curve", ""});
+    f.datasets.push_back({"/report/beta/beta", "1", "[point] beta(AR) of the calibration (the sigmoid, Eq. 4, or the rows)", ""});
+    f.datasets.push_back({"/report/beta/beta_err", "1", "[point] its standard error from the sigmoid's covariance (NaN: rows)", ""});
+    f.datasets.push_back({"/report/hstop/AR", "1", "[AR] aspect ratios of the curves", ""});
+    f.datasets.push_back({"/report/hstop/theta_deg", "deg", "[angle] slope angles", ""});
+    f.datasets.push_back({"/report/hstop/hstop", "d", "[AR, angle] h_stop(theta) (Eq. 1; NaN where it is not finite)", ""});
+    f.datasets.push_back({"/report/mu_map/mu_b", "1", "[h, Fr] basal friction of the scene's law; attributes law, axes", ""});
+    return f;
+  }();
+  return l;
+}
+
 std::vector<const FileLayout*> outputLayouts() {
-  return {&runoutLayout1D(), &runoutLayout2D(), &compareLayout1D(), &compareLayout2D()};
+  return {&runoutLayout1D(), &runoutLayout2D(), &compareLayout1D(), &compareLayout2D(), &demLayout(),
+          &steadyLayout(),   &hstopLayout(),    &calibrationFitLayout(), &calibrationReportLayout()};
 }
 
 std::string outputLayoutsMarkdown() {
@@ -176,7 +323,8 @@ std::string outputLayoutsMarkdown() {
     << "Generated by `granflow layouts` from `apps/lib/src/OutputLayout.cpp`, the table the writer itself\n"
     << "uses: every dataset below carries the attributes `units` and `description` shown here, and the\n"
     << "file's root attribute `layout` names its section. A test runs each command and checks its files\n"
-    << "against this page both ways.\n\n"
+    << "against this page both ways. Checkpoints (`checkpoints/*.h5`, restart state read only by granflow)\n"
+    << "are not listed.\n\n"
     << "Conventions: shapes in brackets, slowest index first ([time, y, x]; rows south first); `1` is\n"
     << "dimensionless, `flag` is 0 or 1. Attributes cannot carry attributes: an attribute's unit is\n"
     << "the suffix of its name (`_m`, `_s`, `_deg`, `_m_s`, `_m2`, `_m3`, `_kg_m3`); a name without a suffix\n"

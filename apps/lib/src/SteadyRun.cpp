@@ -1,3 +1,4 @@
+#include "granflow/app/OutputLayout.hpp"
 #include "granflow/app/SteadyRun.hpp"
 #include "granflow/app/RunCost.hpp"
 
@@ -224,7 +225,7 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
   for (const auto& e : r.errorVsTime) err.row({e.averagedTau, e.wallSeconds, e.u, e.uErr, e.h, e.hErr});
   stage.writeText("error_vs_time.csv", err.str());
   {
-    Hdf5Writer h5(stage.stage("steady.h5"));
+    Hdf5Writer h5(stage.stage("steady.h5"), steadyLayout());
     record.write(h5, "/");
     h5.attribute("/", "status", std::string(steadyStatusName(r.status)));
     h5.attribute("/", "steps", static_cast<double>(r.steps));

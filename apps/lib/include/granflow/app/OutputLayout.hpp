@@ -32,6 +32,11 @@ const FileLayout& runoutLayout1D();
 const FileLayout& runoutLayout2D();
 const FileLayout& compareLayout1D();
 const FileLayout& compareLayout2D();
+const FileLayout& demLayout();
+const FileLayout& steadyLayout();
+const FileLayout& hstopLayout();
+const FileLayout& calibrationFitLayout();     ///< granflow fit, campaign run
+const FileLayout& calibrationReportLayout();  ///< granflow calibration
 /// Every layout, in document order.
 std::vector<const FileLayout*> outputLayouts();
 /// docs/output-layouts.md.

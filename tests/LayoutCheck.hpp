@@ -1,0 +1,41 @@
+#pragma once
+// Checks an HDF5 output against its documented layout (granflow/app/OutputLayout.hpp) both
+// ways: every dataset documented (with its units and description attributes), every dataset
+// documented for this run present. `holds`: the `when` conditions true for the run.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include "granflow/app/Hdf5File.hpp"
+#include "granflow/app/OutputLayout.hpp"
+
+namespace granflow::test {
+
+inline void checkAgainstLayout(const std::filesystem::path& file, const app::FileLayout& layout,
+                               const std::set<std::string>& holds) {
+  INFO(file.string() << " against " << layout.id);
+  app::Hdf5Reader h5(file);
+  CHECK_THAT(h5.stringAttribute("/", "layout"), Catch::StartsWith(layout.id + " "));
+  std::vector<std::string> written;
+  for (const auto& o : h5.objects()) {
+    if (!o.dataset) continue;
+    written.push_back(o.path);
+    INFO("dataset " << o.path);
+    const app::DatasetDoc* doc = layout.find(o.path);
+    REQUIRE(doc != nullptr);  // nothing undocumented
+    CHECK(h5.stringAttribute(o.path, "units") == doc->units);
+    CHECK(h5.stringAttribute(o.path, "description") == doc->description);
+    CHECK((doc->when.empty() || holds.count(doc->when) == 1));  // nor written where the docs say it is not
+  }
+  for (const auto& doc : layout.datasets) {
+    if (!doc.when.empty() && holds.count(doc.when) == 0) continue;
+    INFO("documented " << doc.path << " (" << (doc.when.empty() ? "always" : doc.when) << ")");
+    bool found = false;
+    for (const auto& p : written) found = found || app::FileLayout{"", "", "", {doc}}.find(p) != nullptr;
+    CHECK(found);  // nothing documented but missing
+  }
+}
+
+}  // namespace granflow::test
