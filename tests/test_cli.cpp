@@ -42,6 +42,10 @@ TEST_CASE("synth -> fit recovers the calibration it was drawn from", "[cli][fit]
   REQUIRE(r.status == 0);
   CHECK_THAT(r.output, Catch::Contains("A0 = 1.4"));
   checkAgainstLayout(d / "fit" / "calibration.h5", granflow::app::calibrationFitLayout(), {"with a sigmoid"});
+  // A fit of synth's tables says so wherever the calibration's source is recorded.
+  CHECK_THAT(slurp(d / "fit" / "calibration.csv"), Catch::Contains("fit of SYNTHETIC data"));
+  CHECK_THAT(granflow::app::Hdf5Reader(d / "fit" / "calibration.h5").stringAttribute("/calibration", "source"),
+             Catch::Contains("SYNTHETIC"));
   for (const char* f : {"calibration.csv", "sigmoid.csv", "calibration.h5", "steady_points.csv"})
     CHECK(std::filesystem::exists(d / "fit" / f));
   // The fitted calibration is usable as a friction law source.

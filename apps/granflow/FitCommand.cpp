@@ -22,6 +22,8 @@ int runFit(const FitOptions& o) {
   request.gamma = o.gamma;
   request.figures = !o.noFigures;
   request.origin = "granflow fit of " + o.steady + " and " + o.hstop;
+  if (steady.synthetic || hstop.synthetic)
+    request.origin = "fit of SYNTHETIC data (granflow synth), not of a DEM campaign: " + request.origin;
   app::fitAndWrite(steady, hstop, o.out, request, record, std::cout, std::cerr);
   return 0;
 }

@@ -2,6 +2,7 @@
 #include "granflow/app/RunRecord.hpp"
 
 #include <algorithm>
+#include <fstream>
 #include <cmath>
 #include <sstream>
 
@@ -30,6 +31,16 @@ struct Columns {
     return values[static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin())];
   }
 };
+
+// granflow synth marks its tables with a comment starting "SYNTHETIC".
+bool markedSynthetic(const std::filesystem::path& file) {
+  if (isHdf5(file)) return false;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("# SYNTHETIC", 0) == 0) return true;
+  return false;
+}
 
 Columns readColumns(const std::filesystem::path& file, const std::string& group,
                     const std::vector<std::string>& required, const std::vector<std::string>& optional) {
@@ -106,6 +117,7 @@ SteadyTable readSteadyTable(const std::filesystem::path& file) {
   SteadyTable t;
   t.file = file;
   t.where = c.where;
+  t.synthetic = markedSynthetic(file);
   const auto& ar = c.get("AR");
   for (std::size_t i = 0; i < ar.size(); ++i) {
     flowrule::SteadyPoint p;
@@ -136,6 +148,7 @@ HstopTable readHstopTable(const std::filesystem::path& file) {
   HstopTable t;
   t.file = file;
   t.where = c.where;
+  t.synthetic = markedSynthetic(file);
   const auto& ar = c.get("AR");
   for (std::size_t i = 0; i < ar.size(); ++i) {
     flowrule::HstopPoint p;

@@ -23,12 +23,14 @@ struct SteadyTable {
   std::filesystem::path file;
   std::vector<flowrule::SteadyPoint> points;
   std::vector<std::string> where;  ///< "file:line" (or "file:/steady[i]") of each point
+  bool synthetic = false;          ///< a '#' comment says SYNTHETIC (granflow synth): not DEM data
 };
 
 struct HstopTable {
   std::filesystem::path file;
   std::vector<flowrule::HstopPoint> points;
   std::vector<std::string> where;
+  bool synthetic = false;  ///< as SteadyTable's
 };
 
 /// Reads and checks a table (.csv, or .h5/.hdf5). Throws InputError naming file, line and
