@@ -69,7 +69,7 @@ TEST_CASE("Interpolation keeps h_stop(theta, AR) monotone in AR between rows", "
       CHECK(prev == Approx(h1).epsilon(1e-9));
     }
   }
-  // DESIGN section 3's counter-example (independent PCHIP: 6.6d, 8.1d, 6.0d at AR 2.0, 2.2, 2.5).
+  // docs/physics.md §3's counter-example (independent PCHIP: 6.6d, 8.1d, 6.0d at AR 2.0, 2.2, 2.5).
   const double a = cal.at(2.0).hstop(32.0), b = cal.at(2.2).hstop(32.0), c = cal.at(2.5).hstop(32.0);
   CHECK(((a >= b && b >= c) || (a <= b && b <= c)));
 }

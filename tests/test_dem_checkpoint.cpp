@@ -1,4 +1,4 @@
-// Checkpoints and resume (DESIGN section 6): the engine state round-trips exactly, a resumed run
+// Checkpoints and resume (docs/physics.md §6): the engine state round-trips exactly, a resumed run
 // is bit-identical to an uninterrupted one (also after SIGKILL at arbitrary moments, checkpoint
 // writes included), damaged checkpoints are detected with a message and the previous one is used;
 // the XDMF sidecar points at datasets that exist with the declared shapes.

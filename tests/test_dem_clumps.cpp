@@ -1,4 +1,4 @@
-// Rod-like clumps in the engine (DESIGN section 2): end-on restitution, contacts of a rod lying
+// Rod-like clumps in the engine (docs/physics.md §2): end-on restitution, contacts of a rod lying
 // on the base, the neighbour list against brute force, a free rod's angular momentum, and AR = 3
 // rods through the 60 deg phase at smoke size.
 #include <catch2/catch.hpp>
@@ -61,7 +61,7 @@ TEST_CASE("A rod lying flat on the base has one contact per base sphere under it
   spec.aspectRatio = 3.0;
   spec.H = 0.5;
   Chute c = buildChute(spec);
-  CHECK(c.nx == 25);  // DESIGN: AR 3 becomes 25 x 6
+  CHECK(c.nx == 25);  // docs/physics.md §2: AR 3 becomes 25 x 6
   CHECK(c.ny == 6);
   // One rod along x over a base row, centred between two base spheres, just above contact.
   Particles p;

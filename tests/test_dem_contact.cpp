@@ -155,7 +155,7 @@ TEST_CASE("The base lattice follows the no-hole rule without a seam", "[dem][chu
   ChuteSpec s;
   s.H = 2.0;
   const Chute c = buildChute(s);
-  CHECK(c.nx == 12);  // DESIGN: AR 1 keeps 12 x 3 at 20 d x 5 d
+  CHECK(c.nx == 12);  // docs/physics.md §2: AR 1 keeps 12 x 3 at 20 d x 5 d
   CHECK(c.ny == 3);
   CHECK(c.nx * c.ax == Approx(20.0));
   CHECK(c.ny * c.ay == Approx(5.0));
@@ -196,7 +196,7 @@ TEST_CASE("A rained pile settles at theta = 0 and comes to rest on the base", "[
   // The count comes from the preset packing fraction 0.58 (measured on thick layers). A layer
   // this thin settles to h = 2<z> of 3.39-3.42 d (two builds, baseline and FMA: the rain is
   // chaotic), not 4: the first layer nestles into the base's pockets, below the datum's
-  // z = r. Hence the recorded, measured H (DESIGN section 2).
+  // z = r. Hence the recorded, measured H (docs/physics.md §2).
   CHECK(h == Approx(3.4).epsilon(0.05));
   // Spheres nestle in the pockets between base spheres (centre down to -0.38 d for d = 0.9)
   // but none passes through.

@@ -23,7 +23,7 @@ std::vector<HstopPoint> synthetic(const HstopCurve& truth, int n, double sigmaDe
 TEST_CASE("Eq. 1 and its inverse agree", "[hstop]") {
   const HstopCurve c(19.40, 37.68, 1.65);
   for (double h : {0.5, 2.0, 4.42, 10.0, 40.0}) CHECK(c.hstop(c.thetaStopDeg(h)) == Approx(h).epsilon(1e-12));
-  // The paper's AR = 1 row gives h_stop(25 deg) = 4.42 d (DESIGN section 6 validation).
+  // The paper's AR = 1 row gives h_stop(25 deg) = 4.42 d (README, flow rule: reproduced).
   CHECK(c.hstop(25.0) == Approx(4.42).margin(0.005));
   CHECK(std::isinf(c.hstop(19.0)));
   CHECK(c.hstop(38.0) == 0.0);

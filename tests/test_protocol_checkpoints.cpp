@@ -1,4 +1,4 @@
-// Checkpoints, resume and warm starts of the protocols (DESIGN section 6): a steady run
+// Checkpoints, resume and warm starts of the protocols (docs/physics.md §6): a steady run
 // interrupted in any phase (acceleration, approach, averaging with profiles or rod orientations)
 // and an h_stop bisection interrupted within or between trials, continued from their saved
 // engine state and progress, in memory or through a checkpoint file, give the uninterrupted

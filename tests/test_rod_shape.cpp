@@ -1,4 +1,4 @@
-// Rod-like clumps (DESIGN section 2): the P rule, the union's volume, mass and inertia against
+// Rod-like clumps (docs/physics.md §2): the P rule, the union's volume, mass and inertia against
 // an independent Monte Carlo integration, C_x (paper Eq. 8); the NO_SQUISH rotation of a
 // torque-free symmetric top against the analytic precession.
 #include <catch2/catch.hpp>

@@ -3,7 +3,7 @@
 // H = 20 d and 40 d, in dense flow reached from a random start: rained and settled with the
 // fast preset, switched to the paper's parameters, a quarter of the 60 deg phase, then flowed
 // at 25 deg (rods 35 deg) before timing. Compare: LAMMPS gran/hooke/history on one core
-// (DESIGN 2), ~1.3e7 atom-steps/s at H = 20 d, ~8e6 on a close variant at H = 40 d, fix
+// (docs/physics.md §2), ~1.3e7 atom-steps/s at H = 20 d, ~8e6 on a close variant at H = 40 d, fix
 // rigid/small ~1.23e6 rod-steps/s for 3850 AR 3 rods at H = 40 d; --lammps runs LAMMPS on the
 // bench's own state beside it.
 #include <algorithm>

@@ -1,4 +1,4 @@
-// granflow hstop: one point of the h_stop curve (DESIGN section 2). Fill the chute to H by
+// granflow hstop: one point of the h_stop curve (docs/physics.md §2). Fill the chute to H by
 // pluviation, then for each trial angle accelerate at 60 deg, drop to theta and classify
 // flowing / stopped; bisect. Writes a row of the h_stop contract (hstop.csv, hstop.h5) that
 // `granflow fit` reads, and every trial. The run itself is app::runHstopScene.

@@ -1,4 +1,4 @@
-// granflow steady: one steady chute flow (DESIGN section 2). Fill to H, run at theta until u
+// granflow steady: one steady chute flow (docs/physics.md §2). Fill to H, run at theta until u
 // and h pass the steady-state test, then average them with block-averaged errors (and, if the
 // scene asks, the layer profiles). Writes a row of the steady-flow contract (steady.csv,
 // steady.h5) only for a steady run; a run that stops or never settles is reported, its time

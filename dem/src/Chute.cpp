@@ -182,7 +182,7 @@ Chute buildChute(const ChuteSpec& s) {
     ++placed;
   }
   // Numbered from the bottom of the column up: the column settles without much vertical
-  // mixing, so particles close in space stay close in memory (DESIGN: cell-sorted particles).
+  // mixing, so particles close in space stay close in memory (docs/physics.md §2: cell-sorted particles).
   // At H = 20 d the arrays fit in L2 and the order made no measurable difference; it is meant
   // for beds whose arrays do not (H = 40 d rods: 19 250 spheres).
   std::stable_sort(column.begin(), column.end(), [](const Placed& l, const Placed& r) { return l.z < r.z; });

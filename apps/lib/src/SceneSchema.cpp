@@ -213,7 +213,7 @@ std::vector<SectionSpec> build() {
                 real("d_rel_err", "0.1", 0.0, 0.5, "", "relative standard deviation of the particle diameter d")}});
   s.push_back({"chute",
                "`granflow dem`, `hstop`, `steady`: the periodic rough incline of spheres (units of d, m, g; tau = sqrt(d/g)).",
-               {real("ar", "1.0", 1.0, 3.0, "", "aspect ratio: 1 polydisperse spheres, > 1 rods of P equal spheres (DESIGN section 2)"),
+               {real("ar", "1.0", 1.0, 3.0, "", "aspect ratio: 1 polydisperse spheres, > 1 rods of P equal spheres (docs/physics.md §2)"),
                 integer("spheres_per_rod", "0", 0, 50, "P for rods (0: the rule 1 + ceil(2 (AR - 1)); an override must keep s < 2r)"),
                 real("length_d", "20.0", 2.0, 1e4, "l_a", "periodic length L along the flow, in particle lengths (d for spheres)", true),
                 real("width_d", "5.0", 2.0, 1e4, "l_a", "periodic width W, in particle lengths", true),

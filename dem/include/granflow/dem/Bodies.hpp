@@ -1,5 +1,5 @@
 #pragma once
-// Rigid clumps of spheres (rods, DESIGN section 2) as a structure of arrays. Each body owns a
+// Rigid clumps of spheres (rods, docs/physics.md §2) as a structure of arrays. Each body owns a
 // contiguous range of sub-spheres in Particles; contacts are computed between sub-spheres
 // (history keyed by sub-sphere pair, no intra-body pairs) and gathered to the body, which is
 // integrated by velocity Verlet (translation) and NO_SQUISH (rotation, RigidRotation.hpp).

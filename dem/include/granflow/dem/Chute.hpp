@@ -1,5 +1,5 @@
 #pragma once
-// The periodic rough incline of DESIGN section 2: L x W periodic in x and y (in units of the
+// The periodic rough incline of docs/physics.md §2: L x W periodic in x and y (in units of the
 // particle's major axis l_a: d for spheres, AR * l_c for rods), open top, a base
 // of fixed spheres of diameter 1.6 d on a square lattice with spacings a_x = L/n_x,
 // a_y = W/n_y (no seam at the periodic edges), centres at z = -0.8 d so that z = 0 is the

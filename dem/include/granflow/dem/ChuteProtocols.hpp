@@ -1,5 +1,5 @@
 #pragma once
-// The measurements the paper makes on a chute (DESIGN section 2), as pure computations with a
+// The measurements the paper makes on a chute (docs/physics.md §2), as pure computations with a
 // progress hook:
 //   pluviate   rain the column onto the base at theta = 0 until it is at rest; H = 2<z>.
 //   runHstop   for one H: from the settled bed, accelerate (16 tau at 60 deg), drop to theta,

@@ -1,5 +1,5 @@
 #pragma once
-// Linear spring-dashpot contact with a Cundall-Strack tangential spring (DESIGN section 2),
+// Linear spring-dashpot contact with a Cundall-Strack tangential spring (docs/physics.md §2),
 // in units of the particle mass m, diameter d and gravity g:
 //   F_n = k_n delta n - c_n v_n,   c_n = 2 zeta sqrt(m_eff k_n),
 //   zeta = -ln e / sqrt(pi^2 + ln^2 e)         (restitution form, the default), or

@@ -40,7 +40,7 @@ struct DemSettings {
   double lossBelowZ = -1e300;
 };
 
-/// The engine's complete state as plain data (DESIGN section 1: a checkpoint is this, so a
+/// The engine's complete state as plain data (docs/physics.md §6: a checkpoint is this, so a
 /// resumed run takes the same code path as a continued one and is bit-identical to it).
 struct EngineState {
   Particles particles;  ///< including the forces and torques of the last evaluation

@@ -1,6 +1,6 @@
 #pragma once
 // Time-averaged profiles across the flowing layer in horizontal layers of thickness dz
-// (DESIGN section 2 observables), accumulated from snapshots of a DemEngine:
+// (docs/physics.md §2 observables), accumulated from snapshots of a DemEngine:
 //   u(z), omega_y(z)         mass-weighted mean velocity along x, mean spin about y;
 //   phi(z)                   volume fraction (exact sphere-slab intersections);
 //   T(z)                     granular temperature <|v - u_layer|^2> / 3 (mass-weighted);

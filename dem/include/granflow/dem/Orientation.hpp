@@ -1,5 +1,5 @@
 #pragma once
-// Orientation statistics of elongated particles (DESIGN section 2, paper Eq. 3). The angles
+// Orientation statistics of elongated particles (docs/physics.md §2, paper Eq. 3). The angles
 // are of directors (the major axis projected on a plane, sign-free), in (-90, 90] deg:
 //   director mean   alpha_avg = 1/2 atan2(<sin 2 alpha>, <cos 2 alpha>)
 //                   (an arithmetic mean of directors is wrong near +-90 deg);

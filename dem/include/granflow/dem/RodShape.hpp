@@ -1,5 +1,5 @@
 #pragma once
-// Rod-like clumps of DESIGN section 2: P equal, collinear, overlapping spheres of radius r,
+// Rod-like clumps of docs/physics.md §2: P equal, collinear, overlapping spheres of radius r,
 // centres s apart along the body x axis, major axis l_a = 2r + (P - 1) s = AR * 2r, and union
 // volume equal to a sphere of diameter d = 1 (so the mass is 1 at the density of a unit
 // sphere of mass 1):

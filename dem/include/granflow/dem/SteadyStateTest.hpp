@@ -1,5 +1,5 @@
 #pragma once
-// Steady-state test for a chute flow (DESIGN section 2: the approach to steady state is slow;
+// Steady-state test for a chute flow (docs/physics.md §2: the approach to steady state is slow;
 // a short window looks flat long before the end). Over the trailing window W of a sampled
 // series y(t), fit y = a + b t by least squares; the change over the window is b W. The
 // series is steady when |b| W <= tolerance * |mean| and |b| W is within 2 standard errors of

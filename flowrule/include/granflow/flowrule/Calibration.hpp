@@ -4,7 +4,7 @@
 // covariances; plus the beta(AR) sigmoid of Eq. 4.
 //
 // Interpolation in AR. Interpolating theta1, theta2 and A independently gives non-physical
-// h_stop curves (DESIGN section 3: h_stop(32 deg) = 6.6d at AR 2.0, 8.1d at 2.2, 6.0d at 2.5).
+// h_stop curves (docs/physics.md §3: h_stop(32 deg) = 6.6d at AR 2.0, 8.1d at 2.2, 6.0d at 2.5).
 // Instead the friction curve itself is blended: between rows k and k+1, with
 // w = (AR - AR_k)/(AR_{k+1} - AR_k),
 //     mu_stop(h; AR) = (1 - w) mu_stop,k(h) + w mu_stop,k+1(h),

@@ -1,5 +1,5 @@
 #pragma once
-// A campaign is a plan (DESIGN section 7): every run - h_stop or steady, AR, theta, H, seed,
+// A campaign is a plan (docs/physics.md §7): every run - h_stop or steady, AR, theta, H, seed,
 // threads per run, warm-start parent - fixed from the scene before anything runs, so a run's
 // result depends only on its parameters, never on the schedule or the worker. Each run is the
 // campaign scene's chute, contact and protocol sections with a few keys set ([chute] ar,

@@ -1,5 +1,5 @@
 #pragma once
-// Checkpoints of a DEM run (DESIGN section 6): separate HDF5 files carrying the engine's
+// Checkpoints of a DEM run (docs/physics.md §6): separate HDF5 files carrying the engine's
 // complete state (particles with forces, neighbour pairs with their tangential springs, the
 // Verlet reference positions, wall springs, the clock) and the run's own progress (phase,
 // step in phase, time series and snapshots so far), the scene, the code version, a format

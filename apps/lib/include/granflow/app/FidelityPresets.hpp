@@ -3,7 +3,7 @@
 // time step, the defaults of its protocol windows ([hstop], [steady]) and the engine rate the
 // campaign planner assumes. The engine settings (DemScene), the protocol specs, the bench and the
 // schema's text all read them from here.
-//   paper  k_n = k_t = 7.5e5 m g/d, dt = 6.26e-5 tau (the paper's; DESIGN section 2);
+//   paper  k_n = k_t = 7.5e5 m g/d, dt = 6.26e-5 tau (the paper's; docs/physics.md §2);
 //   fast   k_n = k_t = 2e5 (Silbert et al. 2001), dt scaled to keep t_c/dt: 1.21e-4 tau;
 //   smoke  k_n = k_t = 2e4, dt = 3.83e-4 tau and short windows: seconds, for tests and for
 //          checking a scene; its numbers are not physics.

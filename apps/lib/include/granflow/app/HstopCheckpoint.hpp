@@ -1,5 +1,5 @@
 #pragma once
-// Checkpoints of `granflow hstop` (DESIGN section 6): the settled bed every trial starts from
+// Checkpoints of `granflow hstop` (docs/physics.md §6): the settled bed every trial starts from
 // (under /bed, in the engine-state layout), the finished trials, and the trial under way with
 // its engine state (/engine), phase, step in phase and series. Same file format as the dem and
 // steady checkpoints (DemCheckpoint.hpp), protocol "hstop". Layout: docs/dem-output.md.

@@ -1,6 +1,6 @@
 #pragma once
 // A DEM state as a LAMMPS run of the same model, for throughput comparisons on one state
-// (DESIGN section 2: "compare on the same state"). LAMMPS is never needed by granflow; where
+// (docs/physics.md §2: "compare on the same state"). LAMMPS is never needed by granflow; where
 // `lmp` is on PATH, `granflow bench dem --lammps` runs these decks beside the engine.
 //
 // The deck: units lj (m, d, g of a sphere of diameter 1), atom_style sphere with each atom's

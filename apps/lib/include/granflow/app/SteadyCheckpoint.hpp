@@ -1,5 +1,5 @@
 #pragma once
-// Checkpoints of `granflow steady` (DESIGN section 6): the engine's complete state (as in a
+// Checkpoints of `granflow steady` (docs/physics.md §6): the engine's complete state (as in a
 // `granflow dem` checkpoint, DemCheckpoint.hpp) and the steady protocol's progress: phase,
 // step in phase, the time series, the steady time, the error marks, the profile sums and the
 // orientation samples of the averaging window so far. Same file format, protocol "steady".
