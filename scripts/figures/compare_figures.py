@@ -5,7 +5,7 @@ import sys
 
 import numpy as np
 
-from figlib import ar_colors, plt, read_csv, save
+from figlib import ar_colors, plt, read_csv, save, thickness_unit
 
 
 def main(d):
@@ -24,7 +24,7 @@ def main(d):
     x0, z0 = dep["x"][first], dep["z"][first]
     # Thickness in mm for laboratory deposits, in m for field-scale ones.
     hmax = max(dep["deposit_depth"].max(), dep["h_initial"].max())
-    scale, unit = (1e3, "mm") if hmax < 0.1 else (1.0, "m")
+    scale, unit = thickness_unit(hmax)
     ax.fill_between(x0, 0, dep["h_initial"][first] * scale, color="0.85", label="release")
     wet = np.zeros_like(x0, dtype=bool)
     for a in ars:

@@ -26,6 +26,12 @@ def save(fig, path):
     os.replace(tmp, path)
 
 
+def thickness_unit(hmax):
+    """(scale, unit) for plotting thicknesses given in m: mm for laboratory flows (below 0.1 m),
+    m for field-scale ones."""
+    return (1e3, "mm") if hmax < 0.1 else (1.0, "m")
+
+
 def ar_colors(ars):
     cmap = plt.get_cmap("viridis")
     lo, hi = min(ars), max(ars)
