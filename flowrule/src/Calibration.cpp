@@ -1,4 +1,5 @@
 #include "granflow/flowrule/Calibration.hpp"
+#include "granflow/flowrule/CalibrationSampler.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,13 +21,10 @@ std::string arText(double AR) {
 }  // namespace
 
 HstopCurve CalibrationRow::curve() const {
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  if (hstopCovariance) {
-    cov = *hstopCovariance;
-  } else {
-    cov.diagonal() << theta1Err * theta1Err, theta2Err * theta2Err, AErr * AErr;
-  }
-  return HstopCurve(theta1Deg, theta2Deg, A, cov);
+  // Without a fitted covariance (a published table's marginal errors), the correlations of an
+  // Eq. 1 fit at these parameters: a diagonal one would ignore that theta2 and A move together
+  // (about -0.98), and the curve's error bands would be far too wide (docs/physics.md §3).
+  return HstopCurve(theta1Deg, theta2Deg, A, hstopCovariance ? *hstopCovariance : reconstructHstopCovariance(*this));
 }
 
 LocalFlowRule::LocalFlowRule(double AR, double weight, const HstopCurve& lower,

@@ -52,7 +52,7 @@ Eigen::Matrix3d reconstructHstopCovariance(const CalibrationRow& row, const std:
 
 CalibrationSampler::CalibrationSampler(const Calibration& calibration) : calibration_(calibration) {
   for (const auto& r : calibration.rows()) {
-    covariances_.push_back(r.hstopCovariance ? *r.hstopCovariance : reconstructHstopCovariance(r));
+    covariances_.push_back(r.curve().covariance());
     factors_.push_back(factor(covariances_.back()));
   }
   if (calibration.sigmoid()) sigmoidFactor_ = factor(Eigen::Matrix4d(calibration.sigmoid()->covariance()));

@@ -32,13 +32,23 @@ def main(d):
     for a in ars:
         m = hs["AR"] == a
         ax.plot(hs["theta_deg"][m], hs["hstop"][m], color=col[a], label=f"AR {a:g}")
-        e = hs["hstop_err"][m]
-        if np.isfinite(e).any():
-            ax.fill_between(hs["theta_deg"][m], hs["hstop"][m] - e, hs["hstop"][m] + e, color=col[a], alpha=0.15)
-    ax.set_ylim(0, 40)
+        e, h = hs["hstop_err"][m], hs["hstop"][m]
+        # The band only where it is defined (no fill across the NaN at theta1) and on a log axis,
+        # from the full covariance of (theta1, theta2, A) (the calibration's, or one rebuilt from
+        # published marginal errors).
+        ok = np.isfinite(e) & np.isfinite(h) & (h > 0)
+        if ok.any():
+            lo = np.where(ok, np.maximum(h - e, h / 20), np.nan)
+            ax.fill_between(hs["theta_deg"][m], lo, np.where(ok, h + e, np.nan), where=ok, color=col[a],
+                            alpha=0.15, lw=0)
+    ax.set_yscale("log")
+    ax.set_ylim(0.3, 60)
+    ax.set_yticks([0.5, 1, 2, 5, 10, 20, 50])
+    ax.set_yticklabels(["0.5", "1", "2", "5", "10", "20", "50"])
+    ax.minorticks_off()
     ax.set_xlabel(r"$\theta$ (deg)")
     ax.set_ylabel(r"$h_{stop}/d$")
-    ax.set_title(r"$h_{stop}(\theta)$, Eq. 1 (bands: ±1σ at calibration rows)")
+    ax.set_title(r"$h_{stop}(\theta)$, Eq. 1; bands ±1σ from the full covariance")
     ax.legend(fontsize=7, ncol=2)
     save(fig, os.path.join(d, "hstop_curves.png"))
 

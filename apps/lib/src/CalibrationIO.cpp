@@ -214,7 +214,7 @@ void writeCalibration(Hdf5Writer& h5, const flowrule::Calibration& cal) {
   h5.dataset("/calibration/hstop_covariance", cov, {rows.size(), 3, 3});
   h5.attribute("/calibration/hstop_covariance", "order", "theta1 [deg], theta2 [deg], A");
   h5.attribute("/calibration/hstop_covariance", "full",
-               rows.front().hstopCovariance ? "fitted covariance" : "diagonal of the published marginal errors");
+               rows.front().hstopCovariance ? "fitted covariance" : "reconstructed: the published marginal errors with the correlations of an Eq. 1 fit at the row's parameters (docs/physics.md §3)");
   if (cal.sigmoid()) {
     const auto& s = *cal.sigmoid();
     h5.dataset("/sigmoid/parameters", {s.A0(), s.A1(), s.A2(), s.p()});
