@@ -3,6 +3,7 @@
 import os
 import sys
 
+import h5py
 import numpy as np
 
 from figlib import ar_colors, plt, read_csv, save
@@ -13,7 +14,24 @@ def hstop(theta, t1, t2, a):
     return a * (np.tan(np.radians(t2)) - t) / (t - np.tan(np.radians(t1)))
 
 
+def band(f, p, cov, x, eps=1e-6):
+    """One-sigma band of f(x; p) by the delta method with the full covariance."""
+    y = f(x, p)
+    g = []
+    for k in range(len(p)):
+        dp = np.array(p, dtype=float)
+        step = eps * max(1.0, abs(dp[k]))
+        dp[k] += step
+        g.append((f(x, dp) - y) / step)
+    g = np.array(g)
+    return y, np.sqrt(np.maximum(np.einsum("ix,ij,jx->x", g, cov, g), 0.0))
+
+
 def main(d):
+    with h5py.File(os.path.join(d, "calibration.h5"), "r") as h5:
+        hcov = h5["/calibration/hstop_covariance"][:]
+        pjfr_beta = h5["/calibration/beta_pjfr"][:] if "/calibration/beta_pjfr" in h5 else None
+        scov = h5["/sigmoid/covariance"][:] if "/sigmoid/covariance" in h5 else None
     cal = read_csv(os.path.join(d, "calibration.csv"))
     pts = read_csv(os.path.join(d, "steady_points.csv"))
     hp = read_csv(os.path.join(d, "hstop_points.csv"))
@@ -25,11 +43,13 @@ def main(d):
         m = hp["AR"] == a
         ax.errorbar(hp["theta_stop_deg"][m], hp["H"][m], xerr=hp["theta_stop_err"][m], fmt="o", ms=3, color=col[a])
         th = np.linspace(cal["theta1"][i] + 0.05, min(cal["theta2"][i], 60.0), 300)
-        ax.plot(th, hstop(th, cal["theta1"][i], cal["theta2"][i], cal["A"][i]), color=col[a], label=f"AR {a:g}")
+        y, e = band(lambda t, q: hstop(t, *q), [cal["theta1"][i], cal["theta2"][i], cal["A"][i]], hcov[i], th)
+        ax.plot(th, y, color=col[a], label=f"AR {a:g}")
+        ax.fill_between(th, np.maximum(y - e, 0), y + e, color=col[a], alpha=0.15, lw=0)
     ax.set_ylim(0, 1.1 * max(hp["H"]))
     ax.set_xlabel(r"$\theta$ (deg)")
     ax.set_ylabel(r"$h_{stop}/d$")
-    ax.set_title("h_stop data and Eq. 1 fits (paper Fig. 2a, d)")
+    ax.set_title("h_stop data and Eq. 1 fits, ±1σ bands (paper Fig. 2a, d)")
     ax.legend(fontsize=7, ncol=2)
     save(fig, os.path.join(d, "hstop.png"))
 
@@ -47,9 +67,12 @@ def main(d):
     save(fig, os.path.join(d, "froude.png"))
 
     fig, ax = plt.subplots(figsize=(5.5, 4))
-    for a in ars:
+    for i, a in enumerate(ars):
         m = pts["AR"] == a
-        ax.plot(pts["pjfr_x"][m], pts["Fr"][m], "o", ms=3, color=col[a], label=f"AR {a:g}")
+        ax.errorbar(pts["pjfr_x"][m], pts["Fr"][m], yerr=pts["Fr_err"][m], fmt="o", ms=3, color=col[a])
+        if pjfr_beta is not None:
+            x = np.linspace(0, max(pts["pjfr_x"][m]) * 1.05, 10)
+            ax.plot(x, pjfr_beta[i] * x, color=col[a], label=rf"AR {a:g}: $\beta_{{PJFR}}$={pjfr_beta[i]:.3f}")
     ax.set_xlabel(r"$h\tan^2\theta/(h_{stop}\tan^2\theta_1)$")
     ax.set_ylabel(r"$Fr$")
     ax.set_title("PJFR, Eq. 9 (paper Fig. 11a)")
@@ -63,8 +86,12 @@ def main(d):
         ar = np.linspace(min(ars), max(ars), 300)
         fig, ax = plt.subplots(figsize=(5.5, 4))
         ax.errorbar(cal["AR"], cal["beta"], yerr=cal["beta_err"], fmt="o", label="fitted per AR")
-        ax.plot(ar, a2 + (a1 - a2) / (1 + (ar / a0) ** p), "k-",
-                label=rf"Eq. 4: $A_0$={a0:.3f} $A_1$={a1:.3f} $A_2$={a2:.3f} $p$={p:.1f}")
+
+        def sigmoid(x, q):
+            return q[2] + (q[1] - q[2]) / (1 + (x / q[0]) ** q[3])
+        y, e = band(sigmoid, [a0, a1, a2, p], scov, ar) if scov is not None else (sigmoid(ar, [a0, a1, a2, p]), 0 * ar)
+        ax.fill_between(ar, y - e, y + e, color="0.8", lw=0, label="±1σ (parameter covariance)")
+        ax.plot(ar, y, "k-", label=rf"Eq. 4: $A_0$={a0:.3f} $A_1$={a1:.3f} $A_2$={a2:.3f} $p$={p:.1f}")
         ax.set_xlabel("AR")
         ax.set_ylabel(r"$\beta$")
         ax.set_title(r"$\beta$(AR) sigmoid (paper Fig. 7a)")
