@@ -3,7 +3,7 @@ import csv
 import os
 import sys
 
-from figlib import plt, read_csv, save
+from figlib import plt, read_csv, readable_log, save
 
 
 def main(d):
@@ -24,6 +24,7 @@ def main(d):
         for ax in axes[p]:
             ax.set_ylabel(ylabel)
             ax.set_title(name)
+            readable_log(ax)
         axes[p][0].legend(fontsize=6)
     fig.tight_layout()
     save(fig, os.path.join(d, "bench_shallow.png"))

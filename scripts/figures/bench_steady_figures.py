@@ -3,7 +3,7 @@ against wall time, for the fast and paper presets, with the bias of fast against
 import os
 import sys
 
-from figlib import plt, read_csv, save
+from figlib import plt, read_csv, readable_log, save
 
 
 def main(d, cheap="fast", reference="paper"):
@@ -23,9 +23,8 @@ def main(d, cheap="fast", reference="paper"):
                 ax.axhline(abs(b["bias"][0]), color="tab:red", ls="--", lw=1, label=f"|bias {cheap} - {reference}|")
     except (IndexError, KeyError, ValueError):
         pass
-    from matplotlib.ticker import NullFormatter
     for ax in (a1, a2):
-        ax.xaxis.set_minor_formatter(NullFormatter())  # the minor labels of a short log axis overlap
+        readable_log(ax)
     a1.set_xlabel(r"averaged simulated time ($\tau$)")
     a2.set_xlabel("wall time of the averaging (s)")
     a1.set_ylabel(r"standard error of $u$ ($\sqrt{gd}$)")

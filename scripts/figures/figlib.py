@@ -26,6 +26,26 @@ def save(fig, path):
     os.replace(tmp, path)
 
 
+def readable_log(ax, which="xy"):
+    """Log axes labelled in plain numbers (a short log axis otherwise shows mixed 10^k and 7x10^-2
+    labels, or a single one); call after plotting."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter, NullLocator
+
+    import math
+
+    fmt = FuncFormatter(lambda v, _: f"{v:g}")
+    for name in which:
+        axis = ax.xaxis if name == "x" else ax.yaxis
+        lo, hi = ax.get_xlim() if name == "x" else ax.get_ylim()
+        decades = math.log10(hi / lo) if lo > 0 and hi > lo else 1.0
+        # As many labels per decade as fit: 1-2-5 over a short axis, one per decade over a long one.
+        subs = (1.0, 2.0, 5.0) if decades <= 1.6 else (1.0, 3.0) if decades <= 3.2 else (1.0,)
+        axis.set_major_locator(LogLocator(base=10, subs=subs))
+        axis.set_major_formatter(fmt)
+        axis.set_minor_locator(NullLocator())
+        axis.set_minor_formatter(NullFormatter())
+
+
 def thickness_unit(hmax):
     """(scale, unit) for plotting thicknesses given in m: mm for laboratory flows (below 0.1 m),
     m for field-scale ones."""
