@@ -121,8 +121,7 @@ double bareLoop(shallow::ShallowModel& model, std::vector<double> U, int steps, 
   std::vector<double> k(n), u1(n), u2(n);
   const auto start = Clock::now();
   double t = 0.0;
-  model.trackActiveRange(true, U.data());
-  model.prepare(0.0, U.data());
+  model.trackActiveRange(true, 0.0, U.data());
   const shallow::ShallowModel::CellRange& active = model.activeRange();
   const int cells = model.mesh().cells;
   auto each = [&](auto body) {  // h and q of the active cells, then the outflow volume

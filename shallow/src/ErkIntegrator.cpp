@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <optional>
 
 #include "granflow/shallow/Integrator.hpp"
 #include "granflow/shallow/ShallowError.hpp"
@@ -78,11 +77,10 @@ double ErkIntegrator::step(double tLimit) {
   checkSundials(ERKStepSetStopTime(arkode_, tLimit), "ERKStepSetStopTime");
   realtype tret = t_;
   {
-    // Fixed steps: the vector operations skip the cells that are dry in every vector.
+    // The vector operations cover the model's active range (the whole mesh unless it tracks
+    // one): they skip the cells that are dry in every vector.
     const ShallowModel::CellRange& active = model_.activeRange();
-    const int n = model_.mesh().cells;
-    std::optional<ScopedVectorWindow> window;
-    if (isFixedStepMethod(options_.method)) window.emplace(VectorWindow{model_.size(), n, 2, &active.begin, &active.end});
+    const ScopedVectorWindow window(VectorWindow{model_.size(), model_.mesh().cells, 2, &active.begin, &active.end});
     checkSundials(ERKStepEvolve(arkode_, tLimit, static_cast<N_Vector>(y_), &tret, ARK_ONE_STEP), "ERKStepEvolve");
   }
   t_ = tret;

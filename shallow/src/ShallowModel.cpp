@@ -97,13 +97,13 @@ std::pair<std::size_t, std::size_t> ShallowModel::activeExtended() const {
   return {b, std::max(b, e)};
 }
 
-void ShallowModel::trackActiveRange(bool on, const double* U) {
+void ShallowModel::trackActiveRange(bool on, double t, const double* U) {
   const int n = mesh_.cells;
   auto local = [](const Boundary& b) { return b.kind == BoundaryKind::Outflow || b.kind == BoundaryKind::Wall; };
   tracking_ = on && local(left_) && local(right_);
   // A full pass first, so that every internal array holds U's values outside the range too.
   active_ = {0, n};
-  prepare(0.0, U);
+  prepare(t, U);
   if (!tracking_) return;
   const ConstStateView s(U, n);
   int lo = n, hi = -1;
@@ -314,14 +314,6 @@ double ShallowModel::cellWaveSpeed(const ConstStateView& s, int i) const {
   const double u = velocity(s.h[i], s.q[i]);
   const FluxParameters fp{gPrime_[e], params_.alpha};
   return std::fabs(params_.alpha * u) + (atFront(s, i, mesh_.cells) ? 2.0 : 1.0) * soundSpeed({s.h[i], u}, fp);
-}
-
-double ShallowModel::maxAcceleration(const double* U) const {
-  const ConstStateView s(U, mesh_.cells);
-  double a = 0.0;
-  for (int i = active_.begin; i < active_.end; ++i)
-    if (s.h[i] > 0.0) a = std::max(a, cellAcceleration(s, i));
-  return a;
 }
 
 double ShallowModel::maxWaveSpeed(const double* U) const {

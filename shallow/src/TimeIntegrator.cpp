@@ -47,10 +47,10 @@ TimeIntegrator::TimeIntegrator(ShallowModel& model, const std::vector<double>& i
   std::copy(initial.begin(), initial.end(), N_VGetArrayPointer(y));
   stats_.minStep = std::numeric_limits<double>::infinity();
   model_.setRestClassification(isProjectionMethod(options.method));
-  // Explicit fixed steps move material by one cell per stage: only those track the wet range
-  // (error-controlled and implicit methods take norms and solves over the whole vector).
-  model_.trackActiveRange(options.activeRange && isFixedStepMethod(options.method), N_VGetArrayPointer(y));
-  model_.prepare(t0, N_VGetArrayPointer(y));
+  // Prepares the initial state. Explicit fixed steps move material by one cell per step at
+  // most: only those track the wet range (error-controlled and implicit methods take norms and
+  // solves over the whole vector).
+  model_.trackActiveRange(options.activeRange && isFixedStepMethod(options.method), t0, N_VGetArrayPointer(y));
 }
 
 TimeIntegrator::~TimeIntegrator() {

@@ -97,15 +97,13 @@ class ShallowModel {
   /// Regularised methods never have q = 0 exactly: switch the rest/held-face classification
   /// off for them (on by default).
   void setRestClassification(bool on) { classify_ = on; }
-  /// Largest |alpha u| + c over the cells (m/s).
+  /// Largest |alpha u| + c over the cells (m/s; u + 2c next to a dry cell).
   double maxWaveSpeed(const double* U) const;
-  /// Bound on the acceleration of material within a step (m/s^2): gravity along the bed plus
-  /// the pressure gradient, g |sin theta| + K g cos theta |dh/ds|, over wet cells. A CFL step
-  /// taken from the speeds at its start must allow for it, or material starting from rest
-  /// (speed ~ 0) gets a step that it outruns.
-  double maxAcceleration(const double* U) const;
-  /// The explicit step: (speed + a dt) dt <= cfl ds with the largest wave speed and
-  /// acceleration bound above (one pass over the cells); `fallback` when no cell is wet.
+  /// The explicit step: (speed + a dt) dt <= cfl ds with the largest wave speed and a, the
+  /// bound on the acceleration of material within the step (gravity along the bed plus the
+  /// pressure gradient, g |sin theta| + K g cos theta |dh/ds|, over wet cells), in one pass.
+  /// Without a, material starting from rest (speed ~ 0) gets a step that it outruns.
+  /// `fallback` when no cell is wet.
   double stableStep(const double* U, double cfl, double fallback) const;
   double velocity(double h, double q) const;
   /// The cells that may hold material, [begin, end). Outside it every cell is dry in every
@@ -117,12 +115,13 @@ class ShallowModel {
     int begin = 0, end = 0;
   };
   const CellRange& activeRange() const { return active_; }
-  /// Tracking on: the range starts as the wet cells of U with a margin of kActiveMargin
-  /// cells and prepare() widens it whenever material comes within that margin of its ends.
+  /// Prepares U at time t over the whole mesh (as prepare()), then, tracking on, starts the
+  /// range as the wet cells of U with a margin of kActiveMargin cells; prepare() widens it
+  /// whenever material comes within that margin of its ends.
   /// For the explicit projection methods only: a face between two dry cells is held for
   /// every stage of a step (prepare), so a step moves material into the next cell at most.
   /// Periodic and inflow boundaries keep the full range. Off: the range is the whole mesh.
-  void trackActiveRange(bool on, const double* U);
+  void trackActiveRange(bool on, double t, const double* U);
   /// Cells kept between the wet cells and the ends of the active range: one suffices (the
   /// test with 0 fails); 8 leaves room should a scheme ever reach further within a step.
   static constexpr int kActiveMargin = 8;
