@@ -33,7 +33,7 @@ inline void checkAgainstLayout(const std::filesystem::path& file, const app::Fil
     if (!doc.when.empty() && holds.count(doc.when) == 0) continue;
     INFO("documented " << doc.path << " (" << (doc.when.empty() ? "always" : doc.when) << ")");
     bool found = false;
-    for (const auto& p : written) found = found || app::FileLayout{"", "", "", {doc}}.find(p) != nullptr;
+    for (const auto& p : written) found = found || doc.matches(p);
     CHECK(found);  // nothing documented but missing
   }
 }

@@ -152,7 +152,9 @@ TEST_CASE("Long runs print a time-stamped progress line at the set interval when
     return std::distance(std::sregex_iterator(text.begin(), text.end(), line), std::sregex_iterator());
   };
   const std::string stamp = "\\d{4}-\\d\\d-\\d\\dT\\d\\d:\\d\\d:\\d\\dZ ";
-  const std::string runout = "runout " + std::string(GRANFLOW_EXAMPLES_DIR) + "/runout_lab.toml --set numerics.cells=3000 --set output.figures=false";
+  // 10^4 cells: about a second here since the 1-D solver works on the wet cells only (at 3000
+  // cells the run took 0.2 s and could finish between two progress lines).
+  const std::string runout = "runout " + std::string(GRANFLOW_EXAMPLES_DIR) + "/runout_lab.toml --set numerics.cells=10000 --set output.figures=false";
   const auto r = runGranflow("--progress-interval 0.05 " + runout + " --set output.dir=" + (d / "r").string());
   REQUIRE(r.status == 0);
   const std::regex runoutLine(stamp + "runout: [0-9.e+-]+ of 60 sim s \\([0-9.]+ %\\), [0-9.e+-]+ sim s/s, ETA [0-9]+ s; front s = [0-9.e+-]+ m, "

@@ -20,7 +20,7 @@ std::vector<std::string> segments(const std::string& path) {
   return out;
 }
 
-bool matches(const std::string& pattern, const std::string& path) {
+bool pathMatches(const std::string& pattern, const std::string& path) {
   const auto p = segments(pattern), s = segments(path);
   if (p.size() != s.size()) return false;
   for (std::size_t k = 0; k < p.size(); ++k)
@@ -45,6 +45,16 @@ const std::vector<DatasetDoc> kMetrics2D{
     {"stop_time_s", "s", "time the run stopped (at rest, or t_end_s)", ""},
     {"outflow_fraction", "1", "fraction of the released volume that left the domain", ""}};
 
+// compare.h5's per-AR summary, as compare.csv's columns of the same names (1-D and 2-D alike
+// but for the fixed-beta metric and what mass leaves).
+std::vector<DatasetDoc> perArDocs(const std::string& fixedBetaMetric, const std::string& domain) {
+  return {{"/AR", "1", "[AR] aspect ratios compared", ""},
+          {"/beta", "1", "[AR] beta of the nominal calibration", ""},
+          {"/nominal/" + fixedBetaMetric + "_beta_fixed", "m", "[AR] nominal run with beta held at the first AR's value", ""},
+          {"/runs_not_at_rest", "1", "[AR] runs (nominal and samples) that hit t_end_s still moving", ""},
+          {"/runs_lost_mass", "1", "[AR] runs (nominal and samples) whose mass partly left the " + domain, ""}};
+}
+
 void addMetrics(FileLayout& l, const std::vector<DatasetDoc>& metrics) {
   for (const auto& m : metrics) {
     l.datasets.push_back({"/nominal/" + m.path, m.units, "[AR] nominal run: " + m.description, ""});
@@ -54,9 +64,11 @@ void addMetrics(FileLayout& l, const std::vector<DatasetDoc>& metrics) {
 
 }  // namespace
 
+bool DatasetDoc::matches(const std::string& p) const { return pathMatches(path, p); }
+
 const DatasetDoc* FileLayout::find(const std::string& path) const {
   for (const auto& d : datasets)
-    if (matches(d.path, path)) return &d;
+    if (d.matches(path)) return &d;
   return nullptr;
 }
 
@@ -129,18 +141,14 @@ const FileLayout& runoutLayout2D() {
 
 const FileLayout& compareLayout1D() {
   static const FileLayout l = [] {
-    FileLayout f{"compare-1d", "compare.h5", "granflow compare (1-D scene)", {}};
-    f.datasets = {{"/AR", "1", "[AR] aspect ratios compared", ""},
-                  {"/beta", "1", "[AR] beta of the nominal calibration", ""},
-                  {"/nominal/runout_m_beta_fixed", "m", "[AR] nominal run with beta held at the first AR's value", ""},
-                  {"/runs_not_at_rest", "1", "[AR] runs (nominal and samples) that hit t_end_s still moving", ""},
-                  {"/runs_lost_mass", "1", "[AR] runs (nominal and samples) whose mass partly left the mesh", ""},
+    FileLayout f{"compare-1d", "compare.h5", "granflow compare (1-D scene)", perArDocs("runout_m", "mesh")};
+    f.datasets.insert(f.datasets.end(), {
                   {"/mesh/x", "m", "[cell] horizontal position of the cell centres", ""},
                   {"/samples/not_at_rest", "flag", "[AR, sample] 1: the sample hit t_end_s still moving", ""},
                   {"/samples/lost_mass", "flag", "[AR, sample] 1: mass left the mesh (its runout is a lower bound)", ""},
                   {"/runs/*/deposit_h", "m", "[cell] nominal run's deposit thickness (group AR_<ar>); attribute stop_reason", ""},
                   {"/runs/*/time", "s", "[sample] nominal run's sample times", ""},
-                  {"/runs/*/front_s", "m", "[sample] nominal run's front along s", ""}};
+                  {"/runs/*/front_s", "m", "[sample] nominal run's front along s", ""}});
     addMetrics(f, kMetrics1D);
     return f;
   }();
@@ -149,15 +157,11 @@ const FileLayout& compareLayout1D() {
 
 const FileLayout& compareLayout2D() {
   static const FileLayout l = [] {
-    FileLayout f{"compare-2d", "compare.h5", "granflow compare (2-D scene)", {}};
-    f.datasets = {{"/AR", "1", "[AR] aspect ratios compared", ""},
-                  {"/beta", "1", "[AR] beta of the nominal calibration", ""},
-                  {"/nominal/reach_length_m_beta_fixed", "m", "[AR] nominal run with beta held at the first AR's value", ""},
-                  {"/runs_not_at_rest", "1", "[AR] runs (nominal and samples) that hit t_end_s still moving", ""},
-                  {"/runs_lost_mass", "1", "[AR] runs (nominal and samples) whose mass partly left the domain", ""},
+    FileLayout f{"compare-2d", "compare.h5", "granflow compare (2-D scene)", perArDocs("reach_length_m", "domain")};
+    f.datasets.insert(f.datasets.end(), {
                   {"/initial/h", "m", "[y, x] released thickness normal to the bed (nominal volume)", ""},
                   {"/runs/*/peak_depth", "m", "[y, x] nominal run's peak thickness (group AR_<ar>)", ""},
-                  {"/runs/*/exceedance", "1", "[y, x] fraction of the runs whose peak thickness exceeded threshold_m", ""}};
+                  {"/runs/*/exceedance", "1", "[y, x] fraction of the runs whose peak thickness exceeded threshold_m", ""}});
     for (const auto& d : runoutLayout2D().datasets)
       if (d.path.rfind("/mesh/", 0) == 0) f.datasets.push_back(d);
     addMetrics(f, kMetrics2D);

@@ -17,6 +17,8 @@ struct DatasetDoc {
   std::string units;        ///< SI as text ("m", "m/s", "m^2"); "1": dimensionless; "flag": 0 or 1
   std::string description;  ///< one line
   std::string when;         ///< empty: always written; else when it is (e.g. "on a DEM")
+  /// Whether `path` is this entry's (segments equal, or "*").
+  bool matches(const std::string& path) const;
 };
 
 struct FileLayout {
@@ -24,7 +26,7 @@ struct FileLayout {
   std::string file;      ///< file name in the output directory
   std::string commands;  ///< which commands write it
   std::vector<DatasetDoc> datasets;
-  /// The entry whose path matches (segments equal, or "*"); nullptr if none.
+  /// The entry whose path matches; nullptr if none.
   const DatasetDoc* find(const std::string& path) const;
 };
 
