@@ -2,7 +2,6 @@
 #include "granflow/app/RunRecord.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <cmath>
 #include <sstream>
 
@@ -26,21 +25,12 @@ struct Columns {
   std::vector<std::string> names;
   std::vector<std::vector<double>> values;
   std::vector<std::string> where;
+  bool synthetic = false;  ///< a comment starts "SYNTHETIC", granflow synth's mark
   bool has(const std::string& n) const { return std::find(names.begin(), names.end(), n) != names.end(); }
   const std::vector<double>& get(const std::string& n) const {
     return values[static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin())];
   }
 };
-
-// granflow synth marks its tables with a comment starting "SYNTHETIC".
-bool markedSynthetic(const std::filesystem::path& file) {
-  if (isHdf5(file)) return false;
-  std::ifstream in(file);
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("# SYNTHETIC", 0) == 0) return true;
-  return false;
-}
 
 Columns readColumns(const std::filesystem::path& file, const std::string& group,
                     const std::vector<std::string>& required, const std::vector<std::string>& optional) {
@@ -82,6 +72,7 @@ Columns readColumns(const std::filesystem::path& file, const std::string& group,
     for (std::size_t i = 0; i < n; ++i) c.where.push_back(file.string() + ":/" + group + "[" + std::to_string(i) + "]");
   } else {
     const CsvTable t = readCsv(file, required, optional);
+    for (const auto& line : t.comments) c.synthetic = c.synthetic || line.rfind("SYNTHETIC", 0) == 0;
     c.names = t.columns;
     c.values.assign(t.columns.size(), {});
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
@@ -117,7 +108,7 @@ SteadyTable readSteadyTable(const std::filesystem::path& file) {
   SteadyTable t;
   t.file = file;
   t.where = c.where;
-  t.synthetic = markedSynthetic(file);
+  t.synthetic = c.synthetic;
   const auto& ar = c.get("AR");
   for (std::size_t i = 0; i < ar.size(); ++i) {
     flowrule::SteadyPoint p;
@@ -148,7 +139,7 @@ HstopTable readHstopTable(const std::filesystem::path& file) {
   HstopTable t;
   t.file = file;
   t.where = c.where;
-  t.synthetic = markedSynthetic(file);
+  t.synthetic = c.synthetic;
   const auto& ar = c.get("AR");
   for (std::size_t i = 0; i < ar.size(); ++i) {
     flowrule::HstopPoint p;

@@ -52,6 +52,7 @@ CsvTable readCsv(const std::filesystem::path& file, const std::vector<std::strin
   while (std::getline(in, line)) {
     ++lineNo;
     const std::string s = trim(line);
+    if (!s.empty() && s[0] == '#') t.comments.push_back(trim(s.substr(1)));
     if (s.empty() || s[0] == '#') continue;
     const std::string here = file.string() + ":" + std::to_string(lineNo);
     auto cells = split(s);

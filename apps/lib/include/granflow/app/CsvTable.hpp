@@ -12,6 +12,7 @@ struct CsvTable {
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;
   std::vector<int> lines;  ///< source line of each row (1-based)
+  std::vector<std::string> comments;  ///< the '#' lines, without the '#' and surrounding blanks
 
   /// Column index, or -1.
   int column(std::string_view name) const;
