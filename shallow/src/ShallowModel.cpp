@@ -185,10 +185,17 @@ void ShallowModel::rhs(double t, const double* U, double* dUdt) {
   const int ne = n + 2 * kGhost;
   int eLo = ne, eHi = -1;
   const auto [eb, ee] = activeExtended();
+  // The first and last entries with material, searched from each end: the wet cells lie within
+  // a few cells of the range's ends, so neither search crosses the interior.
   for (int e = static_cast<int>(eb); e < static_cast<int>(ee); ++e)
     if (h_[static_cast<std::size_t>(e)] != 0.0) {  // a round-off negative depth counts as material
-      eLo = std::min(eLo, e);
+      eLo = e;
+      break;
+    }
+  for (int e = static_cast<int>(ee) - 1; e >= eLo; --e)
+    if (h_[static_cast<std::size_t>(e)] != 0.0) {
       eHi = e;
+      break;
     }
   StateView d(dUdt, n);
   if (eHi < 0) {
