@@ -113,6 +113,21 @@ TEST_CASE("Without matplotlib granflow warns and still writes the data", "[cli][
   CHECK_FALSE(std::filesystem::exists(d / "p" / "mu_map.png"));
 }
 
+TEST_CASE("An interpreter without matplotlib gets the same warning from the figure script itself", "[cli][figures]") {
+  TempDir d;
+  // The configured python without its site packages: it runs, but cannot import matplotlib or
+  // numpy, so figlib exits with its missing-libraries status and no figure is drawn.
+  const fs::path wrapper = d / "python-without-site";
+  std::ofstream(wrapper) << "#!/bin/sh\nexec " << GRANFLOW_PYTHON << " -S \"$@\"\n";
+  fs::permissions(wrapper, fs::perms::owner_all);
+  const auto r = runGranflow("calibration --set output.dir=" + (d / "p").string(), "GRANFLOW_PYTHON=" + wrapper.string() + " ");
+  INFO(r.output);
+  CHECK(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("cannot import matplotlib or numpy") && Catch::Contains("data files are written"));
+  CHECK(fs::exists(d / "p" / "mu_map.csv"));
+  CHECK_FALSE(fs::exists(d / "p" / "mu_map.png"));
+}
+
 TEST_CASE("granflow dem runs a smoke-size chute end to end", "[cli][dem]") {
   TempDir d;
   const auto r = runGranflow("dem --set chute.length_d=6 --set chute.width_d=4 --set chute.thickness_d=3"

@@ -2,9 +2,8 @@
 import os
 import sys
 
-import numpy as np
-
 from figlib import ar_colors, plt, read_csv, save
+import numpy as np
 
 
 def main(d):

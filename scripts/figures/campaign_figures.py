@@ -9,9 +9,8 @@ hstop_points.csv and table2_reference.csv)."""
 import os
 import sys
 
-import numpy as np
-
 from figlib import ar_colors, plt, read_csv, save
+import numpy as np
 
 
 def hstop(theta, t1, t2, a):

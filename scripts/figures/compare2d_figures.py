@@ -5,10 +5,9 @@ of the bed, with the nominal run's footprint; and the path quantities against AR
 import os
 import sys
 
+from figlib import crop_limits, hillshade, plt, save
 import h5py
 import numpy as np
-
-from figlib import crop_limits, hillshade, plt, save
 
 
 def main(d):

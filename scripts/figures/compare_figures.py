@@ -3,9 +3,8 @@ runout against AR with its Monte Carlo band."""
 import os
 import sys
 
-import numpy as np
-
 from figlib import ar_colors, plt, read_csv, save, thickness_unit
+import numpy as np
 
 
 def main(d):

@@ -4,8 +4,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-import granflow_dem  # noqa: E402
 from figlib import plt, save  # noqa: E402
+import granflow_dem  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 from matplotlib.collections import PatchCollection  # noqa: E402
 

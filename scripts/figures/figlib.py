@@ -1,11 +1,19 @@
 """Shared helpers for granflow's figure scripts (Debian python3-matplotlib + numpy)."""
 import os
+import sys
 
-import matplotlib
+# Exit status that tells granflow the interpreter lacks matplotlib or numpy (it then warns once
+# and draws no further figures); every figure script imports figlib before anything else.
+MISSING_LIBRARIES = 3
+try:
+    import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: E402
+    import numpy as np  # noqa: E402
+except ImportError as e:
+    sys.stderr.write(f"granflow figures: {e}\n")
+    sys.exit(MISSING_LIBRARIES)
 
 
 def read_csv(path):

@@ -3,10 +3,9 @@
 import os
 import sys
 
+from figlib import ar_colors, plt, read_csv, save
 import h5py
 import numpy as np
-
-from figlib import ar_colors, plt, read_csv, save
 
 
 def hstop(theta, t1, t2, a):

@@ -4,10 +4,9 @@ along the line of deepest peak flow down the fall line)."""
 import os
 import sys
 
+from figlib import crop_limits, plt, save
 import h5py
 import numpy as np
-
-from figlib import crop_limits, plt, save
 
 
 def depth_unit(values_m):

@@ -2,10 +2,9 @@
 import os
 import sys
 
+from figlib import plt, read_csv, save, thickness_unit
 import h5py
 import numpy as np
-
-from figlib import plt, read_csv, save, thickness_unit
 
 
 def main(d):

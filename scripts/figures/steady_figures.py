@@ -4,10 +4,9 @@ window; with profiles, the layer profiles (paper Fig. 5) and omega_y against the
 import os
 import sys
 
+from figlib import plt, read_csv, save
 import h5py
 import numpy as np
-
-from figlib import plt, read_csv, save
 
 
 def main(d):

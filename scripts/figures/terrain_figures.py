@@ -5,10 +5,9 @@ import csv
 import os
 import sys
 
+from figlib import crop_limits, hillshade, plt, save
 import h5py
 import numpy as np
-
-from figlib import crop_limits, hillshade, plt, save
 
 
 def text(v):

@@ -25,15 +25,24 @@ double figureTimeoutSeconds() {
   return 300.0;  // the campaign figures of 387 runs take seconds; minutes means a hung backend
 }
 
+namespace {
+// scripts/figures/figlib.py exits with this status when the interpreter lacks matplotlib or
+// numpy; every figure script imports it first.
+constexpr int kMissingLibraries = 3;
+}  // namespace
+
 bool drawFigure(const std::string& script, const std::vector<std::string>& args, std::ostream& warn) {
-  static int available = -1;  // matplotlib checked once per process
+  // Known after the first script: a second interpreter start only to check the import would
+  // cost a third of a second on every command that draws.
+  static bool available = true;
   const std::string python = figurePython();
-  if (available < 0)
-    available = runProcess({python, "-c", "import matplotlib"}, {{{"MPLBACKEND", "Agg"}}, true, false, "", 60.0}) == 0 ? 1 : 0;
-  if (!available) {
+  auto warnMissing = [&] {
     warn << "warning: no figures: " << python
-         << " cannot import matplotlib (apt-get install python3-matplotlib, or set "
+         << " cannot import matplotlib or numpy (apt-get install python3-matplotlib, or set "
             "GRANFLOW_PYTHON); the data files are written\n";
+  };
+  if (!available) {
+    warnMissing();
     return false;
   }
   const auto path = figureScriptsDir() / script;
@@ -48,6 +57,11 @@ bool drawFigure(const std::string& script, const std::vector<std::string>& args,
   if (status == kProcessTimedOut) {
     warn << "warning: figure script " << script << " did not finish within " << timeout
          << " s and was abandoned (GRANFLOW_FIGURE_TIMEOUT sets the limit); the data files are written\n";
+    return false;
+  }
+  if (status == kMissingLibraries || status == 127) {  // 127: no such interpreter
+    available = false;
+    warnMissing();
     return false;
   }
   if (status != 0) {
