@@ -5,6 +5,7 @@
     run = granflow_dem.load("out/dem/dem.h5")
     run["position"].shape   # (snapshots, particles, 3), in d
     run["time_series"]["u"] # mean velocity along x, sqrt(g d)
+    run.get("axis")         # rods: unit rod axes (snapshots, particles, 3)
 
 Layout: docs/dem-output.md.
 """
@@ -14,6 +15,9 @@ import h5py
 import numpy as np
 
 FIELDS = ("position", "velocity", "omega")
+# Rods: each sphere's body quaternion (w, x, y, z), (snapshots, particles, 4), and its unit rod
+# axis in space, (snapshots, particles, 3).
+ROD_FIELDS = ("orientation", "axis")
 
 
 def load(path):
@@ -23,6 +27,9 @@ def load(path):
         part = f["/particles/all"]
         for name in FIELDS:
             out[name] = np.asarray(part[name]["value"])
+        for name in ROD_FIELDS:  # rods only
+            if name in part:
+                out[name] = np.asarray(part[name]["value"])
         out["time"] = np.asarray(part["position"]["time"])
         out["step"] = np.asarray(part["position"]["step"]).astype(np.int64)
         out["radius"] = np.asarray(part["radius"])

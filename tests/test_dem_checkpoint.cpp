@@ -332,3 +332,47 @@ TEST_CASE("The XDMF sidecar names datasets that exist with the declared shapes a
   std::istringstream(line.substr(expect.str().size())) >> parsed;
   CHECK(parsed == z);
 }
+
+TEST_CASE("Rods' snapshots give each sphere's rod axis, along the line through its rod's spheres, in dem.h5 and dem.xdmf", "[cli][checkpoint]") {
+  TempDir d;
+  REQUIRE(runGranflow(kRun + " --set chute.ar=2 --set output.dir=" + (d / "o").string()).status == 0);
+  const app::Hdf5Reader h5(d / "o" / "dem.h5");
+  std::vector<unsigned long long> qDims, aDims;
+  const auto q = h5.dataset("/particles/all/orientation/value", &qDims);
+  const auto axis = h5.dataset("/particles/all/axis/value", &aDims);
+  const auto pos = h5.dataset("/particles/all/position/value");
+  const auto body = h5.dataset("/particles/all/body");
+  REQUIRE(qDims.size() == 3);
+  REQUIRE(aDims == std::vector<unsigned long long>{qDims[0], qDims[1], 3});
+  const std::size_t n = qDims[1], last = qDims[0] - 1;
+  const auto box = h5.dataset("/particles/all/box/edges");
+  int rodsChecked = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* a = &axis[(last * n + i) * 3];
+    const double* w = &q[(last * n + i) * 4];
+    // The body x axis rotated by the quaternion (first column of its rotation matrix).
+    const double ex[3] = {1.0 - 2.0 * (w[2] * w[2] + w[3] * w[3]), 2.0 * (w[1] * w[2] + w[0] * w[3]), 2.0 * (w[1] * w[3] - w[0] * w[2])};
+    for (int c = 0; c < 3; ++c) CHECK(a[c] == Approx(ex[c]).margin(1e-12));
+    CHECK(std::hypot(a[0], a[1], a[2]) == Approx(1.0).epsilon(1e-12));
+    // An AR 2 rod is two touching spheres: the line between their centres is the axis (up to
+    // its sign), unless the pair straddles a periodic edge.
+    if (i + 1 < n && body[i] >= 0.0 && body[i + 1] == body[i]) {
+      double s[3], len = 0.0;
+      for (int c = 0; c < 3; ++c) {
+        s[c] = pos[(last * n + i + 1) * 3 + c] - pos[(last * n + i) * 3 + c];
+        len += s[c] * s[c];
+      }
+      len = std::sqrt(len);
+      if (std::fabs(s[0]) > 0.5 * box[0] || std::fabs(s[1]) > 0.5 * box[1]) continue;
+      const double dot = (s[0] * a[0] + s[1] * a[1] + s[2] * a[2]) / len;
+      CHECK(std::fabs(dot) == Approx(1.0).epsilon(1e-9));
+      ++rodsChecked;
+    }
+  }
+  CHECK(rodsChecked > 20);
+  std::ifstream in(d / "o" / "dem.xdmf");
+  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_THAT(xml, Catch::Contains("<Attribute Name=\"axis\" AttributeType=\"Vector\"") &&
+                      Catch::Contains("<Attribute Name=\"orientation\" AttributeType=\"Matrix\"") &&
+                      Catch::Contains("dem.h5:/particles/all/axis/value") && Catch::Contains("dem.h5:/particles/all/orientation/value"));
+}

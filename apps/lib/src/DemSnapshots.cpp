@@ -3,8 +3,20 @@
 #include <sstream>
 
 #include "granflow/app/Hdf5File.hpp"
+#include "granflow/dem/RigidRotation.hpp"
 
 namespace granflow::app {
+
+std::vector<double> rodAxes(const std::vector<double>& quaternions) {
+  std::vector<double> axes;
+  axes.reserve(quaternions.size() / 4 * 3);
+  for (std::size_t k = 0; k + 3 < quaternions.size(); k += 4) {
+    const dem::Vector3 a = dem::rotateToSpace({quaternions[k], quaternions[k + 1], quaternions[k + 2], quaternions[k + 3]}, {1.0, 0.0, 0.0});
+    axes.insert(axes.end(), a.begin(), a.end());
+  }
+  return axes;
+}
+
 void writeSnapshots(Hdf5Writer& h5, const std::vector<DemSnapshot>& snaps, const dem::Particles& p, std::size_t baseCount,
                     const dem::Box& box) {
   const std::size_t s = snaps.size(), n = p.size();
@@ -22,9 +34,13 @@ void writeSnapshots(Hdf5Writer& h5, const std::vector<DemSnapshot>& snaps, const
     h5.dataset(g + "/step", step);
   }
   if (s > 0 && !snaps.front().orientation.empty()) {
-    h5.dataset("/particles/all/orientation/value", stacked(snaps, &DemSnapshot::orientation), {s, n, 4});
+    const std::vector<double> q = stacked(snaps, &DemSnapshot::orientation);
+    h5.dataset("/particles/all/orientation/value", q, {s, n, 4});
     h5.dataset("/particles/all/orientation/time", time);
     h5.dataset("/particles/all/orientation/step", step);
+    h5.dataset("/particles/all/axis/value", rodAxes(q), {s, n, 3});
+    h5.dataset("/particles/all/axis/time", time);
+    h5.dataset("/particles/all/axis/step", step);
   }
   std::vector<double> body(n), fixed(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -44,13 +60,23 @@ std::string snapshotsXdmf(const std::string& h5Name, std::size_t count, std::siz
   std::ostringstream x;
   x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
     << "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  auto slab = [&](const char* field, std::size_t k) {
+  auto slab = [&](const char* field, std::size_t k, int components = 3) {
     std::ostringstream d;
-    d << "      <DataItem ItemType=\"HyperSlab\" Dimensions=\"1 " << n << " 3\" Type=\"HyperSlab\">\n"
-      << "       <DataItem Dimensions=\"3 3\" Format=\"XML\">" << k << " 0 0 1 1 1 1 " << n << " 3</DataItem>\n"
-      << "       <DataItem Dimensions=\"" << count << " " << n << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5Name
-      << ":/particles/all/" << field << "/value</DataItem>\n"
+    d << "      <DataItem ItemType=\"HyperSlab\" Dimensions=\"1 " << n << " " << components << "\" Type=\"HyperSlab\">\n"
+      << "       <DataItem Dimensions=\"3 3\" Format=\"XML\">" << k << " 0 0 1 1 1 1 " << n << " " << components << "</DataItem>\n"
+      << "       <DataItem Dimensions=\"" << count << " " << n << " " << components
+      << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5Name << ":/particles/all/" << field << "/value</DataItem>\n"
       << "      </DataItem>\n";
+    return d.str();
+  };
+  // Rods: the body axis as a vector (ParaView's Glyph orients a cylinder by it) and the
+  // quaternion (w, x, y, z) as a 4-component array.
+  auto rodFields = [&](std::size_t k) {
+    if (snaps[k].orientation.empty()) return std::string();
+    std::ostringstream d;
+    d << "    <Attribute Name=\"axis\" AttributeType=\"Vector\" Center=\"Node\">\n" << slab("axis", k) << "    </Attribute>\n"
+      << "    <Attribute Name=\"orientation\" AttributeType=\"Matrix\" Center=\"Node\">\n" << slab("orientation", k, 4)
+      << "    </Attribute>\n";
     return d.str();
   };
   auto scalar = [&](const char* name) {
@@ -67,7 +93,7 @@ std::string snapshotsXdmf(const std::string& h5Name, std::size_t count, std::siz
       << "    <Geometry GeometryType=\"XYZ\">\n" << slab("position", k) << "    </Geometry>\n"
       << "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n" << slab("velocity", k) << "    </Attribute>\n"
       << "    <Attribute Name=\"omega\" AttributeType=\"Vector\" Center=\"Node\">\n" << slab("omega", k) << "    </Attribute>\n"
-      << scalar("radius") << scalar("body") << scalar("fixed") << "   </Grid>\n";
+      << rodFields(k) << scalar("radius") << scalar("body") << scalar("fixed") << "   </Grid>\n";
   }
   x << "  </Grid>\n </Domain>\n</Xdmf>\n";
   return x.str();

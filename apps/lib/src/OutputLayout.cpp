@@ -226,6 +226,7 @@ const FileLayout& demLayout() {
        {"/particles/all/velocity/value", "sqrt(g d)", "[snapshot, particle, 3] sphere velocities", ""},
        {"/particles/all/omega/value", "1/tau", "[snapshot, particle, 3] angular velocities", ""},
        {"/particles/all/orientation/value", "1", "[snapshot, particle, 4] unit quaternion (w, x, y, z) of each sphere's body", "rods"},
+       {"/particles/all/axis/value", "1", "[snapshot, particle, 3] unit rod axis of each sphere's body in space (the base: x)", "rods"},
        {"/particles/all/*/time", "tau", "[snapshot] snapshot times", ""},
        {"/particles/all/*/step", "1", "[snapshot] snapshot steps", ""},
        {"/particles/all/radius", "d", "[particle] sphere radii", ""},
