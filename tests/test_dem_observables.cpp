@@ -162,4 +162,33 @@ TEST_CASE("A bed at rest on a slope: sigma_xz / sigma_zz = tan theta and sigma_z
   }
   CHECK(checked >= 2);
   CHECK(std::fabs(p.u[2]) < 1e-3);
+  // Error bars: a bed at rest barely changes between snapshots, so its layer means are known
+  // far better than the 4 % by which mu may differ from tan theta; u's error is below 1e-3.
+  for (std::size_t k = 0; k < p.z.size(); ++k) {
+    if (p.szz[k] < 0.5) continue;
+    CHECK(p.uErr[k] >= 0.0);
+    CHECK(p.uErr[k] < 1e-3);
+    CHECK(p.muErr[k] < 0.01 * p.mu[k]);
+    CHECK(p.phiErr[k] < 0.01);
+  }
+  // A checkpoint's sums restore the profiles and their error bars exactly; sums from before the
+  // series was kept restore the profiles with the error bars unknown.
+  LayerProfiles restored(2.0, 16.0, chute.box.Lx, chute.box.Ly, chute.baseCount);
+  restored.restoreSums(profiles.sums());
+  const LayerProfile r = restored.result(h, 2.0);
+  CHECK(r.u == p.u);
+  CHECK(r.muErr == p.muErr);
+  CHECK(r.uErr == p.uErr);
+  // 20 samples: each layer has 16 sums and 4 series values per sample.
+  const std::size_t layers = (profiles.sums().size() - 1) / (16 + 4 * 20);
+  std::vector<double> old = profiles.sums();
+  old.resize(1 + 16 * layers);
+  LayerProfiles legacy(2.0, 16.0, chute.box.Lx, chute.box.Ly, chute.baseCount);
+  legacy.restoreSums(old);
+  const LayerProfile l = legacy.result(h, 2.0);
+  CHECK(l.u == p.u);
+  CHECK(l.mu == p.mu);
+  for (double err : l.uErr) CHECK(std::isnan(err));
+  old.push_back(1.0);  // neither layout
+  CHECK_THROWS_AS(legacy.restoreSums(old), DemError);
 }

@@ -73,7 +73,7 @@ TEST_CASE("granflow steady averages a steady flow with error bars and profiles",
   CHECK(p.hErr > 0.0);
   const auto prof = app::readCsv(d / "o" / "profiles.csv",
                                  {"z", "u", "omega_y", "gamma_dot", "phi", "temperature", "sxx", "syy", "szz", "sxz", "szz_kinetic",
-                                  "sxz_kinetic", "mu", "I", "included"});
+                                  "sxz_kinetic", "mu", "I", "included", "u_err", "phi_err", "omega_y_err", "mu_err"});
   REQUIRE(prof.rows.size() >= 3);
   auto col = [&](const char* name, std::size_t k) { return prof.rows[k][static_cast<std::size_t>(prof.column(name))]; };
   // u grows from the base to the surface; the shear stress carries the slope's weight: mu
@@ -83,6 +83,11 @@ TEST_CASE("granflow steady averages a steady flow with error bars and profiles",
   for (std::size_t k = 0; k < prof.rows.size(); ++k)
     if (col("included", k) > 0.5) {
       CHECK(col("mu", k) == Approx(std::tan(26.0 * 3.14159265358979 / 180.0)).epsilon(0.25));
+      // A flowing layer has error bars, smaller than the layer's own value.
+      CHECK(col("u_err", k) > 0.0);
+      CHECK(col("u_err", k) < col("u", k));
+      CHECK(col("mu_err", k) > 0.0);
+      CHECK(col("mu_err", k) < 0.25 * col("mu", k));
       ++included;
     }
   CHECK(included >= 1);

@@ -1,5 +1,7 @@
 #include "granflow/dem/LayerProfiles.hpp"
 
+#include "granflow/dem/BlockAverage.hpp"
+
 #include <algorithm>
 #include <array>
 #include <string>
@@ -29,20 +31,28 @@ LayerProfiles::LayerProfiles(double dz, double zTop, double Lx, double Ly, std::
 std::vector<double> LayerProfiles::sums() const {
   std::vector<double> out{static_cast<double>(samples_)};
   for (const auto* v : accumulatorsOf(*this)) out.insert(out.end(), v->begin(), v->end());
+  out.insert(out.end(), series_.begin(), series_.end());
   return out;
 }
 
 void LayerProfiles::restoreSums(const std::vector<double>& sums) {
   auto acc = accumulatorsOf(*this);
-  if (sums.size() != 1 + acc.size() * layers_)
+  const std::size_t fixed = 1 + acc.size() * layers_;
+  const std::size_t saved = sums.empty() ? 0 : static_cast<std::size_t>(sums[0]);
+  const std::size_t withSeries = fixed + kSeriesFields * layers_ * saved;
+  // Sums saved before the per-sample series existed restore without it: the profiles are
+  // complete, their error bars unknown.
+  if (sums.size() != fixed && sums.size() != withSeries)
     throw DemError("layer profiles: " + std::to_string(sums.size()) + " saved sums for " + std::to_string(layers_) +
-                   " layers (expected " + std::to_string(1 + acc.size() * layers_) + ")");
+                   " layers (expected " + std::to_string(withSeries) + ")");
   samples_ = static_cast<int>(sums[0]);
   auto from = sums.begin() + 1;
   for (auto* v : acc) {
     std::copy(from, from + static_cast<long>(layers_), v->begin());
     from += static_cast<long>(layers_);
   }
+  series_.assign(from, sums.end());
+  seriesComplete_ = sums.size() == withSeries;
 }
 
 std::size_t LayerProfiles::layerOf(double z) const {
@@ -57,8 +67,10 @@ void LayerProfiles::sample(const DemEngine& engine) {
   const Particles& p = engine.particles();
   const std::size_t L = layers_;
   std::vector<double> m(L, 0.0), mvx(L, 0.0), mvy(L, 0.0), mvz(L, 0.0), mxx(L, 0.0), myy(L, 0.0), mzz(L, 0.0), mxz(L, 0.0);
+  std::vector<double> snapshotVolume(L, 0.0), snapshotSpin(L, 0.0), snapshotCount(L, 0.0);
   for (std::size_t i = base_; i < p.size(); ++i) {
-    for (std::size_t k = 0; k < L; ++k) volume_[k] += slabVolume(p.z[i], p.radius[i], dz_ * static_cast<double>(k), dz_ * static_cast<double>(k + 1));
+    for (std::size_t k = 0; k < L; ++k)
+      snapshotVolume[k] += slabVolume(p.z[i], p.radius[i], dz_ * static_cast<double>(k), dz_ * static_cast<double>(k + 1));
     const std::size_t k = layerOf(p.z[i]);
     if (k == L) continue;
     const double mi = p.mass[i];
@@ -66,8 +78,13 @@ void LayerProfiles::sample(const DemEngine& engine) {
     mvx[k] += mi * p.vx[i]; mvy[k] += mi * p.vy[i]; mvz[k] += mi * p.vz[i];
     mxx[k] += mi * p.vx[i] * p.vx[i]; myy[k] += mi * p.vy[i] * p.vy[i]; mzz[k] += mi * p.vz[i] * p.vz[i];
     mxz[k] += mi * p.vx[i] * p.vz[i];
-    spin_[k] += p.wy[i];
-    count_[k] += 1.0;
+    snapshotSpin[k] += p.wy[i];
+    snapshotCount[k] += 1.0;
+  }
+  for (std::size_t k = 0; k < L; ++k) {
+    volume_[k] += snapshotVolume[k];
+    spin_[k] += snapshotSpin[k];
+    count_[k] += snapshotCount[k];
   }
   for (std::size_t k = 0; k < L; ++k) {
     if (m[k] <= 0.0) continue;
@@ -85,6 +102,12 @@ void LayerProfiles::sample(const DemEngine& engine) {
   // segment: each layer gets the fraction of the segment's height inside it (a contact lying
   // flat goes to its midpoint's layer). Assigning half to each sphere's layer instead leaves
   // the layering of the packing in the profile (~10 % layer-to-layer scatter at rest).
+  std::vector<double> sxz(L, 0.0), szz(L, 0.0);  // this snapshot's virial sums, for the series
+  for (std::size_t k = 0; k < L; ++k) {
+    if (m[k] <= 0.0) continue;
+    sxz[k] = mxz[k] - mvx[k] * mvz[k] / m[k];
+    szz[k] = mzz[k] - mvz[k] * mvz[k] / m[k];
+  }
   const Box& box = engine.box();
   const auto& pairs = engine.neighbors().pairs();
   const auto& force = engine.contactForces();
@@ -98,6 +121,7 @@ void LayerProfiles::sample(const DemEngine& engine) {
     const double vxx = lx * f[0], vyy = ly * f[1], vzz = lz * f[2], vxz = 0.5 * (lx * f[2] + lz * f[0]);
     auto add = [&](std::size_t k, double w) {
       cxx_[k] += w * vxx; cyy_[k] += w * vyy; czz_[k] += w * vzz; cxz_[k] += w * vxz;
+      szz[k] += w * vzz; sxz[k] += w * vxz;
     };
     const double za = std::min(p.z[pr.i], p.z[pr.i] + lz), zb = std::max(p.z[pr.i], p.z[pr.i] + lz);
     if (zb - za < 1e-9 * dz_) {
@@ -110,6 +134,15 @@ void LayerProfiles::sample(const DemEngine& engine) {
       const double a = std::max(lo, dz_ * static_cast<double>(k)), b = std::min(hi, dz_ * static_cast<double>(k + 1));
       if (b > a) add(k, (b - a) / (zb - za));
     }
+  }
+  // This snapshot's layer values (NaN where a layer is empty), for the error bars; not after a
+  // restore without them (the series would miss the samples before it).
+  const double nan = std::numeric_limits<double>::quiet_NaN(), V = area_ * dz_;
+  for (std::size_t k = 0; k < L && seriesComplete_; ++k) {
+    series_.push_back(m[k] > 0.0 ? mvx[k] / m[k] : nan);
+    series_.push_back(snapshotVolume[k] / V);
+    series_.push_back(snapshotCount[k] > 0.0 ? snapshotSpin[k] / snapshotCount[k] : nan);
+    series_.push_back(szz[k] > 0.0 ? sxz[k] / szz[k] : nan);
   }
   ++samples_;
 }
@@ -139,6 +172,22 @@ LayerProfile LayerProfiles::result(double h, double exclude) const {
     r.included.push_back(zc - 0.5 * dz_ >= exclude && zc + 0.5 * dz_ <= h - exclude ? 1 : 0);
   }
   const std::size_t n = r.z.size();
+  // Error bars: the standard error of each layer's snapshot series by block averaging (the
+  // snapshots are correlated in time). mu's is that of the snapshots' sxz/szz, the error of the
+  // ratio of the time sums to first order.
+  for (auto* e : {&r.uErr, &r.phiErr, &r.omegaYErr, &r.muErr}) e->assign(n, std::numeric_limits<double>::quiet_NaN());
+  if (seriesComplete_ && samples_ >= 2) {
+    std::array<std::vector<double>*, kSeriesFields> errs{&r.uErr, &r.phiErr, &r.omegaYErr, &r.muErr};
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t f = 0; f < kSeriesFields; ++f) {
+        std::vector<double> v;
+        for (std::size_t s = 0; s < static_cast<std::size_t>(samples_); ++s) {
+          const double x = series_[(s * layers_ + k) * kSeriesFields + f];
+          if (!std::isnan(x)) v.push_back(x);
+        }
+        if (v.size() >= 2) (*errs[f])[k] = blockAverage(v).stdError;
+      }
+  }
   r.gammaDot.assign(n, 0.0);
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 < n ? k + 1 : k;

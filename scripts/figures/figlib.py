@@ -84,3 +84,40 @@ def hillshade(z, dx, azimuth=315.0, altitude=45.0):
     az, alt = np.radians(360.0 - azimuth + 90.0), np.radians(altitude)
     shade = np.sin(alt) * np.cos(slope) + np.cos(alt) * np.sin(slope) * np.cos(az - aspect)
     return np.clip(shade, 0, 1)
+
+
+def _chute_section(attrs):
+    """The [chute] table of the resolved scene a DEM file records (root attribute `scene`)."""
+    import tomllib
+
+    scene = attrs.get("scene", "")
+    scene = scene.decode() if isinstance(scene, bytes) else str(scene)
+    try:
+        return tomllib.loads(scene).get("chute", {})
+    except tomllib.TOMLDecodeError:
+        return {}
+
+
+def chute_value(attrs, key):
+    """A [chute] key of the recorded scene as a float, or None."""
+    v = _chute_section(attrs).get(key)
+    return float(v) if v is not None else None
+
+
+def chute_title(attrs, settled_h=None):
+    """'AR 1.5, θ = 26°, H = 20.1 d' from a DEM file's root attributes: the resolved scene's
+    [chute] ar and theta_deg, and the settled thickness (attribute H or settled_H, or given)."""
+    chute = _chute_section(attrs)
+    parts = []
+    if "ar" in chute:
+        parts.append(f"AR {chute['ar']:g}")
+    if "theta_deg" in chute:
+        parts.append(rf"$\theta$ = {chute['theta_deg']:g}°")
+    h = settled_h if settled_h is not None else attrs.get("H", attrs.get("settled_H"))
+    if h is not None:
+        parts.append(f"H = {float(h):.1f} d")
+    return ", ".join(parts)
+
+
+# How a steady run ended, in words (steady.h5's status attribute).
+STEADY_STATUS = {"steady": "steady", "not_steady": "not steady by max_tau", "stopped": "the flow stopped"}

@@ -4,7 +4,7 @@ window; with profiles, the layer profiles (paper Fig. 5) and omega_y against the
 import os
 import sys
 
-from figlib import plt, read_csv, save
+from figlib import STEADY_STATUS, chute_title, chute_value, plt, read_csv, save
 import h5py
 import numpy as np
 
@@ -14,6 +14,8 @@ def main(d):
     with h5py.File(os.path.join(d, "steady.h5"), "r") as f:
         status = f.attrs["status"]
         status = status.decode() if isinstance(status, bytes) else str(status)
+        title = chute_title(f.attrs)
+        theta = chute_value(f.attrs, "theta_deg")
         a0, a1 = float(f.attrs["average_start_tau"]), float(f.attrs["average_end_tau"])
         prof = {k: f["/profiles/" + k][:] for k in f["/profiles"]} if "/profiles" in f else None
         kw = float(f["/profiles"].attrs["k_omega"]) if prof is not None else None
@@ -31,7 +33,7 @@ def main(d):
     ax1.set_ylabel(r"mean $u$ ($\sqrt{gd}$)")
     ax2.set_ylabel(r"$h = 2\langle z\rangle$ ($d$)")
     ax2.set_xlabel(r"time at $\theta$ ($\tau$)")
-    ax1.set_title(f"approach to steady state ({status})")
+    ax1.set_title(f"{title}: approach to steady state ({STEADY_STATUS.get(status, status)})")
     if a1 > a0:
         ax1.legend(fontsize=8)
     save(fig, os.path.join(d, "steady_timeseries.png"))
@@ -40,14 +42,20 @@ def main(d):
     z, inc = prof["z"], None
     p = read_csv(os.path.join(d, "profiles.csv"))
     inc = p["included"] > 0.5
-    fig, axes = plt.subplots(1, 4, figsize=(11, 3.6), sharey=True)
+    fig, axes = plt.subplots(1, 4, figsize=(11, 3.8), sharey=True)
     for ax, key, label in zip(axes, ["u", "phi", "omega_y", "mu"],
                               [r"$u$ ($\sqrt{gd}$)", r"volume fraction $\phi$", r"$\omega_y$ ($1/\tau$)", r"$\mu = |\sigma_{xz}|/\sigma_{zz}$"]):
-        ax.plot(prof[key], z, "k.-", lw=1)
-        ax.plot(prof[key][inc], z[inc], "o", color="tab:blue", ms=4, label="used in summaries")
+        err = p[key + "_err"] if key + "_err" in p else None
+        ax.errorbar(prof[key], z, xerr=err, fmt="k.-", lw=1, elinewidth=0.8, capsize=2)
+        ax.plot(prof[key][inc], z[inc], "o", mfc="none", mec="tab:blue", mew=1.5, ms=8, zorder=3, label="used in summaries")
         ax.set_xlabel(label)
+    if theta is not None:
+        # A steady uniform flow carries the slope's weight: sigma_xz / sigma_zz = tan(theta).
+        line = axes[3].axvline(np.tan(np.radians(theta)), color="tab:red", ls="--", lw=1, label=r"$\tan\theta$")
+        axes[3].legend(handles=[line], fontsize=7)
     axes[0].set_ylabel(r"$z$ ($d$)")
     axes[0].legend(fontsize=7)
+    fig.suptitle(f"{title}: layer profiles ({STEADY_STATUS.get(status, status)}; ±1 standard error)", fontsize=10)
     save(fig, os.path.join(d, "profiles.png"))
     fig, ax = plt.subplots(figsize=(4.5, 4))
     g, w = prof["gamma_dot"], prof["omega_y"]
@@ -57,6 +65,7 @@ def main(d):
     ax.plot(gg, 0.5 * gg, "k:", label=r"$\omega_y = \dot\gamma/2$")
     ax.set_xlabel(r"$\dot\gamma$ ($1/\tau$)")
     ax.set_ylabel(r"$\omega_y$ ($1/\tau$)")
+    ax.set_title(title, fontsize=9)
     ax.legend(fontsize=8)
     save(fig, os.path.join(d, "omega_gamma.png"))
     if orient is not None:
@@ -71,6 +80,7 @@ def main(d):
             ax.set_xlabel(lab)
             ax.set_xlim(-90, 90)
         a1.set_ylabel("PDF (1/deg)")
+        fig.suptitle(f"{title}: rod directors", fontsize=10)
         save(fig, os.path.join(d, "orientation.png"))
 
 

@@ -25,19 +25,22 @@ namespace {
 
 void writeProfiles(OutputStage& stage, Hdf5Writer& h5, const RunRecord& record, const dem::LayerProfile& p) {
   CsvWriter csv({"z", "u", "omega_y", "gamma_dot", "phi", "temperature", "sxx", "syy", "szz", "sxz", "szz_kinetic",
-                 "sxz_kinetic", "mu", "I", "included"});
+                 "sxz_kinetic", "mu", "I", "included", "u_err", "phi_err", "omega_y_err", "mu_err"});
   record.write(csv);
   csv.comment("layer centres z (d); u (sqrt(g d)); omega_y, gamma_dot (1/tau); phi volume fraction; temperature (g d); "
               "stress compressive positive (m g / d^2); mu = |sxz|/szz; I = gamma_dot d / sqrt(szz/rho_p); "
-              "included: outside exclude_d of the base and the surface");
+              "included: outside exclude_d of the base and the surface; *_err: standard errors of the layer means "
+              "(block averages of the snapshots; nan when unknown)");
   for (std::size_t k = 0; k < p.z.size(); ++k)
     csv.row({p.z[k], p.u[k], p.omegaY[k], p.gammaDot[k], p.phi[k], p.temperature[k], p.sxx[k], p.syy[k], p.szz[k], p.sxz[k],
-             p.szzKinetic[k], p.sxzKinetic[k], p.mu[k], p.inertialNumber[k], static_cast<double>(p.included[k])});
+             p.szzKinetic[k], p.sxzKinetic[k], p.mu[k], p.inertialNumber[k], static_cast<double>(p.included[k]), p.uErr[k],
+             p.phiErr[k], p.omegaYErr[k], p.muErr[k]});
   stage.writeText("profiles.csv", csv.str());
   const std::pair<const char*, const std::vector<double>*> columns[] = {
       {"z", &p.z}, {"u", &p.u}, {"omega_y", &p.omegaY}, {"gamma_dot", &p.gammaDot}, {"phi", &p.phi},
       {"temperature", &p.temperature}, {"sxx", &p.sxx}, {"syy", &p.syy}, {"szz", &p.szz}, {"sxz", &p.sxz},
-      {"mu", &p.mu}, {"I", &p.inertialNumber}};
+      {"mu", &p.mu}, {"I", &p.inertialNumber}, {"u_err", &p.uErr}, {"phi_err", &p.phiErr},
+      {"omega_y_err", &p.omegaYErr}, {"mu_err", &p.muErr}};
   for (const auto& [name, v] : columns) h5.dataset(std::string("/profiles/") + name, *v);
   h5.attribute("/profiles", "k_omega", p.kOmega);
   h5.attribute("/profiles", "k_omega_err", p.kOmegaErr);

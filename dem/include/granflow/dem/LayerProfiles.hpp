@@ -30,6 +30,10 @@ struct LayerProfile {
   std::vector<double> szzKinetic, sxzKinetic;       ///< kinetic parts alone
   std::vector<double> gammaDot, mu, inertialNumber;
   std::vector<int> included;                         ///< 1 when outside the excluded zones
+  /// Standard errors of u, phi, omega_y and mu per layer (block averages of the snapshot
+  /// series); NaN when unknown (fewer than two samples, or sums restored from a checkpoint
+  /// written before the series was kept).
+  std::vector<double> uErr, phiErr, omegaYErr, muErr;
   double kOmega = 0.0, kOmegaErr = 0.0;              ///< omega_y = k_omega gamma_dot (fit through 0)
   double muBulk = 0.0;                               ///< mean of mu over the included layers
   int samples = 0;
@@ -46,8 +50,9 @@ class LayerProfiles {
   /// The time average over the samples so far, with the summaries for a surface at h.
   LayerProfile result(double h, double exclude) const;
   int samples() const { return samples_; }
-  /// Everything accumulated so far as one flat array (for checkpoints), and its restoration
-  /// into a LayerProfiles built with the same layers; throws DemError on a size mismatch.
+  /// Everything accumulated so far as one flat array (for checkpoints: the sample count, the
+  /// per-layer sums, then the per-sample layer series), and its restoration into a
+  /// LayerProfiles built with the same layers; throws DemError on a size mismatch.
   std::vector<double> sums() const;
   void restoreSums(const std::vector<double>& sums);
 
@@ -65,6 +70,10 @@ class LayerProfiles {
   // Per layer, summed over samples.
   std::vector<double> mass_, mu_, mv_, spin_, count_, volume_, temperature_, temperatureSamples_;
   std::vector<double> kxx_, kyy_, kzz_, kxz_, cxx_, cyy_, czz_, cxz_;
+  // Per sample and layer: u, phi, omega_y and sxz/szz of that snapshot (NaN where empty).
+  static constexpr std::size_t kSeriesFields = 4;
+  std::vector<double> series_;
+  bool seriesComplete_ = true;
 };
 
 }  // namespace granflow::dem
