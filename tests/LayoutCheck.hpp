@@ -29,6 +29,15 @@ inline void checkAgainstLayout(const std::filesystem::path& file, const app::Fil
     CHECK(h5.stringAttribute(o.path, "description") == doc->description);
     CHECK((doc->when.empty() || holds.count(doc->when) == 1));  // nor written where the docs say it is not
   }
+  // Attribute names state their unit (docs/output-layouts.md, conventions).
+  std::vector<std::string> objects{"/"};
+  for (const auto& o : h5.objects()) objects.push_back(o.path);
+  for (const auto& o : objects)
+    for (const auto& name : h5.attributeNames(o)) {
+      if (name == "units" || name == "description") continue;  // a dataset's own documentation
+      INFO("attribute " << name << " of " << o);
+      CHECK(app::attributeNameStatesUnit(name));
+    }
   for (const auto& doc : layout.datasets) {
     if (!doc.when.empty() && holds.count(doc.when) == 0) continue;
     INFO("documented " << doc.path << " (" << (doc.when.empty() ? "always" : doc.when) << ")");

@@ -214,7 +214,7 @@ TEST_CASE("granflow steady --resume continues a run, --from warm-starts from a d
                                  " --set chute.snapshot_interval_tau=0 --set output.dir=" + (d / "d").string());
     INFO(dem.output);
     REQUIRE(dem.status == 0);
-    const double settledH = app::Hdf5Reader(d / "d" / "dem.h5").realAttribute("/", "settled_H");
+    const double settledH = app::Hdf5Reader(d / "d" / "dem.h5").realAttribute("/", "settled_H_d");
     const auto newest = app::checkpointsNewestFirst(d / "d" / "checkpoints").at(0);
     const auto warm = runGranflow("steady" + chute + " --set steady.max_tau=24 --set output.dir=" + (d / "w").string() + " --from " +
                                   (d / "d" / "checkpoints").string());
@@ -224,7 +224,7 @@ TEST_CASE("granflow steady --resume continues a run, --from warm-starts from a d
     CHECK(warm.output.find("settled:") == std::string::npos);  // no new pluviation
     const app::Hdf5Reader h5(d / "w" / "steady.h5");
     CHECK(h5.stringAttribute("/", "warm_start_from") == newest.string());
-    CHECK(h5.realAttribute("/", "H") == settledH);
+    CHECK(h5.realAttribute("/", "H_d") == settledH);
     CHECK(app::readSteadyTable(d / "w" / "steady.csv").points.at(0).H == Approx(settledH).epsilon(1e-6));
     // The layer flows from the first sample on (the dem run had 6 tau at theta): a warm start keeps velocities.
     CHECK(h5.dataset("/time_series/u").at(0) > 0.1);

@@ -130,7 +130,7 @@ void runDemScene(const Scene& scene, bool resume, const RunIo& io) {
     h5.attribute("/", "steps", static_cast<double>(engine->steps()));
     h5.attribute("/", "steps_this_process", static_cast<double>(steps));
     h5.attribute("/", "atom_steps_per_s", rate);
-    h5.attribute("/", "settled_H", series.settledH);
+    h5.attribute("/", "settled_H_d", series.settledH);
     h5.attribute("/", "box", "L = " + std::to_string(chute.box.Lx) + " d, W = " + std::to_string(chute.box.Ly) + " d, periodic in x and y");
     h5.dataset("/time_series/t", series.t);
     h5.dataset("/time_series/kinetic_energy", series.ke);

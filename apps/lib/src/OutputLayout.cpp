@@ -1,5 +1,6 @@
 #include "granflow/app/OutputLayout.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 namespace granflow::app {
@@ -326,6 +327,97 @@ std::vector<const FileLayout*> outputLayouts() {
           &steadyLayout(),   &hstopLayout(),    &calibrationFitLayout(), &calibrationReportLayout()};
 }
 
+const std::vector<std::string>& attributeUnitSuffixes() {
+  static const std::vector<std::string> s{"m", "s", "deg", "m_s", "m2", "m3", "kg_m3", "d", "tau", "per_s"};
+  return s;
+}
+
+const std::vector<UnitlessAttribute>& unitlessAttributes() {
+  static const std::vector<UnitlessAttribute> n{
+      // Every file's run record and layout.
+      {"command", "text: the command line"},
+      {"scene", "text: the resolved scene (TOML)"},
+      {"code_version", "text: git describe of the build"},
+      {"created", "text: UTC time the file was written"},
+      {"layout", "text: this page's section for the file"},
+      {"threads", "count: threads the run used"},
+      {"unit", "text: the unit of a DEM snapshot group's values (d, sqrt(g d), 1/tau)"},
+      // Counts and flags.
+      {"particles", "count: flowing spheres"},
+      {"base_particles", "count: fixed base spheres"},
+      {"steps", "count: time steps"},
+      {"steps_this_process", "count: time steps taken by this process (a resumed run's part)"},
+      {"pluviation_steps", "count: steps of the run's own pluviation"},
+      {"samples", "count: snapshots averaged"},
+      {"runs", "count: runs in the study"},
+      {"rhs_evaluations", "count: right-hand side evaluations"},
+      {"implicit_rhs_evaluations", "count: implicit right-hand side evaluations"},
+      {"nonlinear_iterations", "count: Newton iterations"},
+      {"linear_iterations", "count: linear solver iterations"},
+      {"error_test_failures", "count: steps rejected by the error test"},
+      {"resizes", "count: times the 2-D active set grew"},
+      {"tile_size", "count: cells per side of an active-set tile"},
+      {"dimensions", "count: 1 or 2, the solver's dimensions"},
+      {"at_rest", "flag: the material came to rest before t_end"},
+      {"runout_is_lower_bound", "flag: material left the domain, so the runout is at least this"},
+      {"u_block_converged", "flag: u's block-average error reached a plateau"},
+      {"active_set", "flag: the 2-D solver worked on the wet cells only"},
+      {"full", "text: whether the covariance was fitted or reconstructed from marginal errors, and how"},
+      // Dimensionless numbers.
+      {"cfl", "1: Courant number of the explicit steps"},
+      {"rtol", "1: relative tolerance of the adaptive methods"},
+      {"atol", "absolute tolerance of the adaptive methods, in each state component's own unit (h: m, q: m^2/s)"},
+      {"froude", "1: Fr = u / sqrt(g h) of the steady flow (u in sqrt(g d), h in d)"},
+      {"froude_err", "1: its standard error"},
+      {"k_omega", "1: slope of omega_y against the shear rate"},
+      {"k_omega_err", "1: its standard error"},
+      {"mu_bulk", "1: mean |sxz| / szz over the included layers"},
+      {"S_xz", "1: orientational order parameter of the x-z directors"},
+      {"S_xy", "1: orientational order parameter of the x-y directors"},
+      {"volume_balance_error", "1: (V_end + V_out - V_0) / V_0"},
+      {"outflow_fraction", "1: the release's volume that left the domain"},
+      {"final_kinetic_energy_fraction", "1: kinetic energy at the end over its peak"},
+      // Text.
+      {"status", "text: steady, not_steady or stopped"},
+      {"stop_reason", "text: why the run ended"},
+      {"note", "text: what the summary's numbers mean for this run"},
+      {"outflow_through", "text: the domain edges material left through, or none"},
+      {"method", "text: the time integration method"},
+      {"friction_law", "text: the basal friction law and its parameters"},
+      {"uncertainty", "text: what the compare's Monte Carlo samples vary"},
+      {"surface", "text: the 2-D topography"},
+      {"box", "text: the DEM box (L, W in d, periodicity)"},
+      {"warm_start_from", "text: the checkpoint a steady run started from, or empty"},
+      {"resumed_from", "text: the checkpoint a run was resumed from, or empty"},
+      {"deprecated", "text: what replaces a group kept for one release"},
+      {"source", "text: where the calibration came from"},
+      {"order", "text: the order of a covariance's rows"},
+      {"law", "text: the friction law of a map"},
+      {"axes", "text: the axes of a map"},
+      {"dem", "text: the terrain's elevation raster"},
+      {"dem_file", "text: its path"},
+      {"release", "text: the release polygon file"},
+      {"path", "text: the avalanche path file"},
+      {"crs", "text: the coordinate reference system's name"},
+      {"crs_wkt", "text: the coordinate reference system (WKT)"},
+      {"dem_file_digest", "text: size and FNV-1a 64-bit digest of the elevation raster"},
+      {"release_file_digest", "text: size and FNV-1a 64-bit digest of the release file (with its sidecars)"},
+      {"path_file_digest", "text: size and FNV-1a 64-bit digest of the path file (with its sidecars)"},
+      {"profile_file_digest", "text: size and FNV-1a 64-bit digest of the 1-D profile file"},
+  };
+  return n;
+}
+
+bool attributeNameStatesUnit(const std::string& name) {
+  const auto& names = unitlessAttributes();
+  if (std::find_if(names.begin(), names.end(), [&](const UnitlessAttribute& a) { return a.name == name; }) != names.end())
+    return true;
+  for (const auto& suffix : attributeUnitSuffixes())
+    if (name.size() > suffix.size() + 1 && name.compare(name.size() - suffix.size() - 1, std::string::npos, "_" + suffix) == 0)
+      return true;
+  return false;
+}
+
 std::string outputLayoutsMarkdown() {
   std::ostringstream m;
   m << "# HDF5 output layouts\n\n"
@@ -336,9 +428,11 @@ std::string outputLayoutsMarkdown() {
     << "are not listed.\n\n"
     << "Conventions: shapes in brackets, slowest index first ([time, y, x]; rows south first); `1` is\n"
     << "dimensionless, `flag` is 0 or 1. Attributes cannot carry attributes: an attribute's unit is\n"
-    << "the suffix of its name (`_m`, `_s`, `_deg`, `_m_s`, `_m2`, `_m3`, `_kg_m3`); a name without a suffix\n"
-    << "is dimensionless or text. Every file's root carries `command`, `scene`, `code_version`,\n"
-    << "`threads`, `wall_time_s`, `created` and `layout`.\n";
+    << "the suffix of its name (";
+  for (std::size_t i = 0; i < attributeUnitSuffixes().size(); ++i) m << (i ? ", " : "") << "`_" << attributeUnitSuffixes()[i] << "`";
+  m << "; `_d` and `_tau` are the DEM's particle diameter and sqrt(d/g), `_per_s` a rate), and the\n"
+    << "names without one are those listed at the end of this page. Every file's root carries `command`,\n"
+    << "`scene`, `code_version`, `threads`, `wall_time_s`, `created` and `layout`.\n";
   for (const FileLayout* l : outputLayouts()) {
     m << "\n## `" << l->file << "` (" << l->id << ")\n\n" << "Written by " << l->commands << ".\n\n"
       << "| dataset | units | description | written |\n|---|---|---|---|\n";
@@ -346,6 +440,10 @@ std::string outputLayoutsMarkdown() {
       m << "| `" << d.path << "` | " << d.units << " | " << d.description << " | " << (d.when.empty() ? "always" : d.when)
         << " |\n";
   }
+  m << "\n## Attributes without a unit suffix\n\n"
+    << "A test checks every attribute of every file above against this list and the suffixes.\n\n"
+    << "| attribute | meaning |\n|---|---|\n";
+  for (const auto& a : unitlessAttributes()) m << "| `" << a.name << "` | " << a.meaning << " |\n";
   return m.str();
 }
 

@@ -234,7 +234,7 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
     h5.attribute("/", "steps", static_cast<double>(r.steps));
     h5.attribute("/", "pluviation_steps", static_cast<double>(progress.settleSteps));
     h5.attribute("/", "particles", static_cast<double>(chute.flowing()));
-    h5.attribute("/", "H", settledH);
+    h5.attribute("/", "H_d", settledH);
     h5.attribute("/", "t_steady_tau", r.tSteady);
     h5.attribute("/", "wall_time_all_processes_s", r.wallSeconds);
     h5.attribute("/", "warm_start_from", summary.warmStart);

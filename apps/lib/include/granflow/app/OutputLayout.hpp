@@ -6,7 +6,8 @@
 // against it both ways.
 //
 // Attributes cannot carry attributes: an attribute's unit is the suffix of its name (_m, _s,
-// _deg, _m_s, _m2, _m3, _kg_m3); a name without a suffix is dimensionless or text.
+// _deg, _d, _tau, ...: attributeUnitSuffixes()); the names without one are listed with their
+// meaning (unitlessAttributes()).
 #include <string>
 #include <vector>
 
@@ -39,6 +40,17 @@ const FileLayout& steadyLayout();
 const FileLayout& hstopLayout();
 const FileLayout& calibrationFitLayout();     ///< granflow fit, campaign run
 const FileLayout& calibrationReportLayout();  ///< granflow calibration
+/// Attributes cannot carry attributes, so an attribute's unit is the suffix of its name; these
+/// are the suffixes (without the underscore: "m" for _m, "tau" for _tau).
+const std::vector<std::string>& attributeUnitSuffixes();
+/// The attribute names without a unit suffix that granflow writes (dimensionless numbers,
+/// counts, flags and text), each with its meaning.
+struct UnitlessAttribute {
+  std::string name, meaning;
+};
+const std::vector<UnitlessAttribute>& unitlessAttributes();
+/// Whether an attribute name follows that convention (a listed suffix or a listed name).
+bool attributeNameStatesUnit(const std::string& name);
 /// Every layout, in document order.
 std::vector<const FileLayout*> outputLayouts();
 /// docs/output-layouts.md.
