@@ -1,5 +1,9 @@
 #include "granflow/dem/DemEngine.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -8,6 +12,13 @@
 
 namespace granflow::dem {
 namespace {
+int maxThreads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
 
 struct Vec {
   double x, y, z;
@@ -239,17 +250,11 @@ void DemEngine::computeForces() {
     out[6] = -rj * nxf.x; out[7] = -rj * nxf.y; out[8] = -rj * nxf.z;
     return true;
   };
-  auto accumulate = [this](const Pair& pr, const double* f) {
-    const std::size_t i = pr.i, j = pr.j;
-    p_.fx[j] += f[0]; p_.fy[j] += f[1]; p_.fz[j] += f[2];
-    p_.fx[i] -= f[0]; p_.fy[i] -= f[1]; p_.fz[i] -= f[2];
-    p_.tx[i] += f[3]; p_.ty[i] += f[4]; p_.tz[i] += f[5];
-    p_.tx[j] += f[6]; p_.ty[j] += f[7]; p_.tz[j] += f[8];
-  };
   const std::size_t np = pairs.size();
   double overlap = 0.0;
   long started = 0;
-  const bool parallel = static_cast<long>(np) > settings_.parallelPairThreshold;
+  // One thread: the serial loop below (register sums, no slots) is the fastest.
+  const bool parallel = maxThreads() > 1 && static_cast<long>(np) > settings_.parallelPairThreshold;
   if (!parallel && !recordContacts_) {
     // Serial, in pair order. The list is sorted by i (and j > i), so the pairs of one i form a
     // run: i's state is loaded once and its force and torque summed in registers, starting from
@@ -277,23 +282,45 @@ void DemEngine::computeForces() {
       p_.tx[i] = txi; p_.ty[i] = tyi; p_.tz[i] = tzi;
     }
   } else {
-    // Per-pair slots (kept when contact forces are recorded), then gathered in pair order.
-    // The sums are formed in the same order as the serial path, so results are bit-identical
-    // for any thread count.
+    // Per-pair slots (kept when contact forces are recorded), then gathered per sphere: each
+    // sphere sums gravity, its pairs as j, then its own pairs as i, each in pair order, which
+    // is the order of the serial path, so results are bit-identical for any thread count.
     pairForce_.resize(9 * np);
-    const long npl = static_cast<long>(np);
-#pragma omp parallel for schedule(static) reduction(max : overlap) reduction(+ : started) if (parallel)
-    for (long k = 0; k < npl; ++k) {
-      Pair& pr = pairs[static_cast<std::size_t>(k)];
-      const bool was = pr.touching;
-      double* out = &pairForce_[static_cast<std::size_t>(9 * k)];
-      if (!evaluate(pr, load(pr.i), pr.j, out, overlap)) continue;
-      started += was ? 0 : 1;
-      pr.touching = true;
-    }
-    for (std::size_t k = 0; k < np; ++k) {
-      const Pair& pr = pairs[k];
-      if (pr.touching) accumulate(pr, &pairForce_[9 * k]);
+    const long npl = static_cast<long>(np), nl = static_cast<long>(n);
+    const auto& firstAsI = list_.firstAsI();
+    const auto& firstAsJ = list_.firstAsJ();
+    const auto& asJ = list_.asJ();
+#pragma omp parallel if (parallel)
+    {
+#pragma omp for schedule(static) reduction(max : overlap) reduction(+ : started)
+      for (long k = 0; k < npl; ++k) {
+        Pair& pr = pairs[static_cast<std::size_t>(k)];
+        const bool was = pr.touching;
+        double* out = &pairForce_[static_cast<std::size_t>(9 * k)];
+        if (!evaluate(pr, load(pr.i), pr.j, out, overlap)) continue;
+        started += was ? 0 : 1;
+        pr.touching = true;
+      }
+#pragma omp for schedule(static)
+      for (long sl = 0; sl < nl; ++sl) {
+        const std::size_t sp = static_cast<std::size_t>(sl);
+        double fx = p_.fx[sp], fy = p_.fy[sp], fz = p_.fz[sp], tx = 0.0, ty = 0.0, tz = 0.0;
+        for (std::uint32_t a = firstAsJ[sp]; a < firstAsJ[sp + 1]; ++a) {
+          const std::size_t k = asJ[a];
+          if (!pairs[k].touching) continue;
+          const double* f = &pairForce_[9 * k];
+          fx += f[0]; fy += f[1]; fz += f[2];
+          tx += f[6]; ty += f[7]; tz += f[8];
+        }
+        for (std::uint32_t k = firstAsI[sp]; k < firstAsI[sp + 1]; ++k) {
+          if (!pairs[k].touching) continue;
+          const double* f = &pairForce_[9 * static_cast<std::size_t>(k)];
+          fx -= f[0]; fy -= f[1]; fz -= f[2];
+          tx += f[3]; ty += f[4]; tz += f[5];
+        }
+        p_.fx[sp] = fx; p_.fy[sp] = fy; p_.fz[sp] = fz;
+        p_.tx[sp] = tx; p_.ty[sp] = ty; p_.tz[sp] = tz;
+      }
     }
   }
   maxOverlapSeen_ = overlap;

@@ -139,7 +139,26 @@ void NeighborList::build(const Particles& p) {
   x0_ = p.x;
   y0_ = p.y;
   z0_ = p.z;
+  indexBySphere(p.size());
   ++rebuilds_;
+}
+
+void NeighborList::indexBySphere(std::size_t n) {
+  // Counting sorts by i and by j; the second is stable, so each sphere's pairs as j stay in
+  // pair order.
+  firstAsI_.assign(n + 1, 0);
+  firstAsJ_.assign(n + 1, 0);
+  for (const Pair& pr : pairs_) {
+    ++firstAsI_[pr.i + 1];
+    ++firstAsJ_[pr.j + 1];
+  }
+  for (std::size_t s = 0; s < n; ++s) {
+    firstAsI_[s + 1] += firstAsI_[s];
+    firstAsJ_[s + 1] += firstAsJ_[s];
+  }
+  asJ_.resize(pairs_.size());
+  std::vector<std::uint32_t> fill(firstAsJ_.begin(), firstAsJ_.end() - 1);
+  for (std::size_t k = 0; k < pairs_.size(); ++k) asJ_[fill[pairs_[k].j]++] = static_cast<std::uint32_t>(k);
 }
 
 void NeighborList::restore(std::vector<Pair> pairs, std::vector<double> x0, std::vector<double> y0, std::vector<double> z0,
@@ -148,6 +167,7 @@ void NeighborList::restore(std::vector<Pair> pairs, std::vector<double> x0, std:
   x0_ = std::move(x0);
   y0_ = std::move(y0);
   z0_ = std::move(z0);
+  indexBySphere(x0_.size());
   rebuilds_ = rebuilds;
 }
 

@@ -50,12 +50,22 @@ class NeighborList {
   /// Restores a list exactly as it was (pairs with histories, reference positions, count).
   void restore(std::vector<Pair> pairs, std::vector<double> x0, std::vector<double> y0, std::vector<double> z0, long rebuilds);
   double skin() const { return skin_; }
+  /// The pairs by sphere, for a force gather over spheres (threads) that sums each sphere's
+  /// contributions in pair order, as the serial loop does: sphere s is the i of the pairs
+  /// [firstAsI()[s], firstAsI()[s + 1]) (the list is sorted by i) and the j of the pairs
+  /// asJ()[firstAsJ()[s] .. firstAsJ()[s + 1]), in increasing pair index. Kept up to date by
+  /// build() and restore().
+  const std::vector<std::uint32_t>& firstAsI() const { return firstAsI_; }
+  const std::vector<std::uint32_t>& firstAsJ() const { return firstAsJ_; }
+  const std::vector<std::uint32_t>& asJ() const { return asJ_; }
 
  private:
+  void indexBySphere(std::size_t spheres);
   Box box_;
   double skin_;
   std::vector<Pair> pairs_;
   std::vector<double> x0_, y0_, z0_;
+  std::vector<std::uint32_t> firstAsI_, firstAsJ_, asJ_;
   long rebuilds_ = 0;
 };
 
