@@ -214,7 +214,8 @@ void DemEngine::computeForces() {
   auto load = [&P](std::size_t k) __attribute__((always_inline)) -> Side {
     return {P.x[k], P.y[k], P.z[k], P.radius[k], P.vx[k], P.vy[k], P.vz[k], P.wx[k], P.wy[k], P.wz[k]};
   };
-  // One pair: fills out[9] = force on j, torque on i, torque on j and returns whether the
+  // One pair: fills out[6] = force on j and n x F_t (the torques are -r_i and -r_j times it)
+  // and returns whether the
   // spheres touch; overlap is raised to delta / smaller diameter where that is larger.
   // Sphere j is read field by field where needed: two thirds of the list's pairs are not in
   // contact in dense flow (skin 0.1 d), and for them only the position and radius are loaded.
@@ -246,8 +247,7 @@ void DemEngine::computeForces() {
     // Torques r_i n x (-F_t) on i and (-r_j n) x F_t on j.
     const Vec nxf = cross(nrm, ft);
     out[0] = f.x; out[1] = f.y; out[2] = f.z;
-    out[3] = -ri * nxf.x; out[4] = -ri * nxf.y; out[5] = -ri * nxf.z;
-    out[6] = -rj * nxf.x; out[7] = -rj * nxf.y; out[8] = -rj * nxf.z;
+    out[3] = nxf.x; out[4] = nxf.y; out[5] = nxf.z;
     return true;
   };
   const std::size_t np = pairs.size();
@@ -269,14 +269,15 @@ void DemEngine::computeForces() {
         Pair& pr = pairs[k];
         const std::size_t j = pr.j;
         const bool was = pr.touching;
-        double f[9];
+        double f[kContactSlot];
         if (!evaluate(pr, a, j, f, overlap)) continue;
         started += was ? 0 : 1;
         pr.touching = true;
+        const double rj = P.radius[j];
         p_.fx[j] += f[0]; p_.fy[j] += f[1]; p_.fz[j] += f[2];
         fxi -= f[0]; fyi -= f[1]; fzi -= f[2];
-        txi += f[3]; tyi += f[4]; tzi += f[5];
-        p_.tx[j] += f[6]; p_.ty[j] += f[7]; p_.tz[j] += f[8];
+        txi += -a.r * f[3]; tyi += -a.r * f[4]; tzi += -a.r * f[5];
+        p_.tx[j] += -rj * f[3]; p_.ty[j] += -rj * f[4]; p_.tz[j] += -rj * f[5];
       }
       p_.fx[i] = fxi; p_.fy[i] = fyi; p_.fz[i] = fzi;
       p_.tx[i] = txi; p_.ty[i] = tyi; p_.tz[i] = tzi;
@@ -285,7 +286,8 @@ void DemEngine::computeForces() {
     // Per-pair slots (kept when contact forces are recorded), then gathered per sphere: each
     // sphere sums gravity, its pairs as j, then its own pairs as i, each in pair order, which
     // is the order of the serial path, so results are bit-identical for any thread count.
-    pairForce_.resize(9 * np);
+    pairForce_.resize(kContactSlot * np);
+    touching_.resize(np);
     const long npl = static_cast<long>(np), nl = static_cast<long>(n);
     const auto& firstAsI = list_.firstAsI();
     const auto& firstAsJ = list_.firstAsJ();
@@ -294,29 +296,33 @@ void DemEngine::computeForces() {
     {
 #pragma omp for schedule(static) reduction(max : overlap) reduction(+ : started)
       for (long k = 0; k < npl; ++k) {
-        Pair& pr = pairs[static_cast<std::size_t>(k)];
+        const std::size_t kk = static_cast<std::size_t>(k);
+        Pair& pr = pairs[kk];
         const bool was = pr.touching;
-        double* out = &pairForce_[static_cast<std::size_t>(9 * k)];
+        double* out = &pairForce_[kContactSlot * kk];
+        touching_[kk] = 0;
         if (!evaluate(pr, load(pr.i), pr.j, out, overlap)) continue;
         started += was ? 0 : 1;
         pr.touching = true;
+        touching_[kk] = 1;
       }
 #pragma omp for schedule(static)
       for (long sl = 0; sl < nl; ++sl) {
         const std::size_t sp = static_cast<std::size_t>(sl);
+        const double r = P.radius[sp];
         double fx = p_.fx[sp], fy = p_.fy[sp], fz = p_.fz[sp], tx = 0.0, ty = 0.0, tz = 0.0;
         for (std::uint32_t a = firstAsJ[sp]; a < firstAsJ[sp + 1]; ++a) {
           const std::size_t k = asJ[a];
-          if (!pairs[k].touching) continue;
-          const double* f = &pairForce_[9 * k];
+          if (!touching_[k]) continue;
+          const double* f = &pairForce_[kContactSlot * k];
           fx += f[0]; fy += f[1]; fz += f[2];
-          tx += f[6]; ty += f[7]; tz += f[8];
+          tx += -r * f[3]; ty += -r * f[4]; tz += -r * f[5];
         }
         for (std::uint32_t k = firstAsI[sp]; k < firstAsI[sp + 1]; ++k) {
-          if (!pairs[k].touching) continue;
-          const double* f = &pairForce_[9 * static_cast<std::size_t>(k)];
+          if (!touching_[k]) continue;
+          const double* f = &pairForce_[kContactSlot * static_cast<std::size_t>(k)];
           fx -= f[0]; fy -= f[1]; fz -= f[2];
-          tx += f[3]; ty += f[4]; tz += f[5];
+          tx += -r * f[3]; ty += -r * f[4]; tz += -r * f[5];
         }
         p_.fx[sp] = fx; p_.fy[sp] = fy; p_.fz[sp] = fz;
         p_.tx[sp] = tx; p_.ty[sp] = ty; p_.tz[sp] = tz;
@@ -364,7 +370,9 @@ void DemEngine::step() {
     if (v >= L) v -= L;
     else if (v < 0.0) v += L;
   };
-  for (std::size_t i = 0; i < n; ++i) {
+  const long nl = static_cast<long>(n);
+  for (long il = 0; il < nl; ++il) {
+    const std::size_t i = static_cast<std::size_t>(il);
     const double im = p_.invMass[i], ii = p_.invInertia[i];
     p_.vx[i] += h * p_.fx[i] * im; p_.vy[i] += h * p_.fy[i] * im; p_.vz[i] += h * p_.fz[i] * im;
     p_.wx[i] += h * p_.tx[i] * ii; p_.wy[i] += h * p_.ty[i] * ii; p_.wz[i] += h * p_.tz[i] * ii;
@@ -378,13 +386,14 @@ void DemEngine::step() {
   // Second half kick, with the loss and finiteness checks folded in (one pass over memory).
   const double lossZ = settings_.lossBelowZ;
   bool bad = false;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (long il = 0; il < nl; ++il) {
+    const std::size_t i = static_cast<std::size_t>(il);
     const double im = p_.invMass[i], ii = p_.invInertia[i];
     p_.vx[i] += h * p_.fx[i] * im; p_.vy[i] += h * p_.fy[i] * im; p_.vz[i] += h * p_.fz[i] * im;
     p_.wx[i] += h * p_.tx[i] * ii; p_.wy[i] += h * p_.ty[i] * ii; p_.wz[i] += h * p_.tz[i] * ii;
     // !(a > b) is true for NaN as well; a non-finite value makes the sum non-finite.
     const double probe = p_.x[i] + p_.z[i] + p_.vx[i] + p_.vz[i];
-    bad |= (p_.z[i] < lossZ && im > 0.0) || !(std::fabs(probe) < 1e300);
+    bad = bad || (p_.z[i] < lossZ && im > 0.0) || !(std::fabs(probe) < 1e300);
   }
   time_ += dt;
   ++steps_;

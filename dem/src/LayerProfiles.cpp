@@ -115,7 +115,7 @@ void LayerProfiles::sample(const DemEngine& engine) {
   for (std::size_t c = 0; c < pairs.size(); ++c) {
     const Pair& pr = pairs[c];
     if (!pr.touching) continue;
-    const double* f = &force[9 * c];
+    const double* f = &force[DemEngine::kContactSlot * c];
     const double lx = Box::wrap(p.x[pr.j] - p.x[pr.i], box.Lx), ly = Box::wrap(p.y[pr.j] - p.y[pr.i], box.Ly),
                  lz = Box::wrap(p.z[pr.j] - p.z[pr.i], box.Lz);
     const double vxx = lx * f[0], vyy = ly * f[1], vzz = lz * f[2], vxz = 0.5 * (lx * f[2] + lz * f[0]);

@@ -108,9 +108,12 @@ class DemEngine {
     if (!on) pairForce_.clear();
   }
   /// Contact forces are recorded and available for the current positions.
-  bool contactForcesReady() const { return recordContacts_ && pairForce_.size() == 9 * list_.pairs().size(); }
+  bool contactForcesReady() const { return recordContacts_ && pairForce_.size() == kContactSlot * list_.pairs().size(); }
   bool recordsContactForces() const { return recordContacts_; }
-  /// 9 per neighbour pair: force on j, torque on i, torque on j; valid where the pair is touching.
+  /// kContactSlot values per neighbour pair: the force on j, then n x F_t with n the unit
+  /// normal from i to j and F_t the tangential force on j (the torques on i and j are -r_i and
+  /// -r_j times it); valid where the pair is touching.
+  static constexpr std::size_t kContactSlot = 6;
   const std::vector<double>& contactForces() const { return pairForce_; }
   const Box& box() const { return settings_.box; }
   const DemSettings& settings() const { return settings_; }
@@ -132,7 +135,8 @@ class DemEngine {
   NeighborList list_;
   std::vector<std::array<double, 3>> wallXi_;
   std::optional<Bodies> bodies_;
-  std::vector<double> pairForce_;  // 9 per pair: force on j, torque on i, torque on j
+  std::vector<double> pairForce_;  // kContactSlot per pair: force on j, then n x F_t
+  std::vector<char> touching_;     // per pair, beside the slots: in contact at this evaluation
   double time_ = 0.0, tcMin_ = 0.0, maxOverlapSeen_ = 0.0;
   long steps_ = 0, collisions_ = 0;
   bool recordContacts_ = false;
