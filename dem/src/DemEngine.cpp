@@ -215,8 +215,7 @@ void DemEngine::computeForces() {
     return {P.x[k], P.y[k], P.z[k], P.radius[k], P.vx[k], P.vy[k], P.vz[k], P.wx[k], P.wy[k], P.wz[k]};
   };
   // One pair: fills out[6] = force on j and n x F_t (the torques are -r_i and -r_j times it)
-  // and returns whether the
-  // spheres touch; overlap is raised to delta / smaller diameter where that is larger.
+  // and returns whether the spheres touch; overlap is raised to delta / smaller diameter where that is larger.
   // Sphere j is read field by field where needed: two thirds of the list's pairs are not in
   // contact in dense flow (skin 0.1 d), and for them only the position and radius are loaded.
   auto evaluate = [&](Pair& pr, const Side& a, std::size_t j, double* out, double& overlap) __attribute__((always_inline)) -> bool {

@@ -86,12 +86,16 @@ void LayerProfiles::sample(const DemEngine& engine) {
     spin_[k] += snapshotSpin[k];
     count_[k] += snapshotCount[k];
   }
+  std::vector<double> sxz(L, 0.0), szz(L, 0.0);  // this snapshot's virial sums, for the series
   for (std::size_t k = 0; k < L; ++k) {
     if (m[k] <= 0.0) continue;
     // Fluctuations about this snapshot's layer mean: sum m v'_a v'_b = sum m v_a v_b - M V_a V_b.
     const double kx = mxx[k] - mvx[k] * mvx[k] / m[k], ky = myy[k] - mvy[k] * mvy[k] / m[k], kz = mzz[k] - mvz[k] * mvz[k] / m[k];
+    const double kxz = mxz[k] - mvx[k] * mvz[k] / m[k];
     kxx_[k] += kx; kyy_[k] += ky; kzz_[k] += kz;
-    kxz_[k] += mxz[k] - mvx[k] * mvz[k] / m[k];
+    kxz_[k] += kxz;
+    szz[k] = kz;
+    sxz[k] = kxz;
     temperature_[k] += (kx + ky + kz) / (3.0 * m[k]);
     temperatureSamples_[k] += 1.0;
     mass_[k] += m[k];
@@ -102,12 +106,6 @@ void LayerProfiles::sample(const DemEngine& engine) {
   // segment: each layer gets the fraction of the segment's height inside it (a contact lying
   // flat goes to its midpoint's layer). Assigning half to each sphere's layer instead leaves
   // the layering of the packing in the profile (~10 % layer-to-layer scatter at rest).
-  std::vector<double> sxz(L, 0.0), szz(L, 0.0);  // this snapshot's virial sums, for the series
-  for (std::size_t k = 0; k < L; ++k) {
-    if (m[k] <= 0.0) continue;
-    sxz[k] = mxz[k] - mvx[k] * mvz[k] / m[k];
-    szz[k] = mzz[k] - mvz[k] * mvz[k] / m[k];
-  }
   const Box& box = engine.box();
   const auto& pairs = engine.neighbors().pairs();
   const auto& force = engine.contactForces();

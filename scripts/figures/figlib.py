@@ -104,16 +104,16 @@ def chute_value(attrs, key):
     return float(v) if v is not None else None
 
 
-def chute_title(attrs, settled_h=None):
+def chute_title(attrs):
     """'AR 1.5, θ = 26°, H = 20.1 d' from a DEM file's root attributes: the resolved scene's
-    [chute] ar and theta_deg, and the settled thickness (attribute H_d or settled_H_d, or given)."""
+    [chute] ar and theta_deg, and the settled thickness (attribute H_d or settled_H_d)."""
     chute = _chute_section(attrs)
     parts = []
     if "ar" in chute:
         parts.append(f"AR {chute['ar']:g}")
     if "theta_deg" in chute:
         parts.append(rf"$\theta$ = {chute['theta_deg']:g}°")
-    h = settled_h if settled_h is not None else attrs.get("H_d", attrs.get("settled_H_d"))
+    h = attrs.get("H_d", attrs.get("settled_H_d"))
     if h is not None:
         parts.append(f"H = {float(h):.1f} d")
     return ", ".join(parts)

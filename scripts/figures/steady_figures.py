@@ -45,7 +45,7 @@ def main(d):
     fig, axes = plt.subplots(1, 4, figsize=(11, 3.8), sharey=True)
     for ax, key, label in zip(axes, ["u", "phi", "omega_y", "mu"],
                               [r"$u$ ($\sqrt{gd}$)", r"volume fraction $\phi$", r"$\omega_y$ ($1/\tau$)", r"$\mu = |\sigma_{xz}|/\sigma_{zz}$"]):
-        err = p[key + "_err"] if key + "_err" in p else None
+        err = prof.get(key + "_err")  # absent in files written before the error bars
         ax.errorbar(prof[key], z, xerr=err, fmt="k.-", lw=1, elinewidth=0.8, capsize=2)
         ax.plot(prof[key][inc], z[inc], "o", mfc="none", mec="tab:blue", mew=1.5, ms=8, zorder=3, label="used in summaries")
         ax.set_xlabel(label)
