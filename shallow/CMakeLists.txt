@@ -28,3 +28,7 @@ target_link_libraries(granflow_shallow
 # contraction off: the results are bitwise those of a baseline build (cmake/TargetArch.cmake).
 set(GRANFLOW_SHALLOW_ARCH "auto" CACHE STRING "-march for the shallow solver: auto, baseline, or a -march value")
 granflow_target_arch(granflow_shallow "${GRANFLOW_SHALLOW_ARCH}" off)
+# Value-safe flags that let the face and cell loops vectorise (ShallowModel.cpp): sqrt need not
+# set errno (a branch to the library call per face otherwise), and a select may compute both of
+# its arms (an unused division by zero raises no trap). Neither changes any result's bits.
+target_compile_options(granflow_shallow PRIVATE -fno-math-errno -fno-trapping-math)

@@ -3,7 +3,7 @@ runout against AR with its Monte Carlo band."""
 import os
 import sys
 
-from figlib import ar_colors, plt, read_csv, save, thickness_unit
+from figlib import ar_colors, draw_parallel, plt, read_csv, readable_log, save, thickness_unit
 import numpy as np
 
 
@@ -18,6 +18,21 @@ def main(d):
     styles = ["-", "--", "-.", ":"]
     sty = {a: styles[k % len(styles)] for k, a in enumerate(ars)}
 
+    def deposits():
+        draw_deposits(dep, ars, col, sty, os.path.join(d, "compare_deposits.png"))
+
+    def fronts():
+        draw_fronts(fr, cmp_, ars, col, sty, os.path.join(d, "compare_fronts.png"))
+
+    def runout():
+        draw_runout(cmp_, os.path.join(d, "compare_runout.png"))
+
+    # The three figures in parallel: the command waits for them (about half the wall time of one
+    # after another on two cores).
+    draw_parallel(deposits, fronts, runout)
+
+
+def draw_deposits(dep, ars, col, sty, path):
     fig, ax = plt.subplots(figsize=(8, 3.5))
     first = dep["AR"] == ars[0]
     x0, z0 = dep["x"][first], dep["z"][first]
@@ -49,8 +64,10 @@ def main(d):
     ax.set_ylabel(f"deposit thickness ({unit}, normal to the bed)")
     ax.set_title("deposits by aspect ratio (nominal calibration)")
     ax.legend(fontsize=7, ncol=2, loc="upper left", bbox_to_anchor=(0.0, 0.93))
-    save(fig, os.path.join(d, "compare_deposits.png"))
+    save(fig, path)
 
+
+def draw_fronts(fr, cmp_, ars, col, sty, path):
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     for a in ars:
         m = (fr["AR"] == a) & (fr["t"] > 0)
@@ -65,13 +82,16 @@ def main(d):
         ax.errorbar([t_stop], [y], yerr=[[max(y - lo, 0)], [max(hi - y, 0)]],
                     xerr=[[min(t_sd, 0.9 * t_stop)], [t_sd]], fmt="o", ms=3.5, color=col[a], capsize=2, lw=0.9)
     ax.set_xscale("log")
+    readable_log(ax, "x")  # plain numbers: also spares the mathtext parser (a third of this figure's time)
     ax.set_xlabel("time t (s)")
     ax.set_ylabel("front position x (m)")
     ax.set_title("front against time; at rest: 5–95 % of the final front, ±1 sd of the time")
     ax.title.set_fontsize(9)
     ax.legend(fontsize=7, loc="upper left")
-    save(fig, os.path.join(d, "compare_fronts.png"))
+    save(fig, path)
 
+
+def draw_runout(cmp_, path):
     fig, ax = plt.subplots(figsize=(5.5, 4))
     ar = cmp_["AR"]
     ax.fill_between(ar, cmp_["runout_m_p05"], cmp_["runout_m_p95"], color="tab:blue", alpha=0.2,
@@ -82,7 +102,7 @@ def main(d):
     ax.set_ylabel("runout of the front (m)")
     ax.set_title("runout against particle elongation")
     ax.legend(fontsize=8)
-    save(fig, os.path.join(d, "compare_runout.png"))
+    save(fig, path)
 
 
 if __name__ == "__main__":

@@ -34,6 +34,44 @@ def save(fig, path):
     os.replace(tmp, path)
 
 
+def draw_parallel(*jobs):
+    """Draws independent figures at once: each job (a function of no arguments that makes and
+    saves its figures) but the last in a forked process, the last in this one; matplotlib is
+    imported once, before the fork. Exits with status 1 if any job failed (its traceback is on
+    stderr). Where fork is missing, the jobs run one after another."""
+    if not hasattr(os, "fork") or len(jobs) < 2:
+        for job in jobs:
+            job()
+        return
+    children = []
+    for job in jobs[:-1]:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        pid = os.fork()
+        if pid == 0:  # the child draws its figure and leaves without running the parent's code
+            status = 0
+            try:
+                job()
+            except BaseException:  # noqa: BLE001 - reported, then the exit status says it
+                import traceback
+
+                traceback.print_exc()
+                status = 1
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(status)
+        children.append(pid)
+    failed = False
+    try:
+        jobs[-1]()
+    finally:
+        for pid in children:
+            _, status = os.waitpid(pid, 0)
+            failed = failed or status != 0
+    if failed:
+        sys.exit(1)
+
+
 def readable_log(ax, which="xy"):
     """Log axes labelled in plain numbers (a short log axis otherwise shows mixed 10^k and 7x10^-2
     labels, or a single one); call after plotting."""

@@ -10,26 +10,22 @@
 namespace granflow::shallow::kernels {
 
 inline FaceFlux hll(const FaceState& l, const FaceState& r, const FluxParameters& p) {
-  if (l.h <= 0.0 && r.h <= 0.0) return {};
+  // Every candidate is computed and the result selected (no branches), so that a loop over
+  // faces vectorises; the selected value is computed by the same operations as a branch would.
+  const bool lDry = l.h <= 0.0, rDry = r.h <= 0.0;
   const double cl = soundSpeed(l, p), cr = soundSpeed(r, p);
-  double sl, sr;
-  if (r.h <= 0.0) {  // front running into a dry bed: exact speeds of the dam-break rarefaction
-    sl = p.alpha * l.u - cl;
-    sr = p.alpha * l.u + 2.0 * cl;
-  } else if (l.h <= 0.0) {
-    sl = p.alpha * r.u - 2.0 * cr;
-    sr = p.alpha * r.u + cr;
-  } else {
-    sl = std::min(p.alpha * l.u - cl, p.alpha * r.u - cr);
-    sr = std::max(p.alpha * l.u + cl, p.alpha * r.u + cr);
-  }
+  const double al = p.alpha * l.u, ar = p.alpha * r.u;
+  // Davis estimates; next to a dry bed, the exact speeds of the dam-break rarefaction.
+  const double sl = rDry ? al - cl : lDry ? ar - 2.0 * cr : std::min(al - cl, ar - cr);
+  const double sr = rDry ? al + 2.0 * cl : lDry ? ar + cr : std::max(al + cl, ar + cr);
   const FaceFlux fl = physicalFlux(l, p), fr = physicalFlux(r, p);
-  if (sl >= 0.0) return fl;
-  if (sr <= 0.0) return fr;
-  const double inv = 1.0 / (sr - sl);
-  return {(sr * fl.mass - sl * fr.mass + sl * sr * (r.h - l.h)) * inv,
-          (sr * fl.momentum - sl * fr.momentum + sl * sr * (r.h * r.u - l.h * l.u)) * inv,
-          (sr * fl.transverse - sl * fr.transverse + sl * sr * (r.h * r.v - l.h * l.v)) * inv};
+  const double inv = 1.0 / (sr - sl);  // not used where sr = sl (both sides dry)
+  auto pick = [&](double fromLeft, double fromRight, double jump) {
+    const double star = (sr * fromLeft - sl * fromRight + sl * sr * jump) * inv;
+    return lDry && rDry ? 0.0 : sl >= 0.0 ? fromLeft : sr <= 0.0 ? fromRight : star;
+  };
+  return {pick(fl.mass, fr.mass, r.h - l.h), pick(fl.momentum, fr.momentum, r.h * r.u - l.h * l.u),
+          pick(fl.transverse, fr.transverse, r.h * r.v - l.h * l.v)};
 }
 
 inline FaceFlux rusanov(const FaceState& l, const FaceState& r, const FluxParameters& p) {

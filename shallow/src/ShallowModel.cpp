@@ -28,6 +28,8 @@ ShallowModel::ShallowModel(const Mesh& mesh, const Topography& topo, const flowr
   hStart_.assign(static_cast<std::size_t>(mesh.cells), 0.0);
   muStaticStart_.assign(static_cast<std::size_t>(mesh.cells), 0.0);
   held_.assign(static_cast<std::size_t>(mesh.cells + 1), 0);
+  boundSpeed_.assign(static_cast<std::size_t>(mesh.cells), 0.0);
+  boundAccel_.assign(static_cast<std::size_t>(mesh.cells), 0.0);
   for (auto* v : {&mass_, &momL_, &momR_}) v->assign(static_cast<std::size_t>(mesh.cells + 1), 0.0);
   active_ = {0, mesh.cells};
   for (std::size_t e = 0; e < ne; ++e) {
@@ -43,9 +45,10 @@ ShallowModel::ShallowModel(const Mesh& mesh, const Topography& topo, const flowr
 }
 
 double ShallowModel::velocity(double h, double q) const {
-  if (h <= 0.0) return 0.0;
+  // A select, not a branch, so that the loops over cells vectorise.
   const double eps = params_.velocityEpsilon;
-  return 2.0 * h * q / (h * h + std::max(h * h, eps * eps));
+  const double u = 2.0 * h * q / (h * h + std::max(h * h, eps * eps));
+  return h <= 0.0 ? 0.0 : u;
 }
 
 void ShallowModel::fillGhosts(double t, const double* U) {
@@ -175,6 +178,58 @@ int ShallowModel::heldFaces() const {
   return outside + static_cast<int>(std::count(held_.begin() + active_.begin, held_.begin() + active_.end + 1, 1));
 }
 
+namespace {
+// The loops of the right-hand side, as functions whose restrict parameters promise the compiler
+// that the arrays do not overlap (restrict locals are not honoured), so that they vectorise;
+// their bodies are selects, not branches.
+
+/// MUSCL: the face values of h and u in extended cells [lo, hi] from limited slopes.
+template <Limiter L>
+void reconstruct(const double* __restrict h, const double* __restrict u, double* __restrict hm, double* __restrict hp,
+                 double* __restrict um, double* __restrict up, std::size_t lo, std::size_t hi) {
+  for (std::size_t c = lo; c <= hi; ++c) {
+    const double sh = limitedSlopeOf<L>(h[c] - h[c - 1], h[c + 1] - h[c]);
+    const double su = limitedSlopeOf<L>(u[c] - u[c - 1], u[c + 1] - u[c]);
+    hm[c] = h[c] - 0.5 * sh;
+    hp[c] = h[c] + 0.5 * sh;
+    // No velocity where there is no material.
+    um[c] = hm[c] > 0.0 ? u[c] - 0.5 * su : 0.0;
+    up[c] = hp[c] > 0.0 ? u[c] + 0.5 * su : 0.0;
+  }
+}
+
+/// The numerical fluxes at faces [lo, hi] (face f between extended cells f + kGhost - 1 and
+/// f + kGhost), each side's momentum flux carrying its own pressure g' h^2 / 2.
+template <class Flux>
+void faceFluxes(Flux flux, const double* __restrict hp, const double* __restrict up, const double* __restrict hm,
+                const double* __restrict um, const double* __restrict gPrime, const char* __restrict held, double alpha,
+                double* __restrict mass, double* __restrict momL, double* __restrict momR, std::size_t lo,
+                std::size_t hi) {
+  for (std::size_t f = lo; f <= hi; ++f) {
+    const std::size_t l = f + ShallowModel::kGhost - 1, r = l + 1;
+    const FaceState L{hp[l], up[l]}, R{hm[r], um[r]};
+    const FluxParameters fp{0.5 * (gPrime[l] + gPrime[r]), alpha};
+    const FaceFlux F = flux(L, R, fp);
+    // A held face: lake at rest on the apparent topography, no mass, each side's own pressure.
+    const bool still = held[f] != 0;
+    mass[f] = still ? 0.0 : F.mass;
+    momL[f] = still ? 0.5 * gPrime[l] * L.h * L.h : F.momentum + 0.5 * (gPrime[l] - fp.gPrime) * L.h * L.h;
+    momR[f] = still ? 0.5 * gPrime[r] * R.h * R.h : F.momentum + 0.5 * (gPrime[r] - fp.gPrime) * R.h * R.h;
+  }
+}
+
+/// dU/dt of cells [lo, hi): flux differences and gravity along the bed.
+void cellUpdate(const double* __restrict mass, const double* __restrict momL, const double* __restrict momR,
+                const double* __restrict sinTheta, const double* __restrict h, double inv, double g, double* __restrict dh,
+                double* __restrict dq, std::size_t lo, std::size_t hi) {
+  for (std::size_t i = lo; i < hi; ++i) {
+    const std::size_t e = i + ShallowModel::kGhost;
+    dh[i] = -(mass[i + 1] - mass[i]) * inv;
+    dq[i] = -(momL[i + 1] - momR[i]) * inv + g * sinTheta[e] * h[e];
+  }
+}
+}  // namespace
+
 void ShallowModel::rhs(double t, const double* U, double* dUdt) {
   const int n = mesh_.cells;
   fillGhosts(t, U);
@@ -203,16 +258,10 @@ void ShallowModel::rhs(double t, const double* U, double* dUdt) {
     return;
   }
   // MUSCL: limited slopes of h and u in the cells next to those faces.
-  for (int e = std::max(1, eLo - 1); e <= std::min(ne - 2, eHi + 1); ++e) {
-    const std::size_t c = static_cast<std::size_t>(e);
-    const double sh = limitedSlope(scheme_.limiter, h_[c] - h_[c - 1], h_[c + 1] - h_[c]);
-    const double su = limitedSlope(scheme_.limiter, u_[c] - u_[c - 1], u_[c + 1] - u_[c]);
-    hm_[c] = h_[c] - 0.5 * sh;
-    hp_[c] = h_[c] + 0.5 * sh;
-    // No velocity where there is no material.
-    um_[c] = hm_[c] > 0.0 ? u_[c] - 0.5 * su : 0.0;
-    up_[c] = hp_[c] > 0.0 ? u_[c] + 0.5 * su : 0.0;
-  }
+  withLimiter(scheme_.limiter, [&](auto limiter) {
+    reconstruct<limiter.value>(h_.data(), u_.data(), hm_.data(), hp_.data(), um_.data(), up_.data(),
+                               static_cast<std::size_t>(std::max(1, eLo - 1)), static_cast<std::size_t>(std::min(ne - 2, eHi + 1)));
+  });
   // Faces j between extended cells l = j + kGhost - 1 and l + 1, for l in [eLo - 1, eHi].
   const int jLo = std::max(0, eLo - kGhost), jHi = std::min(n, eHi - kGhost + 1);
   for (int j = active_.begin; j <= active_.end; ++j) {
@@ -221,30 +270,11 @@ void ShallowModel::rhs(double t, const double* U, double* dUdt) {
     mass_[f] = momL_[f] = momR_[f] = 0.0;
   }
   kernels::withRiemannSolver(scheme_.flux, [&](auto flux) {
-    for (int j = jLo; j <= jHi; ++j) {
-      const std::size_t l = static_cast<std::size_t>(j + kGhost - 1), r = l + 1, f = static_cast<std::size_t>(j);
-      const FaceState L{hp_[l], up_[l]}, R{hm_[r], um_[r]};
-      if (held_[f]) {
-        // Lake at rest on the apparent topography: no mass, each side's own pressure.
-        mass_[f] = 0.0;
-        momL_[f] = 0.5 * gPrime_[l] * L.h * L.h;
-        momR_[f] = 0.5 * gPrime_[r] * R.h * R.h;
-        continue;
-      }
-      const FluxParameters fp{0.5 * (gPrime_[l] + gPrime_[r]), params_.alpha};
-      const FaceFlux F = flux(L, R, fp);
-      mass_[f] = F.mass;
-      momL_[f] = F.momentum + 0.5 * (gPrime_[l] - fp.gPrime) * L.h * L.h;
-      momR_[f] = F.momentum + 0.5 * (gPrime_[r] - fp.gPrime) * R.h * R.h;
-    }
+    faceFluxes(flux, hp_.data(), up_.data(), hm_.data(), um_.data(), gPrime_.data(), held_.data(), params_.alpha,
+               mass_.data(), momL_.data(), momR_.data(), static_cast<std::size_t>(jLo), static_cast<std::size_t>(jHi));
   });
-  const double inv = 1.0 / mesh_.ds;
-  const double g = params_.gravity;
-  for (int i = active_.begin; i < active_.end; ++i) {
-    const std::size_t e = static_cast<std::size_t>(i + kGhost), fl = static_cast<std::size_t>(i), fr = fl + 1;
-    d.h[i] = -(mass_[fr] - mass_[fl]) * inv;
-    d.q[i] = -(momL_[fr] - momR_[fl]) * inv + g * sin_[e] * h_[e];
-  }
+  cellUpdate(mass_.data(), momL_.data(), momR_.data(), sin_.data(), h_.data(), 1.0 / mesh_.ds, params_.gravity, d.h, d.q,
+             static_cast<std::size_t>(active_.begin), static_cast<std::size_t>(active_.end));
   dUdt[2 * n] = mass_[static_cast<std::size_t>(n)] - mass_[0];
   if (left_.kind == BoundaryKind::Periodic) dUdt[2 * n] = 0.0;
 }
@@ -331,14 +361,56 @@ double ShallowModel::maxWaveSpeed(const double* U) const {
   return a;
 }
 
+namespace {
+/// The CFL bounds of cells i in [lo, hi), all with both neighbours in the mesh, into speed[i]
+/// and accel[i] (0 where dry): the wave speed |alpha u| + c (2c next to a dry cell, where HLL's
+/// front runs at u + 2c) and the acceleration bound g |sin theta| + g' max |dh| / ds. The same
+/// operations as cellWaveSpeed and cellAcceleration, as selects, so that the loop vectorises
+/// (a running maximum would not: the compiler does not reduce a select). sinTheta and gPrime
+/// are the extended arrays (cell i at i + kGhost).
+void interiorBounds(const double* __restrict h, const double* __restrict q, const double* __restrict sinTheta,
+                    const double* __restrict gPrime, double alpha, double g, double eps, double ds, std::size_t lo,
+                    std::size_t hi, double* __restrict speed, double* __restrict accel) {
+  for (std::size_t i = lo; i < hi; ++i) {
+    const std::size_t e = i + ShallowModel::kGhost;
+    const double hc = h[i];
+    const double uu = 2.0 * hc * q[i] / (hc * hc + std::max(hc * hc, eps * eps));
+    const double u = hc <= 0.0 ? 0.0 : uu;
+    const double c = std::sqrt(std::max(0.0, alpha * (alpha - 1.0) * u * u + gPrime[e] * hc));
+    const bool front = !(h[i - 1] > 0.0) || !(h[i + 1] > 0.0);
+    const double a = std::fabs(alpha * u) + (front ? 2.0 : 1.0) * c;
+    const double grad = std::max(std::fabs(hc - h[i - 1]), std::fabs(h[i + 1] - hc)) / ds;
+    const double b = g * std::fabs(sinTheta[e]) + gPrime[e] * grad;
+    const bool wet = hc > 0.0;
+    speed[i] = wet ? a : 0.0;
+    accel[i] = wet ? b : 0.0;
+  }
+}
+}  // namespace
+
 double ShallowModel::stableStep(const double* U, double cfl, double fallback) const {
-  const ConstStateView s(U, mesh_.cells);
+  const int n = mesh_.cells;
+  const ConstStateView s(U, n);
   double speed = 0.0, accel = 0.0;
-  for (int i = active_.begin; i < active_.end; ++i)
-    if (s.h[i] > 0.0) {
-      speed = std::max(speed, cellWaveSpeed(s, i));
-      accel = std::max(accel, cellAcceleration(s, i));
+  auto edgeCell = [&](int i) {
+    if (!(s.h[i] > 0.0)) return;
+    speed = std::max(speed, cellWaveSpeed(s, i));
+    accel = std::max(accel, cellAcceleration(s, i));
+  };
+  // The mesh's end cells (their neighbour differs) one by one, the rest in one loop.
+  const int lo = std::max(active_.begin, 1), hi = std::min(active_.end, n - 1);
+  if (active_.begin == 0 && active_.end > 0) edgeCell(0);
+  if (lo < hi) {
+    interiorBounds(s.h, s.q, sin_.data(), gPrime_.data(), params_.alpha, params_.gravity, params_.velocityEpsilon,
+                   mesh_.ds, static_cast<std::size_t>(lo), static_cast<std::size_t>(hi), boundSpeed_.data(),
+                   boundAccel_.data());
+    // Both bounds are >= 0, so a dry cell's 0 changes neither maximum.
+    for (std::size_t i = static_cast<std::size_t>(lo); i < static_cast<std::size_t>(hi); ++i) {
+      speed = std::max(speed, boundSpeed_[i]);
+      accel = std::max(accel, boundAccel_[i]);
     }
+  }
+  if (active_.end == n && n - 1 >= std::max(active_.begin, 1)) edgeCell(n - 1);
   const double reach = cfl * mesh_.ds;
   return accel > 0.0 ? 2.0 * reach / (speed + std::sqrt(speed * speed + 4.0 * accel * reach))
          : speed > 0.0 ? reach / speed

@@ -130,8 +130,10 @@ class ShallowModel {
   bool atRest(int i) const { return rest_[static_cast<std::size_t>(i + kGhost)] != 0; }
   int heldFaces() const;
 
- private:
+  /// Ghost cells at each end of the internal (extended) arrays.
   static constexpr int kGhost = 2;
+
+ private:
   void fillGhosts(double t, const double* U);
   double cellWaveSpeed(const ConstStateView& s, int i) const;
   double cellAcceleration(const ConstStateView& s, int i) const;
@@ -169,6 +171,8 @@ class ShallowModel {
   // Faces 0..n.
   std::vector<char> held_;
   std::vector<double> mass_, momL_, momR_;
+  // Each cell's CFL wave speed and acceleration bound (stableStep's scratch).
+  mutable std::vector<double> boundSpeed_, boundAccel_;
 };
 
 }  // namespace granflow::shallow
