@@ -44,12 +44,30 @@ ShallowModel::ShallowModel(const Mesh& mesh, const Topography& topo, const flowr
   }
 }
 
-double ShallowModel::velocity(double h, double q) const {
-  // A select, not a branch, so that the loops over cells vectorise.
-  const double eps = params_.velocityEpsilon;
+namespace {
+// One cell's formulas, shared by the per-cell functions and the vectorised loops; selects, not
+// branches, so that those loops vectorise.
+
+/// u = 2 h q / (h^2 + max(h^2, eps^2)), 0 where dry.
+inline double desingularisedVelocity(double h, double q, double eps) {
   const double u = 2.0 * h * q / (h * h + std::max(h * h, eps * eps));
   return h <= 0.0 ? 0.0 : u;
 }
+
+/// The CFL wave speed |alpha u| + k c: k = 2 next to a dry cell (where HLL's front runs at
+/// u + 2c), else 1 (a number, not a flag: the vectoriser rejects a select of a passed bool).
+inline double cflWaveSpeed(double h, double u, double gPrime, double alpha, double k) {
+  return std::fabs(alpha * u) + k * soundSpeed({h, u}, FluxParameters{gPrime, alpha});
+}
+
+/// The acceleration bound g |sin theta| + g' max |dh| / ds from the neighbours' depths.
+inline double accelerationBound(double h, double hl, double hr, double sinTheta, double gPrime, double g, double ds) {
+  const double grad = std::max(std::fabs(h - hl), std::fabs(hr - h)) / ds;
+  return g * std::fabs(sinTheta) + gPrime * grad;
+}
+}  // namespace
+
+double ShallowModel::velocity(double h, double q) const { return desingularisedVelocity(h, q, params_.velocityEpsilon); }
 
 void ShallowModel::fillGhosts(double t, const double* U) {
   const int n = mesh_.cells;
@@ -342,15 +360,12 @@ double ShallowModel::cellAcceleration(const ConstStateView& s, int i) const {
   const int n = mesh_.cells;
   const std::size_t e = static_cast<std::size_t>(i + kGhost);
   const double hl = i > 0 ? s.h[i - 1] : s.h[i], hr = i < n - 1 ? s.h[i + 1] : s.h[i];
-  const double grad = std::max(std::fabs(s.h[i] - hl), std::fabs(hr - s.h[i])) / mesh_.ds;
-  return params_.gravity * std::fabs(sin_[e]) + gPrime_[e] * grad;
+  return accelerationBound(s.h[i], hl, hr, sin_[e], gPrime_[e], params_.gravity, mesh_.ds);
 }
 
 double ShallowModel::cellWaveSpeed(const ConstStateView& s, int i) const {
   const std::size_t e = static_cast<std::size_t>(i + kGhost);
-  const double u = velocity(s.h[i], s.q[i]);
-  const FluxParameters fp{gPrime_[e], params_.alpha};
-  return std::fabs(params_.alpha * u) + (atFront(s, i, mesh_.cells) ? 2.0 : 1.0) * soundSpeed({s.h[i], u}, fp);
+  return cflWaveSpeed(s.h[i], velocity(s.h[i], s.q[i]), gPrime_[e], params_.alpha, atFront(s, i, mesh_.cells) ? 2.0 : 1.0);
 }
 
 double ShallowModel::maxWaveSpeed(const double* U) const {
@@ -362,25 +377,19 @@ double ShallowModel::maxWaveSpeed(const double* U) const {
 }
 
 namespace {
-/// The CFL bounds of cells i in [lo, hi), all with both neighbours in the mesh, into speed[i]
-/// and accel[i] (0 where dry): the wave speed |alpha u| + c (2c next to a dry cell, where HLL's
-/// front runs at u + 2c) and the acceleration bound g |sin theta| + g' max |dh| / ds. The same
-/// operations as cellWaveSpeed and cellAcceleration, as selects, so that the loop vectorises
-/// (a running maximum would not: the compiler does not reduce a select). sinTheta and gPrime
-/// are the extended arrays (cell i at i + kGhost).
+/// cellWaveSpeed and cellAcceleration of cells i in [lo, hi), all with both neighbours in the
+/// mesh, into speed[i] and accel[i] (0 where dry), in a loop that vectorises (a running maximum
+/// would not: the compiler does not reduce a select). sinTheta and gPrime are the extended
+/// arrays (cell i at i + kGhost).
 void interiorBounds(const double* __restrict h, const double* __restrict q, const double* __restrict sinTheta,
                     const double* __restrict gPrime, double alpha, double g, double eps, double ds, std::size_t lo,
                     std::size_t hi, double* __restrict speed, double* __restrict accel) {
   for (std::size_t i = lo; i < hi; ++i) {
     const std::size_t e = i + ShallowModel::kGhost;
     const double hc = h[i];
-    const double uu = 2.0 * hc * q[i] / (hc * hc + std::max(hc * hc, eps * eps));
-    const double u = hc <= 0.0 ? 0.0 : uu;
-    const double c = std::sqrt(std::max(0.0, alpha * (alpha - 1.0) * u * u + gPrime[e] * hc));
     const bool front = !(h[i - 1] > 0.0) || !(h[i + 1] > 0.0);
-    const double a = std::fabs(alpha * u) + (front ? 2.0 : 1.0) * c;
-    const double grad = std::max(std::fabs(hc - h[i - 1]), std::fabs(h[i + 1] - hc)) / ds;
-    const double b = g * std::fabs(sinTheta[e]) + gPrime[e] * grad;
+    const double a = cflWaveSpeed(hc, desingularisedVelocity(hc, q[i], eps), gPrime[e], alpha, front ? 2.0 : 1.0);
+    const double b = accelerationBound(hc, h[i - 1], h[i + 1], sinTheta[e], gPrime[e], g, ds);
     const bool wet = hc > 0.0;
     speed[i] = wet ? a : 0.0;
     accel[i] = wet ? b : 0.0;
