@@ -3,10 +3,12 @@
 // bit; a campaign stops every run the same way and the same command completes it; a runout,
 // which keeps no checkpoint, stops with no output.
 #include <catch2/catch.hpp>
+#include <csignal>
 #include <fstream>
 
 #include "TestSupport.hpp"
 #include "granflow/app/Campaign.hpp"
+#include "granflow/app/Interrupt.hpp"
 
 using namespace granflow;
 using namespace granflow::test;
@@ -115,4 +117,21 @@ steady_thickness_d = [6.0]
   CHECK(dataRows(dir / "steady.csv") == dataRows(d / "ref" / "steady.csv"));
   for (const char* run : {"steady_ar1.00_theta26.00_H6.00_seed1", "steady_ar1.00_theta24.00_H6.00_seed1_warm"})
     CHECK(dataRows(dir / "runs" / run / "steady_timeseries.csv") == dataRows(d / "ref" / "runs" / run / "steady_timeseries.csv"));
+}
+
+TEST_CASE("A signal repeated within 1 s is one request: the run still stops cleanly", "[interrupt]") {
+  // `timeout` and batch systems signal the process and then its process group; before the
+  // repeat window, a handler that had run between the two deliveries let the second one kill the
+  // run (no message, files left), as the 20 000-cell runout of test_cli.cpp showed on two free
+  // cores. raise() runs the handler at once, so the second delivery here always finds the first
+  // handled. Without the window it would end this process.
+  struct sigaction saved[3];
+  const int signals[3] = {SIGINT, SIGTERM, SIGUSR1};
+  for (int k = 0; k < 3; ++k) sigaction(signals[k], nullptr, &saved[k]);
+  app::installInterruptHandlers();
+  std::raise(SIGUSR1);
+  std::raise(SIGUSR1);
+  CHECK(app::interruptSignal() == SIGUSR1);
+  app::requestInterrupt(0);
+  for (int k = 0; k < 3; ++k) sigaction(signals[k], &saved[k], nullptr);
 }

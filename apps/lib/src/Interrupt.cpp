@@ -2,20 +2,39 @@
 
 #include <csignal>
 #include <cstring>
+#include <ctime>
 #include <memory>
 
 namespace granflow::app {
 namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
+// When the first signal came (CLOCK_MONOTONIC, whole seconds and nanoseconds).
+volatile std::sig_atomic_t g_firstSeconds = 0;
+volatile std::sig_atomic_t g_firstNanoseconds = 0;
+
+// A repeat this soon after the first signal is the same request delivered twice, not a user
+// asking again: `timeout` and batch systems signal the process and then its whole process
+// group, and when the handler has run between the two deliveries the second would otherwise
+// kill the run before it stops cleanly.
+constexpr double kRepeatWindowSeconds = 1.0;
+
+double sinceFirst(const timespec& now) {
+  return static_cast<double>(now.tv_sec - g_firstSeconds) + 1e-9 * static_cast<double>(now.tv_nsec - g_firstNanoseconds);
+}
 
 extern "C" void onSignal(int signal) {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);  // async-signal-safe
   if (g_signal == signal) {
-    // Asked twice: stop now.
+    if (sinceFirst(now) < kRepeatWindowSeconds) return;
+    // Asked again: stop now.
     std::signal(signal, SIG_DFL);
     std::raise(signal);
     return;
   }
+  g_firstSeconds = static_cast<std::sig_atomic_t>(now.tv_sec);
+  g_firstNanoseconds = static_cast<std::sig_atomic_t>(now.tv_nsec);
   g_signal = signal;
 }
 

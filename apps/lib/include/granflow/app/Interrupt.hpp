@@ -3,7 +3,9 @@
 // --signal=USR1@600) stop a run cleanly: the handler only sets a flag; the run stops at its next
 // sample (a fraction of a tau for DEM, a step for runout), a DEM run writes a checkpoint there
 // when it checkpoints, nothing half written is left, and granflow exits with kExitInterrupted.
-// A second signal of the same kind ends the process at once (the default action).
+// A second signal of the same kind ends the process at once (the default action), unless it comes
+// within 1 s of the first: that is the same request delivered twice (`timeout` and batch systems
+// signal the process, then its process group).
 #include <filesystem>
 #include <stdexcept>
 #include <string>
