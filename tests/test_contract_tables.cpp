@@ -1,7 +1,9 @@
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "TestSupport.hpp"
 #include "granflow/app/ContractTables.hpp"
+#include "granflow/app/CsvTable.hpp"
 #include "granflow/app/Hdf5File.hpp"
 #include "granflow/app/InputError.hpp"
 
@@ -73,4 +75,17 @@ TEST_CASE("Malformed tables are errors naming file, line and reason", "[contract
                                                        Catch::Contains("AR,H,theta_stop_deg,theta_stop_err"));
   const auto bad = d.write("x.h5", "not hdf5");
   CHECK_THROWS_WITH(readHstopTable(bad), Catch::Contains("not an HDF5 file"));
+}
+
+TEST_CASE("A column may hold NaN (unknown) only where the reader allows it", "[contracts]") {
+  TempDir d;
+  const auto f = d.write("p.csv", "z,mu,mu_err\n1,0.45,0.03\n9,96,nan\n");
+  const CsvTable t = readCsv(f, {"z", "mu", "mu_err"}, {}, {"mu_err"});
+  REQUIRE(t.rows.size() == 2);
+  CHECK(std::isnan(t.rows[1][2]));
+  CHECK(t.rows[1][1] == 96.0);
+  CHECK_THROWS_WITH(readCsv(f, {"z", "mu", "mu_err"}), Catch::Contains("p.csv:3") && Catch::Contains("'mu_err' is nan (must be finite)"));
+  // inf is never an unknown.
+  const auto g = d.write("q.csv", "z,mu,mu_err\n1,0.45,inf\n");
+  CHECK_THROWS_WITH(readCsv(g, {"z", "mu", "mu_err"}, {}, {"mu_err"}), Catch::Contains("must be finite"));
 }

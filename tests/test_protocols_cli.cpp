@@ -73,7 +73,8 @@ TEST_CASE("granflow steady averages a steady flow with error bars and profiles",
   CHECK(p.hErr > 0.0);
   const auto prof = app::readCsv(d / "o" / "profiles.csv",
                                  {"z", "u", "omega_y", "gamma_dot", "phi", "temperature", "sxx", "syy", "szz", "sxz", "szz_kinetic",
-                                  "sxz_kinetic", "mu", "I", "included", "u_err", "phi_err", "omega_y_err", "mu_err"});
+                                  "sxz_kinetic", "mu", "I", "included", "u_err", "phi_err", "omega_y_err", "mu_err"},
+                                 {}, {"u_err", "phi_err", "omega_y_err", "mu_err"});
   REQUIRE(prof.rows.size() >= 3);
   auto col = [&](const char* name, std::size_t k) { return prof.rows[k][static_cast<std::size_t>(prof.column(name))]; };
   // u grows from the base to the surface; the shear stress carries the slope's weight: mu

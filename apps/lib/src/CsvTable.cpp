@@ -40,7 +40,7 @@ std::string CsvTable::where(std::size_t row) const {
 }
 
 CsvTable readCsv(const std::filesystem::path& file, const std::vector<std::string>& required,
-                 const std::vector<std::string>& optional) {
+                 const std::vector<std::string>& optional, const std::vector<std::string>& unknownAllowed) {
   requireRegularFile(file, "table");
   std::ifstream in(file);
   if (!in) throw InputError(file.string() + ": cannot open");
@@ -85,7 +85,9 @@ CsvTable readCsv(const std::filesystem::path& file, const std::vector<std::strin
       const auto res = std::from_chars(b, e, v);
       if (cells[i].empty() || res.ec != std::errc() || res.ptr != e)
         throw InputError(here + ": column '" + t.columns[i] + "': '" + printable(cells[i]) + "' is not a number");
-      if (!std::isfinite(v))
+      const bool unknown = std::isnan(v) &&
+                           std::find(unknownAllowed.begin(), unknownAllowed.end(), t.columns[i]) != unknownAllowed.end();
+      if (!std::isfinite(v) && !unknown)
         throw InputError(here + ": column '" + t.columns[i] + "' is " + cells[i] + " (must be finite)");
       row.push_back(v);
     }

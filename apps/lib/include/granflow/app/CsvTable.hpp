@@ -21,10 +21,11 @@ struct CsvTable {
 };
 
 /// Reads a CSV whose header must contain `required` (any order; `optional` may appear; other
-/// columns are an error). Every cell must be a finite number. Throws InputError with file,
-/// line and reason.
+/// columns are an error). Every cell must be a finite number, except that the columns in
+/// `unknownAllowed` may hold NaN (an estimate granflow writes as unknown, e.g. an error bar).
+/// Throws InputError with file, line and reason.
 CsvTable readCsv(const std::filesystem::path& file, const std::vector<std::string>& required,
-                 const std::vector<std::string>& optional = {});
+                 const std::vector<std::string>& optional = {}, const std::vector<std::string>& unknownAllowed = {});
 
 /// Builds CSV text: '# ' comment lines, a header, rows at full precision.
 class CsvWriter {
