@@ -74,3 +74,29 @@ TEST_CASE("PJFR fit recovers beta_PJFR", "[pjfr][fit]") {
   const LineFit f = PjfrLaw::fit(pts, c);
   CHECK(f.law.beta() == Approx(0.15).epsilon(1e-10));
 }
+
+#include "granflow/flowrule/CampaignFit.hpp"
+
+TEST_CASE("A campaign's steady rows outside (theta1, theta2) of its h_stop fit are left out and named", "[froude][fit]") {
+  // Stopping points on Eq. 1 (Table 2's AR 1 row, small scatter), steady flows on Eq. 2 with
+  // beta = 0.219, and one steady row at 40 deg: above theta2 = 37.68 deg, where h_stop = 0.
+  const HstopCurve c(19.40, 37.68, 1.65);
+  std::vector<HstopPoint> hstop;
+  int k = 0;
+  for (double H : {2.0, 4.0, 6.0, 9.0, 13.0, 20.0, 30.0}) hstop.push_back({1.0, H, c.thetaStopDeg(H) + 0.05 * ((k++ % 3) - 1), 0.1});
+  std::mt19937_64 rng(7);
+  auto steady = steadyFlows(c, 0.219, 0.0, 0.02, rng);
+  steady.push_back({1.0, 40.0, 20.0, 20.0, 30.0, 0.0, 0.0});
+  const CampaignFit fit = fitCampaign(steady, hstop, false);
+  REQUIRE(fit.perAR.size() == 1);
+  const ArFit& f = fit.perAR[0];
+  CHECK(f.steadyPoints.size() == steady.size() - 1);
+  REQUIRE(f.excludedSteady.size() == 1);
+  CHECK(f.excludedSteady[0].thetaDeg == 40.0);
+  REQUIRE(f.exclusions.size() == 1);
+  CHECK_THAT(f.exclusions[0], Catch::Contains("theta = 40 deg") && Catch::Contains("at or above theta2"));
+  CHECK(f.froude.law.beta() == Approx(0.219).epsilon(0.02));
+  // Too few rows left inside: the error says which were left out and why.
+  std::vector<SteadyPoint> few{steady[0], steady[1], steady.back()};
+  CHECK_THROWS_WITH(fitCampaign(few, hstop, false), Catch::Contains("too few") && Catch::Contains("theta = 40 deg"));
+}

@@ -33,10 +33,28 @@ CampaignFit fitCampaign(const std::vector<SteadyPoint>& steady, const std::vecto
       throw FlowruleError(where.str() + "has h_stop rows but no steady-flow rows to fit Eq. 2");
     try {
       f.hstop = HstopCurve::fit(f.hstopPoints);
+      std::vector<SteadyPoint> inside;
+      for (const auto& p : f.steadyPoints) {
+        const double hs = f.hstop.curve.hstop(p.thetaDeg);
+        if (std::isfinite(hs) && hs > 0.0) {
+          inside.push_back(p);
+          continue;
+        }
+        std::ostringstream why;
+        why << "the steady row at theta = " << p.thetaDeg << " deg, H = " << p.H << " d is left out of the Froude fit: it lies "
+            << (std::isfinite(hs) ? "at or above theta2 = " : "at or below theta1 = ")
+            << (std::isfinite(hs) ? f.hstop.curve.theta2Deg() : f.hstop.curve.theta1Deg()) << " deg of the fitted h_stop curve, where h_stop is "
+            << (std::isfinite(hs) ? "0" : "infinite");
+        f.exclusions.push_back(why.str());
+        f.excludedSteady.push_back(p);
+      }
+      f.steadyPoints = std::move(inside);
       f.froude = FroudeLaw::fit(f.steadyPoints, f.hstop.curve, withGamma);
       f.pjfr = PjfrLaw::fit(f.steadyPoints, f.hstop.curve);
     } catch (const FlowruleError& e) {
-      throw FlowruleError(where.str() + e.what());
+      std::string left;
+      for (const auto& x : f.exclusions) left += "; " + x;
+      throw FlowruleError(where.str() + e.what() + left);
     }
     CalibrationRow row;
     row.AR = ar;

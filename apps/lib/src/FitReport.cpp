@@ -61,6 +61,7 @@ void printFitTable(const flowrule::CampaignFit& fit, std::ostream& out) {
         << cell(p[2], 2) << std::setw(18) << cell(f.froude.parameters[0], 4);
     if (gamma) out << std::setw(18) << cell(f.froude.parameters[1], 4);
     out << std::setw(18) << cell(f.pjfr.parameters[0], 4) << std::setw(8) << f.hstopPoints.size() << f.steadyPoints.size() << "\n";
+    for (const auto& x : f.exclusions) notes.push_back("AR " + std::to_string(f.AR).substr(0, 4) + ": " + x);
   }
   for (const auto& n : notes) out << "  * " << n << "\n";
   if (fit.sigmoid) {

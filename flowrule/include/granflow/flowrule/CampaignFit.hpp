@@ -17,7 +17,12 @@ namespace granflow::flowrule {
 struct ArFit {
   double AR = 1.0;
   std::vector<HstopPoint> hstopPoints;
-  std::vector<SteadyPoint> steadyPoints;
+  std::vector<SteadyPoint> steadyPoints;  ///< those fitted: inside (theta1, theta2) of the fitted h_stop curve
+  /// Steady rows outside (theta1, theta2) of the fitted h_stop curve, where h / h_stop is not
+  /// finite (a steady flow the curve says cannot exist: the fitted theta1 or theta2 is off, or
+  /// the row did not reach steady flow), left out of Eq. 2 and named in `exclusions`.
+  std::vector<SteadyPoint> excludedSteady;
+  std::vector<std::string> exclusions;
   HstopFit hstop;
   LineFit froude;
   LineFit pjfr;
