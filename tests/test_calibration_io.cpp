@@ -1,4 +1,6 @@
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
 
 #include "TestSupport.hpp"
 #include "granflow/app/CalibrationIO.hpp"
@@ -68,4 +70,31 @@ TEST_CASE("Inconsistent calibration files are errors naming the line", "[calibra
     }
     CHECK_THROWS_WITH(readCalibration(d / name), Catch::Contains(name + ": /calibration row 2") && Catch::Contains("covariance"));
   }
+}
+
+TEST_CASE("A calibration whose fit could not bound a parameter reads back from CSV as from HDF5", "[calibration][io]") {
+  // granflow fit writes an unconstrained parameter's error as inf (a singular covariance, e.g.
+  // theta2 run to 90 deg); the CSV it writes must be readable, like the HDF5.
+  TempDir d;
+  std::vector<CalibrationRow> rows = embeddedCalibration().rows();
+  rows[0].theta1Err = std::numeric_limits<double>::infinity();
+  rows[0].AErr = std::numeric_limits<double>::infinity();
+  const Calibration cal(rows, std::nullopt, "test");
+  d.write("c.csv", calibrationCsv(cal, ""));
+  {
+    Hdf5Writer h(d / "c.h5");
+    writeCalibration(h, cal);
+  }
+  for (const auto& f : {d / "c.csv", d / "c.h5"}) {
+    const Calibration c = readCalibration(f);
+    CHECK(std::isinf(c.rows()[0].theta1Err));
+    CHECK(c.rows()[0].theta1Deg == rows[0].theta1Deg);
+    CHECK(c.rows()[1].theta1Err == rows[1].theta1Err);
+  }
+  // A value (not an error) that is infinite is still refused, by line.
+  std::string text = calibrationCsv(cal, "");
+  const auto at = text.find("\n1,");
+  REQUIRE(at != std::string::npos);
+  text.replace(at + 3, text.find(',', at + 3) - (at + 3), "inf");
+  CHECK_THROWS_WITH(readCalibration(d.write("bad.csv", text)), Catch::Contains("'theta1' is inf (must be finite)"));
 }

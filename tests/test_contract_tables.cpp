@@ -77,7 +77,7 @@ TEST_CASE("Malformed tables are errors naming file, line and reason", "[contract
   CHECK_THROWS_WITH(readHstopTable(bad), Catch::Contains("not an HDF5 file"));
 }
 
-TEST_CASE("A column may hold NaN (unknown) only where the reader allows it", "[contracts]") {
+TEST_CASE("A column may hold NaN (unknown) or inf (unbounded) only where the reader allows it", "[contracts]") {
   TempDir d;
   const auto f = d.write("p.csv", "z,mu,mu_err\n1,0.45,0.03\n9,96,nan\n");
   const CsvTable t = readCsv(f, {"z", "mu", "mu_err"}, {}, {"mu_err"});
@@ -85,7 +85,9 @@ TEST_CASE("A column may hold NaN (unknown) only where the reader allows it", "[c
   CHECK(std::isnan(t.rows[1][2]));
   CHECK(t.rows[1][1] == 96.0);
   CHECK_THROWS_WITH(readCsv(f, {"z", "mu", "mu_err"}), Catch::Contains("p.csv:3") && Catch::Contains("'mu_err' is nan (must be finite)"));
-  // inf is never an unknown.
+  // inf (a parameter a fit could not bound) likewise, and only there.
   const auto g = d.write("q.csv", "z,mu,mu_err\n1,0.45,inf\n");
-  CHECK_THROWS_WITH(readCsv(g, {"z", "mu", "mu_err"}, {}, {"mu_err"}), Catch::Contains("must be finite"));
+  CHECK(std::isinf(readCsv(g, {"z", "mu", "mu_err"}, {}, {"mu_err"}).rows[0][2]));
+  const auto h = d.write("r.csv", "z,mu,mu_err\n1,inf,0.1\n");
+  CHECK_THROWS_WITH(readCsv(h, {"z", "mu", "mu_err"}, {}, {"mu_err"}), Catch::Contains("'mu' is inf (must be finite)"));
 }

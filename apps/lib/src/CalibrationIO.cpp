@@ -46,7 +46,9 @@ const std::vector<std::string> kRequired{"AR", "theta1", "theta1_err", "theta2",
 const std::vector<std::string> kOptional{"gamma", "gamma_err", "theta3", "theta3_err"};
 
 flowrule::Calibration readCsvCalibration(const std::filesystem::path& file) {
-  const CsvTable t = readCsv(file, kRequired, kOptional);
+  // Errors may be inf or NaN where the fit could not constrain a parameter (as calibration.h5
+  // holds them): calibration.csv must read back what granflow fit wrote.
+  const CsvTable t = readCsv(file, kRequired, kOptional, {"theta1_err", "theta2_err", "A_err", "beta_err", "gamma_err", "theta3_err"});
   std::vector<CalibrationRow> rows;
   auto col = [&](const char* n) { return t.column(n); };
   for (std::size_t i = 0; i < t.rows.size(); ++i) {

@@ -22,7 +22,8 @@ struct CsvTable {
 
 /// Reads a CSV whose header must contain `required` (any order; `optional` may appear; other
 /// columns are an error). Every cell must be a finite number, except that the columns in
-/// `unknownAllowed` may hold NaN (an estimate granflow writes as unknown, e.g. an error bar).
+/// `unknownAllowed` may hold NaN or inf: estimates granflow writes as unknown or unbounded
+/// (an error bar of too few samples, or of a parameter a fit could not constrain).
 /// Throws InputError with file, line and reason.
 CsvTable readCsv(const std::filesystem::path& file, const std::vector<std::string>& required,
                  const std::vector<std::string>& optional = {}, const std::vector<std::string>& unknownAllowed = {});
