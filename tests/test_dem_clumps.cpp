@@ -3,12 +3,15 @@
 // rods through the 60 deg phase at smoke size.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <set>
 
 #include "granflow/dem/Chute.hpp"
 #include "granflow/dem/DemEngine.hpp"
+
+#include <omp.h>
 
 using namespace granflow::dem;
 
@@ -147,4 +150,37 @@ TEST_CASE("AR = 3 rods rain onto the base and go through the 60 deg phase withou
   CHECK(maxKE < 6.0);  // below free fall along the slope for 2 tau
   CHECK(meanVelocity(c, *e) > 0.05);
   for (double z : e->bodies()->z) REQUIRE(z > -0.5);  // none through the base
+}
+
+TEST_CASE("Rods: the threaded force loop is bit-identical to one thread", "[dem][clump][threads]") {
+  // AR 2 rods raining onto the base and tilted to 60 deg: the owner-computes parts cut through
+  // rods (a rod's spheres may lie in two parts), and the pairs between parts are the most.
+  auto runWith = [](int threads) {
+    omp_set_num_threads(threads);
+    ChuteSpec spec;
+    spec.aspectRatio = 2.0;
+    spec.L = 4.0;
+    spec.W = 3.0;
+    spec.H = 3.0;
+    spec.packingFraction = 0.5;
+    const Chute c = buildChute(spec);
+    DemSettings s;
+    s.box = c.box;
+    s.contact.kn = s.contact.kt = 2e4;  // the smoke preset
+    s.dt = 6.26e-5 * std::sqrt(7.5e5 / 2e4);
+    s.lossBelowZ = -1.6;
+    s.parallelPairThreshold = threads > 1 ? 0 : std::numeric_limits<long>::max();
+    auto e = startEngine(c.particles, c.bodies, s);
+    e->run(static_cast<long>(4.0 / s.dt));
+    e->setGravity(tiltedGravity(60.0));
+    e->run(static_cast<long>(1.0 / s.dt));
+    return std::make_pair(e->bodies()->x, e->bodies()->L);
+  };
+  const int saved = omp_get_max_threads();
+  const auto one = runWith(1), two = runWith(2), three = runWith(3);
+  omp_set_num_threads(saved);
+  CHECK(one.first == two.first);
+  CHECK(one.second == two.second);
+  CHECK(one.first == three.first);
+  CHECK(one.second == three.second);
 }

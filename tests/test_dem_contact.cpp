@@ -236,9 +236,11 @@ TEST_CASE("Stiff and thin: k_n = 1e7 at its safe dt and an H = 2 d layer through
 #include <omp.h>
 
 TEST_CASE("The force loop is bit-for-bit reproducible and independent of the thread count", "[dem][threads]") {
-  // threshold 0 forces the threaded slot-and-gather path; the maximum keeps the serial one,
-  // which sums each particle's forces in registers over its run of pairs.
-  auto runWith = [](int threads, long threshold = 0) {
+  // threshold 0 puts the force loop on threads: the spheres in one contiguous part per thread
+  // (owner computes, crossing pairs first), or, with contact forces recorded, every pair into a
+  // slot and a gather per sphere; the maximum keeps one thread's loop, which sums each
+  // particle's forces in registers over its run of pairs.
+  auto runWith = [](int threads, long threshold = 0, bool record = false) {
     omp_set_num_threads(threads);
     ChuteSpec s;
     s.L = 8.0;
@@ -250,11 +252,17 @@ TEST_CASE("The force loop is bit-for-bit reproducible and independent of the thr
     ds.lossBelowZ = -1.6;
     ds.parallelPairThreshold = threshold;
     DemEngine e(c.particles, ds);
+    e.setRecordContactForces(record);
     e.run(20000);
-    return e.particles();
+    return std::make_pair(e.particles(), e.collisions());
   };
   const int saved = omp_get_max_threads();
-  const Particles a = runWith(1), b = runWith(2), c = runWith(1), serial = runWith(1, std::numeric_limits<long>::max());
+  const auto [a, na] = runWith(1);
+  const auto [b, nb] = runWith(2);
+  const auto [c, nc] = runWith(1);
+  const auto [serial, ns] = runWith(1, std::numeric_limits<long>::max());
+  const auto [three, n3] = runWith(3);
+  const auto [recorded, nr] = runWith(2, 0, true);
   omp_set_num_threads(saved);
   CHECK(a.x == b.x);
   CHECK(a.z == b.z);
@@ -265,4 +273,15 @@ TEST_CASE("The force loop is bit-for-bit reproducible and independent of the thr
   CHECK(serial.wy == b.wy);
   CHECK(serial.fx == b.fx);
   CHECK(serial.tz == b.tz);
+  CHECK(serial.x == three.x);
+  CHECK(serial.fz == three.fz);
+  CHECK(serial.ty == three.ty);
+  CHECK(serial.x == recorded.x);
+  CHECK(serial.fx == recorded.fx);
+  CHECK(serial.tz == recorded.tz);
+  // Contacts that begin are counted once whichever part evaluates them.
+  CHECK(ns > 0);
+  CHECK(nb == ns);
+  CHECK(n3 == ns);
+  CHECK(nr == ns);
 }

@@ -178,46 +178,55 @@ std::vector<DemBenchRow> benchChute(const BenchBed& b, double flowTau, long time
   std::ostringstream label;
   label << "bench dem AR " << ar << ", H = " << H << " d";
   app::Progress progress(label.str(), static_cast<double>(maxThreads * repeats), "timed repeats");
-  for (int threads = 1; threads <= maxThreads; ++threads) {
-    omp_set_num_threads(threads);
-    e.setParallelPairThreshold(threads == 1 ? std::numeric_limits<long>::max() : 0);
-    // This machine's timings vary by up to 30 % run to run (shared host): the median of the
-    // repeats is the number to quote, the best one the machine's capability.
-    std::optional<LammpsRunner> reference;
-    if (lammps && threads == 1) {
-      std::ostringstream tag;
-      tag << "ar" << ar << "-H" << H;
-      reference.emplace(e, timedSteps, tag.str());
-      *lammps = reference->deck();
-    }
-    std::vector<double> walls, lammpsRates;
-    for (int r = 0; r < repeats; ++r) {
+  // The thread counts take turns within each repeat (1, 2, ..., 1, 2, ...), so that each row sees
+  // the same stretch of the host's speed (it drifts by 20-30 % within minutes) and of the flow.
+  std::optional<LammpsRunner> reference;
+  if (lammps) {
+    std::ostringstream tag;
+    tag << "ar" << ar << "-H" << H;
+    reference.emplace(e, timedSteps, tag.str());
+    *lammps = reference->deck();
+  }
+  const std::size_t counts = static_cast<std::size_t>(maxThreads);
+  std::vector<std::vector<double>> walls(counts);
+  std::vector<double> lammpsRates;
+  std::vector<double> speeds(counts, 0.0);
+  const double work = static_cast<double>(e.particles().size()) * static_cast<double>(timedSteps);
+  std::vector<double> ratios;
+  for (int r = 0; r < repeats; ++r) {
+    for (int threads = 1; threads <= maxThreads; ++threads) {
+      omp_set_num_threads(threads);
+      e.setParallelPairThreshold(threads == 1 ? std::numeric_limits<long>::max() : 0);
       const auto start = std::chrono::steady_clock::now();
       e.run(timedSteps);
-      walls.push_back(seconds(start));
-      if (reference) lammpsRates.push_back(reference->run());
+      const double wall = seconds(start);
+      walls[static_cast<std::size_t>(threads - 1)].push_back(wall);
+      speeds[static_cast<std::size_t>(threads - 1)] += dem::meanVelocity(chute, e) / repeats;
+      if (reference && threads == 1) {
+        lammpsRates.push_back(reference->run());
+        ratios.push_back(work / wall / lammpsRates.back());
+      }
       std::ostringstream now;
-      now << threads << " thread(s): " << std::setprecision(3) << static_cast<double>(e.particles().size()) * static_cast<double>(timedSteps) / walls.back()
-          << " sphere-steps/s";
-      progress.update(static_cast<double>((threads - 1) * repeats + r + 1), now.str());
+      now << threads << " thread(s): " << std::setprecision(3) << work / wall << " sphere-steps/s";
+      progress.update(static_cast<double>(r * maxThreads + threads), now.str());
     }
-    const double work = static_cast<double>(e.particles().size()) * static_cast<double>(timedSteps);
-    std::vector<double> ratios;
-    for (std::size_t r = 0; r < lammpsRates.size(); ++r) ratios.push_back(work / walls[r] / lammpsRates[r]);
-    std::sort(ratios.begin(), ratios.end());
-    std::sort(walls.begin(), walls.end());
-    std::sort(lammpsRates.begin(), lammpsRates.end());
+  }
+  std::sort(ratios.begin(), ratios.end());
+  std::sort(lammpsRates.begin(), lammpsRates.end());
+  for (int threads = 1; threads <= maxThreads; ++threads) {
+    std::vector<double>& w = walls[static_cast<std::size_t>(threads - 1)];
+    std::sort(w.begin(), w.end());
     DemBenchRow row;
     row.ar = ar;
     row.bodies = chute.flowing();
     row.H = H;
     row.threads = threads;
     row.atoms = e.particles().size();
-    row.rate = work / walls[walls.size() / 2];
-    row.bestRate = work / walls.front();
-    row.wallPerTau = walls[walls.size() / 2] / (static_cast<double>(timedSteps) * paper.dt);
-    row.u = dem::meanVelocity(chute, e);
-    if (!lammpsRates.empty()) {
+    row.rate = work / w[w.size() / 2];
+    row.bestRate = work / w.front();
+    row.wallPerTau = w[w.size() / 2] / (static_cast<double>(timedSteps) * paper.dt);
+    row.u = speeds[static_cast<std::size_t>(threads - 1)];  // mean over its repeats
+    if (threads == 1 && !lammpsRates.empty()) {
       row.lammpsRate = lammpsRates[lammpsRates.size() / 2];
       row.lammpsBest = lammpsRates.back();
       row.pairedRatio = ratios[ratios.size() / 2];

@@ -19,6 +19,20 @@ int maxThreads() {
   return 1;
 #endif
 }
+int teamSize() {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+int threadIndex() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
 
 struct Vec {
   double x, y, z;
@@ -191,34 +205,30 @@ double DemEngine::elasticEnergy() const {
   return e;
 }
 
-void DemEngine::computeForces() {
-  const std::size_t n = p_.size();
-  const auto& g = settings_.gravity;
-  for (std::size_t i = 0; i < n; ++i) {
-    p_.fx[i] = p_.mass[i] * g[0];
-    p_.fy[i] = p_.mass[i] * g[1];
-    p_.fz[i] = p_.mass[i] * g[2];
-    p_.tx[i] = p_.ty[i] = p_.tz[i] = 0.0;
-  }
-  const ContactLaw& law = settings_.contact;
-  const Box& box = settings_.box;
-  const double dt = settings_.dt;
-  auto& pairs = list_.pairs();
-  const bool restitutionDamping = law.damping == DampingForm::Restitution;
-  const double twoZetaSqrtKn = 2.0 * law.zeta() * std::sqrt(law.kn);  // c_n = 2 zeta sqrt(m_eff k_n)
-  const Particles& P = p_;
-  // What the contact law reads of one sphere.
-  struct Side {
-    double x, y, z, r, vx, vy, vz, wx, wy, wz;
-  };
-  auto load = [&P](std::size_t k) __attribute__((always_inline)) -> Side {
+namespace {
+// What the contact law reads of one sphere.
+struct Side {
+  double x, y, z, r, vx, vy, vz, wx, wy, wz;
+};
+
+// The pair contact of the paper's model: linear spring-dashpot normal force (not clamped, as
+// LAMMPS), Cundall-Strack tangential spring capped by Coulomb.
+struct PairKernel {
+  const Particles& P;
+  const Box& box;
+  const ContactLaw& law;
+  double dt;
+  bool restitutionDamping;
+  double twoZetaSqrtKn;  // c_n = 2 zeta sqrt(m_eff k_n)
+
+  [[gnu::always_inline]] Side load(std::size_t k) const {
     return {P.x[k], P.y[k], P.z[k], P.radius[k], P.vx[k], P.vy[k], P.vz[k], P.wx[k], P.wy[k], P.wz[k]};
-  };
+  }
   // One pair: fills out[6] = force on j and n x F_t (the torques are -r_i and -r_j times it)
   // and returns whether the spheres touch; overlap is raised to delta / smaller diameter where that is larger.
   // Sphere j is read field by field where needed: two thirds of the list's pairs are not in
   // contact in dense flow (skin 0.1 d), and for them only the position and radius are loaded.
-  auto evaluate = [&](Pair& pr, const Side& a, std::size_t j, double* out, double& overlap) __attribute__((always_inline)) -> bool {
+  [[gnu::always_inline]] bool evaluate(Pair& pr, const Side& a, std::size_t j, double* out, double& overlap) const {
     const Vec d{Box::wrap(P.x[j] - a.x, box.Lx), Box::wrap(P.y[j] - a.y, box.Ly), Box::wrap(P.z[j] - a.z, box.Lz)};
     const double dist2 = dot(d, d);
     const double ri = a.r, rj = P.radius[j], rsum = ri + rj;
@@ -247,131 +257,256 @@ void DemEngine::computeForces() {
     const Vec nxf = cross(nrm, ft);
     out[0] = f.x; out[1] = f.y; out[2] = f.z;
     out[3] = nxf.x; out[4] = nxf.y; out[5] = nxf.z;
+    pr.touching = true;
     return true;
-  };
-  const std::size_t np = pairs.size();
-  double overlap = 0.0;
-  long started = 0;
-  // One thread: the serial loop below (register sums, no slots) is the fastest.
-  const bool parallel = maxThreads() > 1 && static_cast<long>(np) > settings_.parallelPairThreshold;
-  if (!parallel && !recordContacts_) {
-    // Serial, in pair order. The list is sorted by i (and j > i), so the pairs of one i form a
-    // run: i's state is loaded once and its force and torque summed in registers, starting from
-    // the stored value (every pair in which i is the j comes before the run). The operations on
-    // each sum are those of the gather below in the same order, hence bit-identical results.
-    std::size_t k = 0;
-    while (k < np) {
-      const std::size_t i = pairs[k].i;
-      const Side a = load(i);
-      double fxi = p_.fx[i], fyi = p_.fy[i], fzi = p_.fz[i], txi = p_.tx[i], tyi = p_.ty[i], tzi = p_.tz[i];
-      for (; k < np && pairs[k].i == i; ++k) {
-        Pair& pr = pairs[k];
-        const std::size_t j = pr.j;
+  }
+};
+}  // namespace
+
+int DemEngine::forceParts() const {
+  const bool parallel = maxThreads() > 1 && static_cast<long>(list_.pairs().size()) > settings_.parallelPairThreshold;
+  return parallel ? maxThreads() : 1;
+}
+
+bool DemEngine::partitionStale(int parts) const {
+  return partitionGeneration_ != list_.generation() || owned_.size() != static_cast<std::size_t>(parts) + 1 ||
+         owned_.back() != p_.size();
+}
+
+void DemEngine::partitionSpheres(int parts) {
+  const auto& pairs = list_.pairs();
+  const auto& firstAsI = list_.firstAsI();
+  const std::size_t n = p_.size(), np = pairs.size();
+  // Contiguous sphere ranges of about equal cost: a pair costs 1, or 3 when it touched at the
+  // last evaluation (the contact law runs), a sphere 1 (its kicks). The spheres are numbered from
+  // the bottom up, so a range is a layer of the flow and few pairs reach into the next range.
+  std::vector<double> cost(n + 1, 0.0);
+  for (std::size_t s = 0; s < n; ++s) {
+    double c = 1.0;
+    for (std::uint32_t k = firstAsI[s]; k < firstAsI[s + 1]; ++k) c += pairs[k].touching ? 3.0 : 1.0;
+    cost[s + 1] = cost[s] + c;
+  }
+  owned_.assign(static_cast<std::size_t>(parts) + 1, 0);
+  std::size_t s = 0;
+  for (int t = 1; t < parts; ++t) {
+    const double target = cost[n] * static_cast<double>(t) / static_cast<double>(parts);
+    while (s < n && cost[s] < target) ++s;
+    owned_[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(s);
+  }
+  owned_[static_cast<std::size_t>(parts)] = static_cast<std::uint32_t>(n);
+  // The crossing pairs, part by part in pair order (any thread may evaluate any of them).
+  crossing_.clear();
+  for (int t = 0; t + 1 < parts; ++t) {
+    const std::uint32_t end = owned_[static_cast<std::size_t>(t) + 1];
+    for (std::uint32_t k = firstAsI[owned_[static_cast<std::size_t>(t)]]; k < firstAsI[end]; ++k)
+      if (pairs[k].j >= end) crossing_.push_back(k);
+  }
+  if (parts > 1) pairForce_.resize(kContactSlot * np);
+  partitionGeneration_ = list_.generation();
+}
+
+// The pairs that reach from one part into a later one, [b, e) of their list: evaluated first,
+// into their slots, so that the owner of j can add them before its own pairs (their place in
+// the serial order).
+void DemEngine::crossingForces(std::size_t b, std::size_t e, double& overlap, long& started) {
+  const ContactLaw& law = settings_.contact;
+  const PairKernel kernel{p_, settings_.box, law, settings_.dt, law.damping == DampingForm::Restitution,
+                          2.0 * law.zeta() * std::sqrt(law.kn)};
+  auto& pairs = list_.pairs();
+  for (std::size_t c = b; c < e; ++c) {
+    const std::uint32_t k = crossing_[c];
+    Pair& pr = pairs[k];
+    const bool was = pr.touching;
+    if (kernel.evaluate(pr, kernel.load(pr.i), pr.j, &pairForce_[kContactSlot * k], overlap)) started += was ? 0 : 1;
+  }
+}
+
+void DemEngine::crossingShare(int me, int team, double& overlap, long& started) {
+  const std::size_t nc = crossing_.size(), t = static_cast<std::size_t>(team), m = static_cast<std::size_t>(me);
+  crossingForces(nc * m / t, nc * (m + 1) / t, overlap, started);
+}
+
+// Part t's spheres, in the serial loop's order: each starts from gravity plus the crossing pairs
+// in which it is the j (slots of earlier parts, in pair order); then the pairs of each sphere as
+// i in pair order, i's force and torque summed in registers, j's added in memory, a crossing
+// pair's read from its slot. The list is sorted by i (and j > i), so every pair in which a sphere
+// is the j comes before its own run: the operations on each sum are those of one thread, in the
+// same order, hence bit-identical results for any number of parts.
+void DemEngine::ownedForces(int t, double& overlap, long& started) {
+  const ContactLaw& law = settings_.contact;
+  const PairKernel kernel{p_, settings_.box, law, settings_.dt, law.damping == DampingForm::Restitution,
+                          2.0 * law.zeta() * std::sqrt(law.kn)};
+  const auto& g = settings_.gravity;
+  auto& pairs = list_.pairs();
+  const auto& firstAsI = list_.firstAsI();
+  const auto& firstAsJ = list_.firstAsJ();
+  const auto& asJ = list_.asJ();
+  const std::uint32_t begin = owned_[static_cast<std::size_t>(t)], end = owned_[static_cast<std::size_t>(t) + 1];
+  for (std::uint32_t s = begin; s < end; ++s) {
+    double fx = p_.mass[s] * g[0], fy = p_.mass[s] * g[1], fz = p_.mass[s] * g[2], tx = 0.0, ty = 0.0, tz = 0.0;
+    const double r = p_.radius[s];
+    for (std::uint32_t a = firstAsJ[s]; a < firstAsJ[s + 1]; ++a) {
+      const std::uint32_t k = asJ[a];
+      if (pairs[k].i >= begin) break;  // the rest are this part's own pairs
+      if (!pairs[k].touching) continue;
+      const double* f = &pairForce_[kContactSlot * k];
+      fx += f[0]; fy += f[1]; fz += f[2];
+      tx += -r * f[3]; ty += -r * f[4]; tz += -r * f[5];
+    }
+    p_.fx[s] = fx; p_.fy[s] = fy; p_.fz[s] = fz;
+    p_.tx[s] = tx; p_.ty[s] = ty; p_.tz[s] = tz;
+  }
+  std::size_t k = firstAsI[begin];
+  const std::size_t kEnd = firstAsI[end];
+  while (k < kEnd) {
+    const std::size_t i = pairs[k].i;
+    const Side a = kernel.load(i);
+    double fxi = p_.fx[i], fyi = p_.fy[i], fzi = p_.fz[i], txi = p_.tx[i], tyi = p_.ty[i], tzi = p_.tz[i];
+    for (; k < kEnd && pairs[k].i == i; ++k) {
+      Pair& pr = pairs[k];
+      const std::size_t j = pr.j;
+      double slot[kContactSlot];
+      const double* f = slot;
+      if (j >= end) {  // crossing: evaluated already
+        if (!pr.touching) continue;
+        f = &pairForce_[kContactSlot * k];
+      } else {
         const bool was = pr.touching;
-        double f[kContactSlot];
-        if (!evaluate(pr, a, j, f, overlap)) continue;
+        if (!kernel.evaluate(pr, a, j, slot, overlap)) continue;
         started += was ? 0 : 1;
-        pr.touching = true;
-        const double rj = P.radius[j];
+        const double rj = p_.radius[j];
         p_.fx[j] += f[0]; p_.fy[j] += f[1]; p_.fz[j] += f[2];
-        fxi -= f[0]; fyi -= f[1]; fzi -= f[2];
-        txi += -a.r * f[3]; tyi += -a.r * f[4]; tzi += -a.r * f[5];
         p_.tx[j] += -rj * f[3]; p_.ty[j] += -rj * f[4]; p_.tz[j] += -rj * f[5];
       }
-      p_.fx[i] = fxi; p_.fy[i] = fyi; p_.fz[i] = fzi;
-      p_.tx[i] = txi; p_.ty[i] = tyi; p_.tz[i] = tzi;
+      fxi -= f[0]; fyi -= f[1]; fzi -= f[2];
+      txi += -a.r * f[3]; tyi += -a.r * f[4]; tzi += -a.r * f[5];
     }
-  } else {
-    // Per-pair slots (kept when contact forces are recorded), then gathered per sphere: each
-    // sphere sums gravity, its pairs as j, then its own pairs as i, each in pair order, which
-    // is the order of the serial path, so results are bit-identical for any thread count.
-    pairForce_.resize(kContactSlot * np);
-    touching_.resize(np);
-    const long npl = static_cast<long>(np), nl = static_cast<long>(n);
-    const auto& firstAsI = list_.firstAsI();
-    const auto& firstAsJ = list_.firstAsJ();
-    const auto& asJ = list_.asJ();
+    p_.fx[i] = fxi; p_.fy[i] = fyi; p_.fz[i] = fzi;
+    p_.tx[i] = txi; p_.ty[i] = tyi; p_.tz[i] = tzi;
+  }
+}
+
+// Every pair's force into its slot (the recorded contact forces), then gathered per sphere: each
+// sphere sums gravity, its pairs as j, then its own pairs as i, each in pair order, which is the
+// serial order, so results are bit-identical for any thread count.
+void DemEngine::slotForces(bool parallel, double& overlap, long& started) {
+  const ContactLaw& law = settings_.contact;
+  const PairKernel kernel{p_, settings_.box, law, settings_.dt, law.damping == DampingForm::Restitution,
+                          2.0 * law.zeta() * std::sqrt(law.kn)};
+  const auto& g = settings_.gravity;
+  auto& pairs = list_.pairs();
+  const std::size_t n = p_.size(), np = pairs.size();
+  pairForce_.resize(kContactSlot * np);
+  touching_.resize(np);
+  const long npl = static_cast<long>(np), nl = static_cast<long>(n);
+  const auto& firstAsI = list_.firstAsI();
+  const auto& firstAsJ = list_.firstAsJ();
+  const auto& asJ = list_.asJ();
 #pragma omp parallel if (parallel)
-    {
+  {
 #pragma omp for schedule(static) reduction(max : overlap) reduction(+ : started)
-      for (long k = 0; k < npl; ++k) {
-        const std::size_t kk = static_cast<std::size_t>(k);
-        Pair& pr = pairs[kk];
-        const bool was = pr.touching;
-        double* out = &pairForce_[kContactSlot * kk];
-        touching_[kk] = 0;
-        if (!evaluate(pr, load(pr.i), pr.j, out, overlap)) continue;
-        started += was ? 0 : 1;
-        pr.touching = true;
-        touching_[kk] = 1;
-      }
+    for (long k = 0; k < npl; ++k) {
+      const std::size_t kk = static_cast<std::size_t>(k);
+      Pair& pr = pairs[kk];
+      const bool was = pr.touching;
+      touching_[kk] = 0;
+      if (!kernel.evaluate(pr, kernel.load(pr.i), pr.j, &pairForce_[kContactSlot * kk], overlap)) continue;
+      started += was ? 0 : 1;
+      touching_[kk] = 1;
+    }
 #pragma omp for schedule(static)
-      for (long sl = 0; sl < nl; ++sl) {
-        const std::size_t sp = static_cast<std::size_t>(sl);
-        const double r = P.radius[sp];
-        double fx = p_.fx[sp], fy = p_.fy[sp], fz = p_.fz[sp], tx = 0.0, ty = 0.0, tz = 0.0;
-        for (std::uint32_t a = firstAsJ[sp]; a < firstAsJ[sp + 1]; ++a) {
-          const std::size_t k = asJ[a];
-          if (!touching_[k]) continue;
-          const double* f = &pairForce_[kContactSlot * k];
-          fx += f[0]; fy += f[1]; fz += f[2];
-          tx += -r * f[3]; ty += -r * f[4]; tz += -r * f[5];
-        }
-        for (std::uint32_t k = firstAsI[sp]; k < firstAsI[sp + 1]; ++k) {
-          if (!touching_[k]) continue;
-          const double* f = &pairForce_[kContactSlot * static_cast<std::size_t>(k)];
-          fx -= f[0]; fy -= f[1]; fz -= f[2];
-          tx += -r * f[3]; ty += -r * f[4]; tz += -r * f[5];
-        }
-        p_.fx[sp] = fx; p_.fy[sp] = fy; p_.fz[sp] = fz;
-        p_.tx[sp] = tx; p_.ty[sp] = ty; p_.tz[sp] = tz;
+    for (long sl = 0; sl < nl; ++sl) {
+      const std::size_t sp = static_cast<std::size_t>(sl);
+      const double r = p_.radius[sp];
+      double fx = p_.mass[sp] * g[0], fy = p_.mass[sp] * g[1], fz = p_.mass[sp] * g[2], tx = 0.0, ty = 0.0, tz = 0.0;
+      for (std::uint32_t a = firstAsJ[sp]; a < firstAsJ[sp + 1]; ++a) {
+        const std::size_t k = asJ[a];
+        if (!touching_[k]) continue;
+        const double* f = &pairForce_[kContactSlot * k];
+        fx += f[0]; fy += f[1]; fz += f[2];
+        tx += -r * f[3]; ty += -r * f[4]; tz += -r * f[5];
+      }
+      for (std::uint32_t k = firstAsI[sp]; k < firstAsI[sp + 1]; ++k) {
+        if (!touching_[k]) continue;
+        const double* f = &pairForce_[kContactSlot * static_cast<std::size_t>(k)];
+        fx -= f[0]; fy -= f[1]; fz -= f[2];
+        tx += -r * f[3]; ty += -r * f[4]; tz += -r * f[5];
+      }
+      p_.fx[sp] = fx; p_.fy[sp] = fy; p_.fz[sp] = fz;
+      p_.tx[sp] = tx; p_.ty[sp] = ty; p_.tz[sp] = tz;
+    }
+  }
+}
+
+void DemEngine::computeForces() {
+  const std::size_t n = p_.size();
+  double overlap = 0.0;
+  long started = 0;
+  const int parts = forceParts();
+  if (recordContacts_) {
+    slotForces(parts > 1, overlap, started);
+  } else {
+    // Owner computes: the spheres in contiguous parts, one per thread; one part is the serial
+    // loop itself.
+    if (partitionStale(parts)) partitionSpheres(parts);
+    if (parts == 1) {
+      ownedForces(0, overlap, started);
+    } else {
+#pragma omp parallel num_threads(parts) reduction(max : overlap) reduction(+ : started)
+      {
+        // Any team size works: a thread takes parts t, t + team, ... (each part's work is independent).
+        const int team = teamSize(), me = threadIndex();
+        crossingShare(me, team, overlap, started);
+#pragma omp barrier
+        for (int t = me; t < parts; t += team) ownedForces(t, overlap, started);
       }
     }
   }
   maxOverlapSeen_ = overlap;
   collisions_ += started;
-  if (settings_.wall) {
-    const double z0 = settings_.wall->z0;
-    const Vec nrm{0.0, 0.0, 1.0};
-    for (std::size_t i = 0; i < n; ++i) {
-      if (p_.fixed(i)) continue;
-      const double delta = z0 - (p_.z[i] - p_.radius[i]);
-      if (delta <= 0.0) {
-        wallXi_[i] = {0.0, 0.0, 0.0};
-        continue;
-      }
-      maxOverlapSeen_ = std::max(maxOverlapSeen_, delta / (2.0 * p_.radius[i]));
-      const Vec w{p_.wx[i], p_.wy[i], p_.wz[i]};
-      const Vec vc = Vec{p_.vx[i], p_.vy[i], p_.vz[i]} + cross(w, (-p_.radius[i]) * nrm);
-      const double vn = dot(vc, nrm);
-      const double fn = law.kn * delta - law.normalDamping(p_.body.empty() ? p_.mass[i] : 1.0 / p_.invMass[i]) * vn;
-      const Vec vt = vc - vn * nrm;
-      const Vec ft = tangential(wallXi_[i], nrm, 1.0, vt, fn, law, dt);
-      p_.fx[i] += ft.x; p_.fy[i] += ft.y; p_.fz[i] += fn + ft.z;
-      const Vec t = cross((-p_.radius[i]) * nrm, ft);
-      p_.tx[i] += t.x; p_.ty[i] += t.y; p_.tz[i] += t.z;
+  wallForces(0, n, maxOverlapSeen_);
+}
+
+// The base plane's contacts (a wall below the spheres, if the scene has one) of spheres [b, e):
+// each sphere's own, added after its pair forces.
+void DemEngine::wallForces(std::size_t b, std::size_t e, double& overlap) {
+  if (!settings_.wall) return;
+  const ContactLaw& law = settings_.contact;
+  const double dt = settings_.dt;
+  const double z0 = settings_.wall->z0;
+  const Vec nrm{0.0, 0.0, 1.0};
+  for (std::size_t i = b; i < e; ++i) {
+    if (p_.fixed(i)) continue;
+    const double delta = z0 - (p_.z[i] - p_.radius[i]);
+    if (delta <= 0.0) {
+      wallXi_[i] = {0.0, 0.0, 0.0};
+      continue;
     }
+    overlap = std::max(overlap, delta / (2.0 * p_.radius[i]));
+    const Vec w{p_.wx[i], p_.wy[i], p_.wz[i]};
+    const Vec vc = Vec{p_.vx[i], p_.vy[i], p_.vz[i]} + cross(w, (-p_.radius[i]) * nrm);
+    const double vn = dot(vc, nrm);
+    const double fn = law.kn * delta - law.normalDamping(p_.body.empty() ? p_.mass[i] : 1.0 / p_.invMass[i]) * vn;
+    const Vec vt = vc - vn * nrm;
+    const Vec ft = tangential(wallXi_[i], nrm, 1.0, vt, fn, law, dt);
+    p_.fx[i] += ft.x; p_.fy[i] += ft.y; p_.fz[i] += fn + ft.z;
+    const Vec t = cross((-p_.radius[i]) * nrm, ft);
+    p_.tx[i] += t.x; p_.ty[i] += t.y; p_.tz[i] += t.z;
   }
 }
 
-void DemEngine::step() {
-  if (bodies_) {
-    stepBodies();
-    return;
-  }
+// Velocity Verlet of spheres [b, e): the first half kick and the drift, kept inside the
+// periodic box. A particle moves far less than L in one step, so one conditional shift suffices
+// (std::floor is a library call on baseline x86-64).
+void DemEngine::kickDrift(std::size_t b, std::size_t e) {
   const double dt = settings_.dt, h = 0.5 * dt;
-  const std::size_t n = p_.size();
   const double Lx = settings_.box.Lx, Ly = settings_.box.Ly, Lz = settings_.box.Lz;
-  // Keep positions inside the periodic box. A particle moves far less than L in one step, so
-  // one conditional shift suffices (std::floor is a library call on baseline x86-64).
   auto into = [](double& v, double L) {
     if (L <= 0.0) return;
     if (v >= L) v -= L;
     else if (v < 0.0) v += L;
   };
-  const long nl = static_cast<long>(n);
-  for (long il = 0; il < nl; ++il) {
-    const std::size_t i = static_cast<std::size_t>(il);
+  for (std::size_t i = b; i < e; ++i) {
     const double im = p_.invMass[i], ii = p_.invInertia[i];
     p_.vx[i] += h * p_.fx[i] * im; p_.vy[i] += h * p_.fy[i] * im; p_.vz[i] += h * p_.fz[i] * im;
     p_.wx[i] += h * p_.tx[i] * ii; p_.wy[i] += h * p_.ty[i] * ii; p_.wz[i] += h * p_.tz[i] * ii;
@@ -380,13 +515,15 @@ void DemEngine::step() {
     into(p_.y[i], Ly);
     into(p_.z[i], Lz);
   }
-  list_.update(p_);
-  computeForces();
-  // Second half kick, with the loss and finiteness checks folded in (one pass over memory).
+}
+
+// The second half kick of spheres [b, e), with the loss and finiteness checks folded in (one
+// pass over memory); true if one failed.
+bool DemEngine::kickCheck(std::size_t b, std::size_t e) {
+  const double h = 0.5 * settings_.dt;
   const double lossZ = settings_.lossBelowZ;
   bool bad = false;
-  for (long il = 0; il < nl; ++il) {
-    const std::size_t i = static_cast<std::size_t>(il);
+  for (std::size_t i = b; i < e; ++i) {
     const double im = p_.invMass[i], ii = p_.invInertia[i];
     p_.vx[i] += h * p_.fx[i] * im; p_.vy[i] += h * p_.fy[i] * im; p_.vz[i] += h * p_.fz[i] * im;
     p_.wx[i] += h * p_.tx[i] * ii; p_.wy[i] += h * p_.ty[i] * ii; p_.wz[i] += h * p_.tz[i] * ii;
@@ -394,7 +531,62 @@ void DemEngine::step() {
     const double probe = p_.x[i] + p_.z[i] + p_.vx[i] + p_.vz[i];
     bad = bad || (p_.z[i] < lossZ && im > 0.0) || !(std::fabs(probe) < 1e300);
   }
-  time_ += dt;
+  return bad;
+}
+
+void DemEngine::step() {
+  if (bodies_) {
+    stepBodies();
+    return;
+  }
+  const std::size_t n = p_.size();
+  const int parts = forceParts();
+  bool bad = false;
+  if (parts == 1 || recordContacts_) {
+    kickDrift(0, n);
+    list_.update(p_);
+    computeForces();
+    bad = kickCheck(0, n);
+  } else {
+    // One parallel region per step: each thread drifts, computes and kicks its own parts; the
+    // list update (and the new partition after a rebuild) is one thread's, between barriers.
+    // The operations on every sphere are those of the one-thread step, in the same order.
+    if (partitionStale(parts)) partitionSpheres(parts);
+    double overlap = 0.0;
+    long started = 0;
+    bool rebuild = false;  // shared: a thread whose spheres moved beyond the skin sets it
+#pragma omp parallel num_threads(parts) reduction(max : overlap) reduction(+ : started) reduction(|| : bad)
+    {
+      const int team = teamSize(), me = threadIndex();
+      bool moved = false;
+      for (int t = me; t < parts; t += team) {
+        const std::size_t b = owned_[static_cast<std::size_t>(t)], e = owned_[static_cast<std::size_t>(t) + 1];
+        kickDrift(b, e);
+        moved = moved || list_.needsBuild(p_, b, e);
+      }
+      if (moved) {
+#pragma omp atomic write
+        rebuild = true;
+      }
+#pragma omp barrier
+#pragma omp single
+      {
+        if (rebuild) list_.build(p_);
+        if (partitionStale(parts)) partitionSpheres(parts);
+      }
+      crossingShare(me, team, overlap, started);
+#pragma omp barrier
+      for (int t = me; t < parts; t += team) {
+        const std::size_t b = owned_[static_cast<std::size_t>(t)], e = owned_[static_cast<std::size_t>(t) + 1];
+        ownedForces(t, overlap, started);
+        wallForces(b, e, overlap);
+        bad = kickCheck(b, e) || bad;
+      }
+    }
+    maxOverlapSeen_ = overlap;
+    collisions_ += started;
+  }
+  time_ += settings_.dt;
   ++steps_;
   if (bad || maxOverlapSeen_ > settings_.maxOverlap) check();
 }

@@ -8,18 +8,18 @@ namespace granflow::dem {
 NeighborList::NeighborList(const Box& box, double skin) : box_(box), skin_(skin) {}
 
 bool NeighborList::update(const Particles& p) {
-  if (x0_.size() != p.size()) {
-    build(p);
-    return true;
-  }
+  if (!needsBuild(p, 0, p.size())) return false;
+  build(p);
+  return true;
+}
+
+bool NeighborList::needsBuild(const Particles& p, std::size_t begin, std::size_t end) const {
+  if (x0_.size() != p.size()) return true;
   const double limit = 0.25 * skin_ * skin_;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     const double dx = Box::wrap(p.x[i] - x0_[i], box_.Lx), dy = Box::wrap(p.y[i] - y0_[i], box_.Ly),
                  dz = Box::wrap(p.z[i] - z0_[i], box_.Lz);
-    if (dx * dx + dy * dy + dz * dz > limit) {
-      build(p);
-      return true;
-    }
+    if (dx * dx + dy * dy + dz * dz > limit) return true;
   }
   return false;
 }
@@ -144,6 +144,7 @@ void NeighborList::build(const Particles& p) {
 }
 
 void NeighborList::indexBySphere(std::size_t n) {
+  ++generation_;
   // Counting sorts by i and by j; the second is stable, so each sphere's pairs as j stay in
   // pair order.
   firstAsI_.assign(n + 1, 0);

@@ -33,9 +33,10 @@ struct DemSettings {
   double skin = 0.1;                                ///< d
   std::optional<FlatWall> wall;
   double maxOverlap = 0.05;  ///< of the smaller diameter: beyond it the run stops
-  /// The pair loop runs on OpenMP threads only above this many pairs: on the 2-vCPU machine
-  /// measured here a second thread slowed 30k-pair chutes down (fork/join per step).
-  long parallelPairThreshold = 200000;
+  /// The step runs on OpenMP threads only above this many pairs (one parallel region per step,
+  /// three barriers): on the 2-vCPU machine measured here two threads gave 0.94x one at H = 4 d
+  /// (475 spheres, about 3000 pairs) and 1.6x at H = 20 d (2230 spheres, about 15 000 pairs).
+  long parallelPairThreshold = 10000;
   /// A moving particle below this z has fallen through the base: the run stops.
   double lossBelowZ = -1e300;
 };
@@ -122,6 +123,19 @@ class DemEngine {
 
  private:
   void computeForces();
+  // The force loop's jobs (DemEngine.cpp): the owner-computes partition of the spheres, the
+  // crossing pairs (a thread's share of them), a part's own spheres, and the per-pair slots with their gather (kept
+  // when contact forces are recorded).
+  int forceParts() const;
+  bool partitionStale(int parts) const;
+  void partitionSpheres(int parts);
+  void wallForces(std::size_t begin, std::size_t end, double& overlap);
+  void kickDrift(std::size_t begin, std::size_t end);
+  bool kickCheck(std::size_t begin, std::size_t end);
+  void crossingForces(std::size_t begin, std::size_t end, double& overlap, long& started);
+  void crossingShare(int thread, int team, double& overlap, long& started);
+  void ownedForces(int part, double& overlap, long& started);
+  void slotForces(bool parallel, double& overlap, long& started);
   void check() const;
   void checkTimeStep();
   void stepBodies();
@@ -137,6 +151,12 @@ class DemEngine {
   std::optional<Bodies> bodies_;
   std::vector<double> pairForce_;  // kContactSlot per pair: force on j, then n x F_t
   std::vector<char> touching_;     // per pair, beside the slots: in contact at this evaluation
+  // The owner-computes partition: part t owns spheres [owned_[t], owned_[t + 1]); crossing_
+  // lists the pairs whose j lies in a later part than i. Valid for the list generation it was
+  // made for.
+  std::vector<std::uint32_t> owned_;
+  std::vector<std::uint32_t> crossing_;
+  long partitionGeneration_ = -1;
   double time_ = 0.0, tcMin_ = 0.0, maxOverlapSeen_ = 0.0;
   long steps_ = 0, collisions_ = 0;
   bool recordContacts_ = false;

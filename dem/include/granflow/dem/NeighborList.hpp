@@ -39,6 +39,9 @@ class NeighborList {
   /// Rebuilds if any particle moved more than skin/2 since the last build (or never built).
   /// Returns true when it rebuilt.
   bool update(const Particles& p);
+  /// Whether update() would rebuild, from particles [begin, end) alone: the list was never
+  /// built for p's count, or one of them moved more than skin/2 (threads check their ranges).
+  bool needsBuild(const Particles& p, std::size_t begin, std::size_t end) const;
   void build(const Particles& p);
   std::vector<Pair>& pairs() { return pairs_; }
   const std::vector<Pair>& pairs() const { return pairs_; }
@@ -58,6 +61,9 @@ class NeighborList {
   const std::vector<std::uint32_t>& firstAsI() const { return firstAsI_; }
   const std::vector<std::uint32_t>& firstAsJ() const { return firstAsJ_; }
   const std::vector<std::uint32_t>& asJ() const { return asJ_; }
+  /// Changes whenever the pairs do (every build and restore): what a user of the pair indices
+  /// compares to know its own tables are stale.
+  long generation() const { return generation_; }
 
  private:
   void indexBySphere(std::size_t spheres);
@@ -67,6 +73,7 @@ class NeighborList {
   std::vector<double> x0_, y0_, z0_;
   std::vector<std::uint32_t> firstAsI_, firstAsJ_, asJ_;
   long rebuilds_ = 0;
+  long generation_ = 0;
 };
 
 /// All pairs closer than r_i + r_j + skin by brute force (for tests).
