@@ -96,7 +96,7 @@ DemEngine::DemEngine(Particles particles, Bodies bodies, const DemSettings& sett
   for (std::size_t b = 0; b < bodies_->size(); ++b) bodies_->placeSpheres(b, p_, settings_.box.Lx, settings_.box.Ly);
   list_.build(p_);
   computeForces();
-  gatherToBodies();
+  gatherToBodies(0, bodies_->size());
 }
 
 DemEngine::DemEngine(const EngineState& st, const DemSettings& settings)
@@ -270,7 +270,9 @@ int DemEngine::forceParts() const {
 
 bool DemEngine::partitionStale(int parts) const {
   return partitionGeneration_ != list_.generation() || owned_.size() != static_cast<std::size_t>(parts) + 1 ||
-         owned_.back() != p_.size();
+         owned_.back() != p_.size() ||
+         // setRecordContactForces(false) frees the slots the crossing pairs write into.
+         (parts > 1 && pairForce_.size() != kContactSlot * list_.pairs().size());
 }
 
 void DemEngine::partitionSpheres(int parts) {
@@ -365,21 +367,22 @@ void DemEngine::ownedForces(int t, double& overlap, long& started) {
     for (; k < kEnd && pairs[k].i == i; ++k) {
       Pair& pr = pairs[k];
       const std::size_t j = pr.j;
-      double slot[kContactSlot];
-      const double* f = slot;
-      if (j >= end) {  // crossing: evaluated already
+      if (j >= end) {  // crossing: evaluated already, into its slot
         if (!pr.touching) continue;
-        f = &pairForce_[kContactSlot * k];
-      } else {
-        const bool was = pr.touching;
-        if (!kernel.evaluate(pr, a, j, slot, overlap)) continue;
-        started += was ? 0 : 1;
-        const double rj = p_.radius[j];
-        p_.fx[j] += f[0]; p_.fy[j] += f[1]; p_.fz[j] += f[2];
-        p_.tx[j] += -rj * f[3]; p_.ty[j] += -rj * f[4]; p_.tz[j] += -rj * f[5];
+        const double* f = &pairForce_[kContactSlot * k];
+        fxi -= f[0]; fyi -= f[1]; fzi -= f[2];
+        txi += -a.r * f[3]; tyi += -a.r * f[4]; tzi += -a.r * f[5];
+        continue;
       }
+      const bool was = pr.touching;
+      double f[kContactSlot];
+      if (!kernel.evaluate(pr, a, j, f, overlap)) continue;
+      started += was ? 0 : 1;
+      const double rj = p_.radius[j];
+      p_.fx[j] += f[0]; p_.fy[j] += f[1]; p_.fz[j] += f[2];
       fxi -= f[0]; fyi -= f[1]; fzi -= f[2];
       txi += -a.r * f[3]; tyi += -a.r * f[4]; tzi += -a.r * f[5];
+      p_.tx[j] += -rj * f[3]; p_.ty[j] += -rj * f[4]; p_.tz[j] += -rj * f[5];
     }
     p_.fx[i] = fxi; p_.fy[i] = fyi; p_.fz[i] = fzi;
     p_.tx[i] = txi; p_.ty[i] = tyi; p_.tz[i] = tzi;
@@ -594,11 +597,13 @@ void DemEngine::step() {
 // Clumps: velocity Verlet for the centres of mass, NO_SQUISH for the orientations (half kicks of
 // the space-frame angular momentum by the torque around a free rotation), the spheres placed
 // from their bodies before the force evaluation and their forces gathered back after it.
-void DemEngine::stepBodies() {
+// Bodies [b0, b1): the first half kick, the drift (kept in the periodic box), the free rotation
+// (NO_SQUISH) and their spheres placed. Each body is independent of the others.
+void DemEngine::driftBodies(std::size_t b0, std::size_t b1) {
   Bodies& B = *bodies_;
   const double dt = settings_.dt, h = 0.5 * dt;
   const double Lx = settings_.box.Lx, Ly = settings_.box.Ly;
-  for (std::size_t b = 0; b < B.size(); ++b) {
+  for (std::size_t b = b0; b < b1; ++b) {
     const double im = B.invMass[b];
     B.vx[b] += h * B.fx[b] * im; B.vy[b] += h * B.fy[b] * im; B.vz[b] += h * B.fz[b] * im;
     for (int k = 0; k < 3; ++k) B.L[b][static_cast<std::size_t>(k)] += h * B.torque[b][static_cast<std::size_t>(k)];
@@ -608,27 +613,59 @@ void DemEngine::stepBodies() {
     freeRotation(B.q[b], B.L[b], B.inertia[b], dt);
     B.placeSpheres(b, p_, Lx, Ly);
   }
-  list_.update(p_);
-  computeForces();
-  gatherToBodies();
+}
+
+// Bodies [b0, b1): their spheres' forces gathered, the second half kick and the loss and
+// finiteness checks; true if one failed.
+bool DemEngine::kickBodies(std::size_t b0, std::size_t b1) {
+  Bodies& B = *bodies_;
+  const double h = 0.5 * settings_.dt;
+  gatherToBodies(b0, b1);
   bool bad = false;
-  for (std::size_t b = 0; b < B.size(); ++b) {
+  for (std::size_t b = b0; b < b1; ++b) {
     const double im = B.invMass[b];
     B.vx[b] += h * B.fx[b] * im; B.vy[b] += h * B.fy[b] * im; B.vz[b] += h * B.fz[b] * im;
     for (int k = 0; k < 3; ++k) B.L[b][static_cast<std::size_t>(k)] += h * B.torque[b][static_cast<std::size_t>(k)];
     const double probe = B.x[b] + B.z[b] + B.vx[b] + B.vz[b] + B.L[b][1];
     bad |= B.z[b] < settings_.lossBelowZ || !(std::fabs(probe) < 1e300);
   }
+  return bad;
+}
+
+void DemEngine::stepBodies() {
+  const std::size_t nb = bodies_->size();
+  const int parts = forceParts();
+  bool bad = false;
+  if (parts == 1) {
+    driftBodies(0, nb);
+    list_.update(p_);
+    computeForces();
+    bad = kickBodies(0, nb);
+  } else {
+    // The body loops split into equal contiguous ranges, one per thread (each body's operations
+    // are those of one thread, so results do not depend on the thread count); the forces are
+    // computeForces' own parallel region.
+    const long nparts = parts;
+#pragma omp parallel for schedule(static, 1) num_threads(parts)
+    for (long t = 0; t < nparts; ++t) driftBodies(nb * static_cast<std::size_t>(t) / static_cast<std::size_t>(parts),
+                                                  nb * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(parts));
+    list_.update(p_);
+    computeForces();
+#pragma omp parallel for schedule(static, 1) num_threads(parts) reduction(|| : bad)
+    for (long t = 0; t < nparts; ++t)
+      bad = kickBodies(nb * static_cast<std::size_t>(t) / static_cast<std::size_t>(parts),
+                       nb * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(parts)) || bad;
+  }
   spheresBehind_ = true;  // their full-step velocities are placed when observed (syncSpheres)
-  time_ += dt;
+  time_ += settings_.dt;
   ++steps_;
   if (bad || maxOverlapSeen_ > settings_.maxOverlap) check();
 }
 
-void DemEngine::gatherToBodies() {
+void DemEngine::gatherToBodies(std::size_t b0, std::size_t b1) {
   Bodies& B = *bodies_;
   const double Lx = settings_.box.Lx, Ly = settings_.box.Ly;
-  for (std::size_t b = 0; b < B.size(); ++b) {
+  for (std::size_t b = b0; b < b1; ++b) {
     double F[3] = {0.0, 0.0, 0.0}, T[3] = {0.0, 0.0, 0.0};
     for (std::uint32_t k = 0; k < B.count[b]; ++k) {
       const std::size_t i = B.first[b] + k;

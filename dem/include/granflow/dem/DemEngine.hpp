@@ -139,7 +139,9 @@ class DemEngine {
   void check() const;
   void checkTimeStep();
   void stepBodies();
-  void gatherToBodies();
+  void driftBodies(std::size_t b0, std::size_t b1);
+  bool kickBodies(std::size_t b0, std::size_t b1);
+  void gatherToBodies(std::size_t b0, std::size_t b1);
   void syncSpheres() const;
   // Mutable for syncSpheres alone: placing the spheres from their bodies changes no state
   // that the dynamics reads before the next placement.
