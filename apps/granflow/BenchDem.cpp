@@ -280,7 +280,7 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part, boo
   if (!cases.empty())
     std::cout << "the paper's chute (spheres: 20 d x 5 d; rods: the LAMMPS reference's 20 d x 5 d), paper contact parameters (k_n = 7.5e5 m g/d, dt = 6.26e-5 tau), "
                  "spheres at 25 deg and AR 3 rods at 35 deg in dense flow (a settled bed, 2.5 tau at 60 deg, 10 tau at the angle), 1 to --threads threads (spheres: the whole step on "
-                 "threads, owner computes; rods: the force loop, their rigid-body update serial), the thread counts taking turns "
+                 "threads, owner computes; rods: the force loop and the rigid-body update over ranges of bodies), the thread counts taking turns "
                  "within each repeat; median and best of the repeats, in sphere-steps/s\n"
               << std::left << std::setw(6) << "AR" << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(9) << "bodies"
               << std::setw(10) << "spheres" << std::setw(15) << "sphere-steps/s" << std::setw(13) << "best" << std::setw(15)
