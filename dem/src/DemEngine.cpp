@@ -367,22 +367,21 @@ void DemEngine::ownedForces(int t, double& overlap, long& started) {
     for (; k < kEnd && pairs[k].i == i; ++k) {
       Pair& pr = pairs[k];
       const std::size_t j = pr.j;
-      if (j >= end) {  // crossing: evaluated already, into its slot
+      double slot[kContactSlot];
+      const double* f = slot;
+      if (j >= end) {  // crossing: evaluated already, into its slot; j's share is j's part's
         if (!pr.touching) continue;
-        const double* f = &pairForce_[kContactSlot * k];
-        fxi -= f[0]; fyi -= f[1]; fzi -= f[2];
-        txi += -a.r * f[3]; tyi += -a.r * f[4]; tzi += -a.r * f[5];
-        continue;
+        f = &pairForce_[kContactSlot * k];
+      } else {
+        const bool was = pr.touching;
+        if (!kernel.evaluate(pr, a, j, slot, overlap)) continue;
+        started += was ? 0 : 1;
+        const double rj = p_.radius[j];
+        p_.fx[j] += f[0]; p_.fy[j] += f[1]; p_.fz[j] += f[2];
+        p_.tx[j] += -rj * f[3]; p_.ty[j] += -rj * f[4]; p_.tz[j] += -rj * f[5];
       }
-      const bool was = pr.touching;
-      double f[kContactSlot];
-      if (!kernel.evaluate(pr, a, j, f, overlap)) continue;
-      started += was ? 0 : 1;
-      const double rj = p_.radius[j];
-      p_.fx[j] += f[0]; p_.fy[j] += f[1]; p_.fz[j] += f[2];
       fxi -= f[0]; fyi -= f[1]; fzi -= f[2];
       txi += -a.r * f[3]; tyi += -a.r * f[4]; tzi += -a.r * f[5];
-      p_.tx[j] += -rj * f[3]; p_.ty[j] += -rj * f[4]; p_.tz[j] += -rj * f[5];
     }
     p_.fx[i] = fxi; p_.fy[i] = fyi; p_.fz[i] = fzi;
     p_.tx[i] = txi; p_.ty[i] = tyi; p_.tz[i] = tzi;
