@@ -645,15 +645,13 @@ void DemEngine::stepBodies() {
     // are those of one thread, so results do not depend on the thread count); the forces are
     // computeForces' own parallel region.
     const long nparts = parts;
+    const auto first = [nb, parts](long t) { return nb * static_cast<std::size_t>(t) / static_cast<std::size_t>(parts); };
 #pragma omp parallel for schedule(static, 1) num_threads(parts)
-    for (long t = 0; t < nparts; ++t) driftBodies(nb * static_cast<std::size_t>(t) / static_cast<std::size_t>(parts),
-                                                  nb * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(parts));
+    for (long t = 0; t < nparts; ++t) driftBodies(first(t), first(t + 1));
     list_.update(p_);
     computeForces();
 #pragma omp parallel for schedule(static, 1) num_threads(parts) reduction(|| : bad)
-    for (long t = 0; t < nparts; ++t)
-      bad = kickBodies(nb * static_cast<std::size_t>(t) / static_cast<std::size_t>(parts),
-                       nb * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(parts)) || bad;
+    for (long t = 0; t < nparts; ++t) bad = kickBodies(first(t), first(t + 1)) || bad;
   }
   spheresBehind_ = true;  // their full-step velocities are placed when observed (syncSpheres)
   time_ += settings_.dt;
