@@ -41,10 +41,11 @@ CampaignFit fitCampaign(const std::vector<SteadyPoint>& steady, const std::vecto
           continue;
         }
         std::ostringstream why;
-        why << "the steady row at theta = " << p.thetaDeg << " deg, H = " << p.H << " d is left out of the Froude fit: it lies "
-            << (std::isfinite(hs) ? "at or above theta2 = " : "at or below theta1 = ")
-            << (std::isfinite(hs) ? f.hstop.curve.theta2Deg() : f.hstop.curve.theta1Deg()) << " deg of the fitted h_stop curve, where h_stop is "
-            << (std::isfinite(hs) ? "0" : "infinite");
+        why << "the steady row at theta = " << p.thetaDeg << " deg, H = " << p.H << " d is left out of the Froude fit: it lies ";
+        if (std::isfinite(hs))
+          why << "at or above theta2 = " << f.hstop.curve.theta2Deg() << " deg of the fitted h_stop curve, where h_stop is 0";
+        else
+          why << "at or below theta1 = " << f.hstop.curve.theta1Deg() << " deg of the fitted h_stop curve, where h_stop is infinite";
         f.exclusions.push_back(why.str());
         f.excludedSteady.push_back(p);
       }
