@@ -85,9 +85,8 @@ CsvTable readCsv(const std::filesystem::path& file, const std::vector<std::strin
       const auto res = std::from_chars(b, e, v);
       if (cells[i].empty() || res.ec != std::errc() || res.ptr != e)
         throw InputError(here + ": column '" + t.columns[i] + "': '" + printable(cells[i]) + "' is not a number");
-      const bool unknown = !std::isfinite(v) &&
-                           std::find(unknownAllowed.begin(), unknownAllowed.end(), t.columns[i]) != unknownAllowed.end();
-      if (!std::isfinite(v) && !unknown)
+      if (!std::isfinite(v) &&
+          std::find(unknownAllowed.begin(), unknownAllowed.end(), t.columns[i]) == unknownAllowed.end())
         throw InputError(here + ": column '" + t.columns[i] + "' is " + cells[i] + " (must be finite)");
       row.push_back(v);
     }
