@@ -20,6 +20,7 @@ add_library(granflow_app STATIC
   lib/src/Interrupt.cpp
   lib/src/CommandLog.cpp
   lib/src/HstopCheckpoint.cpp
+  lib/src/CheckpointEngine.cpp
   lib/src/DemScene.cpp
   lib/src/FidelityPresets.cpp
   lib/src/RunCost.cpp

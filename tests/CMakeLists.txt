@@ -9,6 +9,7 @@ add_executable(granflow_tests
   test_compare_cli.cpp
   test_contract_tables.cpp
   test_dem_checkpoint.cpp
+  test_checkpoint_engine.cpp
   test_dem_clumps.cpp
   test_dem_contact.cpp
   test_dem_observables.cpp

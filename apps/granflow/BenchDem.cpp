@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "Commands.hpp"
+#include "granflow/app/CheckpointEngine.hpp"
 #include "granflow/app/CsvTable.hpp"
 #include "granflow/app/FidelityPresets.hpp"
 #include "granflow/app/InputError.hpp"
@@ -155,24 +156,25 @@ BenchBed benchBed(double ar, double H, bool quick) {
   return {std::move(chute), std::move(bed), ar, H, seconds(start)};
 }
 
-/// Throughput rows at 1 .. maxThreads threads; with `lammps` non-null, LAMMPS runs the same state for
-/// the same steps between the 1-thread repeats (interleaved, so both see the machine's state)
-/// and its deck is kept in `lammps`.
-std::vector<DemBenchRow> benchChute(const BenchBed& b, double flowTau, long timedSteps, int repeats, int maxThreads,
-                                    app::LammpsDeck* lammps = nullptr) {
-  const dem::Chute& chute = b.chute;
-  const dem::SettledBed& bed = b.bed;
-  const double ar = b.ar, H = b.H;
-  const double theta = ar > 1.0 ? 35.0 : 25.0;  // rods need a steeper slope to flow
-  dem::DemSettings paper = paperSettings(chute, 60.0);
-  auto engine = dem::startEngine(bed.particles, bed.bodies, paper);
-  dem::DemEngine& e = *engine;
-  // Dense flow, as the protocols see it: a short 60 deg phase (a quarter of the hstop
-  // protocol's 16 tau) sets the layer moving, then flowTau at theta. From rest at theta the
-  // layer only creeps for tens of tau (u = 0.67 after 10 tau at 25 deg, H = 20 d).
-  e.run(static_cast<long>(flowTau / 4.0 / paper.dt));
-  e.setGravity(dem::tiltedGravity(theta));
-  e.run(static_cast<long>(flowTau / paper.dt));
+/// The bench's yardstick state: from the settled bed, dense flow as the protocols see it. A short
+/// 60 deg phase (a quarter of the hstop protocol's 16 tau) sets the layer moving, then flowTau
+/// at 25 deg (rods 35 deg: they need a steeper slope to flow). From rest at the angle the layer
+/// only creeps for tens of tau (u = 0.67 after 10 tau at 25 deg, H = 20 d).
+std::unique_ptr<dem::DemEngine> flowingBed(const BenchBed& b, double flowTau) {
+  const dem::DemSettings paper = paperSettings(b.chute, 60.0);
+  auto engine = dem::startEngine(b.bed.particles, b.bed.bodies, paper);
+  engine->run(static_cast<long>(flowTau / 4.0 / paper.dt));
+  engine->setGravity(dem::tiltedGravity(b.ar > 1.0 ? 35.0 : 25.0));
+  engine->run(static_cast<long>(flowTau / paper.dt));
+  return engine;
+}
+
+/// Throughput rows of the engine's state at 1 .. maxThreads threads, the flow continuing through
+/// the repeats; with `lammps` non-null, LAMMPS runs the same state for the same steps between the
+/// 1-thread repeats (interleaved, so both see the machine's state) and its deck is kept in `lammps`.
+std::vector<DemBenchRow> benchEngine(dem::DemEngine& e, const dem::Chute& chute, double ar, double H, long timedSteps, int repeats,
+                                     int maxThreads, app::LammpsDeck* lammps = nullptr) {
+  const double dt = e.settings().dt;
   std::vector<DemBenchRow> rows;
   const int saved = omp_get_max_threads();
   std::ostringstream label;
@@ -224,7 +226,7 @@ std::vector<DemBenchRow> benchChute(const BenchBed& b, double flowTau, long time
     row.atoms = e.particles().size();
     row.rate = work / w[w.size() / 2];
     row.bestRate = work / w.front();
-    row.wallPerTau = w[w.size() / 2] / (static_cast<double>(timedSteps) * paper.dt);
+    row.wallPerTau = w[w.size() / 2] / (static_cast<double>(timedSteps) * dt);
     row.u = speeds[static_cast<std::size_t>(threads - 1)];  // mean over its repeats
     if (threads == 1 && !lammpsRates.empty()) {
       row.lammpsRate = lammpsRates[lammpsRates.size() / 2];
@@ -263,10 +265,29 @@ DemExtremeRow extremeChute(const BenchBed& b, double tau) {
   return row;
 }
 
-int runBenchDem(const std::string& out, bool quick, const std::string& part, bool lammps, int maxThreads) {
+void printRowHeader(bool lammps) {
+  std::cout << std::left << std::setw(6) << "AR" << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(9) << "bodies"
+            << std::setw(10) << "spheres" << std::setw(15) << "sphere-steps/s" << std::setw(13) << "best" << std::setw(15)
+            << "body-steps/s" << std::setw(15) << "wall s per tau" << std::setw(19) << "mean u (sqrt(gd))"
+            << (lammps ? "LAMMPS same state: sphere-steps/s, best, ours/LAMMPS (median of the paired repeats)" : "") << std::endl;
+}
+
+void printRow(const DemBenchRow& r) {
+  const double bodyRate = r.rate * static_cast<double>(r.bodies) / static_cast<double>(r.atoms);
+  std::cout << std::setw(6) << r.ar << std::setw(8) << r.H << std::setw(9) << r.threads << std::setw(9) << r.bodies << std::setw(10)
+            << r.atoms << std::setw(15) << r.rate << std::setw(13) << r.bestRate << std::setw(15) << bodyRate
+            << std::setw(15) << r.wallPerTau << std::setw(19) << r.u;
+  if (r.lammpsRate > 0.0) std::cout << r.lammpsRate << ", " << r.lammpsBest << ", " << r.pairedRatio;
+  std::cout << std::endl;
+}
+
+/// Timed steps per repeat, by kind of particle: each repeat costs about as much as the next.
+long timedStepsFor(const dem::Chute& chute) { return chute.bodies ? 1000 : 4000; }
+
+int runBenchDem(const std::string& out, bool quick, const std::string& part, bool lammps, int maxThreads, const std::string& from) {
   const app::RunRecord record(commandLine(), "");
-  const bool spheres = part == "all" || part == "spheres", rods = part == "all" || part == "rods",
-             extremes = part == "all" || part == "extremes";
+  const bool spheres = from.empty() && (part == "all" || part == "spheres"), rods = from.empty() && (part == "all" || part == "rods"),
+             extremes = from.empty() && (part == "all" || part == "extremes");
   std::cout << std::left << std::setprecision(3);
   std::vector<DemBenchRow> rows;
   std::vector<DemExtremeRow> extremeRows;
@@ -274,6 +295,27 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part, boo
   std::vector<Case> cases;
   if (lammps && !app::onPath("lmp"))
     throw app::InputError("granflow bench dem --lammps: `lmp` is not on PATH (Debian: apt-get install lammps)");
+  std::vector<std::pair<std::string, app::LammpsDeck>> decks;
+  std::string stateNote;
+  if (!from.empty()) {
+    app::CheckpointEngine c = app::continueCheckpoint(from);
+    dem::DemEngine& e = *c.engine;
+    const double ar = c.chute.shape.aspectRatio;
+    std::ostringstream state;
+    state << std::setprecision(4) << "state: " << c.file.string() << " (" << c.where << ", t = " << e.time() << " tau, mean u = "
+          << dem::meanVelocity(c.chute, e) << " sqrt(gd), settled H = " << c.settledH << " d, dt = " << e.settings().dt
+          << " tau), continued as its run would continue it";
+    stateNote = state.str();
+    std::cout << stateNote << "; 1 to --threads threads taking turns within each repeat, " << timedStepsFor(c.chute)
+              << " steps per repeat; median and best of the repeats, in sphere-steps/s\n";
+    printRowHeader(lammps);
+    app::LammpsDeck deck;
+    for (const auto& r : benchEngine(e, c.chute, ar, c.settledH, timedStepsFor(c.chute), 11, maxThreads, lammps ? &deck : nullptr)) {
+      rows.push_back(r);
+      printRow(r);
+    }
+    if (lammps) decks.emplace_back("lammps_from_checkpoint", std::move(deck));
+  }
   if (spheres)
     for (double H : quick ? std::vector<double>{4.0} : std::vector<double>{20.0, 40.0}) cases.push_back({1.0, H});
   if (rods) cases.push_back(quick ? Case{3.0, 3.0} : Case{3.0, 40.0});
@@ -281,24 +323,16 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part, boo
     std::cout << "the paper's chute (spheres: 20 d x 5 d; rods: the LAMMPS reference's 20 d x 5 d), paper contact parameters (k_n = 7.5e5 m g/d, dt = 6.26e-5 tau), "
                  "spheres at 25 deg and AR 3 rods at 35 deg in dense flow (a settled bed, 2.5 tau at 60 deg, 10 tau at the angle), 1 to --threads threads (spheres: the whole step on "
                  "threads, owner computes; rods: the force loop and the rigid-body update over ranges of bodies), the thread counts taking turns "
-                 "within each repeat; median and best of the repeats, in sphere-steps/s\n"
-              << std::left << std::setw(6) << "AR" << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(9) << "bodies"
-              << std::setw(10) << "spheres" << std::setw(15) << "sphere-steps/s" << std::setw(13) << "best" << std::setw(15)
-              << "body-steps/s" << std::setw(15) << "wall s per tau" << std::setw(19) << "mean u (sqrt(gd))"
-              << (lammps ? "LAMMPS same state: sphere-steps/s, best, ours/LAMMPS (median of the paired repeats)" : "") << std::endl;
-  std::vector<std::pair<std::string, app::LammpsDeck>> decks;
+                 "within each repeat; median and best of the repeats, in sphere-steps/s\n";
+  if (!cases.empty()) printRowHeader(lammps);
   for (const auto& c : cases) {
     const BenchBed bed = benchBed(c.ar, c.H, quick);
     app::LammpsDeck deck;
-    for (const auto& r : benchChute(bed, quick ? 0.2 : 10.0, quick ? 200 : (c.ar > 1.0 ? 1000 : 4000), quick ? 3 : 11, maxThreads,
-                                    lammps ? &deck : nullptr)) {
+    auto engine = flowingBed(bed, quick ? 0.2 : 10.0);
+    for (const auto& r : benchEngine(*engine, bed.chute, c.ar, c.H, quick ? 200 : timedStepsFor(bed.chute), quick ? 3 : 11, maxThreads,
+                                     lammps ? &deck : nullptr)) {
       rows.push_back(r);
-      const double bodyRate = r.rate * static_cast<double>(r.bodies) / static_cast<double>(r.atoms);
-      std::cout << std::setw(6) << r.ar << std::setw(8) << r.H << std::setw(9) << r.threads << std::setw(9) << r.bodies << std::setw(10)
-                << r.atoms << std::setw(15) << r.rate << std::setw(13) << r.bestRate << std::setw(15) << bodyRate
-                << std::setw(15) << r.wallPerTau << std::setw(19) << r.u;
-      if (r.lammpsRate > 0.0) std::cout << r.lammpsRate << ", " << r.lammpsBest << ", " << r.pairedRatio;
-      std::cout << std::endl;
+      printRow(r);
     }
     if (lammps) {
       std::ostringstream name;
@@ -330,6 +364,7 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part, boo
   app::CsvWriter csv({"AR", "H", "threads", "bodies", "atoms", "atom_steps_per_s", "best_atom_steps_per_s", "wall_s_per_tau", "u",
                       "lammps_atom_steps_per_s", "lammps_best_atom_steps_per_s", "ratio_to_lammps"});
   record.write(csv);
+  if (!stateNote.empty()) csv.comment(stateNote);
   csv.comment("atoms: every sphere, base and rods' sub-spheres included; bodies: flowing spheres or rods");
   csv.comment("lammps_*: LAMMPS (gran/hooke/history; rods rigid/small) on the same state, interleaved with the 1-thread repeats "
               "(--lammps; 0: not run); ratio_to_lammps: median over the repeats of ours / the LAMMPS run after it; decks in lammps_*.in and lammps_*.data");
@@ -367,8 +402,14 @@ void addBenchDem(CLI::App& bench, Runner& run) {
   cmd->add_flag("--lammps", *lammps,
                 "also run LAMMPS (`lmp` on PATH) on the same state for the same steps, interleaved with the 1-thread repeats; "
                 "writes its decks");
-  cmd->callback([&run, out, quick, part, lammps, maxThreads] {
-    run = [out, quick, part, lammps, maxThreads] { return runBenchDem(*out, *quick, *part, *lammps, *maxThreads); };
+  auto from = std::make_shared<std::string>();
+  auto* fromOpt = cmd->add_option("--from", *from,
+                                  "time the state of a checkpoint instead (any granflow dem, steady or hstop checkpoint file, or a "
+                                  "checkpoints directory: its newest), continued with its run's contact law, dt and gravity");
+  fromOpt->excludes(cmd->get_option("--part"));
+  fromOpt->excludes(cmd->get_option("--quick"));
+  cmd->callback([&run, out, quick, part, lammps, maxThreads, from] {
+    run = [out, quick, part, lammps, maxThreads, from] { return runBenchDem(*out, *quick, *part, *lammps, *maxThreads, *from); };
   });
 }
 

@@ -170,7 +170,7 @@ HstopResult runHstop(const Chute& chute, const SettledBed& bed, const DemSetting
       if (p.thetaDeg != *theta)
         throw DemError("h_stop: the trial under way (theta = " + std::to_string(p.thetaDeg) + " deg) is not the bisection's next (" +
                        std::to_string(*theta) + " deg)");
-      s.gravity = tiltedGravity(p.phase == 0 ? spec.accelerateAngleDeg : p.thetaDeg);
+      s.gravity = hstopGravity(spec, p);
       engine = std::make_unique<DemEngine>(*underwayState, s);
     } else {
       p.underway = true;
@@ -221,6 +221,10 @@ SteadyResult runSteady(const Chute& chute, const SettledBed& bed, const DemSetti
   s.gravity = steadyGravity(spec, start);
   auto engine = startEngine(bed.particles, bed.bodies, s);
   return runSteady(chute, *engine, spec, start, hook);
+}
+
+std::array<double, 3> hstopGravity(const HstopSpec& spec, const HstopProgress& progress) {
+  return tiltedGravity(progress.phase == 0 ? spec.accelerateAngleDeg : progress.thetaDeg);
 }
 
 std::array<double, 3> steadyGravity(const SteadySpec& spec, const SteadyProgress& progress) {

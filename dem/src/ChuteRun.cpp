@@ -4,6 +4,15 @@
 
 namespace granflow::dem {
 
+const char* chutePhaseName(ChutePhase phase) {
+  switch (phase) {
+    case ChutePhase::Pluviation: return "pluviation";
+    case ChutePhase::Acceleration: return "acceleration";
+    case ChutePhase::Flow: break;
+  }
+  return "flow";
+}
+
 std::array<double, 3> chuteGravity(const ChuteRunSpec& spec, ChutePhase phase) {
   switch (phase) {
     case ChutePhase::Pluviation: return tiltedGravity(0.0);
@@ -34,7 +43,7 @@ void runChute(const Chute& chute, DemEngine& e, const ChuteRunSpec& spec, ChuteR
   if (p.phase == ChutePhase::Pluviation) {
     // A run saved on the sample that found the bed at rest does not rain on.
     if (p.quiet < kRestChecks)
-      runPhaseFrom(chute, e, p.stepInPhase, spec.settleMaxTau, phaseSteps(kRestCheckTau, dt), "pluviation", hook, [&] {
+      runPhaseFrom(chute, e, p.stepInPhase, spec.settleMaxTau, phaseSteps(kRestCheckTau, dt), chutePhaseName(ChutePhase::Pluviation), hook, [&] {
         sample();
         return !restTest(p.quiet, p.ke.back());
       }, after);
@@ -43,13 +52,13 @@ void runChute(const Chute& chute, DemEngine& e, const ChuteRunSpec& spec, ChuteR
   }
   const long every = phaseSteps(spec.sampleIntervalTau, dt);
   if (p.phase == ChutePhase::Acceleration) {
-    runPhaseFrom(chute, e, p.stepInPhase, spec.accelerateTau, every, "acceleration", hook, [&] {
+    runPhaseFrom(chute, e, p.stepInPhase, spec.accelerateTau, every, chutePhaseName(ChutePhase::Acceleration), hook, [&] {
       sample();
       return true;
     }, after);
     enter(ChutePhase::Flow);
   }
-  runPhaseFrom(chute, e, p.stepInPhase, spec.flowTau, every, "flow", hook, [&] {
+  runPhaseFrom(chute, e, p.stepInPhase, spec.flowTau, every, chutePhaseName(ChutePhase::Flow), hook, [&] {
     sample();
     return true;
   }, after);

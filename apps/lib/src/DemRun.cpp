@@ -25,9 +25,6 @@
 namespace granflow::app {
 namespace {
 
-const char* phaseName(dem::ChutePhase p) {
-  return p == dem::ChutePhase::Pluviation ? "pluviation" : p == dem::ChutePhase::Acceleration ? "acceleration" : "flow";
-}
 
 }  // namespace
 
@@ -46,13 +43,7 @@ void runDemScene(const Scene& scene, bool resume, const RunIo& io) {
   refuseImpossibleCost(scene, DemProtocol::Run, cost);  // after the dt check, which names a tiny dt itself
   const std::string dir = scene.text("output", "dir");
   const std::filesystem::path checkpointDir = std::filesystem::path(dir) / "checkpoints";
-  dem::ChuteRunSpec spec;
-  spec.settleMaxTau = scene.real("chute", "settle_max_tau");
-  spec.accelerateAngleDeg = scene.real("chute", "accelerate_angle_deg");
-  spec.accelerateTau = scene.flag("chute", "accelerate") ? scene.real("chute", "accelerate_time_tau") : 0.0;
-  spec.thetaDeg = scene.real("chute", "theta_deg");
-  spec.flowTau = scene.real("chute", "t_end_tau");
-  spec.sampleIntervalTau = scene.real("chute", "sample_interval_tau");
+  const dem::ChuteRunSpec spec = chuteRunSpecFromScene(scene);
 
   if (!resume) refuseEarlierCheckpoints(checkpointDir);
   DemRunProgress run;
@@ -62,7 +53,7 @@ void runDemScene(const Scene& scene, bool resume, const RunIo& io) {
     run = std::move(ckpt.progress);
     settings.gravity = dem::chuteGravity(spec, run.chute.phase);
     engine = std::make_unique<dem::DemEngine>(ckpt.state, settings);
-    out << "resuming from " << ckpt.file.string() << ": " << phaseName(run.chute.phase) << ", t = " << engine->time() << " tau, step "
+    out << "resuming from " << ckpt.file.string() << ": " << dem::chutePhaseName(run.chute.phase) << ", t = " << engine->time() << " tau, step "
         << engine->steps() << "\n";
   } else {
     settings.gravity = dem::chuteGravity(spec, dem::ChutePhase::Pluviation);

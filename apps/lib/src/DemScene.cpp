@@ -50,6 +50,17 @@ dem::ChuteSpec chuteSpecFromScene(const Scene& scene) {
   return spec;
 }
 
+dem::ChuteRunSpec chuteRunSpecFromScene(const Scene& scene) {
+  dem::ChuteRunSpec spec;
+  spec.settleMaxTau = scene.real("chute", "settle_max_tau");
+  spec.accelerateAngleDeg = scene.real("chute", "accelerate_angle_deg");
+  spec.accelerateTau = scene.flag("chute", "accelerate") ? scene.real("chute", "accelerate_time_tau") : 0.0;
+  spec.thetaDeg = scene.real("chute", "theta_deg");
+  spec.flowTau = scene.real("chute", "t_end_tau");
+  spec.sampleIntervalTau = scene.real("chute", "sample_interval_tau");
+  return spec;
+}
+
 dem::DemSettings demSettingsFromScene(const Scene& scene) {
   dem::DemSettings s = presetSettings(fidelityPreset(demPreset(scene)));
   if (scene.has("contact", "kn")) s.contact.kn = scene.real("contact", "kn");

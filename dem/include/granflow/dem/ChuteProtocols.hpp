@@ -137,6 +137,10 @@ struct HstopProgress {
 /// or none when the bisection is over or the ends do not bracket.
 std::optional<double> nextHstopTheta(const HstopSpec& spec, const std::vector<HstopTrial>& trials);
 
+/// The gravity of the trial under way's phase (the acceleration angle, then its theta): an
+/// engine built with it on the trial's saved state continues it bit for bit.
+std::array<double, 3> hstopGravity(const HstopSpec& spec, const HstopProgress& progress);
+
 /// Called after every sample of a trial with its engine, and after every finished trial with
 /// none (the progress then has underway = false); it may throw to abandon the run.
 using HstopSampleHook = std::function<void(const DemEngine* engine, const HstopProgress& progress)>;

@@ -25,6 +25,8 @@ struct ChuteRunSpec {
 };
 
 enum class ChutePhase { Pluviation = 0, Acceleration = 1, Flow = 2 };
+/// "pluviation", "acceleration" or "flow".
+const char* chutePhaseName(ChutePhase phase);
 
 /// Where a chute run is, beyond its engine (with the engine's state, enough to continue it bit for bit).
 struct ChuteRunProgress {

@@ -10,6 +10,7 @@
 #include "granflow/app/Scene.hpp"
 #include "granflow/dem/Chute.hpp"
 #include "granflow/dem/ChuteProtocols.hpp"
+#include "granflow/dem/ChuteRun.hpp"
 #include "granflow/dem/DemEngine.hpp"
 
 namespace granflow::app {
@@ -21,6 +22,8 @@ inline long intervalSteps(double tau, double dt) { return static_cast<long>(std:
 inline bool due(long stepsBefore, long stepsAfter, long every) { return every > 0 && stepsAfter / every > stepsBefore / every; }
 
 dem::ChuteSpec chuteSpecFromScene(const Scene& scene);
+/// `granflow dem`'s phases: settling, the acceleration (if [chute] accelerate), the flow at theta.
+dem::ChuteRunSpec chuteRunSpecFromScene(const Scene& scene);
 /// Contact law, dt and the loss check; box and gravity are set by the caller.
 dem::DemSettings demSettingsFromScene(const Scene& scene);
 /// "spheres", or "rods (AR 3, 5 spheres each)", for messages.
