@@ -1,6 +1,8 @@
 // The sphere DEM engine: contact law, integrator and neighbour search against analytic results.
 #include <catch2/catch.hpp>
 #include <random>
+#include <cmath>
+#include <omp.h>
 #include <set>
 
 #include "granflow/dem/DemEngine.hpp"
@@ -123,6 +125,51 @@ TEST_CASE("The Verlet list equals a brute-force search on periodic configuration
     for (const auto& pr : list.pairs()) a.insert({pr.i, pr.j});
     for (const auto& pr : bruteForcePairs(p, box, 0.2)) b.insert(pr);
     CHECK(a == b);
+  }
+}
+
+TEST_CASE("The list built by a team of threads is the one-thread list, histories carried over included", "[dem][neighbors][threads]") {
+  std::mt19937_64 rng(11);
+  const Box box{8.0, 5.0, 0.0};
+  Particles p;
+  std::uniform_real_distribution<double> ux(0.0, box.Lx), uy(0.0, box.Ly), uz(0.0, 6.0), ud(0.9, 1.1), nudge(-0.15, 0.15);
+  for (int k = 0; k < 400; ++k) p.add(ux(rng), uy(rng), uz(rng), ud(rng), k < 30);
+  for (const int team : {1, 2, 3, 5}) {
+    NeighborList serial(box, 0.2), shared(box, 0.2);
+    serial.build(p);
+    shared.build(p);
+    // Histories to carry: a spring and a contact flag on every third pair.
+    for (NeighborList* l : {&serial, &shared})
+      for (std::size_t k = 0; k < l->pairs().size(); k += 3) {
+        l->pairs()[k].xi = {1e-3 * static_cast<double>(k), -2e-3, 0.5e-3};
+        l->pairs()[k].touching = true;
+      }
+    Particles moved = p;
+    for (std::size_t i = 30; i < moved.size(); ++i) {
+      moved.x[i] = std::fmod(moved.x[i] + nudge(rng) + box.Lx, box.Lx);
+      moved.z[i] += nudge(rng);
+    }
+    serial.build(moved);
+    int ran = 0;
+#pragma omp parallel num_threads(team)
+    {
+      shared.buildInTeam(moved, omp_get_thread_num(), omp_get_num_threads());
+#pragma omp atomic
+      ++ran;
+    }
+    INFO("team " << team << " (" << ran << " threads ran)");
+    const auto &a = serial.pairs(), &b = shared.pairs();
+    REQUIRE(a.size() == b.size());
+    std::size_t differ = 0, carried = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      differ += a[k].i != b[k].i || a[k].j != b[k].j || a[k].mEff != b[k].mEff || a[k].xi != b[k].xi || a[k].touching != b[k].touching;
+      carried += a[k].touching;
+    }
+    CHECK(differ == 0);
+    CHECK(carried > 100);  // histories did survive the rebuild
+    CHECK(serial.firstAsJ() == shared.firstAsJ());
+    CHECK(serial.asJ() == shared.asJ());
+    CHECK(shared.rebuilds() == 2);
   }
 }
 

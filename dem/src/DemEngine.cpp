@@ -571,9 +571,10 @@ void DemEngine::step() {
         rebuild = true;
       }
 #pragma omp barrier
+      // Every thread reads the same verdict (set before the barrier, not written after it).
+      if (rebuild) list_.buildInTeam(p_, me, team);
 #pragma omp single
       {
-        if (rebuild) list_.build(p_);
         if (partitionStale(parts)) partitionSpheres(parts);
       }
       crossingShare(me, team, overlap, started);
@@ -648,7 +649,8 @@ void DemEngine::stepBodies() {
     const auto first = [nb, parts](long t) { return nb * static_cast<std::size_t>(t) / static_cast<std::size_t>(parts); };
 #pragma omp parallel for schedule(static, 1) num_threads(parts)
     for (long t = 0; t < nparts; ++t) driftBodies(first(t), first(t + 1));
-    list_.update(p_);
+#pragma omp parallel num_threads(parts)
+    list_.updateInTeam(p_, threadIndex(), teamSize());
     computeForces();
 #pragma omp parallel for schedule(static, 1) num_threads(parts) reduction(|| : bad)
     for (long t = 0; t < nparts; ++t) bad = kickBodies(first(t), first(t + 1)) || bad;

@@ -24,8 +24,37 @@ bool NeighborList::needsBuild(const Particles& p, std::size_t begin, std::size_t
   return false;
 }
 
-void NeighborList::build(const Particles& p) {
+bool NeighborList::updateInTeam(const Particles& p, int me, int team) {
+#pragma omp single
+  rebuildWanted_ = false;  // (the single's barrier: every thread sees it before any sets it)
+  const std::size_t n = p.size(), t = static_cast<std::size_t>(me), k = static_cast<std::size_t>(team);
+  if (needsBuild(p, n * t / k, n * (t + 1) / k)) {
+#pragma omp atomic write
+    rebuildWanted_ = true;
+  }
+#pragma omp barrier
+  bool wanted;
+#pragma omp atomic read
+  wanted = rebuildWanted_;
+  // No thread writes the flag again before the next call's single, which every thread reaches
+  // only after this call (a build ends with a barrier, and so does the caller's region).
+  if (wanted) buildInTeam(p, me, team);
+  return wanted;
+}
+
+void NeighborList::buildInTeam(const Particles& p, int me, int team) {
+#pragma omp single
+  sortIntoCells(p, team);
+  const std::size_t t = static_cast<std::size_t>(me);
+  searchRange(p, split_[t], split_[t + 1], ranges_[t]);
+#pragma omp barrier
+#pragma omp single
+  finishBuild(p, team);
+}
+
+void NeighborList::sortIntoCells(const Particles& p, int team) {
   const std::size_t n = p.size();
+  CellGrid& g = grid_;
   // Fixed particles (the base) never pair with each other, so cells need only hold the
   // largest moving radius plus the largest radius: 1.45 d instead of 1.7 d over the paper's
   // base (0.63x the candidates).
@@ -38,59 +67,71 @@ void NeighborList::build(const Particles& p) {
     for (int k = 0; k < 3; ++k) { lo[k] = std::min(lo[k], c[k]); hi[k] = std::max(hi[k], c[k]); }
   }
   const double cut = rmax + (rmaxMoving > 0.0 ? rmaxMoving : rmax) + skin_;
-  const double L[3] = {box_.Lx, box_.Ly, box_.Lz};
-  int nc[3];
-  double origin[3], size[3];
+  g.L[0] = box_.Lx; g.L[1] = box_.Ly; g.L[2] = box_.Lz;
   for (int k = 0; k < 3; ++k) {
-    if (L[k] > 0.0) {
-      origin[k] = 0.0;
-      nc[k] = std::max(1, static_cast<int>(std::floor(L[k] / cut)));
-      size[k] = L[k] / nc[k];
+    if (g.L[k] > 0.0) {
+      g.origin[k] = 0.0;
+      g.nc[k] = std::max(1, static_cast<int>(std::floor(g.L[k] / cut)));
+      g.size[k] = g.L[k] / g.nc[k];
     } else {
-      origin[k] = lo[k] - 1e-9;
+      g.origin[k] = lo[k] - 1e-9;
       const double extent = std::max(hi[k] - lo[k] + 2e-9, cut);
-      nc[k] = std::max(1, static_cast<int>(std::floor(extent / cut)));
-      size[k] = extent / nc[k];
+      g.nc[k] = std::max(1, static_cast<int>(std::floor(extent / cut)));
+      g.size[k] = extent / g.nc[k];
     }
   }
-  auto cellOf = [&](std::size_t i, int* c) {
-    const double pos[3] = {p.x[i], p.y[i], p.z[i]};
-    for (int k = 0; k < 3; ++k) {
-      double u = pos[k] - origin[k];
-      if (L[k] > 0.0) u -= L[k] * std::floor(u / L[k]);
-      c[k] = std::clamp(static_cast<int>(u / size[k]), 0, nc[k] - 1);
-    }
-  };
   // Counting sort into cells, with the candidates' positions, radii and pairing flags copied
-  // in cell order: each neighbour cell is then one contiguous run of memory.
-  const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
-  std::vector<int> cells(3 * n);
-  std::vector<std::uint32_t> cellId(n), start(ncell + 1, 0);
+  // in cell order.
+  const std::size_t ncell = static_cast<std::size_t>(g.nc[0]) * g.nc[1] * g.nc[2];
+  g.cells.resize(3 * n);
+  g.cellId.resize(n);
+  g.start.assign(ncell + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    cellOf(i, &cells[3 * i]);
-    cellId[i] = static_cast<std::uint32_t>((static_cast<std::size_t>(cells[3 * i + 2]) * nc[1] + cells[3 * i + 1]) * nc[0] + cells[3 * i]);
-    ++start[cellId[i] + 1];
+    const double pos[3] = {p.x[i], p.y[i], p.z[i]};
+    int* c = &g.cells[3 * i];
+    for (int k = 0; k < 3; ++k) {
+      double u = pos[k] - g.origin[k];
+      if (g.L[k] > 0.0) u -= g.L[k] * std::floor(u / g.L[k]);
+      c[k] = std::clamp(static_cast<int>(u / g.size[k]), 0, g.nc[k] - 1);
+    }
+    g.cellId[i] = static_cast<std::uint32_t>((static_cast<std::size_t>(c[2]) * g.nc[1] + c[1]) * g.nc[0] + c[0]);
+    ++g.start[g.cellId[i] + 1];
   }
-  for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
-  struct Candidate {
-    double x, y, z, r;
-    std::uint32_t index;
-    std::int32_t body;  ///< -1: pairs with everything; else not with its own body
-    bool fixed;
-  };
-  std::vector<Candidate> sorted(n);
+  for (std::size_t c = 0; c < ncell; ++c) g.start[c + 1] += g.start[c];
+  g.sorted.resize(n);
   {
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    std::vector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
-      sorted[fill[cellId[i]]++] = {p.x[i], p.y[i], p.z[i], p.radius[i], static_cast<std::uint32_t>(i),
-                                   p.body.empty() ? -1 : p.body[i], p.fixed(i)};
+      g.sorted[fill[g.cellId[i]]++] = {p.x[i], p.y[i], p.z[i], p.radius[i], static_cast<std::uint32_t>(i),
+                                       p.body.empty() ? -1 : p.body[i], p.fixed(i)};
   }
-  std::vector<Pair> fresh;
-  fresh.reserve(pairs_.size() + pairs_.size() / 8);
+  // The searches' ranges: about equal pairs each by the last list (spheres move little between
+  // builds), equal counts for a first build. Any split gives the same list.
+  const std::size_t parts = static_cast<std::size_t>(team);
+  ranges_.resize(std::max(ranges_.size(), parts));
+  split_.assign(parts + 1, n);
+  split_[0] = 0;
+  const bool indexed = firstAsI_.size() == n + 1 && !pairs_.empty();
+  for (std::size_t t = 1; t < parts; ++t) {
+    if (indexed) {
+      const std::uint32_t target = static_cast<std::uint32_t>(pairs_.size() * t / parts);
+      split_[t] = static_cast<std::size_t>(std::lower_bound(firstAsI_.begin(), firstAsI_.end(), target) - firstAsI_.begin());
+      split_[t] = std::clamp(split_[t], split_[t - 1], n);
+    } else {
+      split_[t] = n * t / parts;
+    }
+  }
+}
+
+void NeighborList::searchRange(const Particles& p, std::size_t i0, std::size_t i1, std::vector<Pair>& out) const {
+  const CellGrid& g = grid_;
+  const int* nc = g.nc;
+  const double* L = g.L;
+  out.clear();
   std::vector<std::uint32_t> mine;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = i0; i < i1; ++i) {
     mine.clear();
-    const int* c = &cells[3 * i];
+    const int* c = &g.cells[3 * i];
     const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
     const bool fixedI = p.fixed(i);
     const std::int32_t bodyI = p.body.empty() ? -1 : p.body[i];
@@ -107,8 +148,8 @@ void NeighborList::build(const Particles& p) {
           }
           if (skip) continue;
           const std::size_t id = (static_cast<std::size_t>(cc[2]) * nc[1] + cc[1]) * nc[0] + cc[0];
-          for (std::uint32_t k = start[id]; k < start[id + 1]; ++k) {
-            const Candidate& q = sorted[k];
+          for (std::uint32_t k = g.start[id]; k < g.start[id + 1]; ++k) {
+            const Candidate& q = g.sorted[k];
             if (q.index <= i) continue;
             if ((fixedI && q.fixed) || (bodyI >= 0 && q.body == bodyI)) continue;
             const double ddx = Box::wrap(q.x - xi, L[0]), ddy = Box::wrap(q.y - yi, L[1]), ddz = Box::wrap(q.z - zi, L[2]);
@@ -123,19 +164,32 @@ void NeighborList::build(const Particles& p) {
       Pair pr{static_cast<std::uint32_t>(i), j};
       pr.mEff = 1.0 / (p.invMass[i] + p.invMass[j]);
       pr.sqrtMEff = std::sqrt(pr.mEff);
-      fresh.push_back(pr);
+      out.push_back(pr);
     }
   }
-  // Carry the tangential history over from the previous list (both sorted by (i, j)).
-  std::size_t k = 0;
-  for (auto& pr : fresh) {
+  // Carry the tangential history over from the previous list (both sorted by (i, j)), from the
+  // previous list's first pair of sphere i0.
+  std::size_t k = static_cast<std::size_t>(
+      std::lower_bound(pairs_.begin(), pairs_.end(), i0, [](const Pair& a, std::size_t i) { return a.i < i; }) - pairs_.begin());
+  for (auto& pr : out) {
     while (k < pairs_.size() && (pairs_[k].i < pr.i || (pairs_[k].i == pr.i && pairs_[k].j < pr.j))) ++k;
     if (k < pairs_.size() && pairs_[k].i == pr.i && pairs_[k].j == pr.j) {
       pr.xi = pairs_[k].xi;
       pr.touching = pairs_[k].touching;
     }
   }
-  pairs_ = std::move(fresh);
+}
+
+void NeighborList::finishBuild(const Particles& p, int team) {
+  if (team == 1) {
+    pairs_.swap(ranges_[0]);  // the old list's storage serves the next build's search
+  } else {
+    std::size_t total = 0;
+    for (int t = 0; t < team; ++t) total += ranges_[static_cast<std::size_t>(t)].size();
+    pairs_.clear();
+    pairs_.reserve(total);
+    for (int t = 0; t < team; ++t) pairs_.insert(pairs_.end(), ranges_[static_cast<std::size_t>(t)].begin(), ranges_[static_cast<std::size_t>(t)].end());
+  }
   x0_ = p.x;
   y0_ = p.y;
   z0_ = p.z;

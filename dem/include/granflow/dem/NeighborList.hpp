@@ -42,7 +42,15 @@ class NeighborList {
   /// Whether update() would rebuild, from particles [begin, end) alone: the list was never
   /// built for p's count, or one of them moved more than skin/2 (threads check their ranges).
   bool needsBuild(const Particles& p, std::size_t begin, std::size_t end) const;
-  void build(const Particles& p);
+  void build(const Particles& p) { buildInTeam(p, 0, 1); }
+  /// The build shared by a team of threads: every thread of the team (an OpenMP parallel region
+  /// of `team` threads) calls it with its index; it holds barriers, so all of them must. Each
+  /// thread searches the neighbours of one range of spheres, and the ranges are joined in order:
+  /// the list is the one-thread build's, bit for bit, for any team.
+  void buildInTeam(const Particles& p, int me, int team);
+  /// update() by a team: each thread checks its range of spheres, then all rebuild together if
+  /// one moved too far. Returns true when it rebuilt (the same on every thread).
+  bool updateInTeam(const Particles& p, int me, int team);
   std::vector<Pair>& pairs() { return pairs_; }
   const std::vector<Pair>& pairs() const { return pairs_; }
   long rebuilds() const { return rebuilds_; }
@@ -66,9 +74,35 @@ class NeighborList {
   long generation() const { return generation_; }
 
  private:
+  /// A sphere as the neighbour search reads it, copied in cell order (each neighbour cell is one
+  /// contiguous run of memory).
+  struct Candidate {
+    double x, y, z, r;
+    std::uint32_t index;
+    std::int32_t body;  ///< -1: pairs with everything; else not with its own body
+    bool fixed;
+  };
+  /// The cell list of one build.
+  struct CellGrid {
+    int nc[3] = {1, 1, 1};
+    double origin[3] = {0.0, 0.0, 0.0}, size[3] = {1.0, 1.0, 1.0}, L[3] = {0.0, 0.0, 0.0};
+    std::vector<int> cells;                  ///< 3 per sphere
+    std::vector<std::uint32_t> cellId, start;
+    std::vector<Candidate> sorted;
+  };
+  /// The grid, and the spheres' ranges of the `team` searches (of about equal pairs by the last list).
+  void sortIntoCells(const Particles& p, int team);
+  /// Pairs (i, j > i) of spheres i in [i0, i1), sorted, with the tangential history of the last list.
+  void searchRange(const Particles& p, std::size_t i0, std::size_t i1, std::vector<Pair>& out) const;
+  /// Joins the ranges' pairs into the list, resets the displacement reference and the index.
+  void finishBuild(const Particles& p, int team);
   void indexBySphere(std::size_t spheres);
   Box box_;
   double skin_;
+  CellGrid grid_;
+  std::vector<std::vector<Pair>> ranges_;  ///< each search's pairs (kept: their capacity is reused)
+  std::vector<std::size_t> split_;         ///< search t covers spheres [split_[t], split_[t + 1])
+  bool rebuildWanted_ = false;             ///< updateInTeam's shared verdict
   std::vector<Pair> pairs_;
   std::vector<double> x0_, y0_, z0_;
   std::vector<std::uint32_t> firstAsI_, firstAsJ_, asJ_;
