@@ -45,14 +45,17 @@ struct DemBenchRow {
   int threads = 1;
   std::size_t atoms = 0;
   double rate = 0.0, bestRate = 0.0, wallPerTau = 0.0, u = 0.0;
-  double lammpsRate = 0.0, lammpsBest = 0.0;  ///< same state run by LAMMPS (1 thread, --lammps); 0: not run
+  /// The same state run by LAMMPS on as many MPI ranks as this row's threads (--lammps; more
+  /// than one rank needs `mpirun`); 0: not run.
+  double lammpsRate = 0.0, lammpsBest = 0.0;
   /// Median over the repeats of (this repeat's rate / the LAMMPS run right after it): the
   /// host's speed drifts within minutes, and adjacent runs share its state.
   double pairedRatio = 0.0;
 };
 
 /// LAMMPS on the engine's current state (--lammps): the deck written once into a temporary
-/// directory, each call one `lmp` process timing `steps` steps (its "Loop time", setup excluded).
+/// directory, each call one `lmp` process (or `mpirun -np R lmp`) timing `steps` steps (its
+/// "Loop time", setup excluded).
 class LammpsRunner {
  public:
   LammpsRunner(const dem::DemEngine& e, long steps, const std::string& label) : steps_(steps), atoms_(e.particles().size()) {
@@ -71,10 +74,13 @@ class LammpsRunner {
   }
   LammpsRunner(const LammpsRunner&) = delete;
   LammpsRunner& operator=(const LammpsRunner&) = delete;
-  /// atom-steps/s of one run; throws if LAMMPS fails.
-  double run() const {
-    const int status = app::runProcess({"lmp", "-in", "in.chute", "-log", "log.lammps", "-screen", "none"},
-                                       {{{"OMP_NUM_THREADS", "1"}}, false, true, dir_.string(), 0.0});
+  /// atom-steps/s of one run on `ranks` MPI ranks; throws if LAMMPS fails.
+  double run(int ranks = 1) const {
+    std::vector<std::string> argv = {"lmp", "-in", "in.chute", "-log", "log.lammps", "-screen", "none"};
+    if (ranks > 1) argv.insert(argv.begin(), {"mpirun", "-np", std::to_string(ranks)});
+    // OpenMPI refuses root unless told (CI and containers run as root).
+    const int status = app::runProcess(argv, {{{"OMP_NUM_THREADS", "1"}, {"OMPI_ALLOW_RUN_AS_ROOT", "1"}, {"OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1"}},
+                                              false, true, dir_.string(), 0.0});
     std::ifstream log(dir_ / "log.lammps");
     std::stringstream text;
     text << log.rdbuf();
@@ -84,7 +90,7 @@ class LammpsRunner {
       std::istringstream lines(text.str());
       for (std::string line; std::getline(lines, line);)
         if (line.find("ERROR") != std::string::npos) errors += "\n  " + line;
-      throw std::runtime_error("LAMMPS failed (exit " + std::to_string(status) + ") on the deck written as " +
+      throw std::runtime_error("LAMMPS failed (exit " + std::to_string(status) + ", " + std::to_string(ranks) + " rank(s)) on the deck written as " +
                                (dir_ / "in.chute").string() + errors);
     }
     return static_cast<double>(atoms_) * static_cast<double>(steps_) / *loop;
@@ -170,10 +176,11 @@ std::unique_ptr<dem::DemEngine> flowingBed(const BenchBed& b, double flowTau) {
 }
 
 /// Throughput rows of the engine's state at 1 .. maxThreads threads, the flow continuing through
-/// the repeats; with `lammps` non-null, LAMMPS runs the same state for the same steps between the
-/// 1-thread repeats (interleaved, so both see the machine's state) and its deck is kept in `lammps`.
+/// the repeats; with `lammps` non-null, LAMMPS runs the same state for the same steps after each
+/// repeat of t threads on t MPI ranks (t <= lammpsRanks; interleaved, so both see the machine's
+/// state) and its deck is kept in `lammps`.
 std::vector<DemBenchRow> benchEngine(dem::DemEngine& e, const dem::Chute& chute, double ar, double H, long timedSteps, int repeats,
-                                     int maxThreads, app::LammpsDeck* lammps = nullptr) {
+                                     int maxThreads, app::LammpsDeck* lammps = nullptr, int lammpsRanks = 1) {
   const double dt = e.settings().dt;
   std::vector<DemBenchRow> rows;
   const int saved = omp_get_max_threads();
@@ -191,10 +198,9 @@ std::vector<DemBenchRow> benchEngine(dem::DemEngine& e, const dem::Chute& chute,
   }
   const std::size_t counts = static_cast<std::size_t>(maxThreads);
   std::vector<std::vector<double>> walls(counts);
-  std::vector<double> lammpsRates;
+  std::vector<std::vector<double>> lammpsRates(counts), ratios(counts);
   std::vector<double> speeds(counts, 0.0);
   const double work = static_cast<double>(e.particles().size()) * static_cast<double>(timedSteps);
-  std::vector<double> ratios;
   for (int r = 0; r < repeats; ++r) {
     for (int threads = 1; threads <= maxThreads; ++threads) {
       omp_set_num_threads(threads);
@@ -204,17 +210,16 @@ std::vector<DemBenchRow> benchEngine(dem::DemEngine& e, const dem::Chute& chute,
       const double wall = seconds(start);
       walls[static_cast<std::size_t>(threads - 1)].push_back(wall);
       speeds[static_cast<std::size_t>(threads - 1)] += dem::meanVelocity(chute, e) / repeats;
-      if (reference && threads == 1) {
-        lammpsRates.push_back(reference->run());
-        ratios.push_back(work / wall / lammpsRates.back());
+      const std::size_t c = static_cast<std::size_t>(threads - 1);
+      if (reference && threads <= lammpsRanks) {
+        lammpsRates[c].push_back(reference->run(threads));
+        ratios[c].push_back(work / wall / lammpsRates[c].back());
       }
       std::ostringstream now;
       now << threads << " thread(s): " << std::setprecision(3) << work / wall << " sphere-steps/s";
       progress.update(static_cast<double>(r * maxThreads + threads), now.str());
     }
   }
-  std::sort(ratios.begin(), ratios.end());
-  std::sort(lammpsRates.begin(), lammpsRates.end());
   for (int threads = 1; threads <= maxThreads; ++threads) {
     std::vector<double>& w = walls[static_cast<std::size_t>(threads - 1)];
     std::sort(w.begin(), w.end());
@@ -228,10 +233,14 @@ std::vector<DemBenchRow> benchEngine(dem::DemEngine& e, const dem::Chute& chute,
     row.bestRate = work / w.front();
     row.wallPerTau = w[w.size() / 2] / (static_cast<double>(timedSteps) * dt);
     row.u = speeds[static_cast<std::size_t>(threads - 1)];  // mean over its repeats
-    if (threads == 1 && !lammpsRates.empty()) {
-      row.lammpsRate = lammpsRates[lammpsRates.size() / 2];
-      row.lammpsBest = lammpsRates.back();
-      row.pairedRatio = ratios[ratios.size() / 2];
+    std::vector<double>& lr = lammpsRates[static_cast<std::size_t>(threads - 1)];
+    std::vector<double>& ratio = ratios[static_cast<std::size_t>(threads - 1)];
+    if (!lr.empty()) {
+      std::sort(lr.begin(), lr.end());
+      std::sort(ratio.begin(), ratio.end());
+      row.lammpsRate = lr[lr.size() / 2];
+      row.lammpsBest = lr.back();
+      row.pairedRatio = ratio[ratio.size() / 2];
     }
     rows.push_back(row);
   }
@@ -269,7 +278,7 @@ void printRowHeader(bool lammps) {
   std::cout << std::left << std::setw(6) << "AR" << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(9) << "bodies"
             << std::setw(10) << "spheres" << std::setw(15) << "sphere-steps/s" << std::setw(13) << "best" << std::setw(15)
             << "body-steps/s" << std::setw(15) << "wall s per tau" << std::setw(19) << "mean u (sqrt(gd))"
-            << (lammps ? "LAMMPS same state: sphere-steps/s, best, ours/LAMMPS (median of the paired repeats)" : "") << std::endl;
+            << (lammps ? "LAMMPS same state, as many MPI ranks as threads: sphere-steps/s, best, ours/LAMMPS (median of the paired repeats)" : "") << std::endl;
 }
 
 void printRow(const DemBenchRow& r) {
@@ -295,6 +304,9 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part, boo
   std::vector<Case> cases;
   if (lammps && !app::onPath("lmp"))
     throw app::InputError("granflow bench dem --lammps: `lmp` is not on PATH (Debian: apt-get install lammps)");
+  const int lammpsRanks = app::onPath("mpirun") ? maxThreads : 1;
+  if (lammps && maxThreads > 1 && lammpsRanks == 1)
+    std::cout << "note: `mpirun` is not on PATH, so LAMMPS runs on one rank only (Debian: apt-get install openmpi-bin)\n";
   std::vector<std::pair<std::string, app::LammpsDeck>> decks;
   std::string stateNote;
   if (!from.empty()) {
@@ -310,7 +322,8 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part, boo
               << " steps per repeat; median and best of the repeats, in sphere-steps/s\n";
     printRowHeader(lammps);
     app::LammpsDeck deck;
-    for (const auto& r : benchEngine(e, c.chute, ar, c.settledH, timedStepsFor(c.chute), 11, maxThreads, lammps ? &deck : nullptr)) {
+    for (const auto& r : benchEngine(e, c.chute, ar, c.settledH, timedStepsFor(c.chute), 11, maxThreads, lammps ? &deck : nullptr,
+                                         lammpsRanks)) {
       rows.push_back(r);
       printRow(r);
     }
@@ -330,7 +343,7 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part, boo
     app::LammpsDeck deck;
     auto engine = flowingBed(bed, quick ? 0.2 : 10.0);
     for (const auto& r : benchEngine(*engine, bed.chute, c.ar, c.H, quick ? 200 : timedStepsFor(bed.chute), quick ? 3 : 11, maxThreads,
-                                     lammps ? &deck : nullptr)) {
+                                     lammps ? &deck : nullptr, lammpsRanks)) {
       rows.push_back(r);
       printRow(r);
     }
@@ -366,8 +379,8 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part, boo
   record.write(csv);
   if (!stateNote.empty()) csv.comment(stateNote);
   csv.comment("atoms: every sphere, base and rods' sub-spheres included; bodies: flowing spheres or rods");
-  csv.comment("lammps_*: LAMMPS (gran/hooke/history; rods rigid/small) on the same state, interleaved with the 1-thread repeats "
-              "(--lammps; 0: not run); ratio_to_lammps: median over the repeats of ours / the LAMMPS run after it; decks in lammps_*.in and lammps_*.data");
+  csv.comment("lammps_*: LAMMPS (gran/hooke/history; rods rigid/small) on the same state and as many MPI ranks as the row's threads, "
+              "each run right after that row's repeat (--lammps; 0: not run, e.g. 2 ranks without mpirun); ratio_to_lammps: median over the repeats of ours / the LAMMPS run after it; decks in lammps_*.in and lammps_*.data");
   for (const auto& r : rows)
     csv.row({r.ar, r.H, static_cast<double>(r.threads), static_cast<double>(r.bodies), static_cast<double>(r.atoms), r.rate, r.bestRate,
              r.wallPerTau, r.u, r.lammpsRate, r.lammpsBest, r.pairedRatio});
@@ -400,7 +413,8 @@ void addBenchDem(CLI::App& bench, Runner& run) {
   cmd->add_option("--threads", *maxThreads, "throughput rows for 1 .. this many OpenMP threads")->check(CLI::Range(1, 64));
   cmd->add_flag("--quick", *quick, "a few seconds' version (spheres at H = 4 d, a small box of rods)");
   cmd->add_flag("--lammps", *lammps,
-                "also run LAMMPS (`lmp` on PATH) on the same state for the same steps, interleaved with the 1-thread repeats; "
+                "also run LAMMPS (`lmp` on PATH) on the same state for the same steps after each repeat, on as many MPI ranks as "
+                "the repeat's threads (`mpirun` for more than one); "
                 "writes its decks");
   auto from = std::make_shared<std::string>();
   auto* fromOpt = cmd->add_option("--from", *from,
