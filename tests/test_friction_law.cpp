@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "granflow/flowrule/Error.hpp"
 #include "granflow/flowrule/FrictionLaw.hpp"
@@ -70,4 +71,35 @@ TEST_CASE("Friction law factory and names", "[friction]") {
   spec.kind = FrictionLawKind::Coulomb;
   spec.mu = -1.0;
   CHECK_THROWS_AS(makeFrictionLaw(spec, embeddedCalibration()), FlowruleError);
+}
+
+TEST_CASE("Every law's batch evaluation equals its one-state evaluation bit for bit, on every branch", "[friction]") {
+  // States across the branches: at rest, the intermediate branch, around the switch Fr = beta - gamma,
+  // dynamic, thin and thick layers, flat and steep beds.
+  std::vector<BasalState> states;
+  std::vector<double> thick;
+  for (const double h : {0.3, 1.0, 4.4, 20.0, 300.0})
+    for (const double fr : {0.0, 1e-9, 0.01, 0.05, 0.1, 0.2, 0.25, 0.5, 1.3, 7.0})
+      for (const double c : {1.0, 0.8}) {
+        states.push_back({h, fr, c});
+        thick.push_back(h);
+      }
+  for (const auto kind : {FrictionLawKind::Coulomb, FrictionLawKind::Voellmy, FrictionLawKind::Eq7, FrictionLawKind::PouliquenForterre})
+    for (const double ar : {1.0, 1.5, 3.0}) {
+      FrictionLawSpec spec;
+      spec.kind = kind;
+      spec.AR = ar;
+      const auto law = makeFrictionLaw(spec, embeddedCalibration());
+      std::vector<double> batch(states.size(), -1.0), staticBatch(states.size(), -1.0);
+      law->muBatch(states.data(), states.size(), batch.data());
+      law->muStaticBatch(thick.data(), thick.size(), staticBatch.data());
+      int differ = 0, intermediate = 0;
+      for (std::size_t k = 0; k < states.size(); ++k) {
+        differ += batch[k] != law->mu(states[k]) || staticBatch[k] != law->muStatic(thick[k]);
+        intermediate += law->branch(states[k]) == FrictionBranch::Intermediate;
+      }
+      INFO(law->describe());
+      CHECK(differ == 0);
+      if (kind == FrictionLawKind::PouliquenForterre) CHECK(intermediate > 10);  // the pow branch is exercised
+    }
 }

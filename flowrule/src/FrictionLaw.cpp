@@ -75,12 +75,40 @@ PouliquenForterreFriction::PouliquenForterreFriction(const LocalFlowRule& rule, 
     throw FlowruleError("pouliquen_forterre: kappa must be in (0, 1] (got " + std::to_string(kappa) + ")");
 }
 
-double PouliquenForterreFriction::mu(const BasalState& s) const {
+// Inline here, so that mu and muBatch compile to the same arithmetic. mu_start is mu_stop plus
+// the offset (LocalFlowRule::muStart), so mu_stop is evaluated once.
+inline double PouliquenForterreFriction::muOf(const BasalState& s) const {
   if (s.froude >= froudeSwitch_) return FlowRuleFriction::dynamicMu(rule_, s.hOverD, s.froude);
-  const double start = rule_.muStart(s.hOverD);
-  if (!(s.froude > 0.0)) return start;
   const double stop = rule_.muStop(s.hOverD);
+  const double start = stop + rule_.startOffset();
+  if (!(s.froude > 0.0)) return start;
   return std::pow(s.froude / froudeSwitch_, kappa_) * (stop - start) + start;
+}
+
+double PouliquenForterreFriction::mu(const BasalState& s) const { return muOf(s); }
+
+void PouliquenForterreFriction::muBatch(const BasalState* s, std::size_t n, double* out) const {
+  for (std::size_t k = 0; k < n; ++k) out[k] = muOf(s[k]);
+}
+
+void PouliquenForterreFriction::muStaticBatch(const double* hOverD, std::size_t n, double* out) const {
+  for (std::size_t k = 0; k < n; ++k) out[k] = rule_.muStart(hOverD[k]);
+}
+
+void FlowRuleFriction::muBatch(const BasalState* s, std::size_t n, double* out) const {
+  for (std::size_t k = 0; k < n; ++k) out[k] = dynamicMu(rule_, s[k].hOverD, s[k].froude);
+}
+
+void FlowRuleFriction::muStaticBatch(const double* hOverD, std::size_t n, double* out) const {
+  for (std::size_t k = 0; k < n; ++k) out[k] = dynamicMu(rule_, hOverD[k], 0.0);
+}
+
+void FrictionLaw::muBatch(const BasalState* s, std::size_t n, double* out) const {
+  for (std::size_t k = 0; k < n; ++k) out[k] = mu(s[k]);
+}
+
+void FrictionLaw::muStaticBatch(const double* hOverD, std::size_t n, double* out) const {
+  for (std::size_t k = 0; k < n; ++k) out[k] = muStatic(hOverD[k]);
 }
 
 FrictionBranch PouliquenForterreFriction::branch(const BasalState& s) const {

@@ -166,7 +166,13 @@ void ShallowModel::prepare(double t, const double* U) {
     uStart_[c] = u_[e];
     qStart_[c] = q_[e];
     hStart_[c] = h_[e];
-    muStaticStart_[c] = h_[e] > 0.0 ? friction_.muStatic(h_[e] / d) : 0.0;
+    muStaticStart_[c] = h_[e] > 0.0 ? h_[e] / d : 0.0;  // h/d here, mu_static just below
+  }
+  if (active_.end > active_.begin) {
+    double* m = muStaticStart_.data() + active_.begin;
+    friction_.muStaticBatch(m, static_cast<std::size_t>(active_.end - active_.begin), m);
+    for (int i = active_.begin; i < active_.end; ++i)
+      if (!(h_[static_cast<std::size_t>(i) + kGhost] > 0.0)) muStaticStart_[static_cast<std::size_t>(i)] = 0.0;
   }
   for (int j = active_.begin; j <= active_.end; ++j) {
     const std::size_t l = static_cast<std::size_t>(j + kGhost - 1), r = l + 1;
@@ -306,6 +312,21 @@ void ShallowModel::applyFrictionImpulse(double dt, double* U) const {
   const int n = mesh_.cells;
   StateView s(U, n);
   const double g = params_.gravity, d = params_.particleDiameter;
+  const std::size_t span = static_cast<std::size_t>(std::max(0, active_.end - active_.begin));
+  if (movingCell_.size() < span) {
+    movingCell_.resize(span);
+    movingState_.resize(span);
+    movingNormal_.resize(span);
+    movingMu_.resize(span);
+  }
+  // Each cell's impulse depends on that cell alone: the cells at rest and the sticking ones
+  // first, the moving ones gathered and their friction evaluated in one call, then applied.
+  const auto impulse = [&](int i, double mu, double normal) {
+    const double q = s.q[i];
+    const double reduction = dt * mu * normal * s.h[i];
+    s.q[i] = std::fabs(q) <= reduction ? 0.0 : q - std::copysign(reduction, q);
+  };
+  std::size_t moving = 0;
   for (int i = active_.begin; i < active_.end; ++i) {
     const std::size_t e = static_cast<std::size_t>(i + kGhost);
     if (!(s.h[i] > 0.0)) {  // dry (a negative round-off depth is removed)
@@ -318,16 +339,22 @@ void ShallowModel::applyFrictionImpulse(double dt, double* U) const {
     const double h = s.h[i];
     const double u = uStart_[static_cast<std::size_t>(i)];
     const double normal = basalNormal(e, u);
+    if (rest_[e]) {
+      impulse(i, muStaticAt(i, h), normal);
+      continue;
+    }
     const double froude = std::fabs(u) / std::sqrt(g * h);
-    if (!rest_[e] && froude < params_.stickFroude &&
-        std::fabs(q - qStart_[static_cast<std::size_t>(i)]) <= dt * muStaticAt(i, h) * normal * h) {
+    if (froude < params_.stickFroude && std::fabs(q - qStart_[static_cast<std::size_t>(i)]) <= dt * muStaticAt(i, h) * normal * h) {
       s.q[i] = 0.0;  // stick
       continue;
     }
-    const double mu = rest_[e] ? muStaticAt(i, h) : friction_.mu({h / d, froude, cos_[e]});
-    const double reduction = dt * mu * normal * h;
-    s.q[i] = std::fabs(q) <= reduction ? 0.0 : q - std::copysign(reduction, q);
+    movingCell_[moving] = i;
+    movingState_[moving] = {h / d, froude, cos_[e]};
+    movingNormal_[moving] = normal;
+    ++moving;
   }
+  friction_.muBatch(movingState_.data(), moving, movingMu_.data());
+  for (std::size_t k = 0; k < moving; ++k) impulse(movingCell_[k], movingMu_[k], movingNormal_[k]);
 }
 
 void ShallowModel::regularisedFriction(const double* U, double* dUdt, double eps) const {

@@ -15,6 +15,7 @@
 //                      Fr = 0: static, holds up to mu_start(h) = mu_stop(h) + tan th3 - tan th1
 // The shape-dependent laws take their theta1, theta2, A, beta, gamma, theta3 at the
 // material's AR from a Calibration (see Calibration.hpp for the interpolation).
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -42,6 +43,11 @@ class FrictionLaw {
   /// The largest friction coefficient material at rest (Fr = 0) of thickness h can mobilise:
   /// a layer whose driving stress stays below this does not start.
   virtual double muStatic(double hOverD) const = 0;
+  /// mu of n states, out[k] = mu(s[k]) bit for bit: one call for all the moving cells of a step
+  /// (the shape-dependent laws run their own formula in the loop instead of n virtual calls).
+  virtual void muBatch(const BasalState* s, std::size_t n, double* out) const;
+  /// muStatic of n thicknesses, out[k] = muStatic(hOverD[k]) bit for bit.
+  virtual void muStaticBatch(const double* hOverD, std::size_t n, double* out) const;
   virtual std::string name() const = 0;
   /// One line with the law's parameters, for reports and output files.
   virtual std::string describe() const = 0;
@@ -103,6 +109,8 @@ class FlowRuleFriction final : public FrictionLaw {
   double mu(const BasalState& s) const override { return dynamicMu(rule_, s.hOverD, s.froude); }
   FrictionBranch branch(const BasalState&) const override { return FrictionBranch::Dynamic; }
   double muStatic(double h) const override { return dynamicMu(rule_, h, 0.0); }
+  void muBatch(const BasalState* s, std::size_t n, double* out) const override;
+  void muStaticBatch(const double* hOverD, std::size_t n, double* out) const override;
   std::string name() const override { return "eq7"; }
   std::string describe() const override;
   const LocalFlowRule& rule() const { return rule_; }
@@ -125,6 +133,8 @@ class PouliquenForterreFriction final : public FrictionLaw {
   double mu(const BasalState& s) const override;
   FrictionBranch branch(const BasalState& s) const override;
   double muStatic(double h) const override { return rule_.muStart(h); }
+  void muBatch(const BasalState* s, std::size_t n, double* out) const override;
+  void muStaticBatch(const double* hOverD, std::size_t n, double* out) const override;
   std::string name() const override { return "pouliquen_forterre"; }
   std::string describe() const override;
   const LocalFlowRule& rule() const { return rule_; }
@@ -132,6 +142,7 @@ class PouliquenForterreFriction final : public FrictionLaw {
   double froudeSwitch() const { return froudeSwitch_; }
 
  private:
+  double muOf(const BasalState& s) const;
   LocalFlowRule rule_;
   double kappa_;
   double froudeSwitch_;

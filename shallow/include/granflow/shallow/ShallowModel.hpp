@@ -168,6 +168,11 @@ class ShallowModel {
     const std::size_t c = static_cast<std::size_t>(i);
     return h == hStart_[c] ? muStaticStart_[c] : friction_.muStatic(h / params_.particleDiameter);
   }
+  // The friction projection's moving cells (applyFrictionImpulse's scratch): their index, basal
+  // state, normal stress factor and friction coefficient, evaluated in one muBatch call.
+  mutable std::vector<int> movingCell_;
+  mutable std::vector<flowrule::BasalState> movingState_;
+  mutable std::vector<double> movingNormal_, movingMu_;
   // Faces 0..n.
   std::vector<char> held_;
   std::vector<double> mass_, momL_, momR_;
