@@ -20,10 +20,14 @@ const std::string kChute =
     " --set contact.preset=smoke --set chute.length_d=8 --set chute.width_d=4 --set chute.thickness_d=4"
     " --set chute.settle_max_tau=20 --set output.figures=false";
 
-/// The state of the older of a run's two kept checkpoints, continued to the newer one's step,
-/// equals the newer one's bit for bit (both in the same phase).
-void requireContinuesToNewer(const fs::path& dir) {
-  const auto ckpts = app::checkpointsNewestFirst(dir);
+/// Runs `command` with checkpoints every tau into dir; the older of its two kept checkpoints,
+/// continued to the newer one's step, must equal the newer one bit for bit (both in the same
+/// phase). Returns the engine on the newest.
+app::CheckpointEngine requireContinuesToNewer(const std::string& command, const fs::path& dir) {
+  const auto r = runGranflow(command + kChute + " --set chute.checkpoint_interval_tau=1 --set output.dir=" + dir.string());
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  const auto ckpts = app::checkpointsNewestFirst(dir / "checkpoints");
   REQUIRE(ckpts.size() == 2);
   app::CheckpointEngine older = app::continueCheckpoint(ckpts[1]);
   const app::CheckpointEngine newer = app::continueCheckpoint(ckpts[0]);
@@ -37,6 +41,7 @@ void requireContinuesToNewer(const fs::path& dir) {
     differ += a.x[i] != b.x[i] || a.z[i] != b.z[i] || a.vx[i] != b.vx[i] || a.wy[i] != b.wy[i] || a.fx[i] != b.fx[i];
   CHECK(differ == 0);
   CHECK(older.engine->time() == newer.engine->time());
+  return app::continueCheckpoint(dir / "checkpoints");  // a directory: its newest
 }
 
 }  // namespace
@@ -44,30 +49,22 @@ void requireContinuesToNewer(const fs::path& dir) {
 TEST_CASE("An engine on a dem or steady checkpoint continues its run bit for bit", "[cli][checkpoint]") {
   TempDir d;
   SECTION("granflow dem, flow phase") {
-    const auto r = runGranflow("dem" + kChute + " --set chute.accelerate_time_tau=1 --set chute.t_end_tau=6 --set chute.theta_deg=26"
-                               " --set chute.checkpoint_interval_tau=1 --set output.dir=" + (d / "dem").string());
-    INFO(r.output);
-    REQUIRE(r.status == 0);
-    requireContinuesToNewer(d / "dem" / "checkpoints");
-    const app::CheckpointEngine c = app::continueCheckpoint(d / "dem" / "checkpoints");  // a directory: its newest
+    const app::CheckpointEngine c =
+        requireContinuesToNewer("dem --set chute.accelerate_time_tau=1 --set chute.t_end_tau=6 --set chute.theta_deg=26", d / "dem");
     CHECK(c.where == "dem run: flow at 26 deg");
     CHECK(c.protocol == "dem");
     CHECK(c.settledH > 2.0);
     CHECK(c.settledH < 6.0);
   }
   SECTION("granflow steady, rods") {
-    const auto r = runGranflow("steady" + kChute + " --set chute.ar=2 --set chute.theta_deg=30 --set steady.max_tau=6"
-                               " --set chute.checkpoint_interval_tau=1 --set output.dir=" + (d / "steady").string());
-    INFO(r.output);
-    REQUIRE(r.status == 0);
-    requireContinuesToNewer(d / "steady" / "checkpoints");
-    const app::CheckpointEngine c = app::continueCheckpoint(d / "steady" / "checkpoints");
+    const app::CheckpointEngine c =
+        requireContinuesToNewer("steady --set chute.ar=2 --set chute.theta_deg=30 --set steady.max_tau=6", d / "steady");
     CHECK_THAT(c.where, Catch::StartsWith("steady run: ") && Catch::EndsWith(" at 30 deg"));
     CHECK(c.chute.bodies.has_value());
   }
 }
 
-TEST_CASE("granflow bench dem --from times a checkpoint's state; unusable states are refused by name", "[cli][checkpoint][bench]") {
+TEST_CASE("granflow bench dem --from times a checkpoint's state, and unusable states are refused by name", "[cli][checkpoint][bench]") {
   TempDir d;
   const auto run = runGranflow("dem" + kChute + " --set chute.accelerate_time_tau=1 --set chute.t_end_tau=2 --set chute.theta_deg=26"
                                " --set chute.checkpoint_interval_tau=1 --set output.dir=" + (d / "dem").string());
