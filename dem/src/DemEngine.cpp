@@ -261,6 +261,13 @@ struct PairKernel {
     return true;
   }
 };
+
+/// The kernel of the engine's contact law, as every force loop uses it.
+PairKernel pairKernel(const Particles& p, const DemSettings& s) {
+  const ContactLaw& law = s.contact;
+  return {p, s.box, law, s.dt, law.damping == DampingForm::Restitution, 2.0 * law.zeta() * std::sqrt(law.kn)};
+}
+
 }  // namespace
 
 int DemEngine::forceParts() const {
@@ -311,9 +318,7 @@ void DemEngine::partitionSpheres(int parts) {
 // into their slots, so that the owner of j can add them before its own pairs (their place in
 // the serial order).
 void DemEngine::crossingForces(std::size_t b, std::size_t e, double& overlap, long& started) {
-  const ContactLaw& law = settings_.contact;
-  const PairKernel kernel{p_, settings_.box, law, settings_.dt, law.damping == DampingForm::Restitution,
-                          2.0 * law.zeta() * std::sqrt(law.kn)};
+  const PairKernel kernel = pairKernel(p_, settings_);
   auto& pairs = list_.pairs();
   for (std::size_t c = b; c < e; ++c) {
     const std::uint32_t k = crossing_[c];
@@ -335,9 +340,7 @@ void DemEngine::crossingShare(int me, int team, double& overlap, long& started) 
 // is the j comes before its own run: the operations on each sum are those of one thread, in the
 // same order, hence bit-identical results for any number of parts.
 void DemEngine::ownedForces(int t, double& overlap, long& started) {
-  const ContactLaw& law = settings_.contact;
-  const PairKernel kernel{p_, settings_.box, law, settings_.dt, law.damping == DampingForm::Restitution,
-                          2.0 * law.zeta() * std::sqrt(law.kn)};
+  const PairKernel kernel = pairKernel(p_, settings_);
   const auto& g = settings_.gravity;
   auto& pairs = list_.pairs();
   const auto& firstAsI = list_.firstAsI();
@@ -392,9 +395,7 @@ void DemEngine::ownedForces(int t, double& overlap, long& started) {
 // sphere sums gravity, its pairs as j, then its own pairs as i, each in pair order, which is the
 // serial order, so results are bit-identical for any thread count.
 void DemEngine::slotForces(bool parallel, double& overlap, long& started) {
-  const ContactLaw& law = settings_.contact;
-  const PairKernel kernel{p_, settings_.box, law, settings_.dt, law.damping == DampingForm::Restitution,
-                          2.0 * law.zeta() * std::sqrt(law.kn)};
+  const PairKernel kernel = pairKernel(p_, settings_);
   const auto& g = settings_.gravity;
   auto& pairs = list_.pairs();
   const std::size_t n = p_.size(), np = pairs.size();
