@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <fstream>
-#include <optional>
 #include <sstream>
 
 #include "granflow/app/DemCheckpoint.hpp"
@@ -52,16 +51,13 @@ std::string degrees(double theta) {
 }  // namespace
 
 CheckpointEngine continueCheckpoint(const fs::path& path) {
-  std::optional<CheckpointFile> opened;
-  if (fs::is_directory(path)) {
-    std::ostringstream skipped;
-    opened = loadNewest<CheckpointFile>(path, skipped, openCheckpoint);
-    if (!opened) throw InputError(path.string() + ": no usable granflow checkpoint in this directory" + (skipped.str().empty() ? "" : "\n" + skipped.str()));
-  } else {
-    if (!fs::exists(path)) throw InputError(path.string() + ": no such checkpoint file");
-    opened = openCheckpoint(path);
+  std::ostringstream skipped;
+  CheckpointFile c;
+  try {
+    c = openCheckpointOrNewest(path, skipped);
+  } catch (const InputError& e) {
+    throw InputError(e.what() + (skipped.str().empty() ? "" : "\n" + skipped.str()));
   }
-  CheckpointFile& c = *opened;
   const Scene scene = recordedScene(c);
   CheckpointEngine out;
   out.file = c.file;

@@ -320,6 +320,16 @@ CheckpointFile openCheckpoint(const fs::path& file) {
   return c;
 }
 
+CheckpointFile openCheckpointOrNewest(const fs::path& path, std::ostream& messages) {
+  if (fs::is_directory(path)) {
+    auto c = loadNewest<CheckpointFile>(path, messages, openCheckpoint);
+    if (!c) throw InputError(path.string() + ": no usable checkpoint in this directory");
+    return std::move(*c);
+  }
+  if (!fs::exists(path)) throw InputError(path.string() + ": no such checkpoint file");
+  return openCheckpoint(path);
+}
+
 dem::EngineState readEngineState(const Hdf5Reader& h5, const std::string& root) {
   const fs::path& file = h5.file();
   dem::EngineState state;

@@ -153,13 +153,11 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
       engine = std::make_unique<dem::DemEngine>(ckpt.state, settings);
       out << "resuming from " << resumedFrom << ": t = " << engine->time() << " tau, step " << engine->steps() << "\n";
     } else if (!o.from.empty()) {
-      const std::filesystem::path from(o.from);
       std::optional<CheckpointFile> ckpt;
-      if (std::filesystem::is_directory(from)) {
-        ckpt = loadNewest<CheckpointFile>(from, io.err, openCheckpoint);
-        if (!ckpt) throw InputError("--from " + from.string() + ": no usable checkpoint in this directory");
-      } else {
-        ckpt = openCheckpoint(from);
+      try {
+        ckpt = openCheckpointOrNewest(o.from, io.err);
+      } catch (const InputError& e) {
+        throw InputError("--from " + std::string(e.what()));
       }
       requireSameChute(*ckpt, chute);
       summary.warmStart = ckpt->file.string();

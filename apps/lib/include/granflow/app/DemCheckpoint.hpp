@@ -88,6 +88,11 @@ void refuseEarlierCheckpoints(const std::filesystem::path& checkpointDir);
 
 std::vector<std::filesystem::path> checkpointsNewestFirst(const std::filesystem::path& dir);
 
+/// A checkpoint file, or for a directory its newest usable checkpoint (each unusable newer one
+/// reported on `messages`); InputError naming the path when the file does not exist or the
+/// directory holds none.
+CheckpointFile openCheckpointOrNewest(const std::filesystem::path& path, std::ostream& messages);
+
 /// The newest checkpoint in dir that `read` accepts; each unusable newer one is reported on
 /// `messages` with the reason. Empty when there is none.
 template <class C, class Read>
