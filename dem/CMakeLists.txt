@@ -12,6 +12,7 @@ add_library(granflow_dem
   src/Particles.cpp
   src/RigidRotation.cpp
   src/RodShape.cpp
+  src/SpatialOrder.cpp
   src/SteadyStateTest.cpp)
 add_library(granflow::dem ALIAS granflow_dem)
 target_include_directories(granflow_dem PUBLIC include)

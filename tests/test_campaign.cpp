@@ -38,7 +38,7 @@ checkpoint_interval_tau = 0.5
 preset = "smoke"
 
 [hstop]
-theta_low_deg = 14.0
+theta_low_deg = 12.0  # stops at every seed tried (1-8; 14 deg flowed for one seed in eight)
 theta_high_deg = 34.0
 resolution_deg = 5.0
 

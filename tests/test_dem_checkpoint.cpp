@@ -30,7 +30,15 @@ dem::DemSettings smallChute(dem::Chute& c) {
   s.W = 4.0;
   s.H = 3.0;
   c = dem::buildChute(s);
-  return softChuteSettings(c);
+  dem::DemSettings ds = softChuteSettings(c);
+  ds.renumberSpheres = true;  // the numbering travels with the checkpoint
+  return ds;
+}
+
+bool renumbered(const std::vector<std::uint32_t>& origin) {
+  for (std::size_t k = 0; k < origin.size(); ++k)
+    if (origin[k] != k) return true;
+  return false;
 }
 
 void requireIdentical(const dem::Particles& a, const dem::Particles& b) {
@@ -82,6 +90,8 @@ TEST_CASE("An engine continued from its state (and from a checkpoint file) is bi
     dem::DemEngine resumed(first.state(), tilted);
     resumed.run(total - k);
     requireIdentical(straight.particles(), resumed.particles());
+    CHECK(renumbered(first.origin()));
+    CHECK(resumed.origin() == straight.origin());
     CHECK(resumed.time() == straight.time());
     CHECK(resumed.collisions() == straight.collisions());
     CHECK(resumed.neighbors().rebuilds() == straight.neighbors().rebuilds());
@@ -100,9 +110,11 @@ TEST_CASE("An engine continued from its state (and from a checkpoint file) is bi
     CHECK(ckpt.progress.chute.phase == dem::ChutePhase::Flow);
     CHECK(ckpt.progress.chute.settledH == 3.5);
     CHECK(ckpt.scene == "scene");
+    CHECK(ckpt.state.origin == first.origin());
     dem::DemEngine resumed(ckpt.state, tilted);
     resumed.run(total - k);
     requireIdentical(straight.particles(), resumed.particles());
+    CHECK(resumed.origin() == straight.origin());
   }
 }
 
@@ -113,7 +125,8 @@ TEST_CASE("A rod engine continued from a checkpoint file is bit-identical", "[de
   spec.W = 3.0;
   spec.H = 2.0;
   const dem::Chute c = dem::buildChute(spec);
-  const dem::DemSettings ds = softChuteSettings(c);
+  dem::DemSettings ds = softChuteSettings(c);
+  ds.renumberSpheres = true;
   auto straight = dem::startEngine(c.particles, c.bodies, ds);
   straight->run(8000);
   auto first = dem::startEngine(c.particles, c.bodies, ds);
@@ -125,6 +138,9 @@ TEST_CASE("A rod engine continued from a checkpoint file is bit-identical", "[de
   const auto ckpt = app::readDemCheckpoint(app::writeDemCheckpoint(d / "c", first->state(), progress, record));
   REQUIRE(ckpt.state.bodies);
   CHECK(ckpt.progress.snapshots.at(0).orientation == progress.snapshots[0].orientation);
+  CHECK(renumbered(first->bodyOrigin()));
+  CHECK(ckpt.state.bodyOrigin == first->bodyOrigin());
+  CHECK(ckpt.state.origin == first->origin());
   dem::DemEngine resumed(ckpt.state, ds);
   resumed.run(5000);
   requireIdentical(straight->particles(), resumed.particles());
@@ -134,6 +150,7 @@ TEST_CASE("A rod engine continued from a checkpoint file is bit-identical", "[de
   CHECK(a.L == b.L);
   CHECK(a.x == b.x);
   CHECK(a.vz == b.vz);
+  CHECK(resumed.bodyOrigin() == straight->bodyOrigin());
 }
 
 TEST_CASE("granflow dem --resume after SIGKILL reproduces the uninterrupted run bit for bit", "[cli][checkpoint]") {

@@ -155,7 +155,7 @@ TEST_CASE("AR = 3 rods rain onto the base and go through the 60 deg phase withou
 TEST_CASE("Rods: the threaded force loop is bit-identical to one thread", "[dem][clump][threads]") {
   // AR 2 rods raining onto the base and tilted to 60 deg: the owner-computes parts cut through
   // rods (a rod's spheres may lie in two parts), and the pairs between parts are the most.
-  auto runWith = [](int threads) {
+  auto runWith = [](int threads, bool renumber = false) {
     omp_set_num_threads(threads);
     ChuteSpec spec;
     spec.aspectRatio = 2.0;
@@ -170,6 +170,7 @@ TEST_CASE("Rods: the threaded force loop is bit-identical to one thread", "[dem]
     s.dt = 6.26e-5 * std::sqrt(7.5e5 / 2e4);
     s.lossBelowZ = -1.6;
     s.parallelPairThreshold = threads > 1 ? 0 : std::numeric_limits<long>::max();
+    s.renumberSpheres = renumber;
     auto e = startEngine(c.particles, c.bodies, s);
     e->run(static_cast<long>(4.0 / s.dt));
     e->setGravity(tiltedGravity(60.0));
@@ -178,9 +179,67 @@ TEST_CASE("Rods: the threaded force loop is bit-identical to one thread", "[dem]
   };
   const int saved = omp_get_max_threads();
   const auto one = runWith(1), two = runWith(2), three = runWith(3);
+  // Renumbered by body at every list build: the order is the positions', not the threads'.
+  const auto sorted1 = runWith(1, true), sorted2 = runWith(2, true), sorted3 = runWith(3, true);
   omp_set_num_threads(saved);
   CHECK(one.first == two.first);
   CHECK(one.second == two.second);
   CHECK(one.first == three.first);
   CHECK(one.second == three.second);
+  CHECK(sorted1.first == sorted2.first);
+  CHECK(sorted1.second == sorted2.second);
+  CHECK(sorted1.first == sorted3.first);
+  CHECK(sorted1.second == sorted3.second);
+  CHECK(sorted1.first != one.first);  // it did renumber
+}
+
+TEST_CASE("Rods renumbered by body follow the trajectory of rods that are not, to round-off", "[dem][clump][neighbors]") {
+  ChuteSpec spec;
+  spec.aspectRatio = 2.0;
+  spec.L = 4.0;
+  spec.W = 3.0;
+  spec.H = 3.0;
+  spec.packingFraction = 0.5;
+  const Chute c = buildChute(spec);
+  auto run = [&](bool renumber) {
+    DemSettings s;
+    s.box = c.box;
+    s.contact.kn = s.contact.kt = 2e4;  // the smoke preset
+    s.dt = 6.26e-5 * std::sqrt(7.5e5 / 2e4);
+    s.lossBelowZ = -1.6;
+    s.renumberSpheres = renumber;
+    s.gravity = tiltedGravity(40.0);
+    auto e = startEngine(c.particles, c.bodies, s);
+    e->run(static_cast<long>(3.0 / s.dt));
+    return e;
+  };
+  const auto plain = run(false), renumbered = run(true);
+  const auto [p, b] = plain->inOriginalOrder();
+  const auto [q, r] = renumbered->inOriginalOrder();
+  REQUIRE(b.has_value());
+  REQUIRE(r.has_value());
+  std::size_t moved = 0;
+  for (std::size_t k = 0; k < r->size(); ++k) moved += renumbered->bodyOrigin()[k] != k;
+  CHECK(moved > r->size() / 2);
+  // Back in the original order the layout is the chute's: the same sphere ranges, offsets and bodies.
+  CHECK(r->first == b->first);
+  CHECK(r->count == b->count);
+  CHECK(q.body == p.body);
+  CHECK(q.radius == p.radius);
+  double dx = 0.0, dL = 0.0, vmax = 0.0;
+  for (std::size_t k = 0; k < b->size(); ++k) {
+    dx = std::max({dx, std::fabs(b->x[k] - r->x[k]), std::fabs(b->z[k] - r->z[k])});
+    for (int a = 0; a < 3; ++a) dL = std::max(dL, std::fabs(b->L[k][static_cast<std::size_t>(a)] - r->L[k][static_cast<std::size_t>(a)]));
+    vmax = std::max(vmax, std::fabs(b->vx[k]));
+  }
+  for (std::size_t k = 0; k < p.size(); ++k) dx = std::max(dx, std::fabs(p.x[k] - q.x[k]));
+  INFO("largest difference: position " << dx << " d, angular momentum " << dL << "; largest u " << vmax);
+  CHECK(vmax > 0.5);
+  CHECK(dx < 1e-9);
+  CHECK(dL < 1e-7);
+  // The renumbered engine's own spheres are where its bodies put them.
+  const Particles& own = renumbered->particles();
+  const Bodies& B = *renumbered->bodies();
+  for (std::size_t k = 0; k < B.size(); ++k)
+    for (std::uint32_t m = 0; m < B.count[k]; ++m) CHECK(own.body[B.first[k] + m] == static_cast<std::int32_t>(k));
 }

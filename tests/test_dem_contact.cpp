@@ -3,9 +3,12 @@
 #include <random>
 #include <cmath>
 #include <omp.h>
+#include <map>
 #include <set>
 
 #include "granflow/dem/DemEngine.hpp"
+#include "granflow/dem/Chute.hpp"
+#include "granflow/dem/SpatialOrder.hpp"
 
 using namespace granflow::dem;
 
@@ -173,6 +176,93 @@ TEST_CASE("The list built by a team of threads is the one-thread list, histories
   }
 }
 
+TEST_CASE("Renumbering the spheres in cell order carries each pair's spring with it", "[dem][neighbors]") {
+  std::mt19937_64 rng(13);
+  const Box box{8.0, 5.0, 0.0};
+  Particles p;
+  std::uniform_real_distribution<double> ux(0.0, box.Lx), uy(0.0, box.Ly), uz(0.0, 6.0), ud(0.9, 1.1), s(-1e-3, 1e-3);
+  for (int k = 0; k < 400; ++k) p.add(ux(rng), uy(rng), uz(rng), ud(rng), k < 30);
+  NeighborList list(box, 0.2);
+  list.build(p);
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::array<double, 3>> spring;
+  for (auto& pr : list.pairs()) {
+    pr.xi = {s(rng), s(rng), s(rng)};
+    spring[{pr.i, pr.j}] = pr.xi;
+  }
+  const std::vector<std::uint32_t> order = cellOrder(p.x, p.y, p.z, box, 1.3, 30);
+  const std::vector<std::uint32_t> to = inversePermutation(order);
+  Particles q = p;
+  reorder(q, order);
+  // The base keeps its places, the rest is in cell order (z slowest), and it did move spheres.
+  std::size_t moved = 0;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (k < 30) CHECK(order[k] == k);
+    moved += order[k] != k;
+    CHECK(q.x[k] == p.x[order[k]]);
+    CHECK(q.radius[k] == p.radius[order[k]]);
+  }
+  CHECK(moved > 300);
+  const double zmin = *std::min_element(p.z.begin() + 30, p.z.end());
+  for (std::size_t k = 31; k < q.size(); ++k) CHECK(std::floor((q.z[k] - zmin) / 1.3) >= std::floor((q.z[k - 1] - zmin) / 1.3));
+  list.renumber(order);
+  NeighborList fresh(box, 0.2);
+  fresh.build(q);
+  REQUIRE(list.pairs().size() == fresh.pairs().size());
+  std::size_t same = 0, negated = 0, wrong = 0;
+  for (std::size_t k = 0; k < list.pairs().size(); ++k) {
+    const Pair& a = list.pairs()[k];
+    wrong += a.i != fresh.pairs()[k].i || a.j != fresh.pairs()[k].j;
+    const std::uint32_t oi = order[a.i], oj = order[a.j];
+    const bool swapped = oi > oj;
+    const auto& x = spring.at(swapped ? std::make_pair(oj, oi) : std::make_pair(oi, oj));
+    if (!swapped && a.xi == x) ++same;
+    else if (swapped && a.xi[0] == -x[0] && a.xi[1] == -x[1] && a.xi[2] == -x[2]) ++negated;
+    else ++wrong;
+  }
+  CHECK(wrong == 0);
+  CHECK(same > 100);
+  CHECK(negated > 100);
+  CHECK(list.firstAsJ() == fresh.firstAsJ());
+  CHECK(list.asJ() == fresh.asJ());
+  CHECK(to[order[57]] == 57);
+}
+
+TEST_CASE("A renumbering engine follows the trajectory of one that does not, to round-off", "[dem][neighbors]") {
+  ChuteSpec cs;
+  cs.L = 8.0;
+  cs.W = 4.0;
+  cs.H = 3.0;
+  const Chute c = buildChute(cs);
+  auto run = [&](bool renumber) {
+    DemSettings ds;
+    ds.box = c.box;
+    ds.lossBelowZ = -1.6;
+    ds.renumberSpheres = renumber;
+    ds.gravity = {std::sin(0.7), 0.0, -std::cos(0.7)};  // 40 deg: the column falls and shears
+    DemEngine e(c.particles, ds);
+    e.run(40000);
+    return std::make_pair(e.particlesInOriginalOrder(), e.origin());
+  };
+  const auto [plain, o1] = run(false);
+  const auto [renumbered, o2] = run(true);
+  std::size_t moved = 0;
+  for (std::size_t k = 0; k < o2.size(); ++k) {
+    CHECK(o1[k] == k);
+    moved += o2[k] != k;
+  }
+  CHECK(moved > plain.size() / 2);  // the rained column was reordered
+  double dx = 0.0, dv = 0.0, vmax = 0.0;
+  for (std::size_t k = 0; k < plain.size(); ++k) {
+    dx = std::max({dx, std::fabs(plain.x[k] - renumbered.x[k]), std::fabs(plain.z[k] - renumbered.z[k])});
+    dv = std::max({dv, std::fabs(plain.vx[k] - renumbered.vx[k]), std::fabs(plain.vz[k] - renumbered.vz[k])});
+    vmax = std::max(vmax, std::fabs(plain.vz[k]));
+  }
+  INFO("largest difference: position " << dx << " d, velocity " << dv << " of " << vmax << " sqrt(gd)");
+  CHECK(vmax > 1.0);
+  CHECK(dx < 1e-9);  // measured 1.8e-11 (the sums of forces in another order; a wrong spring would give 1e-3)
+  CHECK(dv < 1e-7);  // measured 6.9e-10
+}
+
 TEST_CASE("A time step above t_c/20 is refused with the largest safe one", "[dem][contact]") {
   Particles p;
   p.add(0.0, 0.0, 0.0, 1.0, false);
@@ -196,7 +286,6 @@ TEST_CASE("An overlap beyond the limit stops the run with the step and time", "[
   CHECK_THROWS_WITH(e.run(1000), Catch::Contains("overlap of") && Catch::Contains("at step"));
 }
 
-#include "granflow/dem/Chute.hpp"
 
 TEST_CASE("The base lattice follows the no-hole rule without a seam", "[dem][chute]") {
   ChuteSpec s;
@@ -287,7 +376,7 @@ TEST_CASE("The force loop is bit-for-bit reproducible and independent of the thr
   // (owner computes, crossing pairs first), or, with contact forces recorded, every pair into a
   // slot and a gather per sphere; the maximum keeps one thread's loop, which sums each
   // particle's forces in registers over its run of pairs.
-  auto runWith = [](int threads, long threshold = 0, bool record = false) {
+  auto runWith = [](int threads, long threshold = 0, bool record = false, bool renumber = false) {
     omp_set_num_threads(threads);
     ChuteSpec s;
     s.L = 8.0;
@@ -298,6 +387,7 @@ TEST_CASE("The force loop is bit-for-bit reproducible and independent of the thr
     ds.box = c.box;
     ds.lossBelowZ = -1.6;
     ds.parallelPairThreshold = threshold;
+    ds.renumberSpheres = renumber;
     DemEngine e(c.particles, ds);
     e.setRecordContactForces(record);
     e.run(20000);
@@ -310,7 +400,19 @@ TEST_CASE("The force loop is bit-for-bit reproducible and independent of the thr
   const auto [serial, ns] = runWith(1, std::numeric_limits<long>::max());
   const auto [three, n3] = runWith(3);
   const auto [recorded, nr] = runWith(2, 0, true);
+  // Renumbered in cell order at every list build: the order is the positions', not the threads'.
+  const auto [sorted1, s1] = runWith(1, std::numeric_limits<long>::max(), false, true);
+  const auto [sorted2, s2] = runWith(2, 0, false, true);
+  const auto [sorted3, s3] = runWith(3, 0, false, true);
   omp_set_num_threads(saved);
+  CHECK(sorted1.x == sorted2.x);
+  CHECK(sorted1.fz == sorted2.fz);
+  CHECK(sorted1.wy == sorted2.wy);
+  CHECK(sorted1.x == sorted3.x);
+  CHECK(sorted1.tz == sorted3.tz);
+  CHECK(s1 == s2);
+  CHECK(s1 == s3);
+  CHECK(sorted1.x != serial.x);  // it did renumber
   CHECK(a.x == b.x);
   CHECK(a.z == b.z);
   CHECK(a.wy == b.wy);

@@ -28,12 +28,14 @@ SettledBed pluviate(const Chute& chute, const DemSettings& settings, double maxT
     return quiet < kRestChecks;
   });
   bed.atRest = quiet >= kRestChecks;
-  bed.particles = e.particles();
+  // In the chute's order: every engine built from a bed renumbers it alike.
+  auto [particles, bodies] = e.inOriginalOrder();
+  bed.particles = std::move(particles);
   // Start the next phase from rest: what is left is the settling's residual jiggle.
   for (auto* v : {&bed.particles.vx, &bed.particles.vy, &bed.particles.vz, &bed.particles.wx, &bed.particles.wy, &bed.particles.wz})
     std::fill(v->begin(), v->end(), 0.0);
-  if (e.bodies()) {
-    bed.bodies = *e.bodies();
+  if (bodies) {
+    bed.bodies = std::move(bodies);
     for (auto* v : {&bed.bodies->vx, &bed.bodies->vy, &bed.bodies->vz}) std::fill(v->begin(), v->end(), 0.0);
     std::fill(bed.bodies->L.begin(), bed.bodies->L.end(), Vector3{0.0, 0.0, 0.0});
   }

@@ -1,5 +1,7 @@
 #include "granflow/dem/DemEngine.hpp"
 
+#include "granflow/dem/SpatialOrder.hpp"
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -78,29 +80,51 @@ inline Vec cross(Vec a, Vec b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x 
 
 }  // namespace
 
+namespace {
+std::vector<std::uint32_t> identity(std::size_t n) {
+  std::vector<std::uint32_t> o(n);
+  for (std::size_t k = 0; k < n; ++k) o[k] = static_cast<std::uint32_t>(k);
+  return o;
+}
+std::size_t leadingFixed(const Particles& p) {
+  std::size_t k = 0;
+  while (k < p.size() && p.fixed(k)) ++k;
+  return k;
+}
+}  // namespace
+
 DemEngine::DemEngine(Particles particles, const DemSettings& settings)
-    : p_(std::move(particles)), settings_(settings), list_(settings.box, settings.skin) {
+    : p_(std::move(particles)), settings_(settings), list_(settings.box, settings.skin), origin_(identity(p_.size())),
+      fixedLead_(leadingFixed(p_)) {
   wallXi_.assign(p_.size(), {0.0, 0.0, 0.0});
   checkTimeStep();
+  renumber();
   list_.build(p_);
   computeForces();
 }
 
 DemEngine::DemEngine(Particles particles, Bodies bodies, const DemSettings& settings)
-    : p_(std::move(particles)), settings_(settings), list_(settings.box, settings.skin), bodies_(std::move(bodies)) {
+    : p_(std::move(particles)), settings_(settings), list_(settings.box, settings.skin), bodies_(std::move(bodies)),
+      origin_(identity(p_.size())), bodyOrigin_(identity(bodies_->size())), fixedLead_(leadingFixed(p_)) {
   wallXi_.assign(p_.size(), {0.0, 0.0, 0.0});
   for (std::size_t i = 0; i < p_.size(); ++i)
     if (!p_.fixed(i) && (p_.body.size() != p_.size() || p_.body[i] < 0))
       throw DemError("clump engine: moving particle " + std::to_string(i) + " belongs to no body (free spheres and clumps do not mix yet)");
   checkTimeStep();
   for (std::size_t b = 0; b < bodies_->size(); ++b) bodies_->placeSpheres(b, p_, settings_.box.Lx, settings_.box.Ly);
+  renumber();
   list_.build(p_);
   computeForces();
   gatherToBodies(0, bodies_->size());
 }
 
 DemEngine::DemEngine(const EngineState& st, const DemSettings& settings)
-    : p_(st.particles), settings_(settings), list_(settings.box, settings.skin), wallXi_(st.wallXi), bodies_(st.bodies) {
+    : p_(st.particles), settings_(settings), list_(settings.box, settings.skin), wallXi_(st.wallXi), bodies_(st.bodies),
+      origin_(st.origin.empty() ? identity(p_.size()) : st.origin),
+      bodyOrigin_(!bodies_ ? std::vector<std::uint32_t>() : st.bodyOrigin.empty() ? identity(bodies_->size()) : st.bodyOrigin),
+      fixedLead_(leadingFixed(p_)) {
+  if (origin_.size() != p_.size() || (bodies_ && bodyOrigin_.size() != bodies_->size()))
+    throw DemError("engine state: the sphere or body numbering has the wrong length");
   checkTimeStep();
   list_.restore(st.pairs, st.listX0, st.listY0, st.listZ0, st.listRebuilds);
   time_ = st.time;
@@ -126,11 +150,49 @@ EngineState DemEngine::state() const {
   st.listRebuilds = list_.rebuilds();
   st.wallXi = wallXi_;
   st.bodies = bodies_;
+  st.origin = origin_;
+  st.bodyOrigin = bodyOrigin_;
   st.time = time_;
   st.maxOverlapSeen = maxOverlapSeen_;
   st.steps = steps_;
   st.collisions = collisions_;
   return st;
+}
+
+std::pair<Particles, std::optional<Bodies>> DemEngine::inOriginalOrder() const {
+  std::pair<Particles, std::optional<Bodies>> out{particles(), bodies_};
+  if (bodies_) reorder(*out.second, out.first, inversePermutation(bodyOrigin_), inversePermutation(origin_));
+  else reorder(out.first, inversePermutation(origin_));
+  return out;
+}
+
+void DemEngine::renumber() {
+  if (!settings_.renumberSpheres) return;
+  double rmax = 0.0;
+  for (std::size_t i = fixedLead_; i < p_.size(); ++i) rmax = std::max(rmax, p_.radius[i]);
+  // Cells of a neighbour's reach: finer would reorder on every jiggle, coarser mixes layers.
+  const double cell = 2.0 * rmax + settings_.skin;
+  std::vector<std::uint32_t> order, bodyOrder;
+  if (bodies_) order = bodyCellOrder(*bodies_, p_.size(), settings_.box, cell, bodyOrder);
+  else order = cellOrder(p_.x, p_.y, p_.z, settings_.box, cell, fixedLead_);
+  bool same = true;
+  for (std::size_t k = 0; k < order.size() && same; ++k) same = order[k] == k;
+  if (same) return;
+  if (bodies_) {
+    reorder(*bodies_, p_, bodyOrder, order);
+    reorderArray(bodyOrigin_, bodyOrder);
+  } else {
+    reorder(p_, order);
+  }
+  reorderArray(wallXi_, order);
+  reorderArray(origin_, order);
+  list_.renumber(order);
+}
+
+void DemEngine::updateList() {
+  if (!list_.needsBuild(p_, 0, p_.size())) return;
+  renumber();
+  list_.build(p_);
 }
 
 void DemEngine::setGravity(const std::array<double, 3>& g) {
@@ -288,7 +350,8 @@ void DemEngine::partitionSpheres(int parts) {
   const std::size_t n = p_.size(), np = pairs.size();
   // Contiguous sphere ranges of about equal cost: a pair costs 1, or 3 when it touched at the
   // last evaluation (the contact law runs), a sphere 1 (its kicks). The spheres are numbered from
-  // the bottom up, so a range is a layer of the flow and few pairs reach into the next range.
+  // the bottom up (rained so, and renumbered in cell order at every list build when
+  // DemSettings::renumberSpheres), so a range is a layer of the flow and few pairs reach into the next range.
   std::vector<double> cost(n + 1, 0.0);
   for (std::size_t s = 0; s < n; ++s) {
     double c = 1.0;
@@ -547,7 +610,7 @@ void DemEngine::step() {
   bool bad = false;
   if (parts == 1 || recordContacts_) {
     kickDrift(0, n);
-    list_.update(p_);
+    updateList();
     computeForces();
     bad = kickCheck(0, n);
   } else {
@@ -573,7 +636,13 @@ void DemEngine::step() {
       }
 #pragma omp barrier
       // Every thread reads the same verdict (set before the barrier, not written after it).
-      if (rebuild) list_.buildInTeam(p_, me, team);
+      if (rebuild) {
+        if (settings_.renumberSpheres) {
+#pragma omp single
+          renumber();
+        }
+        list_.buildInTeam(p_, me, team);
+      }
 #pragma omp single
       {
         if (partitionStale(parts)) partitionSpheres(parts);
@@ -639,7 +708,7 @@ void DemEngine::stepBodies() {
   bool bad = false;
   if (parts == 1) {
     driftBodies(0, nb);
-    list_.update(p_);
+    updateList();
     computeForces();
     bad = kickBodies(0, nb);
   } else {
@@ -651,7 +720,16 @@ void DemEngine::stepBodies() {
 #pragma omp parallel for schedule(static, 1) num_threads(parts)
     for (long t = 0; t < nparts; ++t) driftBodies(first(t), first(t + 1));
 #pragma omp parallel num_threads(parts)
-    list_.updateInTeam(p_, threadIndex(), teamSize());
+    {
+      const int me = threadIndex(), team = teamSize();
+      if (list_.needsBuildInTeam(p_, me, team)) {
+        if (settings_.renumberSpheres) {
+#pragma omp single
+          renumber();
+        }
+        list_.buildInTeam(p_, me, team);
+      }
+    }
     computeForces();
 #pragma omp parallel for schedule(static, 1) num_threads(parts) reduction(|| : bad)
     for (long t = 0; t < nparts; ++t) bad = kickBodies(first(t), first(t + 1)) || bad;
@@ -691,13 +769,13 @@ void DemEngine::check() const {
   for (std::size_t i = 0; i < p_.size(); ++i) {
     if (!p_.fixed(i) && p_.z[i] < settings_.lossBelowZ) {
       std::ostringstream s;
-      s << "particle " << i << " fell through the base (z = " << p_.z[i] << " d) at step " << steps_
+      s << "particle " << origin_[i] << " fell through the base (z = " << p_.z[i] << " d) at step " << steps_
         << ", t = " << time_ << " tau";
       throw DemError(s.str());
     }
     if (!std::isfinite(p_.x[i]) || !std::isfinite(p_.vx[i]) || !std::isfinite(p_.vz[i]) || !std::isfinite(p_.z[i])) {
       std::ostringstream s;
-      s << "particle " << i << " has a non-finite position or velocity at step " << steps_ << ", t = " << time_ << " tau";
+      s << "particle " << origin_[i] << " has a non-finite position or velocity at step " << steps_ << ", t = " << time_ << " tau";
       throw DemError(s.str());
     }
   }

@@ -1,5 +1,7 @@
 #include "granflow/dem/NeighborList.hpp"
 
+#include "granflow/dem/SpatialOrder.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -24,7 +26,7 @@ bool NeighborList::needsBuild(const Particles& p, std::size_t begin, std::size_t
   return false;
 }
 
-bool NeighborList::updateInTeam(const Particles& p, int me, int team) {
+bool NeighborList::needsBuildInTeam(const Particles& p, int me, int team) {
 #pragma omp single
   rebuildWanted_ = false;  // (the single's barrier: every thread sees it before any sets it)
   const std::size_t n = p.size(), t = static_cast<std::size_t>(me), k = static_cast<std::size_t>(team);
@@ -38,7 +40,6 @@ bool NeighborList::updateInTeam(const Particles& p, int me, int team) {
   wanted = rebuildWanted_;
   // No thread writes the flag again before the next call's single, which every thread reaches
   // only after this call (a build ends with a barrier, and so does the caller's region).
-  if (wanted) buildInTeam(p, me, team);
   return wanted;
 }
 
@@ -224,6 +225,26 @@ void NeighborList::restore(std::vector<Pair> pairs, std::vector<double> x0, std:
   z0_ = std::move(z0);
   indexBySphere(x0_.size());
   rebuilds_ = rebuilds;
+}
+
+void NeighborList::renumber(const std::vector<std::uint32_t>& order) {
+  const std::vector<std::uint32_t> to = inversePermutation(order);
+  for (Pair& pr : pairs_) {
+    std::uint32_t i = to[pr.i], j = to[pr.j];
+    if (i > j) {
+      std::swap(i, j);
+      pr.xi = {-pr.xi[0], -pr.xi[1], -pr.xi[2]};
+    }
+    pr.i = i;
+    pr.j = j;
+  }
+  std::sort(pairs_.begin(), pairs_.end(), [](const Pair& a, const Pair& b) { return a.i < b.i || (a.i == b.i && a.j < b.j); });
+  if (x0_.size() == order.size()) {
+    reorderArray(x0_, order);
+    reorderArray(y0_, order);
+    reorderArray(z0_, order);
+  }
+  indexBySphere(x0_.size());
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> bruteForcePairs(const Particles& p, const Box& box, double skin) {

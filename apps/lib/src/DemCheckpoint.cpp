@@ -1,6 +1,7 @@
 #include "granflow/app/DemCheckpoint.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 
@@ -174,20 +175,29 @@ std::vector<double> stacked(const std::vector<DemSnapshot>& snaps, std::vector<d
 }
 
 DemSnapshot takeSnapshot(const dem::DemEngine& engine) {
+  // In the order the run began with: the engine renumbers its spheres, a snapshot's sphere k is
+  // the same sphere in every snapshot.
   const auto& p = engine.particles();
+  const auto& origin = engine.origin();
+  const std::size_t n = p.size();
   DemSnapshot s;
   s.time = engine.time();
   s.step = engine.steps();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    s.position.insert(s.position.end(), {p.x[i], p.y[i], p.z[i]});
-    s.velocity.insert(s.velocity.end(), {p.vx[i], p.vy[i], p.vz[i]});
-    s.omega.insert(s.omega.end(), {p.wx[i], p.wy[i], p.wz[i]});
-  }
-  if (const dem::Bodies* b = engine.bodies())
-    for (std::size_t i = 0; i < p.size(); ++i) {
+  s.position.resize(3 * n);
+  s.velocity.resize(3 * n);
+  s.omega.resize(3 * n);
+  const dem::Bodies* b = engine.bodies();
+  if (b) s.orientation.resize(4 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = origin[i];
+    std::copy_n(std::array<double, 3>{p.x[i], p.y[i], p.z[i]}.begin(), 3, s.position.begin() + static_cast<long>(3 * k));
+    std::copy_n(std::array<double, 3>{p.vx[i], p.vy[i], p.vz[i]}.begin(), 3, s.velocity.begin() + static_cast<long>(3 * k));
+    std::copy_n(std::array<double, 3>{p.wx[i], p.wy[i], p.wz[i]}.begin(), 3, s.omega.begin() + static_cast<long>(3 * k));
+    if (b) {
       const auto& q = p.body[i] >= 0 ? b->q[static_cast<std::size_t>(p.body[i])] : dem::Quaternion{1.0, 0.0, 0.0, 0.0};
-      s.orientation.insert(s.orientation.end(), q.begin(), q.end());
+      std::copy_n(q.begin(), 4, s.orientation.begin() + static_cast<long>(4 * k));
     }
+  }
   return s;
 }
 
@@ -214,9 +224,12 @@ void writeEngineState(Hdf5Writer& h5, const dem::EngineState& st, const std::str
   h5.dataset(root + "/list/y0", st.listY0);
   h5.dataset(root + "/list/z0", st.listZ0);
   h5.dataset(root + "/wall_xi", flatten(st.wallXi), {st.wallXi.size(), 3});
+  if (!st.origin.empty()) h5.dataset(root + "/particles/origin", std::vector<double>(st.origin.begin(), st.origin.end()));
   if (!st.particles.body.empty())
     h5.dataset(root + "/particles/body", std::vector<double>(st.particles.body.begin(), st.particles.body.end()));
   if (st.bodies) writeBodies(h5, *st.bodies, root);
+  if (st.bodies && !st.bodyOrigin.empty())
+    h5.dataset(root + "/bodies/origin", std::vector<double>(st.bodyOrigin.begin(), st.bodyOrigin.end()));
   h5.dataset(root + "/clock", {st.time, st.maxOverlapSeen, static_cast<double>(st.steps), static_cast<double>(st.collisions),
                                static_cast<double>(st.listRebuilds)});
 }
@@ -303,8 +316,9 @@ CheckpointFile openCheckpoint(const fs::path& file) {
     throw InputError(file.string() + ": checkpoint format version 1, of a granflow before the campaign release (its progress "
                      "is a positional array, and granflow dem now samples the pluviation at the rest test's cadence, so such a run "
                      "would not continue bit for bit): start the run anew, or finish it with the granflow that wrote it");
-  if (version != kDemCheckpointVersion)
-    throw InputError(file.string() + ": checkpoint format version " + std::to_string(static_cast<int>(version)) + ", this granflow reads version " +
+  // Version 2 predates the spheres' renumbering: its spheres are in their original order.
+  if (version != kDemCheckpointVersion && version != 2)
+    throw InputError(file.string() + ": checkpoint format version " + std::to_string(static_cast<int>(version)) + ", this granflow reads versions 2 and " +
                      std::to_string(kDemCheckpointVersion));
   CheckpointFile c;
   c.file = file;
@@ -388,7 +402,24 @@ dem::EngineState readEngineState(const Hdf5Reader& h5, const std::string& root) 
       st.particles.body.push_back(static_cast<std::int32_t>(v));
     }
   }
-  if (h5.exists(root + "/bodies")) st.bodies = readBodies(h5, n, root);
+  // The renumbering (version 3; absent: the original order): a permutation of 0 .. count - 1.
+  auto numbering = [&](const std::string& name, std::size_t count, std::vector<std::uint32_t>& out) {
+    if (!h5.exists(root + "/" + name)) return;
+    const auto origin = h5.dataset(root + "/" + name);
+    std::vector<char> seen(count, 0);
+    if (origin.size() != count) throw InputError(file.string() + ": the numbering " + name + " has the wrong length");
+    for (double v : origin) {
+      if (!(v >= 0.0 && v < static_cast<double>(count) && v == std::floor(v)) || seen[static_cast<std::size_t>(v)])
+        throw InputError(file.string() + ": the numbering " + name + " is not a permutation of 0.." + std::to_string(count - 1));
+      seen[static_cast<std::size_t>(v)] = 1;
+      out.push_back(static_cast<std::uint32_t>(v));
+    }
+  };
+  numbering("particles/origin", n, st.origin);
+  if (h5.exists(root + "/bodies")) {
+    st.bodies = readBodies(h5, n, root);
+    numbering("bodies/origin", st.bodies->size(), st.bodyOrigin);
+  }
   checkEngineState(st, file);
   return state;
 }

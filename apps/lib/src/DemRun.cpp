@@ -128,7 +128,7 @@ void runDemScene(const Scene& scene, bool resume, const RunIo& io) {
     h5.dataset("/time_series/u", series.u);
     h5.dataset("/time_series/h", series.h);
     h5.dataset("/time_series/phase", series.phaseOf);
-    writeSnapshots(h5, run.snapshots, engine->particles(), chute.baseCount, chute.box);
+    writeSnapshots(h5, run.snapshots, engine->particlesInOriginalOrder(), chute.baseCount, chute.box);
     h5.close();
   }
   stage.writeText("dem.xdmf", snapshotsXdmf("dem.h5", run.snapshots.size(), engine->particles().size(), run.snapshots));

@@ -75,6 +75,7 @@ dem::DemSettings presetSettings(const FidelityPreset& preset) {
   s.contact.kn = s.contact.kt = preset.kn;
   s.dt = preset.dt;
   s.lossBelowZ = -1.6;  // below the base spheres' centres
+  s.renumberSpheres = true;  // threads' ranges stay layers of the flow (outputs follow DemEngine::origin)
   return s;
 }
 

@@ -106,8 +106,10 @@ void requireSameChute(const CheckpointFile& c, const dem::Chute& chute) {
   std::string why;
   if (p.size() != q.size()) why = std::to_string(p.size()) + " particles, this scene has " + std::to_string(q.size());
   else if (c.state.bodies.has_value() != chute.bodies.has_value()) why = c.state.bodies ? "rods, this scene has spheres" : "spheres, this scene has rods";
-  else if (p.radius != q.radius) why = "other particle sizes";
   else
+    for (std::size_t k = 0; k < p.size() && why.empty(); ++k)  // sphere k of the state is the scene's origin[k] (the renumbering)
+      if (p.radius[k] != q.radius[c.state.origin.empty() ? k : c.state.origin[k]]) why = "other particle sizes";
+  if (why.empty())
     for (std::size_t i = 0; i < chute.baseCount && why.empty(); ++i)
       if (p.x[i] != q.x[i] || p.y[i] != q.y[i] || p.z[i] != q.z[i]) why = "another base";
   if (!why.empty())

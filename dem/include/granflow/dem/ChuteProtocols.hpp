@@ -48,7 +48,7 @@ inline constexpr double kRestCheckTau = 0.5;
 inline constexpr int kRestChecks = 3;
 
 struct SettledBed {
-  Particles particles;
+  Particles particles;  ///< in the chute's order (an engine renumbers its spheres; the bed does not keep that)
   std::optional<Bodies> bodies;  ///< rods only
   double H = 0.0;        ///< measured 2<z>, d
   double tau = 0.0;      ///< settling time used

@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "granflow/dem/Bodies.hpp"
@@ -39,6 +40,14 @@ struct DemSettings {
   long parallelPairThreshold = 10000;
   /// A moving particle below this z has fallen through the base: the run stops.
   double lossBelowZ = -1e300;
+  /// Renumber the moving spheres in cell order at every neighbour-list build (SpatialOrder.hpp),
+  /// so that each thread's contiguous range of spheres stays a layer of the flow (after a long
+  /// shear the rained order is mixed: 39 % of the pairs crossed between two threads' ranges in
+  /// steady flow at 25 deg). The order depends on positions alone, so results stay independent of
+  /// the thread count. Off by default, so that sphere k of a test stays sphere k; the chute
+  /// presets turn it on. The leading fixed spheres (the base) keep their places; clumps are
+  /// renumbered by body (their centres in cell order), each body's spheres kept together.
+  bool renumberSpheres = false;
 };
 
 /// The engine's complete state as plain data (docs/physics.md §6: a checkpoint is this, so a
@@ -50,6 +59,9 @@ struct EngineState {
   long listRebuilds = 0;
   std::vector<std::array<double, 3>> wallXi;
   std::optional<Bodies> bodies;  ///< clump scenes only
+  /// Sphere k is sphere origin[k] of the particles the run began with, body k body bodyOrigin[k]
+  /// of its bodies (empty: the identity).
+  std::vector<std::uint32_t> origin, bodyOrigin;
   double time = 0.0, maxOverlapSeen = 0.0;
   long steps = 0, collisions = 0;
 };
@@ -75,6 +87,16 @@ class DemEngine {
     syncSpheres();
     return p_;
   }
+  /// Sphere k of particles() is sphere origin()[k] of the particles the engine began with (the
+  /// identity unless DemSettings::renumberSpheres). Indices into particles() (lockRotation, a
+  /// test's sphere k) hold until the next list build.
+  const std::vector<std::uint32_t>& origin() const { return origin_; }
+  /// particles() and bodies() in the order the engine began with: for outputs that follow
+  /// spheres by index, and for a new engine's start (its body ids too are those it began with).
+  std::pair<Particles, std::optional<Bodies>> inOriginalOrder() const;
+  Particles particlesInOriginalOrder() const { return inOriginalOrder().first; }
+  /// Body k of bodies() is body bodyOrigin()[k] of those the engine began with (empty for spheres).
+  const std::vector<std::uint32_t>& bodyOrigin() const { return bodyOrigin_; }
   /// The clumps (nullptr for a scene of spheres).
   const Bodies* bodies() const { return bodies_ ? &*bodies_ : nullptr; }
   Particles& particles() {
@@ -123,6 +145,10 @@ class DemEngine {
 
  private:
   void computeForces();
+  /// The list rebuilt when a sphere moved beyond half the skin, after the renumbering.
+  void updateList();
+  /// The spheres in cell order (DemSettings::renumberSpheres), with everything indexed by them.
+  void renumber();
   // The force loop's jobs (DemEngine.cpp): the owner-computes partition of the spheres, the
   // crossing pairs (a thread's share of them), a part's own spheres, and the per-pair slots with their gather (kept
   // when contact forces are recorded).
@@ -151,6 +177,8 @@ class DemEngine {
   NeighborList list_;
   std::vector<std::array<double, 3>> wallXi_;
   std::optional<Bodies> bodies_;
+  std::vector<std::uint32_t> origin_, bodyOrigin_;
+  std::size_t fixedLead_ = 0;  // the leading fixed spheres (the base), never renumbered
   std::vector<double> pairForce_;  // kContactSlot per pair: force on j, then n x F_t
   std::vector<char> touching_;     // per pair, beside the slots: in contact at this evaluation
   // The owner-computes partition: part t owns spheres [owned_[t], owned_[t + 1]); crossing_

@@ -50,7 +50,14 @@ class NeighborList {
   void buildInTeam(const Particles& p, int me, int team);
   /// update() by a team: each thread checks its range of spheres, then all rebuild together if
   /// one moved too far. Returns true when it rebuilt (the same on every thread).
-  bool updateInTeam(const Particles& p, int me, int team);
+  bool updateInTeam(const Particles& p, int me, int team) {
+    const bool wanted = needsBuildInTeam(p, me, team);
+    if (wanted) buildInTeam(p, me, team);
+    return wanted;
+  }
+  /// needsBuild() by a team: each thread checks its range of spheres; the verdict is the team's
+  /// (the same on every thread).
+  bool needsBuildInTeam(const Particles& p, int me, int team);
   std::vector<Pair>& pairs() { return pairs_; }
   const std::vector<Pair>& pairs() const { return pairs_; }
   long rebuilds() const { return rebuilds_; }
@@ -61,6 +68,10 @@ class NeighborList {
   /// Restores a list exactly as it was (pairs with histories, reference positions, count).
   void restore(std::vector<Pair> pairs, std::vector<double> x0, std::vector<double> y0, std::vector<double> z0, long rebuilds);
   double skin() const { return skin_; }
+  /// The spheres were renumbered (sphere k is the one that was order[k], SpatialOrder.hpp): the
+  /// pairs, their histories and the displacement reference follow them. A pair whose ends swap
+  /// order keeps i < j with its spring negated (the spring is j's displacement relative to i's).
+  void renumber(const std::vector<std::uint32_t>& order);
   /// The pairs by sphere, for a force gather over spheres (threads) that sums each sphere's
   /// contributions in pair order, as the serial loop does: sphere s is the i of the pairs
   /// [firstAsI()[s], firstAsI()[s + 1]) (the list is sorted by i) and the j of the pairs

@@ -25,7 +25,7 @@ class Hdf5Reader;
 /// 2: the run's progress as named attributes of /run and the settled H at the root (1: positional
 /// arrays; refused, because granflow dem's pluviation now samples at the rest test's cadence and
 /// would not continue such a run bit for bit).
-inline constexpr int kDemCheckpointVersion = 2;
+inline constexpr int kDemCheckpointVersion = 3;  // 3: /engine/particles/origin (the renumbering)
 
 /// One particle snapshot (H5MD-like layout in dem.h5: /particles/all/<field>/value [S, N, 3]).
 struct DemSnapshot {
