@@ -12,94 +12,47 @@ The periodic box is taken from the base lattice's extent.
 import h5py, numpy as np, sys
 import h5py, numpy as np, sys
 f = h5py.File(sys.argv[1], 'r')
-f = h5py.File(sys.argv[1], 'r')
-root = '/engine' if '/engine' in f else '/bed'
 root = '/engine' if '/engine' in f else '/bed'
 P = f[root + '/particles']
-P = f[root + '/particles']
-x, y, z, r, im = (np.array(P[k]) for k in ('x', 'y', 'z', 'radius', 'inv_mass'))
 x, y, z, r, im = (np.array(P[k]) for k in ('x', 'y', 'z', 'radius', 'inv_mass'))
 i = np.array(f[root + '/pairs/i']).astype(int); j = np.array(f[root + '/pairs/j']).astype(int)
-i = np.array(f[root + '/pairs/i']).astype(int); j = np.array(f[root + '/pairs/j']).astype(int)
-touch = np.array(f[root + '/pairs/touching']) > 0
 touch = np.array(f[root + '/pairs/touching']) > 0
 n = len(x); fixed = im == 0
-n = len(x); fixed = im == 0
-lead = 0
 lead = 0
 while lead < n and fixed[lead]: lead += 1
-while lead < n and fixed[lead]: lead += 1
-
-
-# box from the chute: periodic L, W approximated by the extent of the base
 # box from the chute: periodic L, W approximated by the extent of the base
 Lx = np.ceil(x[:lead].max()); Ly = np.ceil(y[:lead].max())
-Lx = np.ceil(x[:lead].max()); Ly = np.ceil(y[:lead].max())
-cell = 2 * r[lead:].max() + 0.1
 cell = 2 * r[lead:].max() + 0.1
 def order_by(key):
-def order_by(key):
-    o = np.arange(n)
     o = np.arange(n)
     mv = np.arange(lead, n)
-    mv = np.arange(lead, n)
-    o[lead:] = mv[np.lexsort(key(mv)[::-1])]  # stable by key tuple
     o[lead:] = mv[np.lexsort(key(mv)[::-1])]  # stable by key tuple
     return o
-    return o
-def cells(mv):
 def cells(mv):
     nx, ny = max(1, int(Lx // cell)), max(1, int(Ly // cell))
-    nx, ny = max(1, int(Lx // cell)), max(1, int(Ly // cell))
-    cx = np.minimum((x[mv] % Lx) / (Lx / nx), nx - 1).astype(int)
     cx = np.minimum((x[mv] % Lx) / (Lx / nx), nx - 1).astype(int)
     cy = np.minimum((y[mv] % Ly) / (Ly / ny), ny - 1).astype(int)
-    cy = np.minimum((y[mv] % Ly) / (Ly / ny), ny - 1).astype(int)
-    cz = ((z[mv] - z[mv].min()) // cell).astype(int)
     cz = ((z[mv] - z[mv].min()) // cell).astype(int)
     return cx, cy, cz
-    return cx, cy, cz
-def zmajor(mv):
 def zmajor(mv):
     cx, cy, cz = cells(mv); return (cz, cy, cx, mv)
-    cx, cy, cz = cells(mv); return (cz, cy, cx, mv)
-def xblocks(B):
 def xblocks(B):
     def k(mv):
-    def k(mv):
-        cx, cy, cz = cells(mv); bx = (x[mv] % Lx) * B // Lx; return (bx.astype(int), cz, cy, cx, mv)
         cx, cy, cz = cells(mv); bx = (x[mv] % Lx) * B // Lx; return (bx.astype(int), cz, cy, cx, mv)
     return k
-    return k
-def report(name, o, parts=(2, 4, 8, 16, 32, 64)):
 def report(name, o, parts=(2, 4, 8, 16, 32, 64)):
     to = np.empty(n, int); to[o] = np.arange(n)
-    to = np.empty(n, int); to[o] = np.arange(n)
-    a, b = to[i], to[j]; a, b = np.minimum(a, b), np.maximum(a, b)
     a, b = to[i], to[j]; a, b = np.minimum(a, b), np.maximum(a, b)
     cost = np.ones(n); np.add.at(cost, a, np.where(touch, 3.0, 1.0))
-    cost = np.ones(n); np.add.at(cost, a, np.where(touch, 3.0, 1.0))
-    cum = np.concatenate([[0], np.cumsum(cost)])
     cum = np.concatenate([[0], np.cumsum(cost)])
     out = []
-    out = []
-    for p in parts:
     for p in parts:
         cuts = np.searchsorted(cum, cum[-1] * np.arange(1, p) / p)
-        cuts = np.searchsorted(cum, cum[-1] * np.arange(1, p) / p)
-        part = np.searchsorted(cuts, np.arange(n), side='right')
         part = np.searchsorted(cuts, np.arange(n), side='right')
         out.append('%d: %.1f%%' % (p, 100 * np.mean(part[a] != part[b])))
-        out.append('%d: %.1f%%' % (p, 100 * np.mean(part[a] != part[b])))
-    print('%-28s' % name, '  '.join(out))
     print('%-28s' % name, '  '.join(out))
 print(f'{sys.argv[1]}: {n} spheres ({lead} base), {len(i)} pairs, box {Lx:.1f} x {Ly:.1f} d, cell {cell:.2f} d')
-print(f'{sys.argv[1]}: {n} spheres ({lead} base), {len(i)} pairs, box {Lx:.1f} x {Ly:.1f} d, cell {cell:.2f} d')
-report('as saved', np.arange(n))
 report('as saved', np.arange(n))
 report('z-major cells (this change)', order_by(zmajor))
-report('z-major cells (this change)', order_by(zmajor))
 for B in (2, 4, 8):
-for B in (2, 4, 8):
-    report(f'{B} x-blocks, then z-major', order_by(xblocks(B)))
     report(f'{B} x-blocks, then z-major', order_by(xblocks(B)))
