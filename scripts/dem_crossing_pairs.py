@@ -10,7 +10,6 @@ pair 1, a touching pair 3, as DemEngine::partitionSpheres) and prints the crossi
 The periodic box is taken from the base lattice's extent.
 """
 import h5py, numpy as np, sys
-import h5py, numpy as np, sys
 f = h5py.File(sys.argv[1], 'r')
 root = '/engine' if '/engine' in f else '/bed'
 P = f[root + '/particles']
@@ -53,6 +52,6 @@ def report(name, o, parts=(2, 4, 8, 16, 32, 64)):
     print('%-28s' % name, '  '.join(out))
 print(f'{sys.argv[1]}: {n} spheres ({lead} base), {len(i)} pairs, box {Lx:.1f} x {Ly:.1f} d, cell {cell:.2f} d')
 report('as saved', np.arange(n))
-report('z-major cells (this change)', order_by(zmajor))
+report('z-major cells (the engine)', order_by(zmajor))
 for B in (2, 4, 8):
     report(f'{B} x-blocks, then z-major', order_by(xblocks(B)))
