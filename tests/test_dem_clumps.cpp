@@ -37,6 +37,26 @@ double endOnRestitution(double dt) {
   return e.bodies()->vx[1] - e.bodies()->vx[0];
 }
 
+// A small box of AR 2 rods rained loosely (a smoke-size chute), and the smoke preset's contact
+// law on it; the tests set gravity, threads and renumbering themselves.
+Chute smallAr2Chute() {
+  ChuteSpec spec;
+  spec.aspectRatio = 2.0;
+  spec.L = 4.0;
+  spec.W = 3.0;
+  spec.H = 3.0;
+  spec.packingFraction = 0.5;
+  return buildChute(spec);
+}
+DemSettings smokeSettings(const Chute& c) {
+  DemSettings s;
+  s.box = c.box;
+  s.contact.kn = s.contact.kt = 2e4;  // the smoke preset
+  s.dt = 6.26e-5 * std::sqrt(7.5e5 / 2e4);
+  s.lossBelowZ = -1.6;
+  return s;
+}
+
 }  // namespace
 
 TEST_CASE("Two rods colliding end-on rebound with e = 0.56", "[dem][clump]") {
@@ -157,18 +177,8 @@ TEST_CASE("Rods: the threaded force loop is bit-identical to one thread", "[dem]
   // rods (a rod's spheres may lie in two parts), and the pairs between parts are the most.
   auto runWith = [](int threads, bool renumber = false) {
     omp_set_num_threads(threads);
-    ChuteSpec spec;
-    spec.aspectRatio = 2.0;
-    spec.L = 4.0;
-    spec.W = 3.0;
-    spec.H = 3.0;
-    spec.packingFraction = 0.5;
-    const Chute c = buildChute(spec);
-    DemSettings s;
-    s.box = c.box;
-    s.contact.kn = s.contact.kt = 2e4;  // the smoke preset
-    s.dt = 6.26e-5 * std::sqrt(7.5e5 / 2e4);
-    s.lossBelowZ = -1.6;
+    const Chute c = smallAr2Chute();
+    DemSettings s = smokeSettings(c);
     s.parallelPairThreshold = threads > 1 ? 0 : std::numeric_limits<long>::max();
     s.renumberSpheres = renumber;
     auto e = startEngine(c.particles, c.bodies, s);
@@ -194,19 +204,9 @@ TEST_CASE("Rods: the threaded force loop is bit-identical to one thread", "[dem]
 }
 
 TEST_CASE("Rods renumbered by body follow the trajectory of rods that are not, to round-off", "[dem][clump][neighbors]") {
-  ChuteSpec spec;
-  spec.aspectRatio = 2.0;
-  spec.L = 4.0;
-  spec.W = 3.0;
-  spec.H = 3.0;
-  spec.packingFraction = 0.5;
-  const Chute c = buildChute(spec);
+  const Chute c = smallAr2Chute();
   auto run = [&](bool renumber) {
-    DemSettings s;
-    s.box = c.box;
-    s.contact.kn = s.contact.kt = 2e4;  // the smoke preset
-    s.dt = 6.26e-5 * std::sqrt(7.5e5 / 2e4);
-    s.lossBelowZ = -1.6;
+    DemSettings s = smokeSettings(c);
     s.renumberSpheres = renumber;
     s.gravity = tiltedGravity(40.0);
     auto e = startEngine(c.particles, c.bodies, s);

@@ -81,11 +81,6 @@ inline Vec cross(Vec a, Vec b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x 
 }  // namespace
 
 namespace {
-std::vector<std::uint32_t> identity(std::size_t n) {
-  std::vector<std::uint32_t> o(n);
-  for (std::size_t k = 0; k < n; ++k) o[k] = static_cast<std::uint32_t>(k);
-  return o;
-}
 std::size_t leadingFixed(const Particles& p) {
   std::size_t k = 0;
   while (k < p.size() && p.fixed(k)) ++k;
@@ -94,7 +89,7 @@ std::size_t leadingFixed(const Particles& p) {
 }  // namespace
 
 DemEngine::DemEngine(Particles particles, const DemSettings& settings)
-    : p_(std::move(particles)), settings_(settings), list_(settings.box, settings.skin), origin_(identity(p_.size())),
+    : p_(std::move(particles)), settings_(settings), list_(settings.box, settings.skin), origin_(identityPermutation(p_.size())),
       fixedLead_(leadingFixed(p_)) {
   wallXi_.assign(p_.size(), {0.0, 0.0, 0.0});
   checkTimeStep();
@@ -105,7 +100,7 @@ DemEngine::DemEngine(Particles particles, const DemSettings& settings)
 
 DemEngine::DemEngine(Particles particles, Bodies bodies, const DemSettings& settings)
     : p_(std::move(particles)), settings_(settings), list_(settings.box, settings.skin), bodies_(std::move(bodies)),
-      origin_(identity(p_.size())), bodyOrigin_(identity(bodies_->size())), fixedLead_(leadingFixed(p_)) {
+      origin_(identityPermutation(p_.size())), bodyOrigin_(identityPermutation(bodies_->size())), fixedLead_(leadingFixed(p_)) {
   wallXi_.assign(p_.size(), {0.0, 0.0, 0.0});
   for (std::size_t i = 0; i < p_.size(); ++i)
     if (!p_.fixed(i) && (p_.body.size() != p_.size() || p_.body[i] < 0))
@@ -120,8 +115,8 @@ DemEngine::DemEngine(Particles particles, Bodies bodies, const DemSettings& sett
 
 DemEngine::DemEngine(const EngineState& st, const DemSettings& settings)
     : p_(st.particles), settings_(settings), list_(settings.box, settings.skin), wallXi_(st.wallXi), bodies_(st.bodies),
-      origin_(st.origin.empty() ? identity(p_.size()) : st.origin),
-      bodyOrigin_(!bodies_ ? std::vector<std::uint32_t>() : st.bodyOrigin.empty() ? identity(bodies_->size()) : st.bodyOrigin),
+      origin_(st.origin.empty() ? identityPermutation(p_.size()) : st.origin),
+      bodyOrigin_(!bodies_ ? std::vector<std::uint32_t>() : st.bodyOrigin.empty() ? identityPermutation(bodies_->size()) : st.bodyOrigin),
       fixedLead_(leadingFixed(p_)) {
   if (origin_.size() != p_.size() || (bodies_ && bodyOrigin_.size() != bodies_->size()))
     throw DemError("engine state: the sphere or body numbering has the wrong length");
@@ -175,9 +170,7 @@ void DemEngine::renumber() {
   std::vector<std::uint32_t> order, bodyOrder;
   if (bodies_) order = bodyCellOrder(*bodies_, p_.size(), settings_.box, cell, bodyOrder);
   else order = cellOrder(p_.x, p_.y, p_.z, settings_.box, cell, fixedLead_);
-  bool same = true;
-  for (std::size_t k = 0; k < order.size() && same; ++k) same = order[k] == k;
-  if (same) return;
+  if (std::is_sorted(order.begin(), order.end())) return;  // a sorted permutation is the identity
   if (bodies_) {
     reorder(*bodies_, p_, bodyOrder, order);
     reorderArray(bodyOrigin_, bodyOrder);
@@ -193,6 +186,14 @@ void DemEngine::updateList() {
   if (!list_.needsBuild(p_, 0, p_.size())) return;
   renumber();
   list_.build(p_);
+}
+
+void DemEngine::rebuildListInTeam(int me, int team) {
+  if (settings_.renumberSpheres) {
+#pragma omp single
+    renumber();
+  }
+  list_.buildInTeam(p_, me, team);
 }
 
 void DemEngine::setGravity(const std::array<double, 3>& g) {
@@ -636,13 +637,7 @@ void DemEngine::step() {
       }
 #pragma omp barrier
       // Every thread reads the same verdict (set before the barrier, not written after it).
-      if (rebuild) {
-        if (settings_.renumberSpheres) {
-#pragma omp single
-          renumber();
-        }
-        list_.buildInTeam(p_, me, team);
-      }
+      if (rebuild) rebuildListInTeam(me, team);
 #pragma omp single
       {
         if (partitionStale(parts)) partitionSpheres(parts);
@@ -722,13 +717,7 @@ void DemEngine::stepBodies() {
 #pragma omp parallel num_threads(parts)
     {
       const int me = threadIndex(), team = teamSize();
-      if (list_.needsBuildInTeam(p_, me, team)) {
-        if (settings_.renumberSpheres) {
-#pragma omp single
-          renumber();
-        }
-        list_.buildInTeam(p_, me, team);
-      }
+      if (list_.needsBuildInTeam(p_, me, team)) rebuildListInTeam(me, team);
     }
     computeForces();
 #pragma omp parallel for schedule(static, 1) num_threads(parts) reduction(|| : bad)

@@ -9,12 +9,6 @@ namespace granflow::dem {
 
 NeighborList::NeighborList(const Box& box, double skin) : box_(box), skin_(skin) {}
 
-bool NeighborList::update(const Particles& p) {
-  if (!needsBuild(p, 0, p.size())) return false;
-  build(p);
-  return true;
-}
-
 bool NeighborList::needsBuild(const Particles& p, std::size_t begin, std::size_t end) const {
   if (x0_.size() != p.size()) return true;
   const double limit = 0.25 * skin_ * skin_;
@@ -39,7 +33,7 @@ bool NeighborList::needsBuildInTeam(const Particles& p, int me, int team) {
 #pragma omp atomic read
   wanted = rebuildWanted_;
   // No thread writes the flag again before the next call's single, which every thread reaches
-  // only after this call (a build ends with a barrier, and so does the caller's region).
+  // only after this call (the caller's region ends with a barrier).
   return wanted;
 }
 

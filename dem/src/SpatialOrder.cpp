@@ -8,8 +8,7 @@ namespace granflow::dem {
 std::vector<std::uint32_t> cellOrder(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
                                      const Box& box, double cell, std::size_t first) {
   const std::size_t n = x.size();
-  std::vector<std::uint32_t> order(n);
-  for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(k);
+  std::vector<std::uint32_t> order = identityPermutation(n);
   if (first >= n) return order;
   const std::vector<double>* pos[3] = {&x, &y, &z};
   const double L[3] = {box.Lx, box.Ly, box.Lz};
@@ -54,9 +53,8 @@ void reorder(Particles& p, const std::vector<std::uint32_t>& order) {
 std::vector<std::uint32_t> bodyCellOrder(const Bodies& b, std::size_t spheres, const Box& box, double cell,
                                          std::vector<std::uint32_t>& bodyOrder) {
   bodyOrder = cellOrder(b.x, b.y, b.z, box, cell, 0);
-  std::vector<std::uint32_t> order;
+  std::vector<std::uint32_t> order = identityPermutation(b.firstParticle);
   order.reserve(spheres);
-  for (std::size_t k = 0; k < b.firstParticle; ++k) order.push_back(static_cast<std::uint32_t>(k));
   for (const std::uint32_t o : bodyOrder)
     for (std::uint32_t k = 0; k < b.count[o]; ++k) order.push_back(b.first[o] + k);
   return order;
@@ -82,6 +80,12 @@ void reorder(Bodies& b, Particles& p, const std::vector<std::uint32_t>& bodyOrde
   const std::vector<std::uint32_t> to = inversePermutation(bodyOrder);
   for (auto& id : p.body)
     if (id >= 0) id = static_cast<std::int32_t>(to[static_cast<std::size_t>(id)]);
+}
+
+std::vector<std::uint32_t> identityPermutation(std::size_t n) {
+  std::vector<std::uint32_t> o(n);
+  for (std::size_t k = 0; k < n; ++k) o[k] = static_cast<std::uint32_t>(k);
+  return o;
 }
 
 std::vector<std::uint32_t> inversePermutation(const std::vector<std::uint32_t>& order) {

@@ -188,14 +188,20 @@ DemSnapshot takeSnapshot(const dem::DemEngine& engine) {
   s.omega.resize(3 * n);
   const dem::Bodies* b = engine.bodies();
   if (b) s.orientation.resize(4 * n);
+  // Sphere i of the engine goes to row origin[i].
+  const auto put = [](std::vector<double>& rows, std::size_t k, double x, double y, double z) {
+    rows[3 * k] = x;
+    rows[3 * k + 1] = y;
+    rows[3 * k + 2] = z;
+  };
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k = origin[i];
-    std::copy_n(std::array<double, 3>{p.x[i], p.y[i], p.z[i]}.begin(), 3, s.position.begin() + static_cast<long>(3 * k));
-    std::copy_n(std::array<double, 3>{p.vx[i], p.vy[i], p.vz[i]}.begin(), 3, s.velocity.begin() + static_cast<long>(3 * k));
-    std::copy_n(std::array<double, 3>{p.wx[i], p.wy[i], p.wz[i]}.begin(), 3, s.omega.begin() + static_cast<long>(3 * k));
+    put(s.position, k, p.x[i], p.y[i], p.z[i]);
+    put(s.velocity, k, p.vx[i], p.vy[i], p.vz[i]);
+    put(s.omega, k, p.wx[i], p.wy[i], p.wz[i]);
     if (b) {
       const auto& q = p.body[i] >= 0 ? b->q[static_cast<std::size_t>(p.body[i])] : dem::Quaternion{1.0, 0.0, 0.0, 0.0};
-      std::copy_n(q.begin(), 4, s.orientation.begin() + static_cast<long>(4 * k));
+      std::copy(q.begin(), q.end(), s.orientation.begin() + static_cast<long>(4 * k));
     }
   }
   return s;

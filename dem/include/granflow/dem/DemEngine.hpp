@@ -147,6 +147,9 @@ class DemEngine {
   void computeForces();
   /// The list rebuilt when a sphere moved beyond half the skin, after the renumbering.
   void updateList();
+  /// The same rebuild by a team of threads (every thread of the region calls it; the
+  /// renumbering is one thread's, the build the team's).
+  void rebuildListInTeam(int me, int team);
   /// The spheres in cell order (DemSettings::renumberSpheres), with everything indexed by them.
   void renumber();
   // The force loop's jobs (DemEngine.cpp): the owner-computes partition of the spheres, the

@@ -36,11 +36,9 @@ struct Pair {
 class NeighborList {
  public:
   NeighborList(const Box& box, double skin);
-  /// Rebuilds if any particle moved more than skin/2 since the last build (or never built).
-  /// Returns true when it rebuilt.
-  bool update(const Particles& p);
-  /// Whether update() would rebuild, from particles [begin, end) alone: the list was never
-  /// built for p's count, or one of them moved more than skin/2 (threads check their ranges).
+  /// Whether the list needs a build, from particles [begin, end) alone: it was never built for
+  /// p's count, or one of them moved more than skin/2 (threads check their ranges). The engine
+  /// then renumbers the spheres (SpatialOrder.hpp) and builds.
   bool needsBuild(const Particles& p, std::size_t begin, std::size_t end) const;
   void build(const Particles& p) { buildInTeam(p, 0, 1); }
   /// The build shared by a team of threads: every thread of the team (an OpenMP parallel region
@@ -48,15 +46,9 @@ class NeighborList {
   /// thread searches the neighbours of one range of spheres, and the ranges are joined in order:
   /// the list is the one-thread build's, bit for bit, for any team.
   void buildInTeam(const Particles& p, int me, int team);
-  /// update() by a team: each thread checks its range of spheres, then all rebuild together if
-  /// one moved too far. Returns true when it rebuilt (the same on every thread).
-  bool updateInTeam(const Particles& p, int me, int team) {
-    const bool wanted = needsBuildInTeam(p, me, team);
-    if (wanted) buildInTeam(p, me, team);
-    return wanted;
-  }
   /// needsBuild() by a team: each thread checks its range of spheres; the verdict is the team's
-  /// (the same on every thread).
+  /// (the same on every thread). At most one call per parallel region (or a barrier between
+  /// calls): the next call's reset of the shared verdict must not overtake a thread still reading it.
   bool needsBuildInTeam(const Particles& p, int me, int team);
   std::vector<Pair>& pairs() { return pairs_; }
   const std::vector<Pair>& pairs() const { return pairs_; }
@@ -113,7 +105,7 @@ class NeighborList {
   CellGrid grid_;
   std::vector<std::vector<Pair>> ranges_;  ///< each search's pairs (kept: their capacity is reused)
   std::vector<std::size_t> split_;         ///< search t covers spheres [split_[t], split_[t + 1])
-  bool rebuildWanted_ = false;             ///< updateInTeam's shared verdict
+  bool rebuildWanted_ = false;             ///< needsBuildInTeam's shared verdict
   std::vector<Pair> pairs_;
   std::vector<double> x0_, y0_, z0_;
   std::vector<std::uint32_t> firstAsI_, firstAsJ_, asJ_;

@@ -41,6 +41,9 @@ void reorderArray(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
   v.swap(out);
 }
 
+/// The order that changes nothing: 0, 1, ..., n - 1.
+std::vector<std::uint32_t> identityPermutation(std::size_t n);
+
 /// The inverse permutation: inverse[order[k]] = k (where each item went).
 std::vector<std::uint32_t> inversePermutation(const std::vector<std::uint32_t>& order);
 
