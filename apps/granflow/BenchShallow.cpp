@@ -115,23 +115,25 @@ struct CostRow {
 };
 
 // The default scheme (SSPRK3 + stage/step friction projections) as a plain loop, over the
-// active range as the SUNDIALS path is.
+// work range as the SUNDIALS path is.
 double bareLoop(shallow::ShallowModel& model, std::vector<double> U, int steps, double cfl) {
   const std::size_t n = U.size();
   std::vector<double> k(n), u1(n), u2(n);
   const auto start = Clock::now();
   double t = 0.0;
+  model.setSettledSkipping(true);
   model.trackActiveRange(true, 0.0, U.data());
-  const shallow::ShallowModel::CellRange& active = model.activeRange();
+  shallow::ShallowModel::CellRange work;
   const int cells = model.mesh().cells;
-  auto each = [&](auto body) {  // h and q of the active cells, then the outflow volume
-    for (int i = active.begin; i < active.end; ++i) {
+  auto each = [&](auto body) {  // h and q of the cells the step updates, then the outflow volume
+    for (int i = work.begin; i < work.end; ++i) {
       body(static_cast<std::size_t>(i));
       body(static_cast<std::size_t>(cells + i));
     }
     body(static_cast<std::size_t>(2 * cells));
   };
   for (int s = 0; s < steps; ++s) {
+    work = model.workRange();
     const double dt = model.stableStep(U.data(), cfl, 1.0);
     model.rhs(t, U.data(), k.data());
     each([&](std::size_t i) { u1[i] = U[i] + dt * k[i]; });

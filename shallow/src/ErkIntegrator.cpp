@@ -77,10 +77,14 @@ double ErkIntegrator::step(double tLimit) {
   checkSundials(ERKStepSetStopTime(arkode_, tLimit), "ERKStepSetStopTime");
   realtype tret = t_;
   {
-    // The vector operations cover the model's active range (the whole mesh unless it tracks
-    // one): they skip the cells that are dry in every vector.
-    const ShallowModel::CellRange& active = model_.activeRange();
-    const ScopedVectorWindow window(VectorWindow{model_.size(), model_.mesh().cells, 2, &active.begin, &active.end});
+    // The vector operations cover the model's work range (the active range, less settled
+    // cells under fixed steps): they skip the cells that are dry in every vector or settled.
+    // The range as the step starts, for the whole step: the post-step projection moves the
+    // model's range, and the copy into ARKODE's y_n that follows it must still cover every
+    // cell the step changed (a cell the range gains was settled, so each vector holds its
+    // value already).
+    const ShallowModel::CellRange work = model_.workRange();
+    const ScopedVectorWindow window(VectorWindow{model_.size(), model_.mesh().cells, 2, &work.begin, &work.end});
     checkSundials(ERKStepEvolve(arkode_, tLimit, static_cast<N_Vector>(y_), &tret, ARK_ONE_STEP), "ERKStepEvolve");
   }
   t_ = tret;

@@ -31,7 +31,7 @@ ShallowModel::ShallowModel(const Mesh& mesh, const Topography& topo, const flowr
   boundSpeed_.assign(static_cast<std::size_t>(mesh.cells), 0.0);
   boundAccel_.assign(static_cast<std::size_t>(mesh.cells), 0.0);
   for (auto* v : {&mass_, &momL_, &momR_}) v->assign(static_cast<std::size_t>(mesh.cells + 1), 0.0);
-  active_ = {0, mesh.cells};
+  active_ = work_ = {0, mesh.cells};
   for (std::size_t e = 0; e < ne; ++e) {
     const int i = std::clamp(static_cast<int>(e) - kGhost, 0, mesh.cells - 1);
     const double s = mesh.center(i);
@@ -69,10 +69,10 @@ inline double accelerationBound(double h, double hl, double hr, double sinTheta,
 
 double ShallowModel::velocity(double h, double q) const { return desingularisedVelocity(h, q, params_.velocityEpsilon); }
 
-void ShallowModel::fillGhosts(double t, const double* U) {
+void ShallowModel::fillGhosts(double t, const double* U, const CellRange& range) {
   const int n = mesh_.cells;
   const ConstStateView s(U, n);
-  for (int i = active_.begin; i < active_.end; ++i) {
+  for (int i = range.begin; i < range.end; ++i) {
     h_[static_cast<std::size_t>(i + kGhost)] = s.h[i];
     q_[static_cast<std::size_t>(i + kGhost)] = s.q[i];
   }
@@ -107,14 +107,14 @@ void ShallowModel::fillGhosts(double t, const double* U) {
   };
   side(left_, true);
   side(right_, false);
-  const auto [eb, ee] = activeExtended();
+  const auto [eb, ee] = extendedOf(range);
   for (std::size_t e = eb; e < ee; ++e) u_[e] = velocity(h_[e], q_[e]);
 }
 
-std::pair<std::size_t, std::size_t> ShallowModel::activeExtended() const {
+std::pair<std::size_t, std::size_t> ShallowModel::extendedOf(const CellRange& range) const {
   const int n = mesh_.cells;
-  const std::size_t b = active_.begin == 0 ? 0 : static_cast<std::size_t>(active_.begin + kGhost);
-  const std::size_t e = active_.end == n ? static_cast<std::size_t>(n + 2 * kGhost) : static_cast<std::size_t>(active_.end + kGhost);
+  const std::size_t b = range.begin == 0 ? 0 : static_cast<std::size_t>(range.begin + kGhost);
+  const std::size_t e = range.end == n ? static_cast<std::size_t>(n + 2 * kGhost) : static_cast<std::size_t>(range.end + kGhost);
   return {b, std::max(b, e)};
 }
 
@@ -134,6 +134,7 @@ void ShallowModel::trackActiveRange(bool on, double t, const double* U) {
       hi = i;
     }
   active_ = hi < 0 ? CellRange{0, 0} : CellRange{std::max(0, lo - kActiveMargin), std::min(n, hi + 1 + kActiveMargin)};
+  updateWorkRange();
 }
 
 void ShallowModel::growActiveRange(const double* U) {
@@ -157,8 +158,8 @@ void ShallowModel::growActiveRange(const double* U) {
 
 void ShallowModel::prepare(double t, const double* U) {
   growActiveRange(U);
-  fillGhosts(t, U);
-  const auto [eb, ee] = activeExtended();
+  fillGhosts(t, U, active_);
+  const auto [eb, ee] = extendedOf(active_);
   for (std::size_t e = eb; e < ee; ++e) rest_[e] = classify_ && q_[e] == 0.0 ? 1 : 0;
   const double d = params_.particleDiameter;
   for (int i = active_.begin; i < active_.end; ++i) {
@@ -193,6 +194,34 @@ void ShallowModel::prepare(double t, const double* U) {
     const bool held = std::fabs(tan_[l] - gradient) <= muStatic && std::fabs(tan_[r] - gradient) <= muStatic;
     held_[static_cast<std::size_t>(j)] = held ? 1 : 0;
   }
+  updateWorkRange();
+}
+
+bool ShallowModel::settled(int i) const {
+  const int n = mesh_.cells;
+  if (i < 1 || i > n - 2) return false;  // its four nearest faces must be inside the mesh
+  const std::size_t f = static_cast<std::size_t>(i), e = f + kGhost;
+  // A held face has both its cells at rest, so cells i - 2 .. i + 2 have q = 0.
+  if (!held_[f - 1] || !held_[f] || !held_[f + 1] || !held_[f + 2]) return false;
+  // The step would write +0 (a projection's 0, or h + -0): a -0 must take part to become +0.
+  const double h = h_[e];
+  if (std::signbit(q_[e]) || std::signbit(h)) return false;
+  if (h == 0.0) return true;  // dry between dry or held cells: no flux, no gravity
+  // The frictionless dq/dt of rhs() with both faces held (each side's own pressure), by the
+  // same operations, against the projection's bound mu_static N h at u = 0.
+  const double sh = limitedSlope(scheme_.limiter, h_[e] - h_[e - 1], h_[e + 1] - h_[e]);
+  const double hm = h - 0.5 * sh, hp = h + 0.5 * sh;
+  const double momR = 0.5 * gPrime_[e] * hm * hm, momL = 0.5 * gPrime_[e] * hp * hp;
+  const double force = -(momL - momR) * (1.0 / mesh_.ds) + params_.gravity * sin_[e] * h;
+  // The margin covers the rounding of the stage sums and of the projection's dt.
+  return std::fabs(force) <= (1.0 - 1e-9) * muStaticStart_[f] * basalNormal(e, 0.0) * h;
+}
+
+void ShallowModel::updateWorkRange() {
+  work_ = active_;
+  if (!skipSettled_ || !classify_) return;
+  while (work_.begin < work_.end && settled(work_.begin)) ++work_.begin;
+  while (work_.end > work_.begin && settled(work_.end - 1)) --work_.end;
 }
 
 int ShallowModel::heldFaces() const {
@@ -256,14 +285,14 @@ void cellUpdate(const double* __restrict mass, const double* __restrict momL, co
 
 void ShallowModel::rhs(double t, const double* U, double* dUdt) {
   const int n = mesh_.cells;
-  fillGhosts(t, U);
+  fillGhosts(t, U, work_);
   // Only faces next to material carry a flux (a dry cell between dry or wet neighbours
   // reconstructs h = 0 at its faces), so the work is limited to the wet range of the extended
   // arrays and one cell around it; the rest of dU/dt is zero. The results are those of the full
   // sweep, bit for bit.
   const int ne = n + 2 * kGhost;
   int eLo = ne, eHi = -1;
-  const auto [eb, ee] = activeExtended();
+  const auto [eb, ee] = extendedOf(work_);
   // The first and last entries with material, searched from each end: the wet cells lie within
   // a few cells of the range's ends, so neither search crosses the interior.
   for (int e = static_cast<int>(eb); e < static_cast<int>(ee); ++e)
@@ -288,7 +317,7 @@ void ShallowModel::rhs(double t, const double* U, double* dUdt) {
   });
   // Faces j between extended cells l = j + kGhost - 1 and l + 1, for l in [eLo - 1, eHi].
   const int jLo = std::max(0, eLo - kGhost), jHi = std::min(n, eHi - kGhost + 1);
-  for (int j = active_.begin; j <= active_.end; ++j) {
+  for (int j = work_.begin; j <= work_.end; ++j) {
     if (j >= jLo && j <= jHi) continue;
     const std::size_t f = static_cast<std::size_t>(j);
     mass_[f] = momL_[f] = momR_[f] = 0.0;
@@ -298,7 +327,7 @@ void ShallowModel::rhs(double t, const double* U, double* dUdt) {
                mass_.data(), momL_.data(), momR_.data(), static_cast<std::size_t>(jLo), static_cast<std::size_t>(jHi));
   });
   cellUpdate(mass_.data(), momL_.data(), momR_.data(), sin_.data(), h_.data(), 1.0 / mesh_.ds, params_.gravity, d.h, d.q,
-             static_cast<std::size_t>(active_.begin), static_cast<std::size_t>(active_.end));
+             static_cast<std::size_t>(work_.begin), static_cast<std::size_t>(work_.end));
   dUdt[2 * n] = mass_[static_cast<std::size_t>(n)] - mass_[0];
   if (left_.kind == BoundaryKind::Periodic) dUdt[2 * n] = 0.0;
 }
@@ -312,7 +341,7 @@ void ShallowModel::applyFrictionImpulse(double dt, double* U) const {
   const int n = mesh_.cells;
   StateView s(U, n);
   const double g = params_.gravity, d = params_.particleDiameter;
-  const std::size_t span = static_cast<std::size_t>(std::max(0, active_.end - active_.begin));
+  const std::size_t span = static_cast<std::size_t>(std::max(0, work_.end - work_.begin));
   if (movingCell_.size() < span) {
     movingCell_.resize(span);
     movingState_.resize(span);
@@ -327,7 +356,7 @@ void ShallowModel::applyFrictionImpulse(double dt, double* U) const {
     s.q[i] = std::fabs(q) <= reduction ? 0.0 : q - std::copysign(reduction, q);
   };
   std::size_t moving = 0;
-  for (int i = active_.begin; i < active_.end; ++i) {
+  for (int i = work_.begin; i < work_.end; ++i) {  // a settled cell's q is 0: no impulse
     const std::size_t e = static_cast<std::size_t>(i + kGhost);
     if (!(s.h[i] > 0.0)) {  // dry (a negative round-off depth is removed)
       s.h[i] = 0.0;

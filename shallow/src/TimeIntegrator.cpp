@@ -47,6 +47,7 @@ TimeIntegrator::TimeIntegrator(ShallowModel& model, const std::vector<double>& i
   std::copy(initial.begin(), initial.end(), N_VGetArrayPointer(y));
   stats_.minStep = std::numeric_limits<double>::infinity();
   model_.setRestClassification(isProjectionMethod(options.method));
+  model_.setSettledSkipping(options.skipSettled && isFixedStepMethod(options.method));
   // Prepares the initial state. Explicit fixed steps move material by one cell per step at
   // most: only those track the wet range (error-controlled and implicit methods take norms and
   // solves over the whole vector).

@@ -44,6 +44,9 @@ struct TimeOptions {
   /// Fixed-step methods work only on the cells that may hold material
   /// (ShallowModel::trackActiveRange); off: every cell, with bitwise the same results.
   bool activeRange = true;
+  /// Fixed-step methods leave the settled cells of a held deposit out of each step
+  /// (ShallowModel::workRange); off: they take part, with bitwise the same results.
+  bool skipSettled = true;
 };
 
 struct IntegratorStatistics {

@@ -126,6 +126,21 @@ class ShallowModel {
   /// test with 0 fails); 8 leaves room should a scheme ever reach further within a step.
   static constexpr int kActiveMargin = 8;
 
+  /// The cells a step updates, [begin, end): the active range less the settled cells at its
+  /// ends (prepare()). A settled cell is at rest with its four nearest faces (i - 1 to i + 2)
+  /// held and a net force that its static friction holds with room to spare (a relative
+  /// 1e-9). No mass crosses a held face, so over the step its depth and both neighbours'
+  /// stay what they are; its frictionless dq/dt, which depends on those three depths alone,
+  /// is then the same at every stage, and every projection sets its q back to 0. Leaving it
+  /// out of the step (rhs, the projection and the integrator's vector operations) therefore
+  /// changes no bit of any state (tested), and the held part of a deposit costs only
+  /// prepare()'s classification. rhs() writes dU/dt inside this range only; the range holds
+  /// still within a step. Without settled skipping it is the active range.
+  const CellRange& workRange() const { return work_; }
+  /// Settled cells leave the work range (fixed-step projection methods only: an error
+  /// estimate would see their frictionless q). Off by default; prepare() applies it.
+  void setSettledSkipping(bool on) { skipSettled_ = on; }
+
   /// Cells with q = 0 exactly at the start of the current step.
   bool atRest(int i) const { return rest_[static_cast<std::size_t>(i + kGhost)] != 0; }
   int heldFaces() const;
@@ -134,14 +149,19 @@ class ShallowModel {
   static constexpr int kGhost = 2;
 
  private:
-  void fillGhosts(double t, const double* U);
+  /// Copies U's cells in `range` (and the boundary ghosts) into the extended arrays, with
+  /// their velocities.
+  void fillGhosts(double t, const double* U, const CellRange& range);
+  /// The work range: the active range from each end inwards to its first unsettled cell.
+  void updateWorkRange();
+  bool settled(int i) const;
   double cellWaveSpeed(const ConstStateView& s, int i) const;
   double cellAcceleration(const ConstStateView& s, int i) const;
   /// Widens the active range so that the wet cells of U stay kActiveMargin cells inside it.
   void growActiveRange(const double* U);
   /// The extended-array entries [begin, end) that the active range covers, the boundary
   /// ghosts included where it reaches an end of the mesh.
-  std::pair<std::size_t, std::size_t> activeExtended() const;
+  std::pair<std::size_t, std::size_t> extendedOf(const CellRange& range) const;
   /// Basal normal stress per unit density and depth: g cos(theta) (+ curvature u^2), >= 0.
   double basalNormal(std::size_t e, double u) const {
     const double n = params_.gravity * cos_[e] + (params_.curvature ? curvature_[e] * u * u : 0.0);
@@ -158,7 +178,8 @@ class ShallowModel {
   std::vector<double> h_, q_, u_, hm_, hp_, um_, up_;
   bool classify_ = true;
   bool tracking_ = false;
-  CellRange active_;
+  bool skipSettled_ = false;
+  CellRange active_, work_;
   std::vector<char> rest_;
   std::vector<double> uStart_, qStart_;  // per cell, at the start of the step
   // Static friction of each wet cell at its depth at the start of the step: a cell whose
