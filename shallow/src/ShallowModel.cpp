@@ -48,12 +48,6 @@ namespace {
 // One cell's formulas, shared by the per-cell functions and the vectorised loops; selects, not
 // branches, so that those loops vectorise.
 
-/// u = 2 h q / (h^2 + max(h^2, eps^2)), 0 where dry.
-inline double desingularisedVelocity(double h, double q, double eps) {
-  const double u = 2.0 * h * q / (h * h + std::max(h * h, eps * eps));
-  return h <= 0.0 ? 0.0 : u;
-}
-
 /// The CFL wave speed |alpha u| + k c: k = 2 next to a dry cell (where HLL's front runs at
 /// u + 2c), else 1 (a number, not a flag: the vectoriser rejects a select of a passed bool).
 inline double cflWaveSpeed(double h, double u, double gPrime, double alpha, double k) {
@@ -66,8 +60,6 @@ inline double accelerationBound(double h, double hl, double hr, double sinTheta,
   return g * std::fabs(sinTheta) + gPrime * grad;
 }
 }  // namespace
-
-double ShallowModel::velocity(double h, double q) const { return desingularisedVelocity(h, q, params_.velocityEpsilon); }
 
 void ShallowModel::fillGhosts(double t, const double* U, const CellRange& range) {
   const int n = mesh_.cells;
@@ -134,7 +126,7 @@ void ShallowModel::trackActiveRange(bool on, double t, const double* U) {
       hi = i;
     }
   active_ = hi < 0 ? CellRange{0, 0} : CellRange{std::max(0, lo - kActiveMargin), std::min(n, hi + 1 + kActiveMargin)};
-  updateWorkRange();
+  updateWorkRange(active_);
 }
 
 void ShallowModel::growActiveRange(const double* U) {
@@ -156,26 +148,35 @@ void ShallowModel::growActiveRange(const double* U) {
     }
 }
 
-void ShallowModel::prepare(double t, const double* U) {
+void ShallowModel::prepare(double t, const double* U) { prepareChanged(t, U, CellRange{0, mesh_.cells}); }
+
+void ShallowModel::prepareChanged(double t, const double* U, CellRange changed) {
+  const CellRange before = active_;
   growActiveRange(U);
-  fillGhosts(t, U, active_);
-  const auto [eb, ee] = extendedOf(active_);
+  // Cells the range gains are new to the classification (the hull: growth is rare).
+  if (active_.begin < before.begin) changed.begin = active_.begin;
+  if (active_.end > before.end) changed.end = active_.end;
+  changed = {std::max(changed.begin, active_.begin), std::min(changed.end, active_.end)};
+  if (changed.end < changed.begin) changed.end = changed.begin;
+  fillGhosts(t, U, changed);
+  const auto [eb, ee] = extendedOf(changed);
   for (std::size_t e = eb; e < ee; ++e) rest_[e] = classify_ && q_[e] == 0.0 ? 1 : 0;
   const double d = params_.particleDiameter;
-  for (int i = active_.begin; i < active_.end; ++i) {
+  for (int i = changed.begin; i < changed.end; ++i) {
     const std::size_t c = static_cast<std::size_t>(i), e = c + kGhost;
     uStart_[c] = u_[e];
     qStart_[c] = q_[e];
     hStart_[c] = h_[e];
     muStaticStart_[c] = h_[e] > 0.0 ? h_[e] / d : 0.0;  // h/d here, mu_static just below
   }
-  if (active_.end > active_.begin) {
-    double* m = muStaticStart_.data() + active_.begin;
-    friction_.muStaticBatch(m, static_cast<std::size_t>(active_.end - active_.begin), m);
-    for (int i = active_.begin; i < active_.end; ++i)
+  if (changed.end > changed.begin) {
+    double* m = muStaticStart_.data() + changed.begin;
+    friction_.muStaticBatch(m, static_cast<std::size_t>(changed.end - changed.begin), m);
+    for (int i = changed.begin; i < changed.end; ++i)
       if (!(h_[static_cast<std::size_t>(i) + kGhost] > 0.0)) muStaticStart_[static_cast<std::size_t>(i)] = 0.0;
   }
-  for (int j = active_.begin; j <= active_.end; ++j) {
+  // The faces of the changed cells (a face between two unchanged cells keeps its verdict).
+  for (int j = changed.begin; j <= changed.end; ++j) {
     const std::size_t l = static_cast<std::size_t>(j + kGhost - 1), r = l + 1;
     held_[static_cast<std::size_t>(j)] = 0;
     if (!classify_ || !rest_[l] || !rest_[r]) continue;
@@ -194,7 +195,7 @@ void ShallowModel::prepare(double t, const double* U) {
     const bool held = std::fabs(tan_[l] - gradient) <= muStatic && std::fabs(tan_[r] - gradient) <= muStatic;
     held_[static_cast<std::size_t>(j)] = held ? 1 : 0;
   }
-  updateWorkRange();
+  updateWorkRange(changed);
 }
 
 bool ShallowModel::settled(int i) const {
@@ -217,9 +218,17 @@ bool ShallowModel::settled(int i) const {
   return std::fabs(force) <= (1.0 - 1e-9) * muStaticStart_[f] * basalNormal(e, 0.0) * h;
 }
 
-void ShallowModel::updateWorkRange() {
-  work_ = active_;
-  if (!skipSettled_ || !classify_) return;
+void ShallowModel::updateWorkRange(const CellRange& changed) {
+  if (!skipSettled_ || !classify_) {
+    work_ = active_;
+    return;
+  }
+  // Outside the old work range every cell of the active range was settled; a cell more than
+  // two from the changed ones still is.
+  const CellRange old = work_;
+  work_ = {std::max(active_.begin, std::min(old.begin, changed.begin - 2)),
+           std::min(active_.end, std::max(old.end, changed.end + 2))};
+  if (old.end <= old.begin || work_.end < work_.begin) work_ = active_;  // nothing to start from
   while (work_.begin < work_.end && settled(work_.begin)) ++work_.begin;
   while (work_.end > work_.begin && settled(work_.end - 1)) --work_.end;
 }
@@ -334,7 +343,7 @@ void ShallowModel::rhs(double t, const double* U, double* dUdt) {
 
 void ShallowModel::applyFriction(double t, double dt, double* U) {
   applyFrictionImpulse(dt, U);
-  prepare(t, U);
+  prepareChanged(t, U, work_);  // the step changed the cells of its work range alone
 }
 
 void ShallowModel::applyFrictionImpulse(double dt, double* U) const {

@@ -67,6 +67,13 @@ struct SpatialScheme {
   Limiter limiter = Limiter::Minmod;
 };
 
+/// u = 2 h q / (h^2 + max(h^2, eps^2)), 0 where dry: the velocity of a cell (a select, not a
+/// branch, so that loops over cells vectorise).
+inline double desingularisedVelocity(double h, double q, double eps) {
+  const double u = 2.0 * h * q / (h * h + std::max(h * h, eps * eps));
+  return h <= 0.0 ? 0.0 : u;
+}
+
 class ShallowModel {
  public:
   ShallowModel(const Mesh& mesh, const Topography& topography, const flowrule::FrictionLaw& friction,
@@ -105,7 +112,7 @@ class ShallowModel {
   /// Without a, material starting from rest (speed ~ 0) gets a step that it outruns.
   /// `fallback` when no cell is wet.
   double stableStep(const double* U, double cfl, double fallback) const;
-  double velocity(double h, double q) const;
+  double velocity(double h, double q) const { return desingularisedVelocity(h, q, params_.velocityEpsilon); }
   /// The cells that may hold material, [begin, end). Outside it every cell is dry in every
   /// state the integrator holds, so each per-cell loop (and the integrator's vector
   /// operations) runs over this range only; results are those of the full sweep, bit for
@@ -152,8 +159,14 @@ class ShallowModel {
   /// Copies U's cells in `range` (and the boundary ghosts) into the extended arrays, with
   /// their velocities.
   void fillGhosts(double t, const double* U, const CellRange& range);
+  /// prepare() for a U that differs from the state the last prepare() saw in the cells of
+  /// `changed` alone: the per-cell and per-face classification is redone there (and in cells
+  /// the active range gains), the rest is kept.
+  void prepareChanged(double t, const double* U, CellRange changed);
   /// The work range: the active range from each end inwards to its first unsettled cell.
-  void updateWorkRange();
+  /// Only cells within two of `changed` can have changed their status (settled() reads
+  /// cells i - 2 .. i + 2), so each scan starts there.
+  void updateWorkRange(const CellRange& changed);
   bool settled(int i) const;
   double cellWaveSpeed(const ConstStateView& s, int i) const;
   double cellAcceleration(const ConstStateView& s, int i) const;
