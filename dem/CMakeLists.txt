@@ -25,3 +25,6 @@ target_link_libraries(granflow_dem PUBLIC OpenMP::OpenMP_CXX PRIVATE granflow_wa
 # or "baseline" (a binary for any x86-64). dem/ and shallow/ get it (Eigen, in flowrule, warns under AVX).
 set(GRANFLOW_DEM_ARCH "auto" CACHE STRING "-march for the DEM engine: auto, baseline, or a -march value")
 granflow_target_arch(granflow_dem "${GRANFLOW_DEM_ARCH}" fast)
+# The rigid rotation runs across bodies in vector registers (RigidRotation.cpp): without errno
+# and trap semantics a square root vectorises (neither changes a result's bits).
+set_source_files_properties(src/RigidRotation.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -2,6 +2,10 @@
 // an independent Monte Carlo integration, C_x (paper Eq. 8); the NO_SQUISH rotation of a
 // torque-free symmetric top against the analytic precession.
 #include <catch2/catch.hpp>
+
+#include <array>
+#include <cstring>
+#include <utility>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -102,4 +106,53 @@ TEST_CASE("A torque-free symmetric top precesses as the analytic solution (NO_SQ
   const Vector3 axis = rotateToSpace(q, {1.0, 0.0, 0.0});
   INFO("precession angle " << a << " rad after " << steps << " steps");
   for (int i = 0; i < 3; ++i) CHECK(axis[static_cast<std::size_t>(i)] == Approx(expect[static_cast<std::size_t>(i)]).margin(1e-5));
+}
+
+TEST_CASE("The block free rotation gives each body its own bits whatever its lane and neighbours", "[dem][clump]") {
+  // Four different bodies; the last turns by ~0.1 rad in a step, past the series' range, so
+  // its lane takes the libm branch while the others do not.
+  const RodShape rod = makeRodShape(2.0), sphere = makeRodShape(1.0);
+  const std::array<Vector3, 4> inertia{Vector3{rod.inertiaAxial, rod.inertiaPerp, rod.inertiaPerp},
+                                       Vector3{sphere.inertiaAxial, sphere.inertiaPerp, sphere.inertiaPerp},
+                                       Vector3{0.02, 0.07, 0.11}, Vector3{rod.inertiaAxial, rod.inertiaPerp, rod.inertiaPerp}};
+  const double h = std::sqrt(0.5);
+  const std::array<Quaternion, 4> q0{Quaternion{1.0, 0.0, 0.0, 0.0}, Quaternion{h, h, 0.0, 0.0},
+                                     Quaternion{0.5, 0.5, 0.5, 0.5}, Quaternion{h, 0.0, 0.0, -h}};
+  const std::array<Vector3, 4> L0{Vector3{0.01, 0.003, -0.002}, Vector3{-0.004, 0.02, 0.001},
+                                  Vector3{0.0, -0.01, 0.03}, Vector3{2.0, 30.0, -20.0}};
+  const double dt = 1e-3;
+  auto rotated = [&](const std::array<int, 4>& lane) {  // body k in lane lane[k]
+    RotationBlock B;
+    for (int k = 0; k < 4; ++k) B.set(lane[static_cast<std::size_t>(k)], q0[static_cast<std::size_t>(k)], L0[static_cast<std::size_t>(k)], inertia[static_cast<std::size_t>(k)]);
+    freeRotation(B, dt);
+    std::array<std::pair<Quaternion, Vector3>, 4> out;
+    for (int k = 0; k < 4; ++k) B.get(lane[static_cast<std::size_t>(k)], out[static_cast<std::size_t>(k)].first, out[static_cast<std::size_t>(k)].second);
+    return out;
+  };
+  const auto ref = rotated({0, 1, 2, 3});
+  for (const std::array<int, 4>& lanes : {std::array<int, 4>{3, 2, 1, 0}, std::array<int, 4>{1, 2, 3, 0}, std::array<int, 4>{2, 0, 3, 1}}) {
+    const auto other = rotated(lanes);
+    for (std::size_t k = 0; k < 4; ++k) {
+      INFO("body " << k << " in lane " << lanes[k]);
+      CHECK(std::memcmp(&ref[k], &other[k], sizeof(ref[k])) == 0);
+    }
+  }
+  for (std::size_t k = 0; k < 4; ++k) {
+    INFO("body " << k);
+    Quaternion q = q0[k];
+    Vector3 L = L0[k];
+    freeRotation(q, L, inertia[k], dt);  // one body alone
+    CHECK(std::memcmp(&q, &ref[k].first, sizeof q) == 0);
+    CHECK(std::memcmp(&L, &ref[k].second, sizeof L) == 0);
+    // A free rotation keeps |q| = 1 and the space-frame L (to round-off), and it did turn.
+    CHECK(std::fabs(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] - 1.0) < 1e-15);
+    const double Lmag = std::sqrt(L0[k][0] * L0[k][0] + L0[k][1] * L0[k][1] + L0[k][2] * L0[k][2]);
+    for (std::size_t i = 0; i < 3; ++i) CHECK(std::fabs(L[i] - L0[k][i]) < 1e-14 * Lmag);
+    CHECK(std::memcmp(&q, &q0[k], sizeof q) != 0);
+  }
+  // The fast body's first sub-rotation (about body z for dt / 2) turns it by (dt / 2) L_z /
+  // (2 I_z) (p . P_3 q = 2 L_z): beyond the series' 0.02, the others' well within it.
+  auto firstAngle = [&](std::size_t k) { return 0.25 * dt * rotateToBody(q0[k], L0[k])[2] / inertia[k][2]; };
+  CHECK(std::fabs(firstAngle(3)) > 0.02);
+  for (std::size_t k = 0; k < 3; ++k) CHECK(std::fabs(firstAngle(k)) < 0.02);
 }

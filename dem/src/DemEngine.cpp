@@ -675,9 +675,20 @@ void DemEngine::driftBodies(std::size_t b0, std::size_t b1) {
     B.x[b] += dt * B.vx[b]; B.y[b] += dt * B.vy[b]; B.z[b] += dt * B.vz[b];
     if (Lx > 0.0) B.x[b] = B.x[b] >= Lx ? B.x[b] - Lx : B.x[b] < 0.0 ? B.x[b] + Lx : B.x[b];
     if (Ly > 0.0) B.y[b] = B.y[b] >= Ly ? B.y[b] - Ly : B.y[b] < 0.0 ? B.y[b] + Ly : B.y[b];
-    freeRotation(B.q[b], B.L[b], B.inertia[b], dt);
-    B.placeSpheres(b, p_, Lx, Ly);
   }
+  // The free rotations kRotationLanes bodies at a time (a short last block repeats its last
+  // body in the spare lanes, whose results are dropped): every lane computes as one body would.
+  RotationBlock block;
+  for (std::size_t b = b0; b < b1; b += kRotationLanes) {
+    const int lanes = static_cast<int>(std::min<std::size_t>(kRotationLanes, b1 - b));
+    for (int j = 0; j < kRotationLanes; ++j) {
+      const std::size_t k = b + static_cast<std::size_t>(std::min(j, lanes - 1));
+      block.set(j, B.q[k], B.L[k], B.inertia[k]);
+    }
+    freeRotation(block, dt);
+    for (int j = 0; j < lanes; ++j) block.get(j, B.q[b + static_cast<std::size_t>(j)], B.L[b + static_cast<std::size_t>(j)]);
+  }
+  for (std::size_t b = b0; b < b1; ++b) B.placeSpheres(b, p_, Lx, Ly);
 }
 
 // Bodies [b0, b1): their spheres' forces gathered, the second half kick and the loss and

@@ -12,44 +12,55 @@ Quaternion mul(const Quaternion& a, const Quaternion& b) {
 }
 Quaternion conj(const Quaternion& a) { return {a[0], -a[1], -a[2], -a[3]}; }
 
-// The permutation P_k of NO_SQUISH: P_k q = q * e_k (e_k the k-th unit pure quaternion).
-Quaternion permute(int k, const Quaternion& q) {
-  switch (k) {
-    case 1: return {-q[1], q[0], q[3], -q[2]};
-    case 2: return {-q[2], -q[3], q[0], q[1]};
-    default: return {-q[3], q[2], -q[1], q[0]};
-  }
-}
+// The NO_SQUISH free rotation of a block of bodies, one per lane, as a structure of arrays:
+// every step below is a loop over the lanes whose iterations are independent, so the compiler
+// runs kRotationLanes bodies per vector instruction, and each lane gets exactly the operations
+// the one body would (a body's result does not depend on its lane or on its neighbours).
+constexpr int W = kRotationLanes;
+using Lanes = double[W];
 
-// sin and cos. A step turns a body by |w| dt ~ 1e-3 rad or less, where the Taylor series to
-// x^7 (sin) and x^8 (cos) is exact to round-off (next terms below 1e-22 relative for |x| <
-// 0.02) and several times cheaper than libm's sincos, which took a fifth of a rod step.
-inline void sinCos(double x, double& s, double& c) {
-  if (std::fabs(x) < 0.02) {
-    // Reciprocals as constants: x / 6.0 would stay a division (not exact, so not rewritten).
+// Exact free rotation about body axis k for time dt, all lanes: P_k q = q * e_k gives the
+// sub-rotation's angle dt (p . P_k q) / (4 I_k) and (p, q) <- cos (p, q) + sin (P_k p, P_k q).
+// c4 = 1 / (4 I_k) per lane (0 for a zero moment), formed once per step: a division here would
+// sit on the five sub-rotations' chain of dependent operations.
+template <int K>
+void rotateAbout(Lanes* p, Lanes* q, const Lanes& c4, double dt) {
+  // P_K as (source index, sign) per component: P_1 q = (-q1, q0, q3, -q2), P_2 q = (-q2, -q3,
+  // q0, q1), P_3 q = (-q3, q2, -q1, q0).
+  constexpr int src[3][4] = {{1, 0, 3, 2}, {2, 3, 0, 1}, {3, 2, 1, 0}};
+  constexpr double sgn[3][4] = {{-1, 1, 1, -1}, {-1, -1, 1, 1}, {-1, 1, -1, 1}};
+  constexpr int r = K - 1;
+  alignas(32) Lanes x, s, c;
+#pragma omp simd
+  for (int j = 0; j < W; ++j) {
+    double dot = 0.0;
+    for (int i = 0; i < 4; ++i) dot += p[i][j] * (sgn[r][i] * q[src[r][i]][j]);
+    x[j] = dt * (dot * c4[j]);
+    // sin and cos by their Taylor series to x^7 and x^8: a step turns a body by |w| dt ~ 1e-3
+    // rad or less, where this is exact to round-off (next terms below 1e-22 relative for |x| <
+    // 0.02) and several times cheaper than libm, which took a fifth of a rod step. Larger
+    // angles are redone with libm below.
     constexpr double k6 = 1.0 / 6.0, k20 = 1.0 / 20.0, k42 = 1.0 / 42.0, k12 = 1.0 / 12.0, k30 = 1.0 / 30.0, k56 = 1.0 / 56.0;
-    const double x2 = x * x;
-    s = x * (1.0 - x2 * k6 * (1.0 - x2 * k20 * (1.0 - x2 * k42)));
-    c = 1.0 - 0.5 * x2 * (1.0 - x2 * k12 * (1.0 - x2 * k30 * (1.0 - x2 * k56)));
-    return;
+    const double x2 = x[j] * x[j];
+    s[j] = x[j] * (1.0 - x2 * k6 * (1.0 - x2 * k20 * (1.0 - x2 * k42)));
+    c[j] = 1.0 - 0.5 * x2 * (1.0 - x2 * k12 * (1.0 - x2 * k30 * (1.0 - x2 * k56)));
   }
-  s = std::sin(x);
-  c = std::cos(x);
-}
-
-// Exact free rotation about body axis k for time dt.
-// quarterInvInertia = 1 / (4 I_k) (0 for a zero moment), formed once per step: a division
-// here would sit on the five sub-rotations' chain of dependent operations.
-void rotateAbout(int k, Quaternion& p, Quaternion& q, double quarterInvInertia, double dt) {
-  const Quaternion kq = permute(k, q), kp = permute(k, p);
-  const double phi = (p[0] * kq[0] + p[1] * kq[1] + p[2] * kq[2] + p[3] * kq[3]) * quarterInvInertia;
-  double c, s;
-  sinCos(dt * phi, s, c);
-  for (int i = 0; i < 4; ++i) {
-    const double pi = c * p[static_cast<std::size_t>(i)] + s * kp[static_cast<std::size_t>(i)];
-    const double qi = c * q[static_cast<std::size_t>(i)] + s * kq[static_cast<std::size_t>(i)];
-    p[static_cast<std::size_t>(i)] = pi;
-    q[static_cast<std::size_t>(i)] = qi;
+  for (int j = 0; j < W; ++j)
+    if (!(std::fabs(x[j]) < 0.02)) {
+      s[j] = std::sin(x[j]);
+      c[j] = std::cos(x[j]);
+    }
+#pragma omp simd
+  for (int j = 0; j < W; ++j) {
+    double pn[4], qn[4];
+    for (int i = 0; i < 4; ++i) {
+      pn[i] = c[j] * p[i][j] + s[j] * (sgn[r][i] * p[src[r][i]][j]);
+      qn[i] = c[j] * q[i][j] + s[j] * (sgn[r][i] * q[src[r][i]][j]);
+    }
+    for (int i = 0; i < 4; ++i) {
+      p[i][j] = pn[i];
+      q[i][j] = qn[i];
+    }
   }
 }
 
@@ -72,23 +83,55 @@ Vector3 rotateToBody(const Quaternion& q, const Vector3& v) {
   return {r[1], r[2], r[3]};
 }
 
+void freeRotation(RotationBlock& B, double dt) {
+  alignas(32) Lanes p[4], c4[3];
+#pragma omp simd
+  for (int j = 0; j < W; ++j) {
+    const double w = B.q[0][j], x = B.q[1][j], y = B.q[2][j], z = B.q[3][j];
+    const double Lx = B.L[0][j], Ly = B.L[1][j], Lz = B.L[2][j];
+    // L_body = q* (0, L) q, then the conjugate momentum p = 2 q (0, L_body).
+    const double aw = x * Lx + y * Ly + z * Lz, ax = w * Lx - y * Lz + z * Ly, ay = w * Ly + x * Lz - z * Lx,
+                 az = w * Lz - x * Ly + y * Lx;  // q* (0, L)
+    const double bx = aw * x + ax * w + ay * z - az * y, by = aw * y - ax * z + ay * w + az * x,
+                 bz = aw * z + ax * y - ay * x + az * w;  // (q* (0, L)) q: (0, L_body)
+    p[0][j] = 2.0 * (-x * bx - y * by - z * bz);
+    p[1][j] = 2.0 * (w * bx + y * bz - z * by);
+    p[2][j] = 2.0 * (w * by - x * bz + z * bx);
+    p[3][j] = 2.0 * (w * bz + x * by - y * bx);
+    for (int k = 0; k < 3; ++k) c4[k][j] = B.inertia[k][j] > 0.0 ? 0.25 / B.inertia[k][j] : 0.0;
+  }
+  rotateAbout<3>(p, B.q, c4[2], 0.5 * dt);
+  rotateAbout<2>(p, B.q, c4[1], 0.5 * dt);
+  rotateAbout<1>(p, B.q, c4[0], dt);
+  rotateAbout<2>(p, B.q, c4[1], 0.5 * dt);
+  rotateAbout<3>(p, B.q, c4[2], 0.5 * dt);
+#pragma omp simd
+  for (int j = 0; j < W; ++j) {
+    // Renormalise against round-off drift only (each rotation keeps |q| exactly).
+    const double n = std::sqrt(B.q[0][j] * B.q[0][j] + B.q[1][j] * B.q[1][j] + B.q[2][j] * B.q[2][j] + B.q[3][j] * B.q[3][j]);
+    const double w = B.q[0][j] / n, x = B.q[1][j] / n, y = B.q[2][j] / n, z = B.q[3][j] / n;
+    B.q[0][j] = w;
+    B.q[1][j] = x;
+    B.q[2][j] = y;
+    B.q[3][j] = z;
+    // (0, 2 L_body) = q* p, then L = q (0, L_body) q*.
+    const double lx = 0.5 * (w * p[1][j] - x * p[0][j] - y * p[3][j] + z * p[2][j]);
+    const double ly = 0.5 * (w * p[2][j] + x * p[3][j] - y * p[0][j] - z * p[1][j]);
+    const double lz = 0.5 * (w * p[3][j] - x * p[2][j] + y * p[1][j] - z * p[0][j]);
+    const double cw = -x * lx - y * ly - z * lz, cx = w * lx + y * lz - z * ly, cy = w * ly - x * lz + z * lx,
+                 cz = w * lz + x * ly - y * lx;  // q (0, L_body)
+    B.L[0][j] = -cw * x + cx * w - cy * z + cz * y;
+    B.L[1][j] = -cw * y + cx * z + cy * w - cz * x;
+    B.L[2][j] = -cw * z - cx * y + cy * x + cz * w;
+  }
+}
+
 void freeRotation(Quaternion& q, Vector3& L, const Vector3& inertia, double dt) {
-  const Vector3 Lb = rotateToBody(q, L);
-  // Conjugate momentum p = 2 q (0, L_body).
-  Quaternion p = mul(q, {0.0, Lb[0], Lb[1], Lb[2]});
-  for (double& v : p) v *= 2.0;
-  auto quarterInv = [](double I) { return I > 0.0 ? 0.25 / I : 0.0; };
-  const double c1 = quarterInv(inertia[0]), c2 = quarterInv(inertia[1]), c3 = quarterInv(inertia[2]);
-  rotateAbout(3, p, q, c3, 0.5 * dt);
-  rotateAbout(2, p, q, c2, 0.5 * dt);
-  rotateAbout(1, p, q, c1, dt);
-  rotateAbout(2, p, q, c2, 0.5 * dt);
-  rotateAbout(3, p, q, c3, 0.5 * dt);
-  // Renormalise against round-off drift only (each rotation keeps |q| exactly).
-  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  for (double& v : q) v /= n;
-  const Quaternion lb = mul(conj(q), p);  // (0, 2 L_body)
-  L = rotateToSpace(q, {0.5 * lb[1], 0.5 * lb[2], 0.5 * lb[3]});
+  // One body in every lane of a block: the same operations as the engine's blocks.
+  RotationBlock B;
+  for (int j = 0; j < W; ++j) B.set(j, q, L, inertia);
+  freeRotation(B, dt);
+  B.get(0, q, L);
 }
 
 Vector3 angularVelocity(const Quaternion& q, const Vector3& L, const Vector3& inertia) {

@@ -7,6 +7,7 @@
 // the scheme is symplectic and time-reversible. Torques enter as half kicks of L in the space
 // frame around it (velocity Verlet).
 #include <array>
+#include <cstddef>
 
 namespace granflow::dem {
 
@@ -34,6 +35,31 @@ Vector3 rotateToBody(const Quaternion& q, const Vector3& v);
 /// by a free rotation in exact arithmetic; returned through L to carry the round-off).
 /// `inertia` holds the principal moments (body x, y, z).
 void freeRotation(Quaternion& q, Vector3& L, const Vector3& inertia, double dt);
+
+/// Bodies per block of the vectorised free rotation (4 doubles: one AVX2 register).
+constexpr int kRotationLanes = 4;
+/// The orientations, momenta and moments of kRotationLanes bodies, one lane each (a structure
+/// of arrays, so the rotation runs across bodies in vector registers).
+struct RotationBlock {
+  alignas(32) double q[4][kRotationLanes];
+  alignas(32) double L[3][kRotationLanes];
+  alignas(32) double inertia[3][kRotationLanes];
+  void set(int j, const Quaternion& qj, const Vector3& Lj, const Vector3& Ij) {
+    for (int i = 0; i < 4; ++i) q[i][j] = qj[static_cast<std::size_t>(i)];
+    for (int i = 0; i < 3; ++i) {
+      L[i][j] = Lj[static_cast<std::size_t>(i)];
+      inertia[i][j] = Ij[static_cast<std::size_t>(i)];
+    }
+  }
+  void get(int j, Quaternion& qj, Vector3& Lj) const {
+    for (int i = 0; i < 4; ++i) qj[static_cast<std::size_t>(i)] = q[i][j];
+    for (int i = 0; i < 3; ++i) Lj[static_cast<std::size_t>(i)] = L[i][j];
+  }
+};
+/// freeRotation of every lane of the block. Each lane gets exactly the operations of one body
+/// (the single-body freeRotation runs a block too), so a body's result depends neither on its
+/// lane nor on the other lanes, and a run's bits not on how bodies fall into blocks.
+void freeRotation(RotationBlock& block, double dt);
 
 /// Angular velocity in the space frame for angular momentum L, with q's rotation matrix
 /// (callers that also rotate offsets form R once).
