@@ -271,6 +271,11 @@ TEST_CASE("A checkpoint with a damaged field is refused by name before it touche
       {"/engine/clock", 0, nan, "the engine clock is damaged"},
       {"/engine/clock", 0, -3.0, "the engine clock is damaged"},
       {"/engine/clock", 2, 1.5, "the engine clock is damaged"},
+      // The renumbering (the smoke preset renumbers by position): the base keeps its place, so
+      // origin[1] = 1 and writing 0 there repeats origin[0].
+      {"/engine/particles/origin", 1, 0.0, "the numbering particles/origin is not a permutation"},
+      {"/engine/particles/origin", 3, 2.5, "the numbering particles/origin is not a permutation"},
+      {"/engine/particles/origin", 4, 1e9, "the numbering particles/origin is not a permutation"},
   };
   for (const auto& damage : damages) {
     INFO(damage.dataset << "[" << damage.index << "] = " << damage.value);
