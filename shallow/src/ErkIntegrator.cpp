@@ -83,8 +83,8 @@ double ErkIntegrator::step(double tLimit) {
     // model's range, and the copy into ARKODE's y_n that follows it must still cover every
     // cell the step changed (a cell the range gains was settled, so each vector holds its
     // value already).
-    const ShallowModel::CellRange work = model_.workRange();
-    const ScopedVectorWindow window(VectorWindow{model_.size(), model_.mesh().cells, 2, &work.begin, &work.end});
+    const ShallowModel::CellRange& work = model_.workRange();
+    const ScopedVectorWindow window(VectorWindow{model_.size(), model_.mesh().cells, 2, work.begin, work.end});
     checkSundials(ERKStepEvolve(arkode_, tLimit, static_cast<N_Vector>(y_), &tret, ARK_ONE_STEP), "ERKStepEvolve");
   }
   t_ = tret;

@@ -22,7 +22,7 @@ inline void forEach(sunindextype n, Body body) {
     const VectorWindow* w = tWindow;
     if (w && w->length == n) {
       for (int b = 0; b < w->blocks; ++b) {
-        const sunindextype lo = b * w->blockSize + *w->begin, hi = b * w->blockSize + *w->end;
+        const sunindextype lo = b * w->blockSize + w->begin, hi = b * w->blockSize + w->end;
 #pragma omp simd
         for (sunindextype i = lo; i < hi; ++i) body(i);
       }

@@ -13,22 +13,22 @@ namespace granflow::shallow {
 /// too much accuracy requested, a test it skips for fixed steps).
 void installFastVectorOps(N_Vector v, bool threaded, bool fixedStep);
 
-/// The elements of a state vector that may be non-zero: `blocks` blocks of `blockSize`
-/// elements, each non-zero only in [*begin, *end), then a tail from blocks * blockSize to
-/// `length` (the 1-D state: h and q per cell, then the outflow volume). begin and end point at
-/// the model's live active range, which may widen while a step is taken.
+/// The elements of a state vector that a step changes: `blocks` blocks of `blockSize`
+/// elements, each changed only in [begin, end), then a tail from blocks * blockSize to `length`
+/// (the 1-D state: h and q per cell, then the outflow volume; the range is the model's work
+/// range as the step starts).
 struct VectorWindow {
   sunindextype length = 0;
   sunindextype blockSize = 0;
   int blocks = 0;
-  const int* begin = nullptr;
-  const int* end = nullptr;
+  int begin = 0, end = 0;
 };
 
 /// While it lives, the serial operations on this thread touch only the window's elements of
-/// vectors of its length; the rest stays zero, because the vectors are cloned zero-filled and
-/// written nowhere else. One integrator steps on a thread at a time, so the window is the
-/// calling thread's (ERKStepEvolve runs every operation on it).
+/// vectors of its length. The rest keeps its values: dry cells are zero in every vector (cloned
+/// zero-filled and written nowhere else), and a settled cell holds the same state in each vector
+/// that carries one, from the last step that updated it. One integrator steps on a thread at a
+/// time, so the window is the calling thread's (ERKStepEvolve runs every operation on it).
 class ScopedVectorWindow {
  public:
   explicit ScopedVectorWindow(const VectorWindow& window);

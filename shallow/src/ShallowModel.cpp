@@ -48,6 +48,16 @@ namespace {
 // One cell's formulas, shared by the per-cell functions and the vectorised loops; selects, not
 // branches, so that those loops vectorise.
 
+/// A held face's momentum flux on one side: that side's own hydrostatic pressure g' h^2 / 2.
+inline double heldPressure(double gPrime, double h) { return 0.5 * gPrime * h * h; }
+
+/// A cell's frictionless dq/dt: the momentum fluxes through its faces (from its left face's
+/// right side to its right face's left side) and gravity along the bed.
+inline double momentumRate(double momLeftOfRightFace, double momRightOfLeftFace, double inv, double g, double sinTheta,
+                           double h) {
+  return -(momLeftOfRightFace - momRightOfLeftFace) * inv + g * sinTheta * h;
+}
+
 /// The CFL wave speed |alpha u| + k c: k = 2 next to a dry cell (where HLL's front runs at
 /// u + 2c), else 1 (a number, not a flag: the vectoriser rejects a select of a passed bool).
 inline double cflWaveSpeed(double h, double u, double gPrime, double alpha, double k) {
@@ -208,12 +218,12 @@ bool ShallowModel::settled(int i) const {
   const double h = h_[e];
   if (std::signbit(q_[e]) || std::signbit(h)) return false;
   if (h == 0.0) return true;  // dry between dry or held cells: no flux, no gravity
-  // The frictionless dq/dt of rhs() with both faces held (each side's own pressure), by the
-  // same operations, against the projection's bound mu_static N h at u = 0.
+  // The frictionless dq/dt of rhs() with both faces held (each side's own pressure), by its
+  // own formulas, against the projection's bound mu_static N h at u = 0.
   const double sh = limitedSlope(scheme_.limiter, h_[e] - h_[e - 1], h_[e + 1] - h_[e]);
   const double hm = h - 0.5 * sh, hp = h + 0.5 * sh;
-  const double momR = 0.5 * gPrime_[e] * hm * hm, momL = 0.5 * gPrime_[e] * hp * hp;
-  const double force = -(momL - momR) * (1.0 / mesh_.ds) + params_.gravity * sin_[e] * h;
+  const double force = momentumRate(heldPressure(gPrime_[e], hp), heldPressure(gPrime_[e], hm), 1.0 / mesh_.ds,
+                                    params_.gravity, sin_[e], h);
   // The margin covers the rounding of the stage sums and of the projection's dt.
   return std::fabs(force) <= (1.0 - 1e-9) * muStaticStart_[f] * basalNormal(e, 0.0) * h;
 }
@@ -275,8 +285,8 @@ void faceFluxes(Flux flux, const double* __restrict hp, const double* __restrict
     // A held face: lake at rest on the apparent topography, no mass, each side's own pressure.
     const bool still = held[f] != 0;
     mass[f] = still ? 0.0 : F.mass;
-    momL[f] = still ? 0.5 * gPrime[l] * L.h * L.h : F.momentum + 0.5 * (gPrime[l] - fp.gPrime) * L.h * L.h;
-    momR[f] = still ? 0.5 * gPrime[r] * R.h * R.h : F.momentum + 0.5 * (gPrime[r] - fp.gPrime) * R.h * R.h;
+    momL[f] = still ? heldPressure(gPrime[l], L.h) : F.momentum + 0.5 * (gPrime[l] - fp.gPrime) * L.h * L.h;
+    momR[f] = still ? heldPressure(gPrime[r], R.h) : F.momentum + 0.5 * (gPrime[r] - fp.gPrime) * R.h * R.h;
   }
 }
 
@@ -287,7 +297,7 @@ void cellUpdate(const double* __restrict mass, const double* __restrict momL, co
   for (std::size_t i = lo; i < hi; ++i) {
     const std::size_t e = i + ShallowModel::kGhost;
     dh[i] = -(mass[i + 1] - mass[i]) * inv;
-    dq[i] = -(momL[i + 1] - momR[i]) * inv + g * sinTheta[e] * h[e];
+    dq[i] = momentumRate(momL[i + 1], momR[i], inv, g, sinTheta[e], h[e]);
   }
 }
 }  // namespace

@@ -114,9 +114,9 @@ class ShallowModel {
   double stableStep(const double* U, double cfl, double fallback) const;
   double velocity(double h, double q) const { return desingularisedVelocity(h, q, params_.velocityEpsilon); }
   /// The cells that may hold material, [begin, end). Outside it every cell is dry in every
-  /// state the integrator holds, so each per-cell loop (and the integrator's vector
-  /// operations) runs over this range only; results are those of the full sweep, bit for
-  /// bit. The range only grows: a cell that dries keeps its place, so no vector can hold a
+  /// state the integrator holds, so each per-cell loop runs over this range (a step's own
+  /// loops and the integrator's vector operations over the work range within it); results are
+  /// those of the full sweep, bit for bit. The range only grows: a cell that dries keeps its place, so no vector can hold a
   /// stale value outside it.
   struct CellRange {
     int begin = 0, end = 0;
@@ -172,8 +172,8 @@ class ShallowModel {
   double cellAcceleration(const ConstStateView& s, int i) const;
   /// Widens the active range so that the wet cells of U stay kActiveMargin cells inside it.
   void growActiveRange(const double* U);
-  /// The extended-array entries [begin, end) that the active range covers, the boundary
-  /// ghosts included where it reaches an end of the mesh.
+  /// The extended-array entries [begin, end) that `range` covers, the boundary ghosts
+  /// included where it reaches an end of the mesh.
   std::pair<std::size_t, std::size_t> extendedOf(const CellRange& range) const;
   /// Basal normal stress per unit density and depth: g cos(theta) (+ curvature u^2), >= 0.
   double basalNormal(std::size_t e, double u) const {
