@@ -1,5 +1,7 @@
 #include "granflow/dem/DemEngine.hpp"
 
+#include "ContactBatch.hpp"
+#include "LinearSpringDashpot.hpp"
 #include "granflow/dem/SpatialOrder.hpp"
 
 #ifdef _OPENMP
@@ -14,6 +16,10 @@
 
 namespace granflow::dem {
 namespace {
+// No j limit: every pair of the batch is evaluated.
+constexpr std::uint32_t kNoLimit = 0xffffffffu;
+static_assert(kForceValues == static_cast<int>(DemEngine::kContactSlot), "a pair's slot holds the batch kernel's force values");
+
 int maxThreads() {
 #ifdef _OPENMP
   return omp_get_max_threads();
@@ -44,39 +50,6 @@ inline Vec operator-(Vec a, Vec b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 inline Vec operator*(double s, Vec a) { return {s * a.x, s * a.y, s * a.z}; }
 inline double dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline Vec cross(Vec a, Vec b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-
-// Tangential spring update (Cundall-Strack): rotate the stored spring into the current
-// tangent plane keeping its length, add v_t dt, cap by Coulomb. Returns the tangential force
-// on the body the normal points to. Inlined into the pair loop. The projection uses the
-// separation d and 1/|d|^2, not the unit normal, so this chain does not wait for the normal
-// part's square root (the loop is bound by the latency of one contact's chain).
-[[gnu::always_inline]] inline Vec tangential(std::array<double, 3>& store, Vec d, double invDist2, Vec vt, double fnMag,
-                                             const ContactLaw& law, double dt) {
-  Vec xi{store[0], store[1], store[2]};
-  const double len2 = dot(xi, xi);
-  if (len2 > 0.0) {
-    xi = xi - (dot(xi, d) * invDist2) * d;
-    const double rotated2 = dot(xi, xi);
-    if (rotated2 > 0.0) {
-      // Length kept: xi *= sqrt(len2 / rotated2). The spring turns little in one step, so the
-      // ratio is 1 + eps with eps tiny; below 1e-4 the cubic series is exact to round-off
-      // (error < 4e-18) and saves the square root.
-      const double eps = len2 / rotated2 - 1.0;
-      const double keep = eps < 1e-4 ? 1.0 + eps * (0.5 - eps * (0.125 - 0.0625 * eps)) : std::sqrt(1.0 + eps);
-      xi = keep * xi;
-    }
-  }
-  xi = xi + dt * vt;
-  Vec ft = (-law.kt) * xi - law.ct * vt;
-  const double ft2 = dot(ft, ft);
-  const double limit = law.mu * std::fabs(fnMag);
-  if (ft2 > limit * limit) {
-    ft = (limit / std::sqrt(ft2)) * ft;
-    xi = (-1.0 / law.kt) * (ft + law.ct * vt);
-  }
-  store = {xi.x, xi.y, xi.z};
-  return ft;
-}
 
 }  // namespace
 
@@ -256,9 +229,7 @@ double DemEngine::elasticEnergy() const {
     const double dx = Box::wrap(p_.x[j] - p_.x[i], box.Lx), dy = Box::wrap(p_.y[j] - p_.y[i], box.Ly),
                  dz = Box::wrap(p_.z[j] - p_.z[i], box.Lz);
     const double delta = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
-    if (delta > 0.0)
-      e += 0.5 * law.kn * delta * delta +
-           0.5 * law.kt * (pr.xi[0] * pr.xi[0] + pr.xi[1] * pr.xi[1] + pr.xi[2] * pr.xi[2]);
+    if (delta > 0.0) e += contactEnergy(law, delta, pr.xi);
   }
   if (settings_.wall)
     for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -268,70 +239,6 @@ double DemEngine::elasticEnergy() const {
   return e;
 }
 
-namespace {
-// What the contact law reads of one sphere.
-struct Side {
-  double x, y, z, r, vx, vy, vz, wx, wy, wz;
-};
-
-// The pair contact of the paper's model: linear spring-dashpot normal force (not clamped, as
-// LAMMPS), Cundall-Strack tangential spring capped by Coulomb.
-struct PairKernel {
-  const Particles& P;
-  const Box& box;
-  const ContactLaw& law;
-  double dt;
-  bool restitutionDamping;
-  double twoZetaSqrtKn;  // c_n = 2 zeta sqrt(m_eff k_n)
-
-  [[gnu::always_inline]] Side load(std::size_t k) const {
-    return {P.x[k], P.y[k], P.z[k], P.radius[k], P.vx[k], P.vy[k], P.vz[k], P.wx[k], P.wy[k], P.wz[k]};
-  }
-  // One pair: fills out[6] = force on j and n x F_t (the torques are -r_i and -r_j times it)
-  // and returns whether the spheres touch; overlap is raised to delta / smaller diameter where that is larger.
-  // Sphere j is read field by field where needed: two thirds of the list's pairs are not in
-  // contact in dense flow (skin 0.1 d), and for them only the position and radius are loaded.
-  [[gnu::always_inline]] bool evaluate(Pair& pr, const Side& a, std::size_t j, double* out, double& overlap) const {
-    const Vec d{Box::wrap(P.x[j] - a.x, box.Lx), Box::wrap(P.y[j] - a.y, box.Ly), Box::wrap(P.z[j] - a.z, box.Lz)};
-    const double dist2 = dot(d, d);
-    const double ri = a.r, rj = P.radius[j], rsum = ri + rj;
-    if (dist2 >= rsum * rsum) {
-      pr.xi = {0.0, 0.0, 0.0};  // not in contact: the spring is released
-      pr.touching = false;
-      return false;
-    }
-    // 1/|d|^2 and |d| side by side (both from dist2) rather than 1/|d| after the square root.
-    const double invDist2 = 1.0 / dist2;
-    const double dist = std::sqrt(dist2);
-    const double delta = rsum - dist;
-    const double smaller = 2.0 * std::min(ri, rj);
-    if (delta > overlap * smaller) overlap = delta / smaller;  // divides only for a new maximum
-    const Vec nrm = (dist * invDist2) * d;  // from i to j
-    // Contact-point velocity of j relative to i: v_j - v_i - (r_j w_j + r_i w_i) x n.
-    const Vec wsum{rj * P.wx[j] + ri * a.wx, rj * P.wy[j] + ri * a.wy, rj * P.wz[j] + ri * a.wz};
-    const Vec vc = Vec{P.vx[j] - a.vx, P.vy[j] - a.vy, P.vz[j] - a.vz} - cross(wsum, nrm);
-    const double vn = dot(vc, nrm);
-    const double cn = restitutionDamping ? twoZetaSqrtKn * pr.sqrtMEff : pr.mEff * law.gammaN;
-    const double fn = law.kn * delta - cn * vn;  // not clamped (as LAMMPS)
-    const Vec vt = vc - vn * nrm;
-    const Vec ft = tangential(pr.xi, d, invDist2, vt, fn, law, dt);
-    const Vec f = fn * nrm + ft;  // on j
-    // Torques r_i n x (-F_t) on i and (-r_j n) x F_t on j.
-    const Vec nxf = cross(nrm, ft);
-    out[0] = f.x; out[1] = f.y; out[2] = f.z;
-    out[3] = nxf.x; out[4] = nxf.y; out[5] = nxf.z;
-    pr.touching = true;
-    return true;
-  }
-};
-
-/// The kernel of the engine's contact law, as every force loop uses it.
-PairKernel pairKernel(const Particles& p, const DemSettings& s) {
-  const ContactLaw& law = s.contact;
-  return {p, s.box, law, s.dt, law.damping == DampingForm::Restitution, 2.0 * law.zeta() * std::sqrt(law.kn)};
-}
-
-}  // namespace
 
 int DemEngine::forceParts() const {
   const bool parallel = maxThreads() > 1 && static_cast<long>(list_.pairs().size()) > settings_.parallelPairThreshold;
@@ -382,13 +289,11 @@ void DemEngine::partitionSpheres(int parts) {
 // into their slots, so that the owner of j can add them before its own pairs (their place in
 // the serial order).
 void DemEngine::crossingForces(std::size_t b, std::size_t e, double& overlap, long& started) {
-  const PairKernel kernel = pairKernel(p_, settings_);
-  auto& pairs = list_.pairs();
-  for (std::size_t c = b; c < e; ++c) {
-    const std::uint32_t k = crossing_[c];
-    Pair& pr = pairs[k];
-    const bool was = pr.touching;
-    if (kernel.evaluate(pr, kernel.load(pr.i), pr.j, &pairForce_[kContactSlot * k], overlap)) started += was ? 0 : 1;
+  ContactBatch batch(p_, settings_.box, settings_.contact, settings_.dt);
+  PairHit hits[kBatchPairs];
+  for (std::size_t c = b; c < e; c += kBatchPairs) {
+    const int n = static_cast<int>(std::min<std::size_t>(kBatchPairs, e - c));
+    batch.run(list_.pairs().data(), &crossing_[c], n, kNoLimit, pairForce_.data(), true, hits, overlap, started);
   }
 }
 
@@ -404,7 +309,6 @@ void DemEngine::crossingShare(int me, int team, double& overlap, long& started) 
 // is the j comes before its own run: the operations on each sum are those of one thread, in the
 // same order, hence bit-identical results for any number of parts.
 void DemEngine::ownedForces(int t, double& overlap, long& started) {
-  const PairKernel kernel = pairKernel(p_, settings_);
   const auto& g = settings_.gravity;
   auto& pairs = list_.pairs();
   const auto& firstAsI = list_.firstAsI();
@@ -425,33 +329,29 @@ void DemEngine::ownedForces(int t, double& overlap, long& started) {
     p_.fx[s] = fx; p_.fy[s] = fy; p_.fz[s] = fz;
     p_.tx[s] = tx; p_.ty[s] = ty; p_.tz[s] = tz;
   }
-  std::size_t k = firstAsI[begin];
-  const std::size_t kEnd = firstAsI[end];
-  while (k < kEnd) {
-    const std::size_t i = pairs[k].i;
-    const Side a = kernel.load(i);
-    double fxi = p_.fx[i], fyi = p_.fy[i], fzi = p_.fz[i], txi = p_.tx[i], tyi = p_.ty[i], tzi = p_.tz[i];
-    for (; k < kEnd && pairs[k].i == i; ++k) {
-      Pair& pr = pairs[k];
-      const std::size_t j = pr.j;
-      double slot[kContactSlot];
-      const double* f = slot;
-      if (j >= end) {  // crossing: evaluated already, into its slot; j's share is j's part's
-        if (!pr.touching) continue;
-        f = &pairForce_[kContactSlot * k];
-      } else {
-        const bool was = pr.touching;
-        if (!kernel.evaluate(pr, a, j, slot, overlap)) continue;
-        started += was ? 0 : 1;
+  // Then the pairs of the part's spheres as i, a batch at a time; the forces of the pairs in
+  // contact are added in pair order, i's and j's (a crossing pair's j is another part's).
+  ContactBatch batch(p_, settings_.box, settings_.contact, settings_.dt);
+  PairHit hits[kBatchPairs];
+  std::uint32_t idx[kBatchPairs];
+  const std::uint32_t kEnd = firstAsI[end];
+  for (std::uint32_t k0 = firstAsI[begin]; k0 < kEnd; k0 += kBatchPairs) {
+    const int n = static_cast<int>(std::min<std::uint32_t>(kBatchPairs, kEnd - k0));
+    for (int m = 0; m < n; ++m) idx[m] = k0 + static_cast<std::uint32_t>(m);
+    const int nh = batch.run(pairs.data(), idx, n, end, pairForce_.data(), false, hits, overlap, started);
+    for (int h = 0; h < nh; ++h) {
+      const Pair& pr = pairs[hits[h].pair];
+      const std::size_t i = pr.i, j = pr.j;
+      const double ri = p_.radius[i];
+      const double* f = hits[h].force;
+      p_.fx[i] -= f[0]; p_.fy[i] -= f[1]; p_.fz[i] -= f[2];
+      p_.tx[i] += -ri * f[3]; p_.ty[i] += -ri * f[4]; p_.tz[i] += -ri * f[5];
+      if (j < end) {
         const double rj = p_.radius[j];
         p_.fx[j] += f[0]; p_.fy[j] += f[1]; p_.fz[j] += f[2];
         p_.tx[j] += -rj * f[3]; p_.ty[j] += -rj * f[4]; p_.tz[j] += -rj * f[5];
       }
-      fxi -= f[0]; fyi -= f[1]; fzi -= f[2];
-      txi += -a.r * f[3]; tyi += -a.r * f[4]; tzi += -a.r * f[5];
     }
-    p_.fx[i] = fxi; p_.fy[i] = fyi; p_.fz[i] = fzi;
-    p_.tx[i] = txi; p_.ty[i] = tyi; p_.tz[i] = tzi;
   }
 }
 
@@ -459,7 +359,6 @@ void DemEngine::ownedForces(int t, double& overlap, long& started) {
 // sphere sums gravity, its pairs as j, then its own pairs as i, each in pair order, which is the
 // serial order, so results are bit-identical for any thread count.
 void DemEngine::slotForces(bool parallel, double& overlap, long& started) {
-  const PairKernel kernel = pairKernel(p_, settings_);
   const auto& g = settings_.gravity;
   auto& pairs = list_.pairs();
   const std::size_t n = p_.size(), np = pairs.size();
@@ -471,15 +370,17 @@ void DemEngine::slotForces(bool parallel, double& overlap, long& started) {
   const auto& asJ = list_.asJ();
 #pragma omp parallel if (parallel)
   {
+    ContactBatch batch(p_, settings_.box, settings_.contact, settings_.dt);
+    PairHit hits[kBatchPairs];
+    std::uint32_t idx[kBatchPairs];
+    const long batches = (npl + kBatchPairs - 1) / kBatchPairs;
 #pragma omp for schedule(static) reduction(max : overlap) reduction(+ : started)
-    for (long k = 0; k < npl; ++k) {
-      const std::size_t kk = static_cast<std::size_t>(k);
-      Pair& pr = pairs[kk];
-      const bool was = pr.touching;
-      touching_[kk] = 0;
-      if (!kernel.evaluate(pr, kernel.load(pr.i), pr.j, &pairForce_[kContactSlot * kk], overlap)) continue;
-      started += was ? 0 : 1;
-      touching_[kk] = 1;
+    for (long c = 0; c < batches; ++c) {
+      const std::uint32_t k0 = static_cast<std::uint32_t>(c * kBatchPairs);
+      const int len = static_cast<int>(std::min<long>(kBatchPairs, npl - c * kBatchPairs));
+      for (int m = 0; m < len; ++m) idx[m] = k0 + static_cast<std::uint32_t>(m);
+      batch.run(pairs.data(), idx, len, kNoLimit, pairForce_.data(), true, hits, overlap, started);
+      for (int m = 0; m < len; ++m) touching_[k0 + static_cast<std::uint32_t>(m)] = pairs[k0 + static_cast<std::uint32_t>(m)].touching ? 1 : 0;
     }
 #pragma omp for schedule(static)
     for (long sl = 0; sl < nl; ++sl) {
@@ -539,7 +440,7 @@ void DemEngine::computeForces() {
 void DemEngine::wallForces(std::size_t b, std::size_t e, double& overlap) {
   if (!settings_.wall) return;
   const ContactLaw& law = settings_.contact;
-  const double dt = settings_.dt;
+  const TangentialConstants tc(law, settings_.dt);
   const double z0 = settings_.wall->z0;
   const Vec nrm{0.0, 0.0, 1.0};
   for (std::size_t i = b; i < e; ++i) {
@@ -555,7 +456,9 @@ void DemEngine::wallForces(std::size_t b, std::size_t e, double& overlap) {
     const double vn = dot(vc, nrm);
     const double fn = law.kn * delta - law.normalDamping(p_.body.empty() ? p_.mass[i] : 1.0 / p_.invMass[i]) * vn;
     const Vec vt = vc - vn * nrm;
-    const Vec ft = tangential(wallXi_[i], nrm, 1.0, vt, fn, law, dt);
+    auto& xi = wallXi_[i];
+    Vec ft;
+    cundallStrack(xi[0], xi[1], xi[2], nrm.x, nrm.y, nrm.z, 1.0, vt.x, vt.y, vt.z, fn, tc, ft.x, ft.y, ft.z);
     p_.fx[i] += ft.x; p_.fy[i] += ft.y; p_.fz[i] += fn + ft.z;
     const Vec t = cross((-p_.radius[i]) * nrm, ft);
     p_.tx[i] += t.x; p_.ty[i] += t.y; p_.tz[i] += t.z;

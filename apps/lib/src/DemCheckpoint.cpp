@@ -369,7 +369,9 @@ dem::EngineState readEngineState(const Hdf5Reader& h5, const std::string& root) 
     if (!(i[k] >= 0 && j[k] > i[k] && j[k] < static_cast<double>(n)) || i[k] != std::floor(i[k]) || j[k] != std::floor(j[k]))
       throw InputError(file.string() + ": pair " + std::to_string(k) + ": index out of range or not a whole number");
     if (!(std::isfinite(meff[k]) && meff[k] > 0.0 && std::isfinite(sqrtMeff[k]) && std::fabs(sqrtMeff[k] * sqrtMeff[k] - meff[k]) <= 1e-9 * meff[k]) ||
-        !(touching[k] == 0.0 || touching[k] == 1.0) || !finite(&xi[3 * k], 3))
+        !(touching[k] == 0.0 || touching[k] == 1.0) || !finite(&xi[3 * k], 3) ||
+        // the engine releases a spring when its contact ends (a pair out of contact holds none)
+        (touching[k] == 0.0 && (xi[3 * k] != 0.0 || xi[3 * k + 1] != 0.0 || xi[3 * k + 2] != 0.0)))
       throw InputError(file.string() + ": pair " + std::to_string(k) + ": effective mass, spring or contact flag damaged");
     auto& q = st.pairs[k];
     q.i = static_cast<std::uint32_t>(i[k]);

@@ -29,7 +29,7 @@ struct Pair {
   std::uint32_t i, j;          ///< i < j
   double mEff = 0.0;           ///< 1 / (1/m_i + 1/m_j), set when the list is built
   double sqrtMEff = 0.0;       ///< its square root (the restitution damping's factor)
-  std::array<double, 3> xi{};  ///< tangential spring (d)
+  std::array<double, 3> xi{};  ///< tangential spring (d); zero whenever touching is false
   bool touching = false;       ///< in contact at the last force evaluation
 };
 

@@ -1,0 +1,155 @@
+#include "ContactBatch.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace granflow::dem {
+
+ContactConstants::ContactConstants(const ContactLaw& law, double step)
+    : kn(law.kn), tangential(law, step), gammaN(law.gammaN),
+      twoZetaSqrtKn(2.0 * law.zeta() * std::sqrt(law.kn)), restitution(law.damping == DampingForm::Restitution) {}
+
+// Every lane runs the same operations; the branches of the one-pair law are selects here, so
+// the compiler if-converts the loop into vector code (this file is compiled without errno and
+// trap semantics, which lets the square roots vectorise; neither changes a result's bits).
+void evaluateContactLanes(ContactLanes& b, int blocks, const ContactConstants& c) {
+  constexpr int W = kContactLanes;
+  const double kn = c.kn;
+  const TangentialConstants tc = c.tangential;
+  // The damping form's factors, outside the loop (a bool read in it keeps GCC from vectorising).
+  const double bySqrtMEff = c.restitution ? c.twoZetaSqrtKn : 0.0, byMEff = c.restitution ? 0.0 : c.gammaN;
+  for (int q = 0; q < blocks * W; q += W) {
+#pragma omp simd
+    for (int l = q; l < q + W; ++l) {
+      const double dx = b.dx[l], dy = b.dy[l], dz = b.dz[l], dist2 = b.dist2[l];
+      const double ri = b.ri[l], rj = b.rj[l];
+      // 1/|d|^2 and |d| side by side (both from dist2) rather than 1/|d| after the square root.
+      const double invDist2 = 1.0 / dist2;
+      const double dist = std::sqrt(dist2);
+      const double delta = ri + rj - dist;
+      b.ratio[l] = delta / (2.0 * std::min(ri, rj));
+      const double s = dist * invDist2;
+      const double nx = s * dx, ny = s * dy, nz = s * dz;  // from i to j
+      // Contact-point velocity of j relative to i: v_j - v_i - (r_j w_j + r_i w_i) x n.
+      const double wsx = rj * b.wjx[l] + ri * b.wix[l], wsy = rj * b.wjy[l] + ri * b.wiy[l], wsz = rj * b.wjz[l] + ri * b.wiz[l];
+      const double vcx = (b.vjx[l] - b.vix[l]) - (wsy * nz - wsz * ny);
+      const double vcy = (b.vjy[l] - b.viy[l]) - (wsz * nx - wsx * nz);
+      const double vcz = (b.vjz[l] - b.viz[l]) - (wsx * ny - wsy * nx);
+      const double vn = vcx * nx + vcy * ny + vcz * nz;
+      // One product is zero, so c_n has the bits of the other.
+      const double cn = bySqrtMEff * b.sqrtMEff[l] + byMEff * b.mEff[l];
+      const double fn = kn * delta - cn * vn;  // not clamped (as LAMMPS)
+      const double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
+      double x0 = b.xi0[l], x1 = b.xi1[l], x2 = b.xi2[l], f0, f1, f2;
+      cundallStrack(x0, x1, x2, dx, dy, dz, invDist2, vtx, vty, vtz, fn, tc, f0, f1, f2);
+      b.xi0[l] = x0;
+      b.xi1[l] = x1;
+      b.xi2[l] = x2;
+      // The force on j, and n x F_t (torques r_i n x (-F_t) on i and (-r_j n) x F_t on j).
+      b.f[0][l] = fn * nx + f0;
+      b.f[1][l] = fn * ny + f1;
+      b.f[2][l] = fn * nz + f2;
+      b.f[3][l] = ny * f2 - nz * f1;
+      b.f[4][l] = nz * f0 - nx * f2;
+      b.f[5][l] = nx * f1 - ny * f0;
+    }
+  }
+}
+
+ContactBatch::ContactBatch(const Particles& p, const Box& box, const ContactLaw& law, double dt)
+    : P_(p), Lx_(box.Lx), Ly_(box.Ly), Lz_(box.Lz), c_(law, dt) {}
+
+namespace {
+// The minimum image of a separation, as Box::wrap, as selects (no branch). For L = 0 (not
+// periodic) both selects leave d as it is.
+[[gnu::always_inline]] inline double minimumImage(double d, double L) {
+  const double h = 0.5 * L;
+  d = d > h ? d - L : d;
+  return d < -h ? d + L : d;
+}
+}  // namespace
+
+int ContactBatch::run(Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit, double* slots, bool toSlots,
+                      PairHit* hits, double& overlap, long& started) {
+  constexpr int W = kContactLanes;
+  ContactLanes& b = lanes_;
+  // The particle arrays as local pointers: the stores into the pairs below could alias them
+  // otherwise, and every pair would reload them.
+  const double* __restrict x = P_.x.data();
+  const double* __restrict y = P_.y.data();
+  const double* __restrict z = P_.z.data();
+  const double* __restrict radius = P_.radius.data();
+  const double Lx = Lx_, Ly = Ly_, Lz = Lz_;
+  // 1. The screen: a pair in contact takes the next element of the lanes' arrays.
+  int ne = 0, nh = 0, nd = 0;
+  long began = 0;
+  std::uint32_t ended[kBatchPairs];
+  for (int m = 0; m < n; ++m) {
+    const std::uint32_t k = idx[m];
+    Pair& pr = pairs[k];
+    const std::uint32_t i = pr.i, j = pr.j;
+    if (j >= jLimit) {  // crossing: evaluated already, into its slot
+      hits[nh] = {k, slots + kForceValues * static_cast<std::size_t>(k)};
+      nh += pr.touching ? 1 : 0;
+      continue;
+    }
+    const double dx = minimumImage(x[j] - x[i], Lx), dy = minimumImage(y[j] - y[i], Ly), dz = minimumImage(z[j] - z[i], Lz);
+    const double dist2 = dx * dx + dy * dy + dz * dz;
+    const double ri = radius[i], rj = radius[j], rsum = ri + rj;
+    const bool touches = dist2 < rsum * rsum;
+    const int t = static_cast<int>(touches), was = static_cast<int>(pr.touching);
+    began += t & (1 - was);
+    pr.touching = touches;
+    // A contact that ended has its spring released below (a pair out of contact holds a zero
+    // spring already); it is listed without a branch, which would be mispredicted as often as
+    // the contact test is.
+    ended[nd] = k;
+    nd += was & (1 - t);
+    b.dx[ne] = dx; b.dy[ne] = dy; b.dz[ne] = dz; b.dist2[ne] = dist2;
+    evaluated_[ne] = k;
+    double* out = toSlots ? slots + kForceValues * static_cast<std::size_t>(k) : buffer_[ne];
+    hits[nh] = {k, out};
+    ne += t;
+    nh += t;
+  }
+  started += began;
+  for (int m = 0; m < nd; ++m) pairs[ended[m]].xi = {0.0, 0.0, 0.0};
+  if (ne == 0) return nh;
+  // 2. The rest of each contact's data, then the lanes; a short last block repeats its last pair
+  // in the spare lanes (their results are dropped).
+  const int blocks = (ne + W - 1) / W;
+  for (int e = ne; e < blocks * W; ++e) {
+    b.dx[e] = b.dx[ne - 1]; b.dy[e] = b.dy[ne - 1]; b.dz[e] = b.dz[ne - 1]; b.dist2[e] = b.dist2[ne - 1];
+    evaluated_[e] = evaluated_[ne - 1];
+  }
+  const double* __restrict vx = P_.vx.data();
+  const double* __restrict vy = P_.vy.data();
+  const double* __restrict vz = P_.vz.data();
+  const double* __restrict wx = P_.wx.data();
+  const double* __restrict wy = P_.wy.data();
+  const double* __restrict wz = P_.wz.data();
+  for (int e = 0; e < blocks * W; ++e) {
+    const Pair& pr = pairs[evaluated_[e]];
+    const std::size_t i = pr.i, j = pr.j;
+    b.ri[e] = radius[i]; b.rj[e] = radius[j];
+    b.vix[e] = vx[i]; b.viy[e] = vy[i]; b.viz[e] = vz[i];
+    b.vjx[e] = vx[j]; b.vjy[e] = vy[j]; b.vjz[e] = vz[j];
+    b.wix[e] = wx[i]; b.wiy[e] = wy[i]; b.wiz[e] = wz[i];
+    b.wjx[e] = wx[j]; b.wjy[e] = wy[j]; b.wjz[e] = wz[j];
+    b.mEff[e] = pr.mEff; b.sqrtMEff[e] = pr.sqrtMEff;
+    b.xi0[e] = pr.xi[0]; b.xi1[e] = pr.xi[1]; b.xi2[e] = pr.xi[2];
+  }
+  evaluateContactLanes(b, blocks, c_);
+  double worst = overlap;
+  for (int e = 0; e < ne; ++e) {
+    const std::uint32_t k = evaluated_[e];
+    pairs[k].xi = {b.xi0[e], b.xi1[e], b.xi2[e]};
+    double* out = toSlots ? slots + kForceValues * static_cast<std::size_t>(k) : buffer_[e];
+    for (int v = 0; v < kForceValues; ++v) out[v] = b.f[v][e];
+    worst = std::max(worst, b.ratio[e]);
+  }
+  overlap = worst;
+  return nh;
+}
+
+}  // namespace granflow::dem
