@@ -123,6 +123,7 @@ TEST_CASE("The block free rotation gives each body its own bits whatever its lan
   const double dt = 1e-3;
   auto rotated = [&](const std::array<int, 4>& lane) {  // body k in lane lane[k]
     RotationBlock B;
+    for (int j = 0; j < kRotationLanes; ++j) B.set(j, q0[0], L0[0], inertia[0]);  // spare lanes: body 0
     for (int k = 0; k < 4; ++k) B.set(lane[static_cast<std::size_t>(k)], q0[static_cast<std::size_t>(k)], L0[static_cast<std::size_t>(k)], inertia[static_cast<std::size_t>(k)]);
     freeRotation(B, dt);
     std::array<std::pair<Quaternion, Vector3>, 4> out;
@@ -130,7 +131,8 @@ TEST_CASE("The block free rotation gives each body its own bits whatever its lan
     return out;
   };
   const auto ref = rotated({0, 1, 2, 3});
-  for (const std::array<int, 4>& lanes : {std::array<int, 4>{3, 2, 1, 0}, std::array<int, 4>{1, 2, 3, 0}, std::array<int, 4>{2, 0, 3, 1}}) {
+  for (const std::array<int, 4>& lanes : {std::array<int, 4>{3, 2, 1, 0}, std::array<int, 4>{1, 2, 3, 0}, std::array<int, 4>{2, 0, 3, 1},
+                                           std::array<int, 4>{kRotationLanes - 1, kRotationLanes / 2, kRotationLanes / 2 - 1, 1}}) {
     const auto other = rotated(lanes);
     for (std::size_t k = 0; k < 4; ++k) {
       INFO("body " << k << " in lane " << lanes[k]);

@@ -36,8 +36,10 @@ Vector3 rotateToBody(const Quaternion& q, const Vector3& v);
 /// `inertia` holds the principal moments (body x, y, z).
 void freeRotation(Quaternion& q, Vector3& L, const Vector3& inertia, double dt);
 
-/// Bodies per block of the vectorised free rotation (4 doubles: one AVX2 register).
-constexpr int kRotationLanes = 4;
+/// Bodies per block of the vectorised free rotation: four AVX2 registers per quantity, so four
+/// independent chains of the five sub-rotations overlap (the rotation is bound by their latency;
+/// 4 -> 8 -> 16 lanes gave 1 : 1.13 : 1.18 of the AR 1.5 rod step on one thread, 32 no more).
+constexpr int kRotationLanes = 16;
 /// The orientations, momenta and moments of kRotationLanes bodies, one lane each (a structure
 /// of arrays, so the rotation runs across bodies in vector registers).
 struct RotationBlock {
