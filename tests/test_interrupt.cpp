@@ -16,13 +16,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Runs `granflow args` in the background, sends `signal` once `trigger` exists (or after
-// `seconds` when trigger is empty), and returns its status and output.
-CommandResult signalled(const std::string& args, const std::string& signal, const fs::path& trigger, double seconds = 0.0) {
+// Runs `granflow args` in the background, sends `signal` once `trigger` exists, or once the
+// run's output contains `text` (a progress line: the run is under way, however fast the host),
+// and returns its status and output. The wait ends if the run ends first (the test then fails
+// on its status instead of hanging).
+CommandResult signalled(const std::string& args, const std::string& signal, const fs::path& trigger, const std::string& text = "") {
   const TempDir tmp;
-  const std::string wait = trigger.empty() ? "sleep " + std::to_string(seconds)
-                                           : "while [ ! -e '" + trigger.string() + "' ]; do sleep 0.01; done";
-  const std::string script = std::string(GRANFLOW_BINARY) + " " + args + " > '" + (tmp / "out.txt").string() + "' 2>&1 & p=$!; " + wait +
+  const std::string out = (tmp / "out.txt").string();
+  const std::string ready = trigger.empty() ? "grep -q '" + text + "' '" + out + "'" : "[ -e '" + trigger.string() + "' ]";
+  const std::string wait = "while kill -0 $p 2>/dev/null && ! " + ready + "; do sleep 0.01; done";
+  const std::string script = std::string(GRANFLOW_BINARY) + " " + args + " > '" + out + "' 2>&1 & p=$!; " + wait +
                              "; kill -" + signal + " $p; wait $p; exit $?";
   const int raw = std::system(script.c_str());  // /bin/sh
   CommandResult r;
@@ -71,7 +74,8 @@ TEST_CASE("SIGTERM stops a steady run with a checkpoint and no output, and --res
   CHECK(dataRows(dir / "steady.csv") == dataRows(d / "ref" / "steady.csv"));
 
   // Without checkpoints there is nothing to resume from, and it says so.
-  const auto off = signalled(args + " --set chute.checkpoint_interval_tau=0 --set output.dir=" + (d / "off").string(), "USR1", "", 1.2);
+  const auto off = signalled("--progress-interval 0.05 " + args + " --set chute.checkpoint_interval_tau=0 --set output.dir=" + (d / "off").string(),
+                             "USR1", "", "approach: ");
   INFO(off.output);
   CHECK(off.status == 75);
   CHECK_THAT(off.output, Catch::Contains("interrupted by SIGUSR1") && Catch::Contains("nothing to resume from"));
@@ -80,8 +84,8 @@ TEST_CASE("SIGTERM stops a steady run with a checkpoint and no output, and --res
 
 TEST_CASE("SIGINT stops a runout with no output", "[interrupt][cli][runout]") {
   TempDir d;
-  const auto r = signalled("runout " + std::string(GRANFLOW_EXAMPLES_DIR) + "/runout_lab.toml --set numerics.cells=8000 "
-                           "--set output.figures=false --set output.dir=" + (d / "r").string(), "INT", "", 0.4);
+  const auto r = signalled("--progress-interval 0.05 runout " + std::string(GRANFLOW_EXAMPLES_DIR) + "/runout_lab.toml --set numerics.cells=16000 "
+                           "--set output.figures=false --set output.dir=" + (d / "r").string(), "INT", "", "sim s/s");
   INFO(r.output);
   CHECK(r.status == 75);
   CHECK_THAT(r.output, Catch::Contains("interrupted by SIGINT: the runout stopped at t = ") && Catch::Contains("run it again"));
