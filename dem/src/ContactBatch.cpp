@@ -6,8 +6,9 @@
 namespace granflow::dem {
 
 ContactConstants::ContactConstants(const ContactLaw& law, double step)
-    : kn(law.kn), tangential(law, step), gammaN(law.gammaN),
-      twoZetaSqrtKn(2.0 * law.zeta() * std::sqrt(law.kn)), restitution(law.damping == DampingForm::Restitution) {}
+    : kn(law.kn), tangential(law, step),
+      bySqrtMEff(law.damping == DampingForm::Restitution ? 2.0 * law.zeta() * std::sqrt(law.kn) : 0.0),
+      byMEff(law.damping == DampingForm::Restitution ? 0.0 : law.gammaN) {}
 
 // Every lane runs the same operations; the branches of the one-pair law are selects here, so
 // the compiler if-converts the loop into vector code (this file is compiled without errno and
@@ -16,8 +17,7 @@ void evaluateContactLanes(ContactLanes& b, int blocks, const ContactConstants& c
   constexpr int W = kContactLanes;
   const double kn = c.kn;
   const TangentialConstants tc = c.tangential;
-  // The damping form's factors, outside the loop (a bool read in it keeps GCC from vectorising).
-  const double bySqrtMEff = c.restitution ? c.twoZetaSqrtKn : 0.0, byMEff = c.restitution ? 0.0 : c.gammaN;
+  const double bySqrtMEff = c.bySqrtMEff, byMEff = c.byMEff;
   for (int q = 0; q < blocks * W; q += W) {
 #pragma omp simd
     for (int l = q; l < q + W; ++l) {

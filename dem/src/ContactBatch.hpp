@@ -29,9 +29,10 @@ constexpr int kForceValues = 6;
 struct ContactConstants {
   double kn;
   TangentialConstants tangential;
-  double gammaN;         ///< FixedGamma form
-  double twoZetaSqrtKn;  ///< Restitution form: c_n = 2 zeta sqrt(m_eff k_n)
-  bool restitution;
+  // c_n = bySqrtMEff sqrt(m_eff) + byMEff m_eff, one factor zero: 2 zeta sqrt(k_n) and 0 in the
+  // restitution form, 0 and gamma_n in the FixedGamma one (no branch on the form in the lanes,
+  // where a bool read keeps GCC from vectorising).
+  double bySqrtMEff, byMEff;
   ContactConstants(const ContactLaw& law, double dt);
 };
 
