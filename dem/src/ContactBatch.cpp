@@ -1,6 +1,7 @@
 #include "ContactBatch.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace granflow::dem {
@@ -69,51 +70,72 @@ namespace {
 }
 }  // namespace
 
+// The separations of pairs[idx[0 .. n)] and the batch's bits, before any pair is compacted: a
+// pass whose stores do not depend on a pair's result, so that the loads of successive pairs (the
+// pair, then both spheres) overlap. (Measured: this scalar pass beats one with four pairs per AVX2
+// register, 1.94 against 1.70e7 sphere-steps/s at the h_stop state, whether the spheres were
+// gathered or inserted: the loads, not the arithmetic, bound it.)
+ContactBatch::ScreenBits ContactBatch::screen(const Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit) {
+  const double* __restrict x = P_.x.data();
+  const double* __restrict y = P_.y.data();
+  const double* __restrict z = P_.z.data();
+  const double* __restrict radius = P_.radius.data();
+  std::uint64_t touches = 0, was = 0, crossing = 0;
+  const double Lx = Lx_, Ly = Ly_, Lz = Lz_;
+  for (int m = 0; m < n; ++m) {
+    const Pair& pr = pairs[idx[m]];
+    const std::uint32_t i = pr.i, j = pr.j;
+    const double dx = minimumImage(x[j] - x[i], Lx), dy = minimumImage(y[j] - y[i], Ly), dz = minimumImage(z[j] - z[i], Lz);
+    const double dist2 = dx * dx + dy * dy + dz * dz;
+    const double rsum = radius[i] + radius[j];
+    sdx_[m] = dx; sdy_[m] = dy; sdz_[m] = dz; sd2_[m] = dist2;
+    touches |= static_cast<std::uint64_t>(dist2 < rsum * rsum) << m;
+    was |= static_cast<std::uint64_t>(pr.touching) << m;
+    crossing |= static_cast<std::uint64_t>(j >= jLimit) << m;
+  }
+  return {touches & ~crossing, was, crossing};
+}
+
 int ContactBatch::run(Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit, double* slots, bool toSlots,
                       PairHit* hits, double& overlap, long& started) {
   constexpr int W = kContactLanes;
   ContactLanes& b = lanes_;
   // The particle arrays as local pointers: the stores into the pairs below could alias them
   // otherwise, and every pair would reload them.
-  const double* __restrict x = P_.x.data();
-  const double* __restrict y = P_.y.data();
-  const double* __restrict z = P_.z.data();
   const double* __restrict radius = P_.radius.data();
-  const double Lx = Lx_, Ly = Ly_, Lz = Lz_;
-  // 1. The screen: a pair in contact takes the next element of the lanes' arrays.
-  int ne = 0, nh = 0, nd = 0;
-  long began = 0;
-  std::uint32_t ended[kBatchPairs];
-  for (int m = 0; m < n; ++m) {
-    const std::uint32_t k = idx[m];
-    Pair& pr = pairs[k];
-    const std::uint32_t i = pr.i, j = pr.j;
-    if (j >= jLimit) {  // crossing: evaluated already, into its slot
-      hits[nh] = {k, slots + kForceValues * static_cast<std::size_t>(k)};
-      nh += pr.touching ? 1 : 0;
-      continue;
-    }
-    const double dx = minimumImage(x[j] - x[i], Lx), dy = minimumImage(y[j] - y[i], Ly), dz = minimumImage(z[j] - z[i], Lz);
-    const double dist2 = dx * dx + dy * dy + dz * dz;
-    const double ri = radius[i], rj = radius[j], rsum = ri + rj;
-    const bool touches = dist2 < rsum * rsum;
-    const int t = static_cast<int>(touches), was = static_cast<int>(pr.touching);
-    began += t & (1 - was);
-    pr.touching = touches;
-    // A contact that ended has its spring released below (a pair out of contact holds a zero
-    // spring already); it is listed without a branch, which would be mispredicted as often as
-    // the contact test is.
-    ended[nd] = k;
-    nd += was & (1 - t);
-    b.dx[ne] = dx; b.dy[ne] = dy; b.dz[ne] = dz; b.dist2[ne] = dist2;
-    evaluated_[ne] = k;
-    double* out = toSlots ? slots + kForceValues * static_cast<std::size_t>(k) : buffer_[ne];
-    hits[nh] = {k, out};
-    ne += t;
-    nh += t;
+  // 1. The screen; then, by its bits, the pairs whose contact began or ended (a few per batch)
+  // and the pairs in contact, each taking the next elements of the lanes' arrays.
+  const ScreenBits bits = screen(pairs, idx, n, jLimit);
+  const std::uint64_t changed = (bits.touches ^ bits.was) & ~bits.crossing;
+  started += std::popcount(bits.touches & ~bits.was);
+  for (std::uint64_t r = changed; r != 0; r &= r - 1) {
+    Pair& pr = pairs[idx[std::countr_zero(r)]];
+    pr.touching = !pr.touching;
+    // A contact that ended releases its spring (a pair out of contact holds a zero spring).
+    if (!pr.touching) pr.xi = {0.0, 0.0, 0.0};
   }
-  started += began;
-  for (int m = 0; m < nd; ++m) pairs[ended[m]].xi = {0.0, 0.0, 0.0};
+  int ne = 0;
+  for (std::uint64_t r = bits.touches; r != 0; r &= r - 1) {
+    const int m = std::countr_zero(r);
+    b.dx[ne] = sdx_[m]; b.dy[ne] = sdy_[m]; b.dz[ne] = sdz_[m]; b.dist2[ne] = sd2_[m];
+    evaluated_[ne] = idx[m];
+    ++ne;
+  }
+  const auto out = [&](int e) {
+    return toSlots ? slots + kForceValues * static_cast<std::size_t>(evaluated_[e]) : buffer_[e];
+  };
+  int nh = 0;
+  if (bits.crossing == 0) {
+    for (; nh < ne; ++nh) hits[nh] = {evaluated_[nh], out(nh)};
+  } else {  // the crossing pairs in contact (evaluated before, into their slots) in pair order too
+    int e = 0;
+    for (std::uint64_t r = bits.touches | (bits.crossing & bits.was); r != 0; r &= r - 1) {
+      const int m = std::countr_zero(r);
+      const std::uint32_t k = idx[m];
+      if ((bits.crossing >> m) & 1u) hits[nh++] = {k, slots + kForceValues * static_cast<std::size_t>(k)};
+      else hits[nh++] = {k, out(e++)};
+    }
+  }
   if (ne == 0) return nh;
   // 2. The rest of each contact's data, then the lanes; a short last block repeats its last pair
   // in the spare lanes (their results are dropped).
@@ -142,10 +164,9 @@ int ContactBatch::run(Pair* pairs, const std::uint32_t* idx, int n, std::uint32_
   evaluateContactLanes(b, blocks, c_);
   double worst = overlap;
   for (int e = 0; e < ne; ++e) {
-    const std::uint32_t k = evaluated_[e];
-    pairs[k].xi = {b.xi0[e], b.xi1[e], b.xi2[e]};
-    double* out = toSlots ? slots + kForceValues * static_cast<std::size_t>(k) : buffer_[e];
-    for (int v = 0; v < kForceValues; ++v) out[v] = b.f[v][e];
+    pairs[evaluated_[e]].xi = {b.xi0[e], b.xi1[e], b.xi2[e]};
+    double* to = out(e);
+    for (int v = 0; v < kForceValues; ++v) to[v] = b.f[v][e];
     worst = std::max(worst, b.ratio[e]);
   }
   overlap = worst;

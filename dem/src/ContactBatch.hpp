@@ -3,7 +3,9 @@
 // clamped, as LAMMPS; Cundall-Strack tangential spring capped by Coulomb) for a batch of
 // neighbour pairs at a time, in two passes:
 //   1. a screen of every pair's separation without data-dependent branches (two thirds of the
-//      Verlet list is not in contact in dense flow, and a branch on it is mispredicted often);
+//      Verlet list is not in contact in dense flow, and a branch on it is mispredicted often),
+//      which leaves one bit per pair; the pairs in contact, and the few whose contact began or
+//      ended, are then visited by their bits;
 //   2. the pairs in contact, kContactLanes at a time in vector lanes (ContactLanes), each lane
 //      computing exactly what one pair alone would.
 // Every force path of the engine (a part's own pairs, the crossing pairs, the recorded slots)
@@ -22,6 +24,7 @@ namespace granflow::dem {
 constexpr int kContactLanes = 4;
 /// Pairs screened per batch.
 constexpr int kBatchPairs = 64;
+static_assert(kBatchPairs <= 64, "the screen keeps one bit per pair of a batch in a 64-bit word");
 /// Values per pair's force: the force on j, then n x F_t (the torques are -r_i and -r_j times it).
 constexpr int kForceValues = 6;
 
@@ -79,8 +82,17 @@ class ContactBatch {
           PairHit* hits, double& overlap, long& started);
 
  private:
+  /// Bit m for pair idx[m] of a batch.
+  struct ScreenBits {
+    std::uint64_t touches;   ///< in contact now (crossing pairs excepted)
+    std::uint64_t was;       ///< in contact at the last evaluation
+    std::uint64_t crossing;  ///< j >= jLimit: evaluated before
+  };
+  /// The separations of pairs[idx[0 .. n)] into sdx_ .. sd2_, and the batch's bits.
+  ScreenBits screen(const Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit);
   const Particles& P_;
   double Lx_, Ly_, Lz_;
+  alignas(32) double sdx_[kBatchPairs], sdy_[kBatchPairs], sdz_[kBatchPairs], sd2_[kBatchPairs];
   ContactConstants c_;
   ContactLanes lanes_;
   std::uint32_t evaluated_[kBatchPairs];  // the pairs in contact of this batch, in order
