@@ -315,12 +315,15 @@ void DemEngine::ownedForces(int t, double& overlap, long& started) {
   const auto& firstAsJ = list_.firstAsJ();
   const auto& asJ = list_.asJ();
   const std::uint32_t begin = owned_[static_cast<std::size_t>(t)], end = owned_[static_cast<std::size_t>(t) + 1];
+  // The pairs whose i is before this part are those before its first own pair (the list is
+  // sorted by i): the test reads no pair.
+  const std::uint32_t kBegin = firstAsI[begin];
   for (std::uint32_t s = begin; s < end; ++s) {
     double fx = p_.mass[s] * g[0], fy = p_.mass[s] * g[1], fz = p_.mass[s] * g[2], tx = 0.0, ty = 0.0, tz = 0.0;
     const double r = p_.radius[s];
     for (std::uint32_t a = firstAsJ[s]; a < firstAsJ[s + 1]; ++a) {
       const std::uint32_t k = asJ[a];
-      if (pairs[k].i >= begin) break;  // the rest are this part's own pairs
+      if (k >= kBegin) break;  // the rest are this part's own pairs
       if (!pairs[k].touching) continue;
       const double* f = &pairForce_[kContactSlot * k];
       fx += f[0]; fy += f[1]; fz += f[2];
