@@ -131,6 +131,32 @@ TEST_CASE("The Verlet list equals a brute-force search on periodic configuration
   }
 }
 
+TEST_CASE("In the build's own cell order the list searches half the cells and still equals brute force", "[dem][neighbors]") {
+  std::mt19937_64 rng(10);
+  // The second box is narrower than three cells in x: a neighbour cell is reached through both
+  // images, and the skipped cells must be told by the wrapped ids.
+  for (const Box box : {Box{8.0, 5.0, 0.0}, Box{2.5, 5.0, 0.0}}) {
+    for (int trial = 0; trial < 4; ++trial) {
+      Particles p;
+      std::uniform_real_distribution<double> ux(0.0, box.Lx), uy(0.0, box.Ly), uz(0.0, 6.0), ud(0.9, 1.1);
+      for (int k = 0; k < 300; ++k) p.add(ux(rng), uy(rng), uz(rng), ud(rng), k < 10);
+      NeighborList list(box, 0.2);
+      const std::vector<std::uint32_t> order = list.buildCellOrder(p, 10);
+      std::size_t moved = 0;
+      for (std::size_t k = 0; k < order.size(); ++k) moved += order[k] != k;
+      CHECK(moved > 200);
+      reorder(p, order);
+      CHECK(list.buildCellOrder(p, 10) == identityPermutation(p.size()));  // now in that order
+      list.build(p);
+      std::set<std::pair<std::uint32_t, std::uint32_t>> a, b;
+      for (const auto& pr : list.pairs()) a.insert({pr.i, pr.j});
+      for (const auto& pr : bruteForcePairs(p, box, 0.2)) b.insert(pr);
+      CHECK(a.size() == list.pairs().size());
+      CHECK(a == b);
+    }
+  }
+}
+
 TEST_CASE("The list built by a team of threads is the one-thread list, histories carried over included", "[dem][neighbors][threads]") {
   std::mt19937_64 rng(11);
   const Box box{8.0, 5.0, 0.0};

@@ -136,13 +136,17 @@ std::pair<Particles, std::optional<Bodies>> DemEngine::inOriginalOrder() const {
 
 void DemEngine::renumber() {
   if (!settings_.renumberSpheres) return;
-  double rmax = 0.0;
-  for (std::size_t i = fixedLead_; i < p_.size(); ++i) rmax = std::max(rmax, p_.radius[i]);
-  // Cells of a neighbour's reach: finer would reorder on every jiggle, coarser mixes layers.
-  const double cell = 2.0 * rmax + settings_.skin;
   std::vector<std::uint32_t> order, bodyOrder;
-  if (bodies_) order = bodyCellOrder(*bodies_, p_.size(), settings_.box, cell, bodyOrder);
-  else order = cellOrder(p_.x, p_.y, p_.z, settings_.box, cell, fixedLead_);
+  if (bodies_) {
+    double rmax = 0.0;
+    for (std::size_t i = fixedLead_; i < p_.size(); ++i) rmax = std::max(rmax, p_.radius[i]);
+    // Cells of a neighbour's reach: finer would reorder on every jiggle, coarser mixes layers.
+    order = bodyCellOrder(*bodies_, p_.size(), settings_.box, 2.0 * rmax + settings_.skin, bodyOrder);
+  } else {
+    // The cells of the build that follows, whose search then skips the earlier half of each
+    // sphere's neighbour cells (NeighborList::buildCellOrder).
+    order = list_.buildCellOrder(p_, fixedLead_);
+  }
   if (std::is_sorted(order.begin(), order.end())) return;  // a sorted permutation is the identity
   if (bodies_) {
     reorder(*bodies_, p_, bodyOrder, order);

@@ -47,9 +47,8 @@ void NeighborList::buildInTeam(const Particles& p, int me, int team) {
   finishBuild(p, team);
 }
 
-void NeighborList::sortIntoCells(const Particles& p, int team) {
+void NeighborList::layOutGrid(const Particles& p, CellGrid& g) const {
   const std::size_t n = p.size();
-  CellGrid& g = grid_;
   // Fixed particles (the base) never pair with each other, so cells need only hold the
   // largest moving radius plus the largest radius: 1.45 d instead of 1.7 d over the paper's
   // base (0.63x the candidates).
@@ -75,22 +74,61 @@ void NeighborList::sortIntoCells(const Particles& p, int team) {
       g.size[k] = extent / g.nc[k];
     }
   }
+}
+
+std::uint32_t NeighborList::CellGrid::place(double x, double y, double z, int* c) const {
+  const double pos[3] = {x, y, z};
+  for (int k = 0; k < 3; ++k) {
+    double u = pos[k] - origin[k];
+    if (L[k] > 0.0) u -= L[k] * std::floor(u / L[k]);
+    c[k] = std::clamp(static_cast<int>(u / size[k]), 0, nc[k] - 1);
+  }
+  return static_cast<std::uint32_t>((static_cast<std::size_t>(c[2]) * nc[1] + c[1]) * nc[0] + c[0]);
+}
+
+std::vector<std::uint32_t> NeighborList::buildCellOrder(const Particles& p, std::size_t first) const {
+  const std::size_t n = p.size();
+  std::vector<std::uint32_t> order = identityPermutation(n);
+  if (first >= n) return order;
+  CellGrid g;
+  layOutGrid(p, g);
+  const std::size_t ncell = static_cast<std::size_t>(g.nc[0]) * g.nc[1] * g.nc[2];
+  std::vector<std::uint32_t> cellOf(n - first), start(ncell + 1, 0);
+  for (std::size_t k = first; k < n; ++k) {
+    int c[3];
+    cellOf[k - first] = g.place(p.x[k], p.y[k], p.z[k], c);
+    ++start[cellOf[k - first] + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
+  for (std::size_t k = first; k < n; ++k) order[first + start[cellOf[k - first]]++] = static_cast<std::uint32_t>(k);
+  return order;
+}
+
+void NeighborList::sortIntoCells(const Particles& p, int team) {
+  const std::size_t n = p.size();
+  CellGrid& g = grid_;
+  layOutGrid(p, g);
   // Counting sort into cells, with the candidates' positions, radii and pairing flags copied
   // in cell order.
   const std::size_t ncell = static_cast<std::size_t>(g.nc[0]) * g.nc[1] * g.nc[2];
   g.cells.resize(3 * n);
   g.cellId.resize(n);
   g.start.assign(ncell + 1, 0);
+  // Whether the spheres are in this grid's cell order (buildCellOrder's, after the fixed ones):
+  // then a moving sphere's neighbours in a cell before its own all have smaller indices.
+  g.inCellOrder = true;
+  bool moving = false;
+  std::uint32_t last = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double pos[3] = {p.x[i], p.y[i], p.z[i]};
-    int* c = &g.cells[3 * i];
-    for (int k = 0; k < 3; ++k) {
-      double u = pos[k] - g.origin[k];
-      if (g.L[k] > 0.0) u -= g.L[k] * std::floor(u / g.L[k]);
-      c[k] = std::clamp(static_cast<int>(u / g.size[k]), 0, g.nc[k] - 1);
-    }
-    g.cellId[i] = static_cast<std::uint32_t>((static_cast<std::size_t>(c[2]) * g.nc[1] + c[1]) * g.nc[0] + c[0]);
+    g.cellId[i] = g.place(p.x[i], p.y[i], p.z[i], &g.cells[3 * i]);
     ++g.start[g.cellId[i] + 1];
+    if (p.fixed(i)) {
+      g.inCellOrder = g.inCellOrder && !moving;
+    } else {
+      g.inCellOrder = g.inCellOrder && (!moving || g.cellId[i] >= last);
+      moving = true;
+      last = g.cellId[i];
+    }
   }
   for (std::size_t c = 0; c < ncell; ++c) g.start[c + 1] += g.start[c];
   g.sorted.resize(n);
@@ -124,12 +162,17 @@ void NeighborList::searchRange(const Particles& p, std::size_t i0, std::size_t i
   const double* L = g.L;
   out.clear();
   std::vector<std::uint32_t> mine;
+  std::size_t count = 0;
   for (std::size_t i = i0; i < i1; ++i) {
-    mine.clear();
+    count = 0;
     const int* c = &g.cells[3 * i];
     const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
     const bool fixedI = p.fixed(i);
     const std::int32_t bodyI = p.body.empty() ? -1 : p.body[i];
+    // In cell order, the cells before a moving sphere's own hold only smaller indices (a fixed
+    // sphere's moving neighbours are all later, wherever they are).
+    const bool halfShell = g.inCellOrder && !fixedI;
+    const std::uint32_t ownCell = g.cellId[i];
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
@@ -143,19 +186,25 @@ void NeighborList::searchRange(const Particles& p, std::size_t i0, std::size_t i
           }
           if (skip) continue;
           const std::size_t id = (static_cast<std::size_t>(cc[2]) * nc[1] + cc[1]) * nc[0] + cc[0];
-          for (std::uint32_t k = g.start[id]; k < g.start[id + 1]; ++k) {
+          if (halfShell && id < ownCell) continue;
+          const std::uint32_t k0 = g.start[id], k1 = g.start[id + 1];
+          if (mine.size() < count + (k1 - k0)) mine.resize(2 * (count + (k1 - k0)));
+          for (std::uint32_t k = k0; k < k1; ++k) {
             const Candidate& q = g.sorted[k];
             if (q.index <= i) continue;
             if ((fixedI && q.fixed) || (bodyI >= 0 && q.body == bodyI)) continue;
             const double ddx = Box::wrap(q.x - xi, L[0]), ddy = Box::wrap(q.y - yi, L[1]), ddz = Box::wrap(q.z - zi, L[2]);
             const double rc = ri + q.r + skin_;  // as bruteForcePairs adds them
-            if (ddx * ddx + ddy * ddy + ddz * ddz < rc * rc) mine.push_back(q.index);
+            // Appended by a count the test advances: the test is mispredicted as a branch.
+            mine[count] = q.index;
+            count += static_cast<std::size_t>(ddx * ddx + ddy * ddy + ddz * ddz < rc * rc);
           }
         }
     // Small periodic boxes can reach the same neighbour through two images: keep one.
-    std::sort(mine.begin(), mine.end());
-    mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
-    for (auto j : mine) {
+    std::sort(mine.begin(), mine.begin() + static_cast<long>(count));
+    const auto last = std::unique(mine.begin(), mine.begin() + static_cast<long>(count));
+    for (auto it = mine.begin(); it != last; ++it) {
+      const std::uint32_t j = *it;
       Pair pr{static_cast<std::uint32_t>(i), j};
       pr.mEff = 1.0 / (p.invMass[i] + p.invMass[j]);
       pr.sqrtMEff = std::sqrt(pr.mEff);

@@ -60,6 +60,12 @@ class NeighborList {
   /// Restores a list exactly as it was (pairs with histories, reference positions, count).
   void restore(std::vector<Pair> pairs, std::vector<double> x0, std::vector<double> y0, std::vector<double> z0, long rebuilds);
   double skin() const { return skin_; }
+  /// The order of spheres [first, n) by the cells of the grid a build over p would use (z
+  /// slowest, ties in their current order; [0, first) keep their places; order[k] is the current
+  /// index of the sphere that goes to k). A build right after renumbering by it searches only the
+  /// later half of each moving sphere's neighbour cells, since the earlier half holds only
+  /// smaller indices (the list is the same either way).
+  std::vector<std::uint32_t> buildCellOrder(const Particles& p, std::size_t first) const;
   /// The spheres were renumbered (sphere k is the one that was order[k], SpatialOrder.hpp): the
   /// pairs, their histories and the displacement reference follow them. A pair whose ends swap
   /// order keeps i < j with its spring negated (the spring is j's displacement relative to i's).
@@ -92,7 +98,12 @@ class NeighborList {
     std::vector<int> cells;                  ///< 3 per sphere
     std::vector<std::uint32_t> cellId, start;
     std::vector<Candidate> sorted;
+    bool inCellOrder = false;  ///< the fixed spheres first, then the moving ones by cellId
+    /// The cell of a point: its three indices into c, its id returned (z slowest).
+    std::uint32_t place(double x, double y, double z, int* c) const;
   };
+  /// The grid a build lays over p (its cells at least a pair's reach wide).
+  void layOutGrid(const Particles& p, CellGrid& g) const;
   /// The grid, and the spheres' ranges of the `team` searches (of about equal pairs by the last list).
   void sortIntoCells(const Particles& p, int team);
   /// Pairs (i, j > i) of spheres i in [i0, i1), sorted, with the tangential history of the last list.
