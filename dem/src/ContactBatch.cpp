@@ -75,6 +75,10 @@ namespace {
 // pair, then both spheres) overlap. (Measured: this scalar pass beats one with four pairs per AVX2
 // register, 1.94 against 1.70e7 sphere-steps/s at the h_stop state, whether the spheres were
 // gathered or inserted: the loads, not the arithmetic, bound it.)
+// Compiled for the two common cases apart: a box not periodic in z (the chute's) skips that
+// axis's image selects, and a batch whose pairs cannot cross (jLimit past every sphere: one part,
+// or the slots) skips the crossing test; either way the values are those of the general case.
+template <bool WrapZ, bool MayCross>
 ContactBatch::ScreenBits ContactBatch::screen(const Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit) {
   const double* __restrict x = P_.x.data();
   const double* __restrict y = P_.y.data();
@@ -85,15 +89,22 @@ ContactBatch::ScreenBits ContactBatch::screen(const Pair* pairs, const std::uint
   for (int m = 0; m < n; ++m) {
     const Pair& pr = pairs[idx[m]];
     const std::uint32_t i = pr.i, j = pr.j;
-    const double dx = minimumImage(x[j] - x[i], Lx), dy = minimumImage(y[j] - y[i], Ly), dz = minimumImage(z[j] - z[i], Lz);
+    const double dx = minimumImage(x[j] - x[i], Lx), dy = minimumImage(y[j] - y[i], Ly);
+    const double dz = WrapZ ? minimumImage(z[j] - z[i], Lz) : z[j] - z[i];
     const double dist2 = dx * dx + dy * dy + dz * dz;
     const double rsum = radius[i] + radius[j];
     sdx_[m] = dx; sdy_[m] = dy; sdz_[m] = dz; sd2_[m] = dist2;
     touches |= static_cast<std::uint64_t>(dist2 < rsum * rsum) << m;
     was |= static_cast<std::uint64_t>(pr.touching) << m;
-    crossing |= static_cast<std::uint64_t>(j >= jLimit) << m;
+    if constexpr (MayCross) crossing |= static_cast<std::uint64_t>(j >= jLimit) << m;
   }
   return {touches & ~crossing, was, crossing};
+}
+
+ContactBatch::ScreenBits ContactBatch::screenBatch(const Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit) {
+  const bool wrapZ = Lz_ > 0.0, mayCross = jLimit < P_.size();
+  if (wrapZ) return mayCross ? screen<true, true>(pairs, idx, n, jLimit) : screen<true, false>(pairs, idx, n, jLimit);
+  return mayCross ? screen<false, true>(pairs, idx, n, jLimit) : screen<false, false>(pairs, idx, n, jLimit);
 }
 
 int ContactBatch::run(Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit, double* slots, bool toSlots,
@@ -105,7 +116,7 @@ int ContactBatch::run(Pair* pairs, const std::uint32_t* idx, int n, std::uint32_
   const double* __restrict radius = P_.radius.data();
   // 1. The screen; then, by its bits, the pairs whose contact began or ended (a few per batch)
   // and the pairs in contact, each taking the next elements of the lanes' arrays.
-  const ScreenBits bits = screen(pairs, idx, n, jLimit);
+  const ScreenBits bits = screenBatch(pairs, idx, n, jLimit);
   const std::uint64_t changed = (bits.touches ^ bits.was) & ~bits.crossing;
   started += std::popcount(bits.touches & ~bits.was);
   for (std::uint64_t r = changed; r != 0; r &= r - 1) {

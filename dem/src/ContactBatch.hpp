@@ -89,6 +89,8 @@ class ContactBatch {
     std::uint64_t crossing;  ///< j >= jLimit: evaluated before
   };
   /// The separations of pairs[idx[0 .. n)] into sdx_ .. sd2_, and the batch's bits.
+  ScreenBits screenBatch(const Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit);
+  template <bool WrapZ, bool MayCross>
   ScreenBits screen(const Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit);
   const Particles& P_;
   double Lx_, Ly_, Lz_;
