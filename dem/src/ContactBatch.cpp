@@ -133,18 +133,19 @@ int ContactBatch::run(Pair* pairs, const std::uint32_t* idx, int n, std::uint32_
     ++ne;
   }
   const auto out = [&](int e) {
-    return toSlots ? slots + kForceValues * static_cast<std::size_t>(evaluated_[e]) : buffer_[e];
+    return toSlots ? PairHit{evaluated_[e], 1, slots + kForceValues * static_cast<std::size_t>(evaluated_[e])}
+                   : PairHit{evaluated_[e], ContactLanes::N, &lanes_.f[0][e]};
   };
   int nh = 0;
   if (bits.crossing == 0) {
-    for (; nh < ne; ++nh) hits[nh] = {evaluated_[nh], out(nh)};
+    for (; nh < ne; ++nh) hits[nh] = out(nh);
   } else {  // the crossing pairs in contact (evaluated before, into their slots) in pair order too
     int e = 0;
     for (std::uint64_t r = bits.touches | (bits.crossing & bits.was); r != 0; r &= r - 1) {
       const int m = std::countr_zero(r);
       const std::uint32_t k = idx[m];
-      if ((bits.crossing >> m) & 1u) hits[nh++] = {k, slots + kForceValues * static_cast<std::size_t>(k)};
-      else hits[nh++] = {k, out(e++)};
+      if ((bits.crossing >> m) & 1u) hits[nh++] = {k, 1, slots + kForceValues * static_cast<std::size_t>(k)};
+      else hits[nh++] = out(e++);
     }
   }
   if (ne == 0) return nh;
@@ -176,8 +177,10 @@ int ContactBatch::run(Pair* pairs, const std::uint32_t* idx, int n, std::uint32_
   double worst = overlap;
   for (int e = 0; e < ne; ++e) {
     pairs[evaluated_[e]].xi = {b.xi0[e], b.xi1[e], b.xi2[e]};
-    double* to = out(e);
-    for (int v = 0; v < kForceValues; ++v) to[v] = b.f[v][e];
+    if (toSlots) {  // (else the hits read the force where the lanes left it)
+      double* to = slots + kForceValues * static_cast<std::size_t>(evaluated_[e]);
+      for (int v = 0; v < kForceValues; ++v) to[v] = b.f[v][e];
+    }
     worst = std::max(worst, b.ratio[e]);
   }
   overlap = worst;

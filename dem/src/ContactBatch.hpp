@@ -61,9 +61,11 @@ struct ContactLanes {
 /// vector code).
 void evaluateContactLanes(ContactLanes& b, int blocks, const ContactConstants& c);
 
-/// A pair in contact, in pair order, and where its force is.
+/// A pair in contact, in pair order, and where its force is: value v at force[v * stride] (a
+/// slot's values are contiguous, the lanes' a structure of arrays).
 struct PairHit {
   std::uint32_t pair;
+  std::uint32_t stride;
   const double* force;  ///< kForceValues values
 };
 
@@ -75,7 +77,7 @@ class ContactBatch {
   /// j >= jLimit is not evaluated (a crossing pair, evaluated before): if it touched, its force
   /// is read from its slot `slots + kForceValues * k`. Any other pair out of contact has its spring
   /// released; in contact, it gets its new spring and its force, written to its slot when
-  /// `toSlots`, else to this batch's buffer. Fills hits[0 ..) with the pairs in contact in order
+  /// `toSlots`, else left in this batch's lanes (read through the hits before the next run). Fills hits[0 ..) with the pairs in contact in order
   /// and returns their count; raises overlap (delta over the smaller diameter) and counts the
   /// contacts that started.
   int run(Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit, double* slots, bool toSlots,
@@ -98,7 +100,6 @@ class ContactBatch {
   ContactConstants c_;
   ContactLanes lanes_;
   std::uint32_t evaluated_[kBatchPairs];  // the pairs in contact of this batch, in order
-  double buffer_[kBatchPairs][kForceValues];
 };
 
 }  // namespace granflow::dem

@@ -351,12 +351,14 @@ void DemEngine::ownedForces(int t, double& overlap, long& started) {
       const std::size_t i = pr.i, j = pr.j;
       const double ri = p_.radius[i];
       const double* f = hits[h].force;
-      p_.fx[i] -= f[0]; p_.fy[i] -= f[1]; p_.fz[i] -= f[2];
-      p_.tx[i] += -ri * f[3]; p_.ty[i] += -ri * f[4]; p_.tz[i] += -ri * f[5];
+      const std::size_t st = hits[h].stride;
+      const double f0 = f[0], f1 = f[st], f2 = f[2 * st], f3 = f[3 * st], f4 = f[4 * st], f5 = f[5 * st];
+      p_.fx[i] -= f0; p_.fy[i] -= f1; p_.fz[i] -= f2;
+      p_.tx[i] += -ri * f3; p_.ty[i] += -ri * f4; p_.tz[i] += -ri * f5;
       if (j < end) {
         const double rj = p_.radius[j];
-        p_.fx[j] += f[0]; p_.fy[j] += f[1]; p_.fz[j] += f[2];
-        p_.tx[j] += -rj * f[3]; p_.ty[j] += -rj * f[4]; p_.tz[j] += -rj * f[5];
+        p_.fx[j] += f0; p_.fy[j] += f1; p_.fz[j] += f2;
+        p_.tx[j] += -rj * f3; p_.ty[j] += -rj * f4; p_.tz[j] += -rj * f5;
       }
     }
   }
