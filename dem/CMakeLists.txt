@@ -14,6 +14,7 @@ add_library(granflow_dem
   src/RigidRotation.cpp
   src/RodShape.cpp
   src/SpatialOrder.cpp
+  src/SphereKicks.cpp
   src/SteadyStateTest.cpp)
 add_library(granflow::dem ALIAS granflow_dem)
 target_include_directories(granflow_dem PUBLIC include)
@@ -28,4 +29,4 @@ set(GRANFLOW_DEM_ARCH "auto" CACHE STRING "-march for the DEM engine: auto, base
 granflow_target_arch(granflow_dem "${GRANFLOW_DEM_ARCH}" fast)
 # The rigid rotation runs across bodies in vector registers (RigidRotation.cpp): without errno
 # and trap semantics a square root vectorises (neither changes a result's bits).
-set_source_files_properties(src/RigidRotation.cpp src/ContactBatch.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+set_source_files_properties(src/RigidRotation.cpp src/ContactBatch.cpp src/SphereKicks.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

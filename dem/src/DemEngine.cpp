@@ -1,6 +1,7 @@
 #include "granflow/dem/DemEngine.hpp"
 
 #include "ContactBatch.hpp"
+#include "SphereKicks.hpp"
 #include "LinearSpringDashpot.hpp"
 #include "granflow/dem/SpatialOrder.hpp"
 
@@ -474,43 +475,12 @@ void DemEngine::wallForces(std::size_t b, std::size_t e, double& overlap) {
   }
 }
 
-// Velocity Verlet of spheres [b, e): the first half kick and the drift, kept inside the
-// periodic box. A particle moves far less than L in one step, so one conditional shift suffices
-// (std::floor is a library call on baseline x86-64).
 void DemEngine::kickDrift(std::size_t b, std::size_t e) {
-  const double dt = settings_.dt, h = 0.5 * dt;
-  const double Lx = settings_.box.Lx, Ly = settings_.box.Ly, Lz = settings_.box.Lz;
-  auto into = [](double& v, double L) {
-    if (L <= 0.0) return;
-    if (v >= L) v -= L;
-    else if (v < 0.0) v += L;
-  };
-  for (std::size_t i = b; i < e; ++i) {
-    const double im = p_.invMass[i], ii = p_.invInertia[i];
-    p_.vx[i] += h * p_.fx[i] * im; p_.vy[i] += h * p_.fy[i] * im; p_.vz[i] += h * p_.fz[i] * im;
-    p_.wx[i] += h * p_.tx[i] * ii; p_.wy[i] += h * p_.ty[i] * ii; p_.wz[i] += h * p_.tz[i] * ii;
-    p_.x[i] += dt * p_.vx[i]; p_.y[i] += dt * p_.vy[i]; p_.z[i] += dt * p_.vz[i];
-    into(p_.x[i], Lx);
-    into(p_.y[i], Ly);
-    into(p_.z[i], Lz);
-  }
+  granflow::dem::kickDrift(p_, b, e, settings_.dt, settings_.box.Lx, settings_.box.Ly, settings_.box.Lz);
 }
 
-// The second half kick of spheres [b, e), with the loss and finiteness checks folded in (one
-// pass over memory); true if one failed.
 bool DemEngine::kickCheck(std::size_t b, std::size_t e) {
-  const double h = 0.5 * settings_.dt;
-  const double lossZ = settings_.lossBelowZ;
-  bool bad = false;
-  for (std::size_t i = b; i < e; ++i) {
-    const double im = p_.invMass[i], ii = p_.invInertia[i];
-    p_.vx[i] += h * p_.fx[i] * im; p_.vy[i] += h * p_.fy[i] * im; p_.vz[i] += h * p_.fz[i] * im;
-    p_.wx[i] += h * p_.tx[i] * ii; p_.wy[i] += h * p_.ty[i] * ii; p_.wz[i] += h * p_.tz[i] * ii;
-    // !(a > b) is true for NaN as well; a non-finite value makes the sum non-finite.
-    const double probe = p_.x[i] + p_.z[i] + p_.vx[i] + p_.vz[i];
-    bad = bad || (p_.z[i] < lossZ && im > 0.0) || !(std::fabs(probe) < 1e300);
-  }
-  return bad;
+  return granflow::dem::kickCheck(p_, b, e, settings_.dt, settings_.lossBelowZ);
 }
 
 void DemEngine::step() {
