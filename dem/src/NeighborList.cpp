@@ -2,6 +2,8 @@
 
 #include "granflow/dem/SpatialOrder.hpp"
 
+#include "ListDisplacement.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -11,13 +13,11 @@ NeighborList::NeighborList(const Box& box, double skin) : box_(box), skin_(skin)
 
 bool NeighborList::needsBuild(const Particles& p, std::size_t begin, std::size_t end) const {
   if (x0_.size() != p.size()) return true;
-  const double limit = 0.25 * skin_ * skin_;
-  for (std::size_t i = begin; i < end; ++i) {
-    const double dx = Box::wrap(p.x[i] - x0_[i], box_.Lx), dy = Box::wrap(p.y[i] - y0_[i], box_.Ly),
-                 dz = Box::wrap(p.z[i] - z0_[i], box_.Lz);
-    if (dx * dx + dy * dy + dz * dz > limit) return true;
-  }
-  return false;
+  // One vector pass to the largest displacement, not a branch per sphere: the list is kept far
+  // more often than rebuilt. (A NaN position passes here; the kick's finiteness check stops it.)
+  const double largest = largestDisplacement2(p.x.data(), p.y.data(), p.z.data(), x0_.data(), y0_.data(), z0_.data(), begin,
+                                              end, box_.Lx, box_.Ly, box_.Lz);
+  return largest > 0.25 * skin_ * skin_;
 }
 
 bool NeighborList::needsBuildInTeam(const Particles& p, int me, int team) {
