@@ -40,8 +40,9 @@ struct DemSettings {
   long parallelPairThreshold = 10000;
   /// A moving particle below this z has fallen through the base: the run stops.
   double lossBelowZ = -1e300;
-  /// Renumber the moving spheres in cell order at every neighbour-list build (SpatialOrder.hpp),
-  /// so that each thread's contiguous range of spheres stays a layer of the flow (after a long
+  /// Renumber the moving spheres in cell order at every neighbour-list build (the build's own
+  /// cells, NeighborList::buildCellOrder, whose search then halves; rods by their centres,
+  /// SpatialOrder.hpp), so that each thread's contiguous range of spheres stays a layer of the flow (after a long
   /// shear the rained order is mixed: 39 % of the pairs crossed between two threads' ranges in
   /// steady flow at 25 deg). The order depends on positions alone, so results stay independent of
   /// the thread count. Off by default, so that sphere k of a test stays sphere k; the chute
