@@ -242,7 +242,9 @@ TEST_CASE("Every long command writes log.txt with the command, the resolved scen
     for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
     return n;
   };
-  const std::string steady = "--progress-interval 0.05 steady --set chute.length_d=6 --set chute.width_d=3 --set chute.thickness_d=4 "
+  // The approach of this smoke run lasts about 0.1 s of wall time on the 2026-12-22 host (4 tau):
+  // progress lines at the shortest interval, and 6 d so that it does not stop instead.
+  const std::string steady = "--progress-interval 0.01 steady --set chute.length_d=6 --set chute.width_d=3 --set chute.thickness_d=6 "
                              "--set contact.preset=smoke --set chute.checkpoint_interval_tau=2 --set output.figures=false --set output.dir=" +
                              (d / "s").string();
   REQUIRE(runGranflow(steady).status == 0);
