@@ -60,16 +60,6 @@ void evaluateContactLanes(ContactLanes& b, int blocks, const ContactConstants& c
 ContactBatch::ContactBatch(const Particles& p, const Box& box, const ContactLaw& law, double dt)
     : P_(p), Lx_(box.Lx), Ly_(box.Ly), Lz_(box.Lz), c_(law, dt) {}
 
-namespace {
-// The minimum image of a separation, as Box::wrap, as selects (no branch). For L = 0 (not
-// periodic) both selects leave d as it is.
-[[gnu::always_inline]] inline double minimumImage(double d, double L) {
-  const double h = 0.5 * L;
-  d = d > h ? d - L : d;
-  return d < -h ? d + L : d;
-}
-}  // namespace
-
 // The separations of pairs[idx[0 .. n)] and the batch's bits, before any pair is compacted: a
 // pass whose stores do not depend on a pair's result, so that the loads of successive pairs (the
 // pair, then both spheres) overlap. (Measured: this scalar pass beats one with four pairs per AVX2
@@ -89,8 +79,8 @@ ContactBatch::ScreenBits ContactBatch::screen(const Pair* pairs, const std::uint
   for (int m = 0; m < n; ++m) {
     const Pair& pr = pairs[idx[m]];
     const std::uint32_t i = pr.i, j = pr.j;
-    const double dx = minimumImage(x[j] - x[i], Lx), dy = minimumImage(y[j] - y[i], Ly);
-    const double dz = WrapZ ? minimumImage(z[j] - z[i], Lz) : z[j] - z[i];
+    const double dx = Box::wrapSelect(x[j] - x[i], Lx), dy = Box::wrapSelect(y[j] - y[i], Ly);
+    const double dz = WrapZ ? Box::wrapSelect(z[j] - z[i], Lz) : z[j] - z[i];
     const double dist2 = dx * dx + dy * dy + dz * dz;
     const double rsum = radius[i] + radius[j];
     sdx_[m] = dx; sdy_[m] = dy; sdz_[m] = dz; sd2_[m] = dist2;

@@ -23,6 +23,13 @@ struct Box {
     if (d < -0.5 * L) return d + L;
     return d;
   }
+  /// wrap() as two selects, for vector loops (compiled without trap semantics, or the compiler
+  /// will not if-convert them); the same value for every d and every L >= 0 (L = 0 leaves d).
+  [[gnu::always_inline]] static double wrapSelect(double d, double L) {
+    const double h = 0.5 * L;
+    d = d > h ? d - L : d;
+    return d < -h ? d + L : d;
+  }
 };
 
 struct Pair {
