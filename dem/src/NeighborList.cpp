@@ -88,20 +88,15 @@ std::uint32_t NeighborList::CellGrid::place(double x, double y, double z, int* c
 
 std::vector<std::uint32_t> NeighborList::buildCellOrder(const Particles& p, std::size_t first) const {
   const std::size_t n = p.size();
-  std::vector<std::uint32_t> order = identityPermutation(n);
-  if (first >= n) return order;
+  if (first >= n) return identityPermutation(n);
   CellGrid g;
   layOutGrid(p, g);
-  const std::size_t ncell = static_cast<std::size_t>(g.nc[0]) * g.nc[1] * g.nc[2];
-  std::vector<std::uint32_t> cellOf(n - first), start(ncell + 1, 0);
+  std::vector<std::uint32_t> cellOf(n - first);
   for (std::size_t k = first; k < n; ++k) {
     int c[3];
     cellOf[k - first] = g.place(p.x[k], p.y[k], p.z[k], c);
-    ++start[cellOf[k - first] + 1];
   }
-  for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
-  for (std::size_t k = first; k < n; ++k) order[first + start[cellOf[k - first]]++] = static_cast<std::uint32_t>(k);
-  return order;
+  return orderByKey(cellOf, static_cast<std::size_t>(g.nc[0]) * g.nc[1] * g.nc[2], first);
 }
 
 void NeighborList::sortIntoCells(const Particles& p, int team) {

@@ -8,8 +8,7 @@ namespace granflow::dem {
 std::vector<std::uint32_t> cellOrder(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
                                      const Box& box, double cell, std::size_t first) {
   const std::size_t n = x.size();
-  std::vector<std::uint32_t> order = identityPermutation(n);
-  if (first >= n) return order;
+  if (first >= n) return identityPermutation(n);
   const std::vector<double>* pos[3] = {&x, &y, &z};
   const double L[3] = {box.Lx, box.Ly, box.Lz};
   double origin[3] = {0.0, 0.0, 0.0};
@@ -31,15 +30,18 @@ std::vector<std::uint32_t> cellOrder(const std::vector<double>& x, const std::ve
     if (L[a] > 0.0) u -= L[a] * std::floor(u / L[a]);
     return std::min(static_cast<std::size_t>(std::max(u / size[a], 0.0)), nc[a] - 1);
   };
-  // A stable counting sort by cell.
-  std::vector<std::size_t> cellOf(n - first), start(nc[0] * nc[1] * nc[2] + 1, 0);
-  for (std::size_t k = first; k < n; ++k) {
-    const std::size_t id = (index(2, z[k]) * nc[1] + index(1, y[k])) * nc[0] + index(0, x[k]);
-    cellOf[k - first] = id;
-    ++start[id + 1];
-  }
-  for (std::size_t c = 0; c + 1 < start.size(); ++c) start[c + 1] += start[c];
-  for (std::size_t k = first; k < n; ++k) order[first + start[cellOf[k - first]]++] = static_cast<std::uint32_t>(k);
+  std::vector<std::uint32_t> cellOf(n - first);
+  for (std::size_t k = first; k < n; ++k)
+    cellOf[k - first] = static_cast<std::uint32_t>((index(2, z[k]) * nc[1] + index(1, y[k])) * nc[0] + index(0, x[k]));
+  return orderByKey(cellOf, nc[0] * nc[1] * nc[2], first);
+}
+
+std::vector<std::uint32_t> orderByKey(const std::vector<std::uint32_t>& key, std::size_t keys, std::size_t first) {
+  std::vector<std::uint32_t> order = identityPermutation(first + key.size());
+  std::vector<std::size_t> start(keys + 1, 0);
+  for (const std::uint32_t c : key) ++start[c + 1];
+  for (std::size_t c = 0; c < keys; ++c) start[c + 1] += start[c];
+  for (std::size_t k = 0; k < key.size(); ++k) order[first + start[key[k]]++] = static_cast<std::uint32_t>(first + k);
   return order;
 }
 

@@ -19,6 +19,11 @@ namespace granflow::dem {
 std::vector<std::uint32_t> cellOrder(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
                                      const Box& box, double cell, std::size_t first);
 
+/// The stable order of points [first, n) by their keys (key[k - first] < keys for point k, a
+/// counting sort), points [0, first) in place: what cellOrder and NeighborList::buildCellOrder
+/// do once they have each point's cell.
+std::vector<std::uint32_t> orderByKey(const std::vector<std::uint32_t>& key, std::size_t keys, std::size_t first);
+
 /// Every per-sphere array of p reordered: sphere k becomes the sphere order[k] was.
 void reorder(Particles& p, const std::vector<std::uint32_t>& order);
 
