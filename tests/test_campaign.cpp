@@ -319,8 +319,9 @@ TEST_CASE("A warm-start run whose parent left no final state fails with the reas
   const auto scene = d.write("w.toml", kMicro);
   const fs::path dir = d / "o";
   const std::string args = campaign("run", scene, dir, " --set campaign.ar[0].hstop_thickness_d=[]");
-  REQUIRE(runGranflow("--progress-interval 0.05 " + args).status == 0);
-  // Each run's log has its progress lines (phase, time, rate, ETA, u, h, KE).
+  REQUIRE(runGranflow("--progress-interval 0.01 " + args).status == 0);
+  // Each run's log has its progress lines (phase, time, rate, ETA, u, h, KE): at the shortest
+  // interval, since the micro run's approach lasts about a tenth of a second.
   CHECK(std::regex_search(slurp(dir / "runs" / "steady_ar1.00_theta27.00_H4.00_seed1" / "log.txt"),
                           std::regex("Z approach: [0-9.e+-]+ of 8 tau .*u = [0-9.e+-]+ sqrt\\(gd\\), h = [0-9.e+-]+ d")));
   // Finished: the parent's final state was pruned. Rerunning the child alone has nothing to start from.
