@@ -1,6 +1,7 @@
 #include "granflow/dem/DemEngine.hpp"
 
 #include "ContactBatch.hpp"
+#include "TeamSync.hpp"
 #include "SphereKicks.hpp"
 #include "LinearSpringDashpot.hpp"
 #include "granflow/dem/SpatialOrder.hpp"
@@ -10,6 +11,7 @@
 #endif
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -86,6 +88,10 @@ DemEngine::DemEngine(Particles particles, Bodies bodies, const DemSettings& sett
   computeForces();
   gatherToBodies(0, bodies_->size());
 }
+
+DemEngine::DemEngine(DemEngine&&) noexcept = default;
+DemEngine& DemEngine::operator=(DemEngine&&) noexcept = default;
+DemEngine::~DemEngine() = default;
 
 DemEngine::DemEngine(const EngineState& st, const DemSettings& settings)
     : p_(st.particles), settings_(settings), list_(settings.box, settings.skin), wallXi_(st.wallXi), bodies_(st.bodies),
@@ -261,7 +267,7 @@ void DemEngine::partitionSpheres(int parts) {
   const auto& pairs = list_.pairs();
   const auto& firstAsI = list_.firstAsI();
   const std::size_t n = p_.size(), np = pairs.size();
-  // Contiguous sphere ranges of about equal cost: a pair costs 1, or 3 when it touched at the
+  // Contiguous sphere ranges of given shares of the cost: a pair costs 1, or 3 when it touched at the
   // last evaluation (the contact law runs), a sphere 1 (its kicks). The spheres are numbered from
   // the bottom up (rained so, and renumbered in cell order at every list build when
   // DemSettings::renumberSpheres), so a range is a layer of the flow and few pairs reach into the next range.
@@ -271,22 +277,32 @@ void DemEngine::partitionSpheres(int parts) {
     for (std::uint32_t k = firstAsI[s]; k < firstAsI[s + 1]; ++k) c += pairs[k].touching ? 3.0 : 1.0;
     cost[s + 1] = cost[s] + c;
   }
+  // The parts' shares of that cost: equal at first, then corrected from the times the parts'
+  // threads measured since the last partition (PartBalance).
+  if (!balance_) balance_ = std::make_unique<PartBalance>();
+  if (balance_->parts() != parts) balance_->reset(parts);
+  else balance_->update();
   owned_.assign(static_cast<std::size_t>(parts) + 1, 0);
   std::size_t s = 0;
   for (int t = 1; t < parts; ++t) {
-    const double target = cost[n] * static_cast<double>(t) / static_cast<double>(parts);
+    const double target = cost[n] * balance_->before(t);
     while (s < n && cost[s] < target) ++s;
     owned_[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(s);
   }
   owned_[static_cast<std::size_t>(parts)] = static_cast<std::uint32_t>(n);
-  // The crossing pairs, part by part in pair order (any thread may evaluate any of them).
+  // The crossing pairs, part by part in pair order; part t's are evaluated by part t's thread,
+  // which has their i's data in its cache and counts them in its cost above.
   crossing_.clear();
-  for (int t = 0; t + 1 < parts; ++t) {
+  crossingFirst_.assign(static_cast<std::size_t>(parts) + 1, 0);
+  for (int t = 0; t < parts; ++t) {
     const std::uint32_t end = owned_[static_cast<std::size_t>(t) + 1];
     for (std::uint32_t k = firstAsI[owned_[static_cast<std::size_t>(t)]]; k < firstAsI[end]; ++k)
       if (pairs[k].j >= end) crossing_.push_back(k);
+    crossingFirst_[static_cast<std::size_t>(t) + 1] = static_cast<std::uint32_t>(crossing_.size());
   }
   if (parts > 1) pairForce_.resize(kContactSlot * np);
+  if (!gate_) gate_ = std::make_unique<PartGate>();
+  gate_->resize(parts);
   partitionGeneration_ = list_.generation();
 }
 
@@ -302,9 +318,27 @@ void DemEngine::crossingForces(std::size_t b, std::size_t e, double& overlap, lo
   }
 }
 
-void DemEngine::crossingShare(int me, int team, double& overlap, long& started) {
-  const std::size_t nc = crossing_.size(), t = static_cast<std::size_t>(team), m = static_cast<std::size_t>(me);
-  crossingForces(nc * m / t, nc * (m + 1) / t, overlap, started);
+// A thread's parts' crossing pairs, each part's gate opened in `round` once they are in their slots.
+void DemEngine::crossingShare(int me, int team, std::uint32_t round, double& overlap, long& started) {
+  const int parts = static_cast<int>(owned_.size()) - 1;
+  for (int t = me; t < parts; t += team) {
+    crossingForces(crossingFirst_[static_cast<std::size_t>(t)], crossingFirst_[static_cast<std::size_t>(t) + 1], overlap, started);
+    gate_->open(t, round);
+  }
+}
+
+// Before a part's own spheres: the slots of every earlier part's crossing pairs (some of them
+// reach into this part). With one part per thread a thread waits for the threads before it
+// only; otherwise the team meets at a barrier (`barrier`, or OpenMP's when null).
+void DemEngine::waitForEarlierParts(int me, int team, std::uint32_t round, SpinBarrier* barrier) const {
+  const int parts = static_cast<int>(owned_.size()) - 1;
+  if (team == parts) {
+    gate_->waitBefore(me, round);
+  } else if (barrier) {
+    barrier->wait();
+  } else {
+#pragma omp barrier
+  }
 }
 
 // Part t's spheres, in the serial loop's order: each starts from gravity plus the crossing pairs
@@ -430,14 +464,16 @@ void DemEngine::computeForces() {
     if (parts == 1) {
       ownedForces(0, overlap, started);
     } else {
+      const std::uint32_t round = gate_->freshRounds(1);
 #pragma omp parallel num_threads(parts) reduction(max : overlap) reduction(+ : started)
       {
         // Any team size works: a thread takes parts t, t + team, ... (each part's work is independent).
         const int team = teamSize(), me = threadIndex();
-        crossingShare(me, team, overlap, started);
-#pragma omp barrier
+        crossingShare(me, team, round, overlap, started);
+        waitForEarlierParts(me, team, round, nullptr);
         for (int t = me; t < parts; t += team) ownedForces(t, overlap, started);
       }
+      gate_->used(round);
     }
   }
   maxOverlapSeen_ = overlap;
@@ -483,62 +519,122 @@ bool DemEngine::kickCheck(std::size_t b, std::size_t e) {
   return granflow::dem::kickCheck(p_, b, e, settings_.dt, settings_.lossBelowZ);
 }
 
-void DemEngine::step() {
-  if (bodies_) {
-    stepBodies();
-    return;
+void DemEngine::step() { run(1); }
+
+void DemEngine::run(long steps) {
+  for (long k = 0; k < steps;) {
+    if (bodies_) {
+      stepBodies();
+      ++k;
+    } else if (forceParts() == 1 || recordContacts_) {
+      stepSpheres();
+      ++k;
+    } else {
+      k += stepSpheresInTeam(steps - k);
+    }
   }
+}
+
+void DemEngine::stepSpheres() {
   const std::size_t n = p_.size();
+  kickDrift(0, n);
+  updateList();
+  computeForces();
+  const bool bad = kickCheck(0, n);
+  time_ += settings_.dt;
+  ++steps_;
+  if (bad || maxOverlapSeen_ > settings_.maxOverlap) check();
+}
+
+// Up to `steps` steps in one parallel region: each thread drifts, computes and kicks its own
+// parts; the list update (and the new partition after a rebuild) is the team's, between waits.
+// The operations on every sphere are those of the one-thread step, in the same order. A step
+// has two barriers (after the drift: the rebuild verdict; after the kick: the step's totals,
+// which end the region early when a check fails) and the crossing pairs' gate, all spinning
+// (TeamSync.hpp). Returns the steps done.
+long DemEngine::stepSpheresInTeam(long steps) {
   const int parts = forceParts();
+  if (partitionStale(parts)) partitionSpheres(parts);
+  // (At most 2^30 steps in one region, for the gate's 32-bit rounds.)
+  steps = std::min(steps, 1L << 30);
+  const std::uint32_t round0 = gate_->freshRounds(static_cast<std::uint32_t>(steps));
+  SpinBarrier barrier(parts);
+  StepTotals totals(parts);
+  // A thread whose spheres moved beyond the skin sets the step's flag; two flags taking turns,
+  // each cleared a step before its next use (after the barrier every thread's read of it precedes).
+  std::atomic<bool> rebuildFlag[2] = {false, false};
+  long done = 0;
+  double overlap = 0.0;
+  long started = 0;
   bool bad = false;
-  if (parts == 1 || recordContacts_) {
-    kickDrift(0, n);
-    updateList();
-    computeForces();
-    bad = kickCheck(0, n);
-  } else {
-    // One parallel region per step: each thread drifts, computes and kicks its own parts; the
-    // list update (and the new partition after a rebuild) is one thread's, between barriers.
-    // The operations on every sphere are those of the one-thread step, in the same order.
-    if (partitionStale(parts)) partitionSpheres(parts);
-    double overlap = 0.0;
-    long started = 0;
-    bool rebuild = false;  // shared: a thread whose spheres moved beyond the skin sets it
-#pragma omp parallel num_threads(parts) reduction(max : overlap) reduction(+ : started) reduction(|| : bad)
-    {
-      const int team = teamSize(), me = threadIndex();
+#pragma omp parallel num_threads(parts)
+  {
+    const int team = teamSize(), me = threadIndex();
+    // The thread's busy time (its drift, crossing pairs, own spheres; not its waits or the
+    // team's rebuild), handed to the balance before each rebuild's new partition.
+    const bool timed = team == parts;
+    std::uint64_t busy = 0;
+    for (long s = 0; s < steps; ++s) {
+      std::atomic<bool>& rebuild = rebuildFlag[s & 1];
+      std::uint64_t t0 = cycleStamp();
       bool moved = false;
       for (int t = me; t < parts; t += team) {
         const std::size_t b = owned_[static_cast<std::size_t>(t)], e = owned_[static_cast<std::size_t>(t) + 1];
         kickDrift(b, e);
         moved = moved || list_.needsBuild(p_, b, e);
       }
-      if (moved) {
-#pragma omp atomic write
-        rebuild = true;
-      }
-#pragma omp barrier
-      // Every thread reads the same verdict (set before the barrier, not written after it).
-      if (rebuild) rebuildListInTeam(me, team);
+      if (moved) rebuild.store(true, std::memory_order_relaxed);
+      busy += cycleStamp() - t0;
+      barrier.wait();
+      if (me == 0) rebuildFlag[(s + 1) & 1].store(false, std::memory_order_relaxed);
+      if (rebuild.load(std::memory_order_relaxed)) {
+        if (timed) balance_->add(me, busy);  // (the rebuild's barriers publish it to the partition)
+        busy = 0;
+        rebuildListInTeam(me, team);
 #pragma omp single
-      {
-        if (partitionStale(parts)) partitionSpheres(parts);
+        {
+          if (partitionStale(parts)) partitionSpheres(parts);
+        }
       }
-      crossingShare(me, team, overlap, started);
-#pragma omp barrier
+      const std::uint32_t round = round0 + static_cast<std::uint32_t>(s);
+      double ov = 0.0;
+      long st = 0;
+      bool b2 = false;
+      t0 = cycleStamp();
+      crossingShare(me, team, round, ov, st);
+      busy += cycleStamp() - t0;
+      waitForEarlierParts(me, team, round, &barrier);
+      t0 = cycleStamp();
       for (int t = me; t < parts; t += team) {
         const std::size_t b = owned_[static_cast<std::size_t>(t)], e = owned_[static_cast<std::size_t>(t) + 1];
-        ownedForces(t, overlap, started);
-        wallForces(b, e, overlap);
-        bad = kickCheck(b, e) || bad;
+        ownedForces(t, ov, st);
+        wallForces(b, e, ov);
+        b2 = kickCheck(b, e) || b2;
       }
+      busy += cycleStamp() - t0;
+      totals.put(me, ov, st, b2);
+      barrier.wait();
+      double stepOverlap;
+      long stepStarted;
+      bool stepBad;
+      totals.sum(stepOverlap, stepStarted, stepBad);
+      if (me == 0) {
+        done = s + 1;
+        overlap = stepOverlap;
+        started += stepStarted;
+        bad = stepBad;
+      }
+      if (stepBad || stepOverlap > settings_.maxOverlap) break;  // every thread reads the same totals
     }
-    maxOverlapSeen_ = overlap;
-    collisions_ += started;
+    if (timed) balance_->add(me, busy);
   }
-  time_ += settings_.dt;
-  ++steps_;
+  gate_->used(round0 + static_cast<std::uint32_t>(done));
+  for (long s = 0; s < done; ++s) time_ += settings_.dt;  // as many additions as single steps make
+  steps_ += done;
+  maxOverlapSeen_ = overlap;
+  collisions_ += started;
   if (bad || maxOverlapSeen_ > settings_.maxOverlap) check();
+  return done;
 }
 
 // Clumps: velocity Verlet for the centres of mass, NO_SQUISH for the orientations (half kicks of

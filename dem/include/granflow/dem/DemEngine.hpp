@@ -4,6 +4,8 @@
 // units of g), periodic box directions. Pure computation; checks throw DemError naming the
 // particle, the step and the time.
 #include <array>
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -67,6 +69,10 @@ struct EngineState {
   long steps = 0, collisions = 0;
 };
 
+class PartGate;
+class PartBalance;
+class SpinBarrier;
+
 class DemEngine {
  public:
   /// Throws DemError if dt > t_c/20 of the lightest pair (with the largest safe dt).
@@ -77,9 +83,13 @@ class DemEngine {
   /// Continues from a saved state exactly (no force re-evaluation: the springs are not touched).
   DemEngine(const EngineState& state, const DemSettings& settings);
   EngineState state() const;
+  DemEngine(DemEngine&&) noexcept;
+  DemEngine& operator=(DemEngine&&) noexcept;
+  ~DemEngine();
 
   void step();
-  void run(long steps) { for (long k = 0; k < steps; ++k) step(); }
+  /// `steps` steps (on a team of threads: in one parallel region).
+  void run(long steps);
 
   /// The particles. For clumps the spheres' velocities at the end of a step are placed from
   /// their bodies only here, when someone looks (the next step places the spheres anew
@@ -163,7 +173,10 @@ class DemEngine {
   void kickDrift(std::size_t begin, std::size_t end);
   bool kickCheck(std::size_t begin, std::size_t end);
   void crossingForces(std::size_t begin, std::size_t end, double& overlap, long& started);
-  void crossingShare(int thread, int team, double& overlap, long& started);
+  void crossingShare(int thread, int team, std::uint32_t round, double& overlap, long& started);
+  void waitForEarlierParts(int thread, int team, std::uint32_t round, SpinBarrier* barrier) const;
+  void stepSpheres();
+  long stepSpheresInTeam(long steps);
   void ownedForces(int part, double& overlap, long& started);
   void slotForces(bool parallel, double& overlap, long& started);
   void check() const;
@@ -186,10 +199,13 @@ class DemEngine {
   std::vector<double> pairForce_;  // kContactSlot per pair: force on j, then n x F_t
   std::vector<char> touching_;     // per pair, beside the slots: in contact at this evaluation
   // The owner-computes partition: part t owns spheres [owned_[t], owned_[t + 1]); crossing_
-  // lists the pairs whose j lies in a later part than i. Valid for the list generation it was
-  // made for.
+  // lists the pairs whose j lies in a later part than i, part by part (part t's from
+  // crossingFirst_[t]), each evaluated by the thread of its i's part. Valid for the list
+  // generation it was made for.
   std::vector<std::uint32_t> owned_;
-  std::vector<std::uint32_t> crossing_;
+  std::vector<std::uint32_t> crossing_, crossingFirst_;
+  std::unique_ptr<PartGate> gate_;  // a part's crossing slots written (TeamSync.hpp)
+  std::unique_ptr<PartBalance> balance_;  // the parts' shares of the cost, from their measured times
   long partitionGeneration_ = -1;
   double time_ = 0.0, tcMin_ = 0.0, maxOverlapSeen_ = 0.0;
   long steps_ = 0, collisions_ = 0;

@@ -1,0 +1,190 @@
+#pragma once
+// The waits inside a team's step, without system calls. libgomp's barrier ends with a futex
+// wake, a system call on every barrier; on this project's 2-vCPU VM that is 1.3 us a barrier
+// (a spinning barrier of the same two threads: 0.09 us; a cache line's round trip between the
+// cores 0.1-0.4 us), against ~35 us of work per thread in a step of the AR 1 chute. Internal
+// to dem/.
+//
+// A wait spins for ~0.1 ms, then blocks (C++20 atomic wait: a futex on Linux, woken by the
+// notify, which costs no system call while nobody blocks): a team larger than the cores it runs
+// on, or sharing them with other runs, gives the cores up instead of burning them.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <vector>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#include <x86intrin.h>
+#endif
+
+namespace granflow::dem {
+
+/// Returns once `a` holds `want` (values only move forwards to it).
+inline void awaitValue(const std::atomic<std::uint32_t>& a, std::uint32_t want) {
+  for (int k = 0; k < 4096; ++k) {
+    if (a.load(std::memory_order_acquire) == want) return;
+#if defined(__x86_64__) || defined(__i386__)
+    _mm_pause();
+#endif
+  }
+  for (std::uint32_t v = a.load(std::memory_order_acquire); v != want; v = a.load(std::memory_order_acquire))
+    a.wait(v, std::memory_order_acquire);
+}
+
+/// A barrier for a fixed team: the last thread to arrive starts the next generation.
+class SpinBarrier {
+ public:
+  explicit SpinBarrier(int team) : team_(static_cast<unsigned>(team)) {}
+  void wait() {
+    const std::uint32_t gen = generation_.load(std::memory_order_acquire);
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == team_) {
+      arrived_.store(0, std::memory_order_relaxed);  // before the release below: seen by the next generation's arrivals
+      generation_.store(gen + 1, std::memory_order_release);
+      generation_.notify_all();
+    } else {
+      awaitValue(generation_, gen + 1);
+    }
+  }
+
+ private:
+  alignas(64) std::atomic<std::uint32_t> arrived_{0};
+  alignas(64) std::atomic<std::uint32_t> generation_{0};
+  std::uint32_t team_;
+};
+
+/// One flag per owner-computes part, each on a cache line of its own: the part's thread opens
+/// it in a round once the part's crossing pairs are in their slots, and a later part's thread
+/// waits for the flags of the parts before its own instead of the whole team meeting: the
+/// first part, which needs no other part's slots, goes on to its own pairs at once.
+class PartGate {
+ public:
+  /// Flags for `parts` parts, none open (call outside the team).
+  void resize(int parts) {
+    if (parts == parts_) return;
+    flags_ = std::make_unique<Flag[]>(static_cast<std::size_t>(parts));
+    parts_ = parts;
+  }
+  /// A round number no flag holds yet, and `count` rounds after it (call outside the team): a
+  /// region's steps use it + 0, 1, ... Near the end of the 32 bits every flag starts again at 0.
+  std::uint32_t freshRounds(std::uint32_t count) {
+    if (round_ >= 0xFFFFFFFFu - count) {
+      for (int t = 0; t < parts_; ++t) flags_[static_cast<std::size_t>(t)].round.store(0, std::memory_order_relaxed);
+      round_ = 0;
+    }
+    return round_ + 1;
+  }
+  /// Rounds up to `last` are used (call outside the team).
+  void used(std::uint32_t last) { round_ = last; }
+  /// Part `part`'s slots are written in round `round` (release: a waiter sees the writes before it).
+  void open(int part, std::uint32_t round) {
+    auto& f = flags_[static_cast<std::size_t>(part)].round;
+    f.store(round, std::memory_order_release);
+    f.notify_all();
+  }
+  /// Waits until every part before `part` opened its flag in round `round`.
+  void waitBefore(int part, std::uint32_t round) const {
+    for (int u = 0; u < part; ++u) awaitValue(flags_[static_cast<std::size_t>(u)].round, round);
+  }
+
+ private:
+  struct alignas(64) Flag {
+    std::atomic<std::uint32_t> round{0};
+  };
+  std::unique_ptr<Flag[]> flags_;
+  int parts_ = 0;
+  std::uint32_t round_ = 0;
+};
+
+/// Per-thread values of a step (largest overlap, contacts begun, a failed check), each thread's
+/// on a line of its own, combined by every thread after a barrier in thread order: every
+/// thread gets the same totals, in the same order whatever the timing.
+class StepTotals {
+ public:
+  explicit StepTotals(int team) : slots_(std::make_unique<Slot[]>(static_cast<std::size_t>(team))), team_(team) {}
+  void put(int me, double overlap, long started, bool bad) { slots_[static_cast<std::size_t>(me)] = {overlap, started, bad}; }
+  void sum(double& overlap, long& started, bool& bad) const {
+    overlap = 0.0;
+    started = 0;
+    bad = false;
+    for (int t = 0; t < team_; ++t) {
+      const Slot& s = slots_[static_cast<std::size_t>(t)];
+      overlap = overlap > s.overlap ? overlap : s.overlap;
+      started += s.started;
+      bad = bad || s.bad;
+    }
+  }
+
+ private:
+  struct alignas(64) Slot {
+    double overlap = 0.0;
+    long started = 0;
+    bool bad = false;
+  };
+  std::unique_ptr<Slot[]> slots_;
+  int team_;
+};
+
+/// A cheap monotonic count for timing a thread's own work (the time-stamp counter where there
+/// is one).
+inline std::uint64_t cycleStamp() {
+#if defined(__x86_64__) || defined(__i386__)
+  return __rdtsc();
+#else
+  return static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+#endif
+}
+
+/// The owner-computes partition's share of the cost per part, corrected from the times the
+/// parts' threads measured (LAMMPS's `fix balance ... weight time` does the same for its
+/// domains). The cost model (pairs, contacts, spheres) leaves out the crossing pairs' pass,
+/// which only the parts below a boundary do, and a core that runs slower than its neighbour
+/// (a shared physical core, on a VM); the measured times include both. The partition never
+/// changes a result, only who computes it, so this leaves the bits alone.
+class PartBalance {
+ public:
+  /// Equal shares for `parts` parts, no times (when the part count changes).
+  void reset(int parts) {
+    share_.assign(static_cast<std::size_t>(parts), 1.0 / parts);
+    time_ = std::make_unique<Time[]>(static_cast<std::size_t>(parts));
+  }
+  int parts() const { return static_cast<int>(share_.size()); }
+  /// The fraction of the cost before part t's first sphere.
+  double before(int t) const {
+    double a = 0.0;
+    for (int u = 0; u < t; ++u) a += share_[static_cast<std::size_t>(u)];
+    return a;
+  }
+  /// Part t's thread adds its busy time (waits excluded); only that thread writes it.
+  void add(int t, std::uint64_t ticks) { time_[static_cast<std::size_t>(t)].ticks += ticks; }
+  /// Moves the shares halfway towards equal times, assuming a part's time is proportional to
+  /// its share (call where no thread adds); a part's share stays within [1/4, 4] of equal.
+  void update() {
+    const std::size_t n = share_.size();
+    double total = 0.0;
+    std::vector<double> speed(n);
+    for (std::size_t t = 0; t < n; ++t) {
+      if (time_[t].ticks == 0) return;  // not measured (yet): keep the shares
+      speed[t] = share_[t] / static_cast<double>(time_[t].ticks);
+      total += speed[t];
+    }
+    double sum = 0.0;
+    const double equal = 1.0 / static_cast<double>(n);
+    for (std::size_t t = 0; t < n; ++t) {
+      share_[t] = std::clamp(0.5 * share_[t] + 0.5 * speed[t] / total, 0.25 * equal, 4.0 * equal);
+      sum += share_[t];
+      time_[t].ticks = 0;
+    }
+    for (double& a : share_) a /= sum;
+  }
+
+ private:
+  struct alignas(64) Time {
+    std::uint64_t ticks = 0;
+  };
+  std::vector<double> share_;
+  std::unique_ptr<Time[]> time_;
+};
+
+}  // namespace granflow::dem
