@@ -30,6 +30,14 @@ int maxThreads() {
   return 1;
 #endif
 }
+int cores() {
+#ifdef _OPENMP
+  return omp_get_num_procs();
+#else
+  return 1;
+#endif
+}
+
 int teamSize() {
 #ifdef _OPENMP
   return omp_get_num_threads();
@@ -330,10 +338,10 @@ void DemEngine::crossingShare(int me, int team, std::uint32_t round, double& ove
 // Before a part's own spheres: the slots of every earlier part's crossing pairs (some of them
 // reach into this part). With one part per thread a thread waits for the threads before it
 // only; otherwise the team meets at a barrier (`barrier`, or OpenMP's when null).
-void DemEngine::waitForEarlierParts(int me, int team, std::uint32_t round, SpinBarrier* barrier) const {
+void DemEngine::waitForEarlierParts(int me, int team, std::uint32_t round, int spins, SpinBarrier* barrier) const {
   const int parts = static_cast<int>(owned_.size()) - 1;
   if (team == parts) {
-    gate_->waitBefore(me, round);
+    gate_->waitBefore(me, round, spins);
   } else if (barrier) {
     barrier->wait();
   } else {
@@ -465,12 +473,13 @@ void DemEngine::computeForces() {
       ownedForces(0, overlap, started);
     } else {
       const std::uint32_t round = gate_->freshRounds(1);
+      const int spins = spinBudget(parts, cores());
 #pragma omp parallel num_threads(parts) reduction(max : overlap) reduction(+ : started)
       {
         // Any team size works: a thread takes parts t, t + team, ... (each part's work is independent).
         const int team = teamSize(), me = threadIndex();
         crossingShare(me, team, round, overlap, started);
-        waitForEarlierParts(me, team, round, nullptr);
+        waitForEarlierParts(me, team, round, spins, nullptr);
         for (int t = me; t < parts; t += team) ownedForces(t, overlap, started);
       }
       gate_->used(round);
@@ -523,14 +532,12 @@ void DemEngine::step() { run(1); }
 
 void DemEngine::run(long steps) {
   for (long k = 0; k < steps;) {
-    if (bodies_) {
-      stepBodies();
-      ++k;
-    } else if (forceParts() == 1 || recordContacts_) {
-      stepSpheres();
-      ++k;
+    if (forceParts() > 1 && !recordContacts_) {
+      k += stepInTeam(steps - k);
     } else {
-      k += stepSpheresInTeam(steps - k);
+      if (bodies_) stepBodies();
+      else stepSpheres();
+      ++k;
     }
   }
 }
@@ -546,23 +553,28 @@ void DemEngine::stepSpheres() {
   if (bad || maxOverlapSeen_ > settings_.maxOverlap) check();
 }
 
-// Up to `steps` steps in one parallel region: each thread drifts, computes and kicks its own
-// parts; the list update (and the new partition after a rebuild) is the team's, between waits.
-// The operations on every sphere are those of the one-thread step, in the same order. A step
-// has two barriers (after the drift: the rebuild verdict; after the kick: the step's totals,
-// which end the region early when a check fails) and the crossing pairs' gate, all spinning
-// (TeamSync.hpp). Returns the steps done.
-long DemEngine::stepSpheresInTeam(long steps) {
+// Up to `steps` steps in one parallel region. Spheres: each thread drifts, computes and kicks
+// its own parts. Clumps: each thread drifts and kicks its range of bodies (equal counts), and
+// computes the forces of its part of the spheres. The list update (and the new partition after a
+// rebuild) is the team's, between waits. The operations on every sphere and body are those of
+// the one-thread step, in the same order. A step has two barriers (after the drift: the rebuild
+// verdict; at its end: the step's totals, which end the region early when a check fails; clumps
+// two more, before the list check and before the gather to the bodies) and the crossing pairs'
+// gate, all spinning (TeamSync.hpp). Returns the steps done.
+long DemEngine::stepInTeam(long steps) {
   const int parts = forceParts();
   if (partitionStale(parts)) partitionSpheres(parts);
   // (At most 2^30 steps in one region, for the gate's 32-bit rounds.)
   steps = std::min(steps, 1L << 30);
   const std::uint32_t round0 = gate_->freshRounds(static_cast<std::uint32_t>(steps));
-  SpinBarrier barrier(parts);
+  const int spins = spinBudget(parts, cores());
+  SpinBarrier barrier(parts, spins);
   StepTotals totals(parts);
   // A thread whose spheres moved beyond the skin sets the step's flag; two flags taking turns,
   // each cleared a step before its next use (after the barrier every thread's read of it precedes).
   std::atomic<bool> rebuildFlag[2] = {false, false};
+  const std::size_t n = p_.size(), nb = bodies_ ? bodies_->size() : 0;
+  const auto firstBody = [nb, parts](int t) { return nb * static_cast<std::size_t>(t) / static_cast<std::size_t>(parts); };
   long done = 0;
   double overlap = 0.0;
   long started = 0;
@@ -570,21 +582,29 @@ long DemEngine::stepSpheresInTeam(long steps) {
 #pragma omp parallel num_threads(parts)
   {
     const int team = teamSize(), me = threadIndex();
-    // The thread's busy time (its drift, crossing pairs, own spheres; not its waits or the
-    // team's rebuild), handed to the balance before each rebuild's new partition.
+    // The thread's busy time in the work its parts of the spheres set (spheres: drift, crossing
+    // pairs, own spheres; clumps: the forces), handed to the balance before each rebuild's new
+    // partition.
     const bool timed = team == parts;
     std::uint64_t busy = 0;
     for (long s = 0; s < steps; ++s) {
       std::atomic<bool>& rebuild = rebuildFlag[s & 1];
       std::uint64_t t0 = cycleStamp();
       bool moved = false;
-      for (int t = me; t < parts; t += team) {
-        const std::size_t b = owned_[static_cast<std::size_t>(t)], e = owned_[static_cast<std::size_t>(t) + 1];
-        kickDrift(b, e);
-        moved = moved || list_.needsBuild(p_, b, e);
+      if (bodies_) {
+        for (int t = me; t < parts; t += team) driftBodies(firstBody(t), firstBody(t + 1));
+        barrier.wait();  // every sphere placed
+        const std::size_t m = static_cast<std::size_t>(me), k = static_cast<std::size_t>(team);
+        moved = list_.needsBuild(p_, n * m / k, n * (m + 1) / k);
+      } else {
+        for (int t = me; t < parts; t += team) {
+          const std::size_t b = owned_[static_cast<std::size_t>(t)], e = owned_[static_cast<std::size_t>(t) + 1];
+          kickDrift(b, e);
+          moved = moved || list_.needsBuild(p_, b, e);
+        }
+        busy += cycleStamp() - t0;
       }
       if (moved) rebuild.store(true, std::memory_order_relaxed);
-      busy += cycleStamp() - t0;
       barrier.wait();
       if (me == 0) rebuildFlag[(s + 1) & 1].store(false, std::memory_order_relaxed);
       if (rebuild.load(std::memory_order_relaxed)) {
@@ -599,20 +619,24 @@ long DemEngine::stepSpheresInTeam(long steps) {
       const std::uint32_t round = round0 + static_cast<std::uint32_t>(s);
       double ov = 0.0;
       long st = 0;
-      bool b2 = false;
+      bool failed = false;
       t0 = cycleStamp();
       crossingShare(me, team, round, ov, st);
       busy += cycleStamp() - t0;
-      waitForEarlierParts(me, team, round, &barrier);
+      waitForEarlierParts(me, team, round, spins, &barrier);
       t0 = cycleStamp();
       for (int t = me; t < parts; t += team) {
         const std::size_t b = owned_[static_cast<std::size_t>(t)], e = owned_[static_cast<std::size_t>(t) + 1];
         ownedForces(t, ov, st);
         wallForces(b, e, ov);
-        b2 = kickCheck(b, e) || b2;
+        if (!bodies_) failed = kickCheck(b, e) || failed;
       }
       busy += cycleStamp() - t0;
-      totals.put(me, ov, st, b2);
+      if (bodies_) {
+        barrier.wait();  // every sphere's force, for the gather to the bodies
+        for (int t = me; t < parts; t += team) failed = kickBodies(firstBody(t), firstBody(t + 1)) || failed;
+      }
+      totals.put(me, ov, st, failed);
       barrier.wait();
       double stepOverlap;
       long stepStarted;
@@ -631,6 +655,7 @@ long DemEngine::stepSpheresInTeam(long steps) {
   gate_->used(round0 + static_cast<std::uint32_t>(done));
   for (long s = 0; s < done; ++s) time_ += settings_.dt;  // as many additions as single steps make
   steps_ += done;
+  if (bodies_) spheresBehind_ = true;  // their full-step velocities are placed when observed (syncSpheres)
   maxOverlapSeen_ = overlap;
   collisions_ += started;
   if (bad || maxOverlapSeen_ > settings_.maxOverlap) check();
@@ -688,30 +713,10 @@ bool DemEngine::kickBodies(std::size_t b0, std::size_t b1) {
 
 void DemEngine::stepBodies() {
   const std::size_t nb = bodies_->size();
-  const int parts = forceParts();
-  bool bad = false;
-  if (parts == 1) {
-    driftBodies(0, nb);
-    updateList();
-    computeForces();
-    bad = kickBodies(0, nb);
-  } else {
-    // The body loops split into equal contiguous ranges, one per thread (each body's operations
-    // are those of one thread, so results do not depend on the thread count); the forces are
-    // computeForces' own parallel region.
-    const long nparts = parts;
-    const auto first = [nb, parts](long t) { return nb * static_cast<std::size_t>(t) / static_cast<std::size_t>(parts); };
-#pragma omp parallel for schedule(static, 1) num_threads(parts)
-    for (long t = 0; t < nparts; ++t) driftBodies(first(t), first(t + 1));
-#pragma omp parallel num_threads(parts)
-    {
-      const int me = threadIndex(), team = teamSize();
-      if (list_.needsBuildInTeam(p_, me, team)) rebuildListInTeam(me, team);
-    }
-    computeForces();
-#pragma omp parallel for schedule(static, 1) num_threads(parts) reduction(|| : bad)
-    for (long t = 0; t < nparts; ++t) bad = kickBodies(first(t), first(t + 1)) || bad;
-  }
+  driftBodies(0, nb);
+  updateList();
+  computeForces();
+  const bool bad = kickBodies(0, nb);
   spheresBehind_ = true;  // their full-step velocities are placed when observed (syncSpheres)
   time_ += settings_.dt;
   ++steps_;

@@ -20,23 +20,6 @@ bool NeighborList::needsBuild(const Particles& p, std::size_t begin, std::size_t
   return largest > 0.25 * skin_ * skin_;
 }
 
-bool NeighborList::needsBuildInTeam(const Particles& p, int me, int team) {
-#pragma omp single
-  rebuildWanted_ = false;  // (the single's barrier: every thread sees it before any sets it)
-  const std::size_t n = p.size(), t = static_cast<std::size_t>(me), k = static_cast<std::size_t>(team);
-  if (needsBuild(p, n * t / k, n * (t + 1) / k)) {
-#pragma omp atomic write
-    rebuildWanted_ = true;
-  }
-#pragma omp barrier
-  bool wanted;
-#pragma omp atomic read
-  wanted = rebuildWanted_;
-  // No thread writes the flag again before the next call's single, which every thread reaches
-  // only after this call (the caller's region ends with a barrier).
-  return wanted;
-}
-
 void NeighborList::buildInTeam(const Particles& p, int me, int team) {
 #pragma omp single
   sortIntoCells(p, team);

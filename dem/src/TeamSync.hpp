@@ -21,9 +21,14 @@
 
 namespace granflow::dem {
 
-/// Returns once `a` holds `want` (values only move forwards to it).
-inline void awaitValue(const std::atomic<std::uint32_t>& a, std::uint32_t want) {
-  for (int k = 0; k < 4096; ++k) {
+/// The spins before a wait blocks: ~0.1 ms when every thread of the team has a core of its own,
+/// a few when the team outnumbers the cores (a spinning thread would hold the core its awaited
+/// team mate needs).
+inline int spinBudget(int team, int cores) { return team <= cores ? 4096 : 16; }
+
+/// Returns once `a` holds `want` (values only move forwards to it), blocking after `spins` spins.
+inline void awaitValue(const std::atomic<std::uint32_t>& a, std::uint32_t want, int spins) {
+  for (int k = 0; k < spins; ++k) {
     if (a.load(std::memory_order_acquire) == want) return;
 #if defined(__x86_64__) || defined(__i386__)
     _mm_pause();
@@ -36,7 +41,7 @@ inline void awaitValue(const std::atomic<std::uint32_t>& a, std::uint32_t want) 
 /// A barrier for a fixed team: the last thread to arrive starts the next generation.
 class SpinBarrier {
  public:
-  explicit SpinBarrier(int team) : team_(static_cast<unsigned>(team)) {}
+  SpinBarrier(int team, int spins) : team_(static_cast<std::uint32_t>(team)), spins_(spins) {}
   void wait() {
     const std::uint32_t gen = generation_.load(std::memory_order_acquire);
     if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == team_) {
@@ -44,7 +49,7 @@ class SpinBarrier {
       generation_.store(gen + 1, std::memory_order_release);
       generation_.notify_all();
     } else {
-      awaitValue(generation_, gen + 1);
+      awaitValue(generation_, gen + 1, spins_);
     }
   }
 
@@ -52,6 +57,7 @@ class SpinBarrier {
   alignas(64) std::atomic<std::uint32_t> arrived_{0};
   alignas(64) std::atomic<std::uint32_t> generation_{0};
   std::uint32_t team_;
+  int spins_;
 };
 
 /// One flag per owner-computes part, each on a cache line of its own: the part's thread opens
@@ -84,8 +90,8 @@ class PartGate {
     f.notify_all();
   }
   /// Waits until every part before `part` opened its flag in round `round`.
-  void waitBefore(int part, std::uint32_t round) const {
-    for (int u = 0; u < part; ++u) awaitValue(flags_[static_cast<std::size_t>(u)].round, round);
+  void waitBefore(int part, std::uint32_t round, int spins) const {
+    for (int u = 0; u < part; ++u) awaitValue(flags_[static_cast<std::size_t>(u)].round, round, spins);
   }
 
  private:

@@ -174,9 +174,9 @@ class DemEngine {
   bool kickCheck(std::size_t begin, std::size_t end);
   void crossingForces(std::size_t begin, std::size_t end, double& overlap, long& started);
   void crossingShare(int thread, int team, std::uint32_t round, double& overlap, long& started);
-  void waitForEarlierParts(int thread, int team, std::uint32_t round, SpinBarrier* barrier) const;
+  void waitForEarlierParts(int thread, int team, std::uint32_t round, int spins, SpinBarrier* barrier) const;
   void stepSpheres();
-  long stepSpheresInTeam(long steps);
+  long stepInTeam(long steps);
   void ownedForces(int part, double& overlap, long& started);
   void slotForces(bool parallel, double& overlap, long& started);
   void check() const;

@@ -53,10 +53,6 @@ class NeighborList {
   /// thread searches the neighbours of one range of spheres, and the ranges are joined in order:
   /// the list is the one-thread build's, bit for bit, for any team.
   void buildInTeam(const Particles& p, int me, int team);
-  /// needsBuild() by a team: each thread checks its range of spheres; the verdict is the team's
-  /// (the same on every thread). At most one call per parallel region (or a barrier between
-  /// calls): the next call's reset of the shared verdict must not overtake a thread still reading it.
-  bool needsBuildInTeam(const Particles& p, int me, int team);
   std::vector<Pair>& pairs() { return pairs_; }
   const std::vector<Pair>& pairs() const { return pairs_; }
   long rebuilds() const { return rebuilds_; }
@@ -123,7 +119,6 @@ class NeighborList {
   CellGrid grid_;
   std::vector<std::vector<Pair>> ranges_;  ///< each search's pairs (kept: their capacity is reused)
   std::vector<std::size_t> split_;         ///< search t covers spheres [split_[t], split_[t + 1])
-  bool rebuildWanted_ = false;             ///< needsBuildInTeam's shared verdict
   std::vector<Pair> pairs_;
   std::vector<double> x0_, y0_, z0_;
   std::vector<std::uint32_t> firstAsI_, firstAsJ_, asJ_;
