@@ -179,8 +179,8 @@ TEST_CASE("Long runs print a time-stamped progress line at the set interval when
   const auto quiet = runGranflow(runout + " --set output.dir=" + (d / "q").string());
   REQUIRE(quiet.status == 0);
   CHECK(lines(quiet.output, runoutLine) == 0);
-  // DEM phases report u, h and KE.
-  const auto dem = runGranflow("--progress-interval 0.05 dem --set chute.length_d=6 --set chute.width_d=4 --set chute.thickness_d=3"
+  // DEM phases report u, h and KE (at the shortest interval: the run takes ~0.4 s, five lines at 0.05 s).
+  const auto dem = runGranflow("--progress-interval 0.01 dem --set chute.length_d=6 --set chute.width_d=4 --set chute.thickness_d=3"
                                " --set contact.preset=smoke --set chute.t_end_tau=10 --set output.figures=false --set output.dir=" +
                                (d / "o").string());
   REQUIRE(dem.status == 0);
