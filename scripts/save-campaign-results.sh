@@ -11,9 +11,12 @@ n=0
 for run in "$src"/runs/*/; do
   [ -f "$run/outcome.toml" ] || continue
   id=$(basename "$run")
+  # A run imported from dest (the same outcome) stays as it is: its copy here names this
+  # campaign's output dir in its scene.toml, the committed one the directory it ran in.
+  if cmp -s "$run/outcome.toml" "$dest/runs/$id/outcome.toml"; then continue; fi
   mkdir -p "$dest/runs/$id"
   find "$run" -maxdepth 1 -type f ! -name '*.png' ! -name running -exec cp {} "$dest/runs/$id/" \;
   if [ -d "$run/final" ]; then rm -rf "$dest/runs/$id/final"; cp -r "$run/final" "$dest/runs/$id/final"; fi
   n=$((n + 1))
 done
-echo "saved $n finished runs of $src in $dest"
+echo "saved $n finished runs of $src in $dest (runs already there with the same outcome left as they are)"
