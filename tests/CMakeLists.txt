@@ -13,6 +13,7 @@ add_executable(granflow_tests
   test_dem_clumps.cpp
   test_dem_contact.cpp
   test_dem_observables.cpp
+  test_part_balance.cpp
   test_protocols_cli.cpp
   test_raster_surface.cpp
   test_rod_shape.cpp

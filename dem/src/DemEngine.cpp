@@ -2,6 +2,7 @@
 
 #include "ContactBatch.hpp"
 #include "TeamSync.hpp"
+#include "granflow/dem/PartBalance.hpp"
 #include "SphereKicks.hpp"
 #include "LinearSpringDashpot.hpp"
 #include "granflow/dem/SpatialOrder.hpp"
