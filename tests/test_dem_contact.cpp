@@ -395,6 +395,7 @@ TEST_CASE("Stiff and thin: k_n = 1e7 at its safe dt and an H = 2 d layer through
 }
 
 #include <limits>
+#include <tuple>
 #include <omp.h>
 
 TEST_CASE("The force loop is bit-for-bit reproducible and independent of the thread count", "[dem][threads]") {
@@ -459,4 +460,50 @@ TEST_CASE("The force loop is bit-for-bit reproducible and independent of the thr
   CHECK(nb == ns);
   CHECK(n3 == ns);
   CHECK(nr == ns);
+}
+
+TEST_CASE("A team given fewer threads than its parts (a nested region) runs the same steps, bit for bit", "[dem][threads]") {
+  // Inside an active parallel region with one active level allowed, the engine's region gets one
+  // thread while omp_get_max_threads() still asks for two parts: its barriers must count the
+  // threads it got (before, the step waited forever for a second thread).
+  auto runWith = [](bool nested) {
+    ChuteSpec s;
+    s.L = 8.0;
+    s.W = 4.0;
+    s.H = 3.0;
+    const Chute c = buildChute(s);
+    DemSettings ds;
+    ds.box = c.box;
+    ds.lossBelowZ = -1.6;
+    ds.parallelPairThreshold = nested ? 0 : std::numeric_limits<long>::max();
+    DemEngine e(c.particles, ds);
+    int team = 0;
+    if (nested) {
+#pragma omp parallel num_threads(2)
+      {
+#pragma omp single
+        {
+          e.run(20000);
+#pragma omp parallel
+          team = omp_get_num_threads();
+        }
+      }
+    } else {
+      e.run(20000);
+    }
+    return std::make_tuple(e.particles(), e.collisions(), team);
+  };
+  const int savedThreads = omp_get_max_threads(), savedLevels = omp_get_max_active_levels();
+  omp_set_num_threads(2);
+  omp_set_max_active_levels(1);
+  const auto [one, n1, t1] = runWith(false);
+  const auto [nested, n2, t2] = runWith(true);
+  omp_set_max_active_levels(savedLevels);
+  omp_set_num_threads(savedThreads);
+  CHECK(t2 == 1);  // the engine's own region was given a single thread
+  CHECK(n1 > 0);
+  CHECK(n2 == n1);
+  CHECK(one.x == nested.x);
+  CHECK(one.wy == nested.wy);
+  CHECK(one.fz == nested.fz);
 }

@@ -583,6 +583,10 @@ long DemEngine::stepInTeam(long steps) {
 #pragma omp parallel num_threads(parts)
   {
     const int team = teamSize(), me = threadIndex();
+    // The runtime may give fewer threads than parts (OMP_THREAD_LIMIT, a nested region): the
+    // barrier counts those it gave (the single's own barrier publishes it).
+#pragma omp single
+    barrier.setTeam(team);
     // The thread's busy time in the work its parts of the spheres set (spheres: drift, crossing
     // pairs, own spheres; clumps: the forces), handed to the balance before each rebuild's new
     // partition.

@@ -42,6 +42,9 @@ inline void awaitValue(const std::atomic<std::uint32_t>& a, std::uint32_t want, 
 class SpinBarrier {
  public:
   SpinBarrier(int team, int spins) : team_(static_cast<std::uint32_t>(team)), spins_(spins) {}
+  /// The team that meets here, when the runtime gave a region fewer threads than it asked for
+  /// (call from one thread, before any waits).
+  void setTeam(int team) { team_ = static_cast<std::uint32_t>(team); }
   void wait() {
     const std::uint32_t gen = generation_.load(std::memory_order_acquire);
     if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == team_) {
