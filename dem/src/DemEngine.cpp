@@ -338,16 +338,11 @@ void DemEngine::crossingShare(int me, int team, std::uint32_t round, double& ove
 
 // Before a part's own spheres: the slots of every earlier part's crossing pairs (some of them
 // reach into this part). With one part per thread a thread waits for the threads before it
-// only; otherwise the team meets at a barrier (`barrier`, or OpenMP's when null).
-void DemEngine::waitForEarlierParts(int me, int team, std::uint32_t round, int spins, SpinBarrier* barrier) const {
+// only; otherwise the team meets at the barrier.
+void DemEngine::waitForEarlierParts(int me, int team, std::uint32_t round, int spins, SpinBarrier& barrier) const {
   const int parts = static_cast<int>(owned_.size()) - 1;
-  if (team == parts) {
-    gate_->waitBefore(me, round, spins);
-  } else if (barrier) {
-    barrier->wait();
-  } else {
-#pragma omp barrier
-  }
+  if (team == parts) gate_->waitBefore(me, round, spins);
+  else barrier.wait();
 }
 
 // Part t's spheres, in the serial loop's order: each starts from gravity plus the crossing pairs
@@ -459,32 +454,18 @@ void DemEngine::slotForces(bool parallel, double& overlap, long& started) {
   }
 }
 
+// The forces of the one-thread step and of the constructors' first evaluation: one part (a
+// team's steps compute their parts in stepInTeam), or every pair into its slot when contact
+// forces are recorded (on threads when the list is large).
 void DemEngine::computeForces() {
   const std::size_t n = p_.size();
   double overlap = 0.0;
   long started = 0;
-  const int parts = forceParts();
   if (recordContacts_) {
-    slotForces(parts > 1, overlap, started);
+    slotForces(forceParts() > 1, overlap, started);
   } else {
-    // Owner computes: the spheres in contiguous parts, one per thread; one part is the serial
-    // loop itself.
-    if (partitionStale(parts)) partitionSpheres(parts);
-    if (parts == 1) {
-      ownedForces(0, overlap, started);
-    } else {
-      const std::uint32_t round = gate_->freshRounds(1);
-      const int spins = spinBudget(parts, cores());
-#pragma omp parallel num_threads(parts) reduction(max : overlap) reduction(+ : started)
-      {
-        // Any team size works: a thread takes parts t, t + team, ... (each part's work is independent).
-        const int team = teamSize(), me = threadIndex();
-        crossingShare(me, team, round, overlap, started);
-        waitForEarlierParts(me, team, round, spins, nullptr);
-        for (int t = me; t < parts; t += team) ownedForces(t, overlap, started);
-      }
-      gate_->used(round);
-    }
+    if (partitionStale(1)) partitionSpheres(1);
+    ownedForces(0, overlap, started);
   }
   maxOverlapSeen_ = overlap;
   collisions_ += started;
@@ -628,7 +609,7 @@ long DemEngine::stepInTeam(long steps) {
       t0 = cycleStamp();
       crossingShare(me, team, round, ov, st);
       busy += cycleStamp() - t0;
-      waitForEarlierParts(me, team, round, spins, &barrier);
+      waitForEarlierParts(me, team, round, spins, barrier);
       t0 = cycleStamp();
       for (int t = me; t < parts; t += team) {
         const std::size_t b = owned_[static_cast<std::size_t>(t)], e = owned_[static_cast<std::size_t>(t) + 1];

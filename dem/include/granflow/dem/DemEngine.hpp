@@ -174,7 +174,7 @@ class DemEngine {
   bool kickCheck(std::size_t begin, std::size_t end);
   void crossingForces(std::size_t begin, std::size_t end, double& overlap, long& started);
   void crossingShare(int thread, int team, std::uint32_t round, double& overlap, long& started);
-  void waitForEarlierParts(int thread, int team, std::uint32_t round, int spins, SpinBarrier* barrier) const;
+  void waitForEarlierParts(int thread, int team, std::uint32_t round, int spins, SpinBarrier& barrier) const;
   void stepSpheres();
   long stepInTeam(long steps);
   void ownedForces(int part, double& overlap, long& started);
