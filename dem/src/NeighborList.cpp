@@ -259,18 +259,16 @@ void NeighborList::renumber(const std::vector<std::uint32_t>& order) {
     pr.i = i;
     pr.j = j;
   }
-  // Back in (i, j) order: a stable counting sort by i, then each sphere's few pairs by j (the
-  // keys are unique, so this is the order a comparison sort gives; 2.5x faster than std::sort
-  // on the 15 000 pairs of the AR 1 chute).
-  std::vector<std::uint32_t> start(order.size() + 1, 0);
-  for (const Pair& pr : pairs_) ++start[pr.i + 1];
-  for (std::size_t k = 0; k < order.size(); ++k) start[k + 1] += start[k];
-  std::vector<Pair> sorted(pairs_.size());
-  for (const Pair& pr : pairs_) sorted[start[pr.i]++] = pr;
-  for (std::size_t k = 0, b = 0; k < order.size(); b = start[k], ++k)  // start[k] is now bucket k's end
-    std::sort(sorted.begin() + static_cast<long>(b), sorted.begin() + static_cast<long>(start[k]),
-              [](const Pair& a, const Pair& c) { return a.j < c.j; });
-  pairs_.swap(sorted);
+  // Back in (i, j) order: a stable counting sort by i (orderByKey), then each sphere's few pairs
+  // by j (the keys are unique, so this is the order a comparison sort of (i, j) gives).
+  std::vector<std::uint32_t> firstSphere(pairs_.size());
+  for (std::size_t k = 0; k < pairs_.size(); ++k) firstSphere[k] = pairs_[k].i;
+  reorderArray(pairs_, orderByKey(firstSphere, order.size(), 0));
+  for (auto b = pairs_.begin(); b != pairs_.end();) {
+    const auto e = std::find_if(b, pairs_.end(), [i = b->i](const Pair& pr) { return pr.i != i; });
+    std::sort(b, e, [](const Pair& a, const Pair& c) { return a.j < c.j; });
+    b = e;
+  }
   if (x0_.size() == order.size()) {
     reorderArray(x0_, order);
     reorderArray(y0_, order);
