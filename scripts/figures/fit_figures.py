@@ -44,7 +44,9 @@ def main(d):
         th = np.linspace(cal["theta1"][i] + 0.05, min(cal["theta2"][i], 60.0), 300)
         y, e = band(lambda t, q: hstop(t, *q), [cal["theta1"][i], cal["theta2"][i], cal["A"][i]], hcov[i], th)
         ax.plot(th, y, color=col[a], label=f"AR {a:g}")
-        ax.fill_between(th, np.maximum(y - e, 0), y + e, color=col[a], alpha=0.15, lw=0)
+        # Near theta1 h_stop diverges and the linearised band stops meaning anything (its error
+        # exceeds the value): draw it only where it is smaller than the curve.
+        ax.fill_between(th, y - e, y + e, where=e < y, color=col[a], alpha=0.15, lw=0)
     ax.set_ylim(0, 1.1 * max(hp["H"]))
     ax.set_xlabel(r"$\theta$ (deg)")
     ax.set_ylabel(r"$h_{stop}/d$")

@@ -13,8 +13,12 @@ import math
 import os
 import re
 
-# Table 2 (AR 1): theta1, theta2, A, beta.
-TABLE2 = {1.0: (19.40, 37.68, 1.65, 0.219), 1.5: (26.21, 38.50, 1.07, 0.416)}
+# Table 2 of the paper (the copy the embedded calibration is built from): theta1, theta2, A, beta per AR.
+TABLE2_CSV = os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../examples/data/paper_table2.csv")
+
+
+def table2():
+    return {float(r["AR"]): (float(r["theta1"]), float(r["theta2"]), float(r["A"]), float(r["beta"])) for r in rows(TABLE2_CSV)}
 
 
 def rows(path):
@@ -47,7 +51,7 @@ def main():
     ap.add_argument("dir")
     ap.add_argument("--ar", type=float, default=1.0)
     a = ap.parse_args()
-    t1, t2, A, beta = TABLE2[a.ar]
+    t1, t2, A, beta = table2()[a.ar]
     print("| run | theta (deg) | H settled (d) | h (d) | u (sqrt(gd)) | Fr measured | Fr of the flow rule | difference | drift of u in the window | CPU-h |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for run in sorted(glob.glob(os.path.join(a.dir, "runs", "steady_*"))):

@@ -1,0 +1,84 @@
+#!/usr/bin/python3
+"""The h_stop validation figure of a campaign fit (docs/validation/campaign_ar1/fit/hstop_validation.png):
+granflow's h_stop points with its own Eq. 1 fit and the paper's (Table 2), and each point's
+theta_stop minus Eq. 1 with Table 2's parameters at its own H.
+
+    scripts/validation/hstop_validation_figure.py FIT_DIR [AR] [TABLE2_CSV (default examples/data/paper_table2.csv)]
+"""
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def read_csv(path):
+    with open(path) as f:
+        lines = [line for line in f if line.strip() and not line.startswith("#")]
+    header = [h.strip() for h in lines[0].split(",")]
+    rows = np.array([[float(x) for x in line.split(",")] for line in lines[1:]])
+    return {h: rows[:, i] for i, h in enumerate(header)}
+
+
+def hstop(theta, t1, t2, a):
+    """Eq. 1: h_stop/d = A (tan th2 - tan th) / (tan th - tan th1)."""
+    t = np.tan(np.radians(theta))
+    return a * (np.tan(np.radians(t2)) - t) / (t - np.tan(np.radians(t1)))
+
+
+def theta_stop(h, t1, t2, a):
+    """Eq. 1 solved for theta at a given h."""
+    r1, r2 = np.tan(np.radians(t1)), np.tan(np.radians(t2))
+    return np.degrees(np.arctan((a * r2 + h * r1) / (a + h)))
+
+
+def main():
+    d = sys.argv[1]
+    ar = float(sys.argv[2]) if len(sys.argv) > 2 else 1.0
+    ref_path = sys.argv[3] if len(sys.argv) > 3 else os.path.join(
+        os.path.dirname(os.path.abspath(__file__)), "../../examples/data/paper_table2.csv")
+    pts, cal, ref = read_csv(os.path.join(d, "hstop_points.csv")), read_csv(os.path.join(d, "calibration.csv")), read_csv(ref_path)
+    m = pts["AR"] == ar
+    H, th, err = pts["H"][m], pts["theta_stop_deg"][m], pts["theta_stop_err"][m]
+    i, j = int(np.argmin(abs(cal["AR"] - ar))), int(np.argmin(abs(ref["AR"] - ar)))
+    own = (cal["theta1"][i], cal["theta2"][i], cal["A"][i])
+    paper = (ref["theta1"][j], ref["theta2"][j], ref["A"][j])
+
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2))
+    a.errorbar(th, H, xerr=err, fmt="o", ms=5, color="C3", zorder=5, label=f"granflow DEM, {m.sum()} points (settled H)")
+    hmax = 1.15 * H.max()
+    for p, s, lab, col in ((own, cal["theta1_err"][i], "granflow fit", "C0"), (paper, ref["theta1_err"][j], "paper, Table 2", "k")):
+        x = np.linspace(theta_stop(hmax, *p), p[1], 400)
+        a.plot(x, hstop(x, *p), color=col, ls="-" if col == "C0" else "--",
+               label=f"{lab}: θ1 = {p[0]:.2f} ± {s:.2f}°, θ2 = {p[1]:.1f}°, A = {p[2]:.2f}")
+        a.axvline(p[0], color=col, lw=0.6, ls=":")
+    a.set_xlim(min(own[0], paper[0]) - 0.5, max(th) + 3.5)
+    a.set_ylim(0, hmax)
+    a.set_xlabel(r"$\theta$ (deg)")
+    a.set_ylabel(r"$h_{stop}/d$")
+    a.set_title(f"h_stop(θ), AR {ar:g}, paper preset (Eq. 1)")
+    a.legend(fontsize=7, loc="center right")
+
+    off = th - theta_stop(H, *paper)
+    b.errorbar(H, off, yerr=err, fmt="o", ms=5, color="C3", zorder=5,
+               label="θ_stop − Eq. 1 (Table 2) at the point's H (bar: half the final bracket)")
+    hh = np.linspace(0.8 * H.min(), 1.05 * H.max(), 200)
+    b.plot(hh, theta_stop(hh, *own) - theta_stop(hh, *paper), color="C0", label="granflow fit − Table 2")
+    b.axhline(0.0, color="k", lw=0.8, ls="--")
+    b.set_ylim(min(off.min(), -0.6) - 0.3, max(off.max(), 0.0) + 0.1)
+    b.set_xlabel("H settled (d)")
+    b.set_ylabel("offset (deg)")
+    b.set_title(f"θ_stop against the paper's Eq. 1 (mean {off.mean():+.2f}°)")
+    b.legend(fontsize=7, loc="lower right")
+    out = os.path.join(d, "hstop_validation.png")
+    tmp = os.path.join(d, ".hstop_validation.tmp.png")
+    fig.savefig(tmp, dpi=130, bbox_inches="tight")
+    os.replace(tmp, out)
+    print(out)
+
+
+if __name__ == "__main__":
+    main()
