@@ -8,19 +8,8 @@ theta_stop minus Eq. 1 with Table 2's parameters at its own H.
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-
-def read_csv(path):
-    with open(path) as f:
-        lines = [line for line in f if line.strip() and not line.startswith("#")]
-    header = [h.strip() for h in lines[0].split(",")]
-    rows = np.array([[float(x) for x in line.split(",")] for line in lines[1:]])
-    return {h: rows[:, i] for i, h in enumerate(header)}
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../figures"))
+from figlib import np, plt, read_csv, save  # noqa: E402
 
 
 def hstop(theta, t1, t2, a):
@@ -74,11 +63,8 @@ def main():
     b.set_title(f"θ_stop against the paper's Eq. 1 (mean {off.mean():+.2f}°)")
     b.legend(fontsize=7, loc="lower right")
     out = os.path.join(d, "hstop_validation.png")
-    tmp = os.path.join(d, ".hstop_validation.tmp.png")
-    fig.savefig(tmp, dpi=130, bbox_inches="tight")
-    os.replace(tmp, out)
+    save(fig, out)
     print(out)
-
 
 if __name__ == "__main__":
     main()
