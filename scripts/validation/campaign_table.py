@@ -67,15 +67,19 @@ def main():
     print()
     print("| run | H settled (d) | theta_stop measured (deg) | Eq. 1 at this H (deg) | difference (deg) | CPU-h |")
     print("|---|---|---|---|---|---|")
-    for run in sorted(glob.glob(os.path.join(a.dir, "runs", "hstop_*"))):
+    points = []
+    for run in glob.glob(os.path.join(a.dir, "runs", "hstop_*")):
         f = os.path.join(run, "hstop.csv")
-        if not os.path.exists(f):
-            continue
-        r = rows(f)[0]
-        H, ts, err = float(r["H"]), float(r["theta_stop_deg"]), float(r["theta_stop_err"])
+        if os.path.exists(f):
+            r = rows(f)[0]
+            points.append((float(r["H"]), float(r["theta_stop_deg"]), float(r["theta_stop_err"]), run))
+    total = 0.0
+    for H, ts, err, run in sorted(points):  # thin layers first
         eq1 = theta_stop(H, t1, t2, A)
+        total += cpu_hours(run)
         print(f"| {os.path.basename(run)} | {H:.2f} | {ts:.2f} ± {err:.2f} | {eq1:.2f} | {ts - eq1:+.2f} | {cpu_hours(run):.2f} |")
-
+    steady = sum(cpu_hours(run) for run in glob.glob(os.path.join(a.dir, "runs", "steady_*")))
+    print(f"\nCPU-hours: {total:.1f} for the h_stop runs, {steady:.1f} for the steady runs.")
 
 if __name__ == "__main__":
     main()
