@@ -34,12 +34,13 @@ std::string compact(double x) {
 
 const std::vector<FidelityPreset>& fidelityPresets() {
   // Rates measured here on one core of the 2-vCPU machine with the other core busy: granflow's
-  // AR 1 steady run at H = 9.3 d (1.9e7), rods at the paper's stiffness from `granflow bench dem
-  // --part rods` (6-8e6 at AR 3), the smoke campaign (1.08e7 spheres, 6.1e6 rods of AR 1.5).
+  // AR 1 steady run at H = 9.3 d (1.9e7), rods at the paper's stiffness (1.8e7: the AR 1.5 paper
+  // box at 1.8-2.0e7 by `granflow bench dem --from`, AR 3 at 2.4e7 by `--part rods`, 2026-12-24),
+  // the smoke campaign (1.08e7 spheres, 6.1e6 rods of AR 1.5).
   static const std::vector<FidelityPreset> presets = {
-      {"paper", kPaperKn, kPaperDt, "the paper's contact law; for calibration", physicsWindows(1000.0, 150.0, 200.0), 1.9e7, 7.0e6},
+      {"paper", kPaperKn, kPaperDt, "the paper's contact law; for calibration", physicsWindows(1000.0, 150.0, 200.0), 1.9e7, 1.8e7},
       {"fast", 2e5, scaledDt(2e5), "Silbert et al. (2001)'s stiffness; biased for rods (+14 % in u at AR 1.5), not for calibrating them",
-       physicsWindows(600.0, 100.0, 100.0), 1.9e7, 7.0e6},
+       physicsWindows(600.0, 100.0, 100.0), 1.9e7, 1.8e7},
       {"smoke", 2e4, scaledDt(2e4), "short windows, seconds: for tests and for checking a scene, not physics",
        {{"hstop", "accelerate_tau", 1.0},
         {"hstop", "observe_tau", 10.0},
