@@ -3,8 +3,8 @@
 # MPI rank. `granflow campaign plan examples/campaign_paper.toml --jobs 64` gives 387 runs,
 # 1.03e3 CPU-hours (at most 3.45e3), 73 h of wall time on 64 workers at the reference rates of
 # 2026-12-24: the longest warm-start chain (AR 3, H = 40 d, five angles one after another) sets
-# it, so more ranks help little (59 h on 128). h_stop trials near theta_stop tend to run longer
-# than the estimate (the AR 1 validation took 3.5 times its expected cost). At a 48 h limit
+# it, so more ranks help little (59 h on 128). Thick h_stop layers run longer than the estimate
+# (1.2-1.4 times its steps at H = 28-38 d in the AR 1 validation). At a 48 h limit
 # that is two to four jobs: submit this script again, e.g.
 #   sbatch --dependency=afterany:<previous job id> scripts/campaign_paper.slurm
 # until `granflow campaign status out/campaign_paper` shows every run done. Each job continues
