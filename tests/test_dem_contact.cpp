@@ -67,6 +67,36 @@ TEST_CASE("A sphere launched without spin ends up rolling at 5/7 of its speed", 
   CHECK(p.wy[0] * 0.5 == Approx(p.vx[0]).epsilon(0.01));  // rolling without slip
 }
 
+TEST_CASE("An elastic sticking impact on the wall keeps its energy, the tangential spring's included", "[dem][conservation]") {
+  // No damping, friction too large to slide: over the contact, kinetic (with rotation) plus
+  // elastic energy is conserved only if the wall's tangential spring 1/2 k_t |xi|^2 is counted.
+  Particles p;
+  p.add(0.0, 0.0, 0.5005, 1.0, false);
+  p.vx = {0.5};
+  p.vz = {-0.5};
+  DemSettings s;
+  s.gravity = {0.0, 0.0, 0.0};
+  s.wall = FlatWall{0.0};
+  s.contact.restitution = 1.0;
+  s.contact.mu = 100.0;
+  DemEngine e(p, s);
+  const double e0 = e.kineticEnergy() + e.elasticEnergy();
+  double maxErr = 0.0, maxSpring = 0.0;
+  long inContact = 0;
+  for (long k = 0; k < 200000 && !(inContact > 0 && e.particles().z[0] > 0.5); ++k) {
+    e.step();
+    if (e.particles().z[0] >= 0.5) continue;
+    ++inContact;
+    const double delta = 0.5 - e.particles().z[0];
+    maxSpring = std::max(maxSpring, (e.elasticEnergy() - 0.5 * s.contact.kn * delta * delta) / e0);
+    maxErr = std::max(maxErr, std::fabs(e.kineticEnergy() + e.elasticEnergy() - e0) / e0);
+  }
+  INFO(inContact << " steps in contact; tangential spring energy up to " << maxSpring << " of the total; max relative error " << maxErr);
+  CHECK(inContact > 20);
+  CHECK(maxSpring > 0.05);  // the spring does store a sizeable share
+  CHECK(maxErr < 2e-3);
+}
+
 TEST_CASE("An elastic frictionless gas conserves energy and momentum", "[dem][conservation]") {
   const double L = 10.94;  // 500 unit spheres at volume fraction 0.2
   Particles p;

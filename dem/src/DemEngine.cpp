@@ -254,7 +254,7 @@ double DemEngine::elasticEnergy() const {
   if (settings_.wall)
     for (std::size_t i = 0; i < p_.size(); ++i) {
       const double delta = settings_.wall->z0 - (p_.z[i] - p_.radius[i]);
-      if (delta > 0.0 && !p_.fixed(i)) e += 0.5 * law.kn * delta * delta;
+      if (delta > 0.0 && !p_.fixed(i)) e += contactEnergy(law, delta, wallXi_[i]);
     }
   return e;
 }
