@@ -59,6 +59,7 @@ TEST_CASE("Every example scene runs (shortened)", "[cli][examples]") {
       // Run end to end by its own test (test_campaign.cpp); here its plan.
       {"campaign plan", "campaign_smoke.toml", ""},
       {"campaign plan", "campaign_ar1.toml", ""},
+      {"campaign plan", "campaign_ar15.toml", ""},
       {"campaign plan", "campaign_paper.toml", ""},
   };
   int scenes = 0;
