@@ -9,13 +9,8 @@ hstop_points.csv and table2_reference.csv)."""
 import os
 import sys
 
-from figlib import ar_colors, plt, read_csv, save
+from figlib import ar_colors, hstop, plt, read_csv, save
 import numpy as np
-
-
-def hstop(theta, t1, t2, a):
-    t = np.tan(np.radians(theta))
-    return a * (np.tan(np.radians(t2)) - t) / (t - np.tan(np.radians(t1)))
 
 
 def row(table, ar):

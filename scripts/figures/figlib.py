@@ -98,6 +98,18 @@ def thickness_unit(hmax):
     return (1e3, "mm") if hmax < 0.1 else (1.0, "m")
 
 
+def hstop(theta, t1, t2, a):
+    """Eq. 1: h_stop/d = A (tan theta2 - tan theta) / (tan theta - tan theta1), angles in deg."""
+    t = np.tan(np.radians(theta))
+    return a * (np.tan(np.radians(t2)) - t) / (t - np.tan(np.radians(t1)))
+
+
+def theta_stop(h, t1, t2, a):
+    """Eq. 1 solved for theta (deg) at a layer thickness h (d)."""
+    r1, r2 = np.tan(np.radians(t1)), np.tan(np.radians(t2))
+    return np.degrees(np.arctan((a * r2 + h * r1) / (a + h)))
+
+
 def ar_colors(ars):
     cmap = plt.get_cmap("viridis")
     lo, hi = min(ars), max(ars)

@@ -3,14 +3,9 @@
 import os
 import sys
 
-from figlib import ar_colors, plt, read_csv, save
+from figlib import ar_colors, hstop, plt, read_csv, save
 import h5py
 import numpy as np
-
-
-def hstop(theta, t1, t2, a):
-    t = np.tan(np.radians(theta))
-    return a * (np.tan(np.radians(t2)) - t) / (t - np.tan(np.radians(t1)))
 
 
 def band(f, p, cov, x, eps=1e-6):

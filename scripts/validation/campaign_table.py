@@ -75,11 +75,12 @@ def main():
             points.append((float(r["H"]), float(r["theta_stop_deg"]), float(r["theta_stop_err"]), run))
     total = 0.0
     for H, ts, err, run in sorted(points):  # thin layers first
-        eq1 = theta_stop(H, t1, t2, A)
-        total += cpu_hours(run)
-        print(f"| {os.path.basename(run)} | {H:.2f} | {ts:.2f} ± {err:.2f} | {eq1:.2f} | {ts - eq1:+.2f} | {cpu_hours(run):.2f} |")
+        eq1, cost = theta_stop(H, t1, t2, A), cpu_hours(run)
+        total += cost
+        print(f"| {os.path.basename(run)} | {H:.2f} | {ts:.2f} ± {err:.2f} | {eq1:.2f} | {ts - eq1:+.2f} | {cost:.2f} |")
     steady = sum(cpu_hours(run) for run in glob.glob(os.path.join(a.dir, "runs", "steady_*")))
     print(f"\nCPU-hours: {total:.1f} for the h_stop runs, {steady:.1f} for the steady runs.")
+
 
 if __name__ == "__main__":
     main()

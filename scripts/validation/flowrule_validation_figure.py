@@ -10,19 +10,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../figures"))
-from figlib import np, plt, read_csv, save  # noqa: E402
-
-
-def hstop(theta, t1, t2, a):
-    """Eq. 1: h_stop/d = A (tan th2 - tan th) / (tan th - tan th1)."""
-    t = np.tan(np.radians(theta))
-    return a * (np.tan(np.radians(t2)) - t) / (t - np.tan(np.radians(t1)))
-
-
-def theta_stop(h, t1, t2, a):
-    """Eq. 1 solved for theta at a given h."""
-    r1, r2 = np.tan(np.radians(t1)), np.tan(np.radians(t2))
-    return np.degrees(np.arctan((a * r2 + h * r1) / (a + h)))
+from figlib import hstop, np, plt, read_csv, save, theta_stop  # noqa: E402
 
 
 def main():
@@ -83,6 +71,7 @@ def main():
     out = os.path.join(d, "flowrule_validation.png")
     save(fig, out)
     print(out)
+
 
 if __name__ == "__main__":
     main()
