@@ -125,7 +125,7 @@ TEST_CASE("The Verlet list of rods equals brute force on periodic configurations
     Bodies b;
     const double L = 8.0;
     for (int k = 0; k < 120; ++k) b.add(p, rod, {L * u(rng), L * u(rng), L * u(rng)}, aboutZ(6.28 * u(rng)));
-    for (std::size_t k = 0; k < b.size(); ++k) b.placeSpheres(k, p, L, L);
+    b.placeSpheres(0, b.size(), p, L, L);
     const Box box{L, L, L};
     NeighborList list(box, 0.1);
     list.build(p);
@@ -242,4 +242,55 @@ TEST_CASE("Rods renumbered by body follow the trajectory of rods that are not, t
   const Bodies& B = *renumbered->bodies();
   for (std::size_t k = 0; k < B.size(); ++k)
     for (std::uint32_t m = 0; m < B.count[k]; ++m) CHECK(own.body[B.first[k] + m] == static_cast<std::int32_t>(k));
+}
+
+TEST_CASE("Spheres are placed from their bodies in blocks: mixed shapes, long rods and any range give each body's rigid motion", "[dem][clump][rotation]") {
+  // Rods of 2, 5 and 11 spheres (the last longer than one placement pass), 37 bodies (blocks
+  // with spare lanes), random orientations and angular momenta, some near the periodic edges.
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const RodShape shapes[] = {makeRodShape(1.5), makeRodShape(3.0), makeRodShape(6.0)};
+  REQUIRE(shapes[2].spheres > 8);
+  const double L = 7.0;
+  Particles p;
+  Bodies b;
+  for (int k = 0; k < 37; ++k) {
+    Quaternion q{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
+    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (double& c : q) c /= n;
+    const double x = k % 4 == 0 ? L - 0.2 : L * u(rng), y = k % 5 == 0 ? 0.1 : L * u(rng);
+    const std::size_t body = b.add(p, shapes[(k * 7) % 3], {x, y, 3.0 * u(rng)}, q);
+    b.vx[body] = u(rng) - 0.5; b.vy[body] = u(rng) - 0.5; b.vz[body] = u(rng) - 0.5;
+    b.L[body] = {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
+  }
+  b.placeSpheres(0, b.size(), p, L, L);
+  for (std::size_t c = 0; c < b.size(); ++c) {
+    const Vector3 w = angularVelocity(b.q[c], b.L[c], b.inertia[c]);
+    for (std::uint32_t k = 0; k < b.count[c]; ++k) {
+      const std::size_t i = b.first[c] + k;
+      const Vector3 r = rotateToSpace(b.q[c], b.offset[i - b.firstParticle]);
+      INFO("body " << c << ", sphere " << k);
+      CHECK(std::fabs(Box::wrap(p.x[i] - (b.x[c] + r[0]), L)) < 1e-12);
+      CHECK(std::fabs(Box::wrap(p.y[i] - (b.y[c] + r[1]), L)) < 1e-12);
+      CHECK(p.x[i] >= 0.0);
+      CHECK(p.x[i] < L);
+      CHECK(p.y[i] >= 0.0);
+      CHECK(p.y[i] < L);
+      CHECK(std::fabs(p.z[i] - (b.z[c] + r[2])) < 1e-12);
+      CHECK(std::fabs(p.vx[i] - (b.vx[c] + w[1] * r[2] - w[2] * r[1])) < 1e-12);
+      CHECK(std::fabs(p.vy[i] - (b.vy[c] + w[2] * r[0] - w[0] * r[2])) < 1e-12);
+      CHECK(std::fabs(p.vz[i] - (b.vz[c] + w[0] * r[1] - w[1] * r[0])) < 1e-12);
+      CHECK(std::fabs(p.wx[i] - w[0]) + std::fabs(p.wy[i] - w[1]) + std::fabs(p.wz[i] - w[2]) < 1e-12);
+    }
+  }
+  // A body's spheres have the same bits whichever block and lane place it (the threads' ranges).
+  Particles q = p;
+  for (std::size_t b0 = 0; b0 < b.size(); b0 += 5) b.placeSpheres(b0, std::min<std::size_t>(b0 + 5, b.size()), q, L, L);
+  CHECK(q.x == p.x);
+  CHECK(q.y == p.y);
+  CHECK(q.z == p.z);
+  CHECK(q.vx == p.vx);
+  CHECK(q.vy == p.vy);
+  CHECK(q.vz == p.vz);
+  CHECK(q.wx == p.wx);
 }

@@ -1,5 +1,8 @@
 #include "granflow/dem/Bodies.hpp"
 
+#include "granflow/dem/NeighborList.hpp"
+
+#include <algorithm>
 #include <stdexcept>
 
 namespace granflow::dem {
@@ -39,25 +42,124 @@ std::size_t Bodies::add(Particles& p, const RodShape& shape, const Vector3& c, c
   return b;
 }
 
-void Bodies::placeSpheres(std::size_t b, Particles& p, double Lx, double Ly) const {
-  // One rotation matrix per body serves the angular velocity and every sphere's offset.
-  const RotationMatrix R = rotationMatrix(q[b]);
-  const Vector3 w = angularVelocity(R, L[b], inertia[b]);
-  for (std::uint32_t k = 0; k < count[b]; ++k) {
-    const std::size_t i = first[b] + k;
-    const Vector3 r = apply(R, offset[i - firstParticle]);
-    double px = x[b] + r[0], py = y[b] + r[1];
-    if (Lx > 0.0) px = px >= Lx ? px - Lx : px < 0.0 ? px + Lx : px;
-    if (Ly > 0.0) py = py >= Ly ? py - Ly : py < 0.0 ? py + Ly : py;
-    p.x[i] = px;
-    p.y[i] = py;
-    p.z[i] = z[b] + r[2];
-    p.vx[i] = vx[b] + w[1] * r[2] - w[2] * r[1];
-    p.vy[i] = vy[b] + w[2] * r[0] - w[0] * r[2];
-    p.vz[i] = vz[b] + w[0] * r[1] - w[1] * r[0];
-    p.wx[i] = w[0];
-    p.wy[i] = w[1];
-    p.wz[i] = w[2];
+void Bodies::loadRotationBlock(std::size_t b, int lanes, RotationBlock& B) const {
+  for (int j = 0; j < kRotationLanes; ++j) {
+    const std::size_t k = b + static_cast<std::size_t>(std::min(j, lanes - 1));
+    B.set(j, q[k], L[k], inertia[k]);
+  }
+}
+
+namespace {
+
+constexpr int W = kRotationLanes;
+/// Spheres per body placed in one pass (a longer body takes several).
+constexpr int kSpheresPerPass = 8;
+
+/// What the placement of sphere k of each lane reads besides its body's frame: the centre's
+/// position and velocity, and the sphere's body-frame offset.
+struct PlacementInput {
+  alignas(32) double centre[6][W];  // x, y, z, vx, vy, vz
+  alignas(32) double offset[3][kSpheresPerPass][W];
+};
+/// The spheres' x, y, z, vx, vy, vz (their angular velocity is the frame's w).
+struct PlacementOutput {
+  alignas(32) double v[6][kSpheresPerPass][W];
+};
+
+// Spheres [0, n) of every lane, in vector registers across the lanes: each lane computes exactly
+// what one body alone would (the periodic wrap as selects), so a sphere's bits depend neither on
+// its lane nor on how bodies fall into blocks.
+void placeLanes(const BodyFrameBlock& F, const PlacementInput& in, int n, double Lx, double Ly, PlacementOutput& out) {
+  for (int k = 0; k < n; ++k) {
+#pragma omp simd
+    for (int j = 0; j < W; ++j) {
+      const double o0 = in.offset[0][k][j], o1 = in.offset[1][k][j], o2 = in.offset[2][k][j];
+      const double r0 = F.R[0][j] * o0 + F.R[1][j] * o1 + F.R[2][j] * o2;
+      const double r1 = F.R[3][j] * o0 + F.R[4][j] * o1 + F.R[5][j] * o2;
+      const double r2 = F.R[6][j] * o0 + F.R[7][j] * o1 + F.R[8][j] * o2;
+      const double w0 = F.w[0][j], w1 = F.w[1][j], w2 = F.w[2][j];
+      double px = in.centre[0][j] + r0, py = in.centre[1][j] + r1;
+      px = Lx > 0.0 ? (px >= Lx ? px - Lx : px < 0.0 ? px + Lx : px) : px;
+      py = Ly > 0.0 ? (py >= Ly ? py - Ly : py < 0.0 ? py + Ly : py) : py;
+      out.v[0][k][j] = px;
+      out.v[1][k][j] = py;
+      out.v[2][k][j] = in.centre[2][j] + r2;
+      out.v[3][k][j] = in.centre[3][j] + w1 * r2 - w2 * r1;
+      out.v[4][k][j] = in.centre[4][j] + w2 * r0 - w0 * r2;
+      out.v[5][k][j] = in.centre[5][j] + w0 * r1 - w1 * r0;
+    }
+  }
+}
+
+}  // namespace
+
+void Bodies::placeBlock(std::size_t b, int lanes, const BodyFrameBlock& F, Particles& p, double Lx, double Ly) const {
+  PlacementInput in;
+  PlacementOutput out;
+  // Lane j holds body b + j; the spare lanes repeat the last body (their results are dropped).
+  const auto body = [&](int j) { return b + static_cast<std::size_t>(std::min(j, lanes - 1)); };
+  for (int j = 0; j < W; ++j) {
+    const std::size_t c = body(j);
+    in.centre[0][j] = x[c]; in.centre[1][j] = y[c]; in.centre[2][j] = z[c];
+    in.centre[3][j] = vx[c]; in.centre[4][j] = vy[c]; in.centre[5][j] = vz[c];
+  }
+  std::uint32_t most = 0;
+  for (int j = 0; j < lanes; ++j) most = std::max(most, count[b + static_cast<std::size_t>(j)]);
+  // Passes of kSpheresPerPass spheres per body; a body with fewer spheres repeats its last one.
+  for (std::uint32_t k0 = 0; k0 < most; k0 += kSpheresPerPass) {
+    const int n = static_cast<int>(std::min<std::uint32_t>(kSpheresPerPass, most - k0));
+    for (int j = 0; j < W; ++j) {
+      const std::size_t c = body(j);
+      for (int k = 0; k < n; ++k) {
+        const std::uint32_t kk = std::min(k0 + static_cast<std::uint32_t>(k), count[c] - 1);
+        const Vector3& o = offset[first[c] + kk - firstParticle];
+        in.offset[0][k][j] = o[0]; in.offset[1][k][j] = o[1]; in.offset[2][k][j] = o[2];
+      }
+    }
+    placeLanes(F, in, n, Lx, Ly, out);
+    for (int j = 0; j < lanes; ++j) {
+      const std::size_t c = b + static_cast<std::size_t>(j);
+      const std::uint32_t m = std::min<std::uint32_t>(count[c] - std::min(count[c], k0), static_cast<std::uint32_t>(n));
+      for (std::uint32_t k = 0; k < m; ++k) {
+        const std::size_t i = first[c] + k0 + k;
+        p.x[i] = out.v[0][k][j]; p.y[i] = out.v[1][k][j]; p.z[i] = out.v[2][k][j];
+        p.vx[i] = out.v[3][k][j]; p.vy[i] = out.v[4][k][j]; p.vz[i] = out.v[5][k][j];
+        p.wx[i] = F.w[0][j]; p.wy[i] = F.w[1][j]; p.wz[i] = F.w[2][j];
+      }
+    }
+  }
+}
+
+// The lever arms by minimum image (Box::wrapSelect has Box::wrap's value; as selects or as
+// branches measured the same on the AR 1.5 yardstick, 2026-12-25).
+void Bodies::gatherForces(std::size_t b0, std::size_t b1, const Particles& p, double Lx, double Ly) {
+  for (std::size_t b = b0; b < b1; ++b) {
+    double F0 = 0.0, F1 = 0.0, F2 = 0.0, T0 = 0.0, T1 = 0.0, T2 = 0.0;
+    for (std::uint32_t k = 0; k < count[b]; ++k) {
+      const std::size_t i = first[b] + k;
+      const double rx = Box::wrapSelect(p.x[i] - x[b], Lx), ry = Box::wrapSelect(p.y[i] - y[b], Ly), rz = p.z[i] - z[b];
+      const double fxi = p.fx[i], fyi = p.fy[i], fzi = p.fz[i];
+      F0 += fxi; F1 += fyi; F2 += fzi;
+      T0 += ry * fzi - rz * fyi + p.tx[i];
+      T1 += rz * fxi - rx * fzi + p.ty[i];
+      T2 += rx * fyi - ry * fxi + p.tz[i];
+    }
+    fx[b] = F0; fy[b] = F1; fz[b] = F2;
+    torque[b] = {T0, T1, T2};
+  }
+}
+
+// One rotation matrix per body serves the angular velocity and every sphere's offset; both are
+// formed for a block of bodies at a time in vector registers (a per-body scalar version took 15 %
+// of an AR 1.5 rod step: perf, 2026-12-25).
+void Bodies::placeSpheres(std::size_t b0, std::size_t b1, Particles& p, double Lx, double Ly) const {
+  RotationBlock block;
+  BodyFrameBlock frames;
+  for (std::size_t b = b0; b < b1; b += kRotationLanes) {
+    const int lanes = static_cast<int>(std::min<std::size_t>(kRotationLanes, b1 - b));
+    loadRotationBlock(b, lanes, block);
+    bodyFrames(block, frames);
+    placeBlock(b, lanes, frames, p, Lx, Ly);
   }
 }
 

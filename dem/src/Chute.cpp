@@ -99,7 +99,7 @@ void rainRods(Chute& c, const ChuteSpec& s, double Lx, double Ly) {
   std::stable_sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) { return placed[l][2] < placed[r][2]; });
   Bodies bodies;
   for (std::size_t k : order) bodies.add(c.particles, sh, placed[k], orientation[k]);
-  for (std::size_t b = 0; b < bodies.size(); ++b) bodies.placeSpheres(b, c.particles, Lx, Ly);
+  bodies.placeSpheres(0, bodies.size(), c.particles, Lx, Ly);
   c.bodies = std::move(bodies);
 }
 

@@ -91,7 +91,7 @@ DemEngine::DemEngine(Particles particles, Bodies bodies, const DemSettings& sett
     if (!p_.fixed(i) && (p_.body.size() != p_.size() || p_.body[i] < 0))
       throw DemError("clump engine: moving particle " + std::to_string(i) + " belongs to no body (free spheres and clumps do not mix yet)");
   checkTimeStep();
-  for (std::size_t b = 0; b < bodies_->size(); ++b) bodies_->placeSpheres(b, p_, settings_.box.Lx, settings_.box.Ly);
+  bodies_->placeSpheres(0, bodies_->size(), p_, settings_.box.Lx, settings_.box.Ly);
   renumber();
   list_.build(p_);
   computeForces();
@@ -119,7 +119,7 @@ DemEngine::DemEngine(const EngineState& st, const DemSettings& settings)
 
 void DemEngine::syncSpheres() const {
   if (!spheresBehind_) return;
-  for (std::size_t b = 0; b < bodies_->size(); ++b) bodies_->placeSpheres(b, p_, settings_.box.Lx, settings_.box.Ly);
+  bodies_->placeSpheres(0, bodies_->size(), p_, settings_.box.Lx, settings_.box.Ly);
   spheresBehind_ = false;
 }
 
@@ -667,17 +667,17 @@ void DemEngine::driftBodies(std::size_t b0, std::size_t b1) {
   }
   // The free rotations kRotationLanes bodies at a time (a short last block repeats its last
   // body in the spare lanes, whose results are dropped): every lane computes as one body would.
+  // Then their spheres placed from the block's new orientations (Bodies::placeSpheres' steps).
   RotationBlock block;
+  BodyFrameBlock frames;
   for (std::size_t b = b0; b < b1; b += kRotationLanes) {
     const int lanes = static_cast<int>(std::min<std::size_t>(kRotationLanes, b1 - b));
-    for (int j = 0; j < kRotationLanes; ++j) {
-      const std::size_t k = b + static_cast<std::size_t>(std::min(j, lanes - 1));
-      block.set(j, B.q[k], B.L[k], B.inertia[k]);
-    }
+    B.loadRotationBlock(b, lanes, block);
     freeRotation(block, dt);
     for (int j = 0; j < lanes; ++j) block.get(j, B.q[b + static_cast<std::size_t>(j)], B.L[b + static_cast<std::size_t>(j)]);
+    bodyFrames(block, frames);
+    B.placeBlock(b, lanes, frames, p_, Lx, Ly);
   }
-  for (std::size_t b = b0; b < b1; ++b) B.placeSpheres(b, p_, Lx, Ly);
 }
 
 // Bodies [b0, b1): their spheres' forces gathered, the second half kick and the loss and
@@ -710,21 +710,7 @@ void DemEngine::stepBodies() {
 }
 
 void DemEngine::gatherToBodies(std::size_t b0, std::size_t b1) {
-  Bodies& B = *bodies_;
-  const double Lx = settings_.box.Lx, Ly = settings_.box.Ly;
-  for (std::size_t b = b0; b < b1; ++b) {
-    double F[3] = {0.0, 0.0, 0.0}, T[3] = {0.0, 0.0, 0.0};
-    for (std::uint32_t k = 0; k < B.count[b]; ++k) {
-      const std::size_t i = B.first[b] + k;
-      const double rx = Box::wrap(p_.x[i] - B.x[b], Lx), ry = Box::wrap(p_.y[i] - B.y[b], Ly), rz = p_.z[i] - B.z[b];
-      F[0] += p_.fx[i]; F[1] += p_.fy[i]; F[2] += p_.fz[i];
-      T[0] += ry * p_.fz[i] - rz * p_.fy[i] + p_.tx[i];
-      T[1] += rz * p_.fx[i] - rx * p_.fz[i] + p_.ty[i];
-      T[2] += rx * p_.fy[i] - ry * p_.fx[i] + p_.tz[i];
-    }
-    B.fx[b] = F[0]; B.fy[b] = F[1]; B.fz[b] = F[2];
-    B.torque[b] = {T[0], T[1], T[2]};
-  }
+  bodies_->gatherForces(b0, b1, p_, settings_.box.Lx, settings_.box.Ly);
 }
 
 void DemEngine::check() const {

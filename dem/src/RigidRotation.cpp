@@ -126,6 +126,28 @@ void freeRotation(RotationBlock& B, double dt) {
   }
 }
 
+void bodyFrames(const RotationBlock& B, BodyFrameBlock& F) {
+#pragma omp simd
+  for (int j = 0; j < W; ++j) {
+    const double w = B.q[0][j], x = B.q[1][j], y = B.q[2][j], z = B.q[3][j];
+    // rotationMatrix(q), lane by lane.
+    const double r00 = 1.0 - 2.0 * (y * y + z * z), r01 = 2.0 * (x * y - w * z), r02 = 2.0 * (x * z + w * y);
+    const double r10 = 2.0 * (x * y + w * z), r11 = 1.0 - 2.0 * (x * x + z * z), r12 = 2.0 * (y * z - w * x);
+    const double r20 = 2.0 * (x * z - w * y), r21 = 2.0 * (y * z + w * x), r22 = 1.0 - 2.0 * (x * x + y * y);
+    F.R[0][j] = r00; F.R[1][j] = r01; F.R[2][j] = r02;
+    F.R[3][j] = r10; F.R[4][j] = r11; F.R[5][j] = r12;
+    F.R[6][j] = r20; F.R[7][j] = r21; F.R[8][j] = r22;
+    // L in the body frame (R^T L), over the principal moments, back to space (R).
+    const double Lx = B.L[0][j], Ly = B.L[1][j], Lz = B.L[2][j];
+    const double b0 = r00 * Lx + r10 * Ly + r20 * Lz, b1 = r01 * Lx + r11 * Ly + r21 * Lz, b2 = r02 * Lx + r12 * Ly + r22 * Lz;
+    const double I0 = B.inertia[0][j], I1 = B.inertia[1][j], I2 = B.inertia[2][j];
+    const double o0 = I0 > 0.0 ? b0 / I0 : 0.0, o1 = I1 > 0.0 ? b1 / I1 : 0.0, o2 = I2 > 0.0 ? b2 / I2 : 0.0;
+    F.w[0][j] = r00 * o0 + r01 * o1 + r02 * o2;
+    F.w[1][j] = r10 * o0 + r11 * o1 + r12 * o2;
+    F.w[2][j] = r20 * o0 + r21 * o1 + r22 * o2;
+  }
+}
+
 void freeRotation(Quaternion& q, Vector3& L, const Vector3& inertia, double dt) {
   // One body in every lane of a block: the same operations as the engine's blocks.
   RotationBlock B;

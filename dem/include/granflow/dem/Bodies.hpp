@@ -31,8 +31,18 @@ struct Bodies {
 
   /// Adds a rod of `shape` at centre c with orientation q; its spheres are appended to p.
   std::size_t add(Particles& p, const RodShape& shape, const Vector3& c, const Quaternion& q);
-  /// Positions and velocities of body b's spheres from its state (periodic lengths Lx, Ly; 0 = open).
-  void placeSpheres(std::size_t b, Particles& p, double Lx, double Ly) const;
+  /// Positions and velocities of the spheres of bodies [b0, b1) from their states (periodic
+  /// lengths Lx, Ly; 0 = open), kRotationLanes bodies at a time (loadRotationBlock, bodyFrames,
+  /// placeBlock): every path that places spheres goes through these, so they get the same bits.
+  void placeSpheres(std::size_t b0, std::size_t b1, Particles& p, double Lx, double Ly) const;
+  /// Bodies [b, b + lanes) into the lanes of B (lanes <= kRotationLanes); the spare lanes repeat
+  /// the last body (their results are dropped).
+  void loadRotationBlock(std::size_t b, int lanes, RotationBlock& B) const;
+  /// The total force and the torque about the centre of mass of bodies [b0, b1) from their
+  /// spheres' forces and torques (each body's spheres summed in order).
+  void gatherForces(std::size_t b0, std::size_t b1, const Particles& p, double Lx, double Ly);
+  /// The spheres of bodies [b, b + lanes) placed from their frames F (lane j: body b + j).
+  void placeBlock(std::size_t b, int lanes, const BodyFrameBlock& F, Particles& p, double Lx, double Ly) const;
 };
 
 }  // namespace granflow::dem

@@ -63,6 +63,16 @@ struct RotationBlock {
 /// lane nor on the other lanes, and a run's bits not on how bodies fall into blocks.
 void freeRotation(RotationBlock& block, double dt);
 
+/// Each lane's rotation matrix (row-major: R[3 r + c][lane]) and space-frame angular velocity
+/// w = R diag(1/I) R^T L (zero about an axis of zero moment): what placing a body's spheres
+/// needs, for a block of bodies at a time in vector registers.
+struct BodyFrameBlock {
+  alignas(32) double R[9][kRotationLanes];
+  alignas(32) double w[3][kRotationLanes];
+};
+/// The frames of every lane of B (as freeRotation: each lane exactly the operations of one body).
+void bodyFrames(const RotationBlock& B, BodyFrameBlock& F);
+
 /// Angular velocity in the space frame for angular momentum L, with q's rotation matrix
 /// (callers that also rotate offsets form R once).
 inline Vector3 angularVelocity(const RotationMatrix& R, const Vector3& L, const Vector3& I) {
