@@ -537,3 +537,65 @@ TEST_CASE("A team given fewer threads than its parts (a nested region) runs the 
   CHECK(one.wy == nested.wy);
   CHECK(one.fz == nested.fz);
 }
+
+TEST_CASE("The list's test moves with the flow: a uniform drift keeps the list, a sheared chute flow keeps every contact in it", "[dem][neighbors]") {
+  SECTION("a gas drifting as one keeps its first list over many skins") {
+    Particles p;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        for (int c = 0; c < 3; ++c) p.add(2.0 * a + 0.5, 2.0 * b + 0.5, 2.0 * c + 0.5, 1.0, false);
+    p.vx.assign(p.size(), 1.0);
+    p.vy.assign(p.size(), 0.5);
+    DemSettings s;
+    s.box = {6.0, 6.0, 6.0};
+    s.gravity = {0.0, 0.0, 0.0};
+    s.dt = 1e-4;
+    DemEngine e(p, s);
+    e.run(6000);  // 0.67 d of travel: 13 half-skins, at each of which the plain displacement test rebuilt
+    CHECK(e.neighbors().rebuilds() == 1);
+    CHECK(e.particles().x[0] == Approx(1.1).margin(1e-9));
+  }
+  SECTION("a chute flow at 60 deg: every touching pair is in the list, though spheres move past skin/2") {
+    ChuteSpec cs;
+    cs.L = 6.0;
+    cs.W = 4.0;
+    cs.H = 3.0;
+    Chute c = buildChute(cs);
+    DemSettings ds;
+    ds.box = c.box;
+    ds.contact.kn = ds.contact.kt = 2e5;
+    ds.dt = 1.2e-4;
+    ds.lossBelowZ = -1.6;
+    ds.renumberSpheres = true;
+    DemEngine e(c.particles, ds);
+    e.run(static_cast<long>(6.0 / ds.dt));  // rain onto the base
+    e.setGravity(tiltedGravity(60.0));
+    e.run(static_cast<long>(1.0 / ds.dt));  // flowing
+    double farthest = 0.0;  // the largest displacement from a list's reference the list survived
+    long missing = 0, checked = 0;
+    const long built = e.neighbors().rebuilds();
+    for (int k = 0; k < 3000; ++k) {
+      e.run(1);
+      const Particles& q = e.particles();
+      const NeighborList& list = e.neighbors();
+      std::set<std::pair<std::uint32_t, std::uint32_t>> held;
+      for (const auto& pr : list.pairs()) held.insert({pr.i, pr.j});
+      for (const auto& pr : bruteForcePairs(q, ds.box, 0.0)) {
+        if (q.fixed(pr.first) && q.fixed(pr.second)) continue;
+        ++checked;
+        missing += held.count({std::min(pr.first, pr.second), std::max(pr.first, pr.second)}) == 0 ? 1 : 0;
+      }
+      for (std::size_t i = 0; i < q.size(); ++i) {
+        if (q.fixed(i)) continue;
+        const double dx = Box::wrap(q.x[i] - list.referenceX()[i], ds.box.Lx), dy = Box::wrap(q.y[i] - list.referenceY()[i], ds.box.Ly),
+                     dz = q.z[i] - list.referenceZ()[i];
+        farthest = std::max(farthest, std::sqrt(dx * dx + dy * dy + dz * dz));
+      }
+    }
+    INFO("touching pairs checked " << checked << ", list builds " << e.neighbors().rebuilds() - built << ", farthest " << farthest << " d");
+    CHECK(checked > 100000);
+    CHECK(missing == 0);
+    CHECK(farthest > 0.6 * ds.skin);  // the plain test would have rebuilt at 0.5 skin
+    CHECK(e.neighbors().rebuilds() - built > 3);
+  }
+}

@@ -110,7 +110,8 @@ DemEngine::DemEngine(const EngineState& st, const DemSettings& settings)
   if (origin_.size() != p_.size() || (bodies_ && bodyOrigin_.size() != bodies_->size()))
     throw DemError("engine state: the sphere or body numbering has the wrong length");
   checkTimeStep();
-  list_.restore(st.pairs, st.listX0, st.listY0, st.listZ0, st.listRebuilds);
+  list_.restore(p_, st.pairs, st.listX0, st.listY0, st.listZ0, st.listRebuilds, st.listDrift);
+  listBuiltStep_ = st.listBuiltStep;
   time_ = st.time;
   maxOverlapSeen_ = st.maxOverlapSeen;
   steps_ = st.steps;
@@ -132,6 +133,8 @@ EngineState DemEngine::state() const {
   st.listY0 = list_.referenceY();
   st.listZ0 = list_.referenceZ();
   st.listRebuilds = list_.rebuilds();
+  st.listDrift = list_.drift();
+  st.listBuiltStep = listBuiltStep_;
   st.wallXi = wallXi_;
   st.bodies = bodies_;
   st.origin = origin_;
@@ -175,10 +178,14 @@ void DemEngine::renumber() {
   list_.renumber(order);
 }
 
+// Steps are counted from the list's build to the step under way (steps_ of them done before it).
+double DemEngine::sinceListBuild(long step) const { return static_cast<double>(step - listBuiltStep_) * settings_.dt; }
+
 void DemEngine::updateList() {
-  if (!list_.needsBuild(p_, 0, p_.size())) return;
+  if (!list_.needsBuild(p_, 0, p_.size(), sinceListBuild(steps_))) return;
   renumber();
   list_.build(p_);
+  listBuiltStep_ = steps_;
 }
 
 void DemEngine::rebuildListInTeam(int me, int team) {
@@ -581,12 +588,12 @@ long DemEngine::stepInTeam(long steps) {
         for (int t = me; t < parts; t += team) driftBodies(firstBody(t), firstBody(t + 1));
         barrier.wait();  // every sphere placed
         const std::size_t m = static_cast<std::size_t>(me), k = static_cast<std::size_t>(team);
-        moved = list_.needsBuild(p_, n * m / k, n * (m + 1) / k);
+        moved = list_.needsBuild(p_, n * m / k, n * (m + 1) / k, sinceListBuild(steps_ + s));
       } else {
         for (int t = me; t < parts; t += team) {
           const std::size_t b = owned_[static_cast<std::size_t>(t)], e = owned_[static_cast<std::size_t>(t) + 1];
           kickDrift(b, e);
-          moved = moved || list_.needsBuild(p_, b, e);
+          moved = moved || list_.needsBuild(p_, b, e, sinceListBuild(steps_ + s));
         }
         busy += cycleStamp() - t0;
       }
@@ -599,6 +606,7 @@ long DemEngine::stepInTeam(long steps) {
         rebuildListInTeam(me, team);
 #pragma omp single
         {
+          listBuiltStep_ = steps_ + s;
           if (partitionStale(parts)) partitionSpheres(parts);
         }
       }

@@ -1,13 +1,25 @@
 #pragma once
-// The Verlet list's displacement test as one vector pass (ListDisplacement.cpp, compiled without
+// The Verlet list's validity test as one vector pass (ListDisplacement.cpp, compiled without
 // trap semantics so that its selects vectorise).
 #include <cstddef>
 
 namespace granflow::dem {
 
-/// The largest squared minimum-image displacement of points [b, e) from their reference
-/// (x0, y0, z0), each direction periodic when its L > 0.
-double largestDisplacement2(const double* x, const double* y, const double* z, const double* x0, const double* y0,
-                            const double* z0, std::size_t b, std::size_t e, double Lx, double Ly, double Lz);
+/// What the test reads: positions now and at the build, the spheres' inverse masses (0: fixed),
+/// the periodic lengths (0: open), the frame shift U (the list's drift times the time since the
+/// build), the z band in which a moving sphere can touch a fixed one, and the skin.
+struct ListDisplacementTest {
+  const double *x, *y, *z, *x0, *y0, *z0, *invMass;
+  double Lx, Ly, Lz;
+  double Ux, Uy, Uz;
+  double bandLo, bandHi;
+  double skin;
+};
+
+/// Whether a pair of spheres [b, e) with one another or with a fixed sphere may have come closer
+/// than the list's reach since the build (NeighborList::needsBuild): a moving sphere displaced
+/// by more than skin/2 from the shifted frame, or, inside the fixed spheres' band, by more than
+/// the skin itself.
+bool listMayMissPairs(const ListDisplacementTest& t, std::size_t b, std::size_t e);
 
 }  // namespace granflow::dem

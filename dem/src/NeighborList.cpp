@@ -11,13 +11,25 @@ namespace granflow::dem {
 
 NeighborList::NeighborList(const Box& box, double skin) : box_(box), skin_(skin) {}
 
-bool NeighborList::needsBuild(const Particles& p, std::size_t begin, std::size_t end) const {
+bool NeighborList::needsBuild(const Particles& p, std::size_t begin, std::size_t end, double elapsed) const {
   if (x0_.size() != p.size()) return true;
-  // One vector pass to the largest displacement, not a branch per sphere: the list is kept far
-  // more often than rebuilt. (A NaN position passes here; the kick's finiteness check stops it.)
-  const double largest = largestDisplacement2(p.x.data(), p.y.data(), p.z.data(), x0_.data(), y0_.data(), z0_.data(), begin,
-                                              end, box_.Lx, box_.Ly, box_.Lz);
-  return largest > 0.25 * skin_ * skin_;
+  const ListDisplacementTest t{p.x.data(), p.y.data(), p.z.data(), x0_.data(), y0_.data(), z0_.data(), p.invMass.data(),
+                               box_.Lx, box_.Ly, box_.Lz, drift_[0] * elapsed, drift_[1] * elapsed, drift_[2] * elapsed,
+                               bandLo_, bandHi_, skin_};
+  return listMayMissPairs(t, begin, end);
+}
+
+void NeighborList::findFixedBand(const Particles& p) {
+  // A moving sphere touches a fixed one only within r_i + r_k < 2 r_max of its height.
+  double rmax = 0.0, lo = 1e300, hi = -1e300;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    rmax = std::max(rmax, p.radius[i]);
+    if (!p.fixed(i)) continue;
+    lo = std::min(lo, p.z[i]);
+    hi = std::max(hi, p.z[i]);
+  }
+  bandLo_ = lo - 2.0 * rmax;
+  bandHi_ = hi + 2.0 * rmax;
 }
 
 void NeighborList::buildInTeam(const Particles& p, int me, int team) {
@@ -215,6 +227,18 @@ void NeighborList::finishBuild(const Particles& p, int team) {
   x0_ = p.x;
   y0_ = p.y;
   z0_ = p.z;
+  double vlo[3] = {1e300, 1e300, 1e300}, vhi[3] = {-1e300, -1e300, -1e300};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.fixed(i)) continue;
+    const double v[3] = {p.vx[i], p.vy[i], p.vz[i]};
+    for (int k = 0; k < 3; ++k) {
+      vlo[k] = std::min(vlo[k], v[k]);
+      vhi[k] = std::max(vhi[k], v[k]);
+    }
+  }
+  // (a NaN velocity is left out by min and max; the kick's check stops the run)
+  for (int k = 0; k < 3; ++k) drift_[static_cast<std::size_t>(k)] = vlo[k] <= vhi[k] ? 0.5 * (vlo[k] + vhi[k]) : 0.0;
+  findFixedBand(p);
   indexBySphere(p.size());
   ++rebuilds_;
 }
@@ -238,12 +262,14 @@ void NeighborList::indexBySphere(std::size_t n) {
   for (std::size_t k = 0; k < pairs_.size(); ++k) asJ_[fill[pairs_[k].j]++] = static_cast<std::uint32_t>(k);
 }
 
-void NeighborList::restore(std::vector<Pair> pairs, std::vector<double> x0, std::vector<double> y0, std::vector<double> z0,
-                           long rebuilds) {
+void NeighborList::restore(const Particles& p, std::vector<Pair> pairs, std::vector<double> x0, std::vector<double> y0,
+                           std::vector<double> z0, long rebuilds, const std::array<double, 3>& drift) {
   pairs_ = std::move(pairs);
   x0_ = std::move(x0);
   y0_ = std::move(y0);
   z0_ = std::move(z0);
+  drift_ = drift;
+  findFixedBand(p);
   indexBySphere(x0_.size());
   rebuilds_ = rebuilds;
 }

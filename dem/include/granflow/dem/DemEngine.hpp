@@ -60,6 +60,8 @@ struct EngineState {
   std::vector<Pair> pairs;
   std::vector<double> listX0, listY0, listZ0;  ///< Verlet displacement reference
   long listRebuilds = 0;
+  std::array<double, 3> listDrift{};  ///< the list test's frame velocity (NeighborList::drift)
+  long listBuiltStep = 0;             ///< the step at which the list was built
   std::vector<std::array<double, 3>> wallXi;
   std::optional<Bodies> bodies;  ///< clump scenes only
   /// Sphere k is sphere origin[k] of the particles the run began with, body k body bodyOrigin[k]
@@ -209,6 +211,9 @@ class DemEngine {
   long partitionGeneration_ = -1;
   double time_ = 0.0, tcMin_ = 0.0, maxOverlapSeen_ = 0.0;
   long steps_ = 0, collisions_ = 0;
+  long listBuiltStep_ = 0;  ///< steps_ when the list was last built
+  /// Time from the list's build to the step numbered `step` (steps_ of them done before it).
+  double sinceListBuild(long step) const;
   bool recordContacts_ = false;
 };
 
