@@ -538,7 +538,7 @@ TEST_CASE("A team given fewer threads than its parts (a nested region) runs the 
   CHECK(one.fz == nested.fz);
 }
 
-TEST_CASE("The list's test moves with the flow: a uniform drift keeps the list, a sheared chute flow keeps every contact in it", "[dem][neighbors]") {
+TEST_CASE("The list's test moves with the flow: a uniform drift or a simple shear keeps the list, a sheared chute flow keeps every contact in it", "[dem][neighbors]") {
   SECTION("a gas drifting as one keeps its first list over many skins") {
     Particles p;
     for (int a = 0; a < 3; ++a)
@@ -554,6 +554,25 @@ TEST_CASE("The list's test moves with the flow: a uniform drift keeps the list, 
     e.run(6000);  // 0.67 d of travel: 13 half-skins, at each of which the plain displacement test rebuilt
     CHECK(e.neighbors().rebuilds() == 1);
     CHECK(e.particles().x[0] == Approx(1.1).margin(1e-9));
+  }
+  SECTION("a gas in simple shear keeps its list until the shear alone could close a skin") {
+    Particles p;
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b)
+        for (int c = 0; c < 4; ++c) p.add(2.0 * a + 0.5, 2.0 * b + 0.5, 2.0 * c + 0.5, 1.0, false);
+    for (std::size_t i = 0; i < p.size(); ++i) p.vx[i] = 0.5 * p.z[i];  // shear rate 0.5
+    DemSettings s;
+    s.box = {8.0, 8.0, 0.0};
+    s.gravity = {0.0, 0.0, 0.0};
+    s.dt = 1e-4;
+    DemEngine e(p, s);
+    // The frame follows the shear exactly, so only its bound counts: two neighbours 2 r_max + D
+    // apart in z separate by 0.5 t (1 + D); a build is due once (0.1 (1 - 0.5 t) - 0.5 t) / 2 = 0,
+    // t = 0.18 tau. A frame without shear rebuilds after 0.1 / 3 = 0.03 tau (0 to 3 d/tau).
+    e.run(1700);
+    CHECK(e.neighbors().rebuilds() == 1);
+    e.run(300);
+    CHECK(e.neighbors().rebuilds() == 2);
   }
   SECTION("a chute flow at 60 deg: every touching pair is in the list, though spheres move past skin/2") {
     ChuteSpec cs;
@@ -596,6 +615,6 @@ TEST_CASE("The list's test moves with the flow: a uniform drift keeps the list, 
     CHECK(checked > 100000);
     CHECK(missing == 0);
     CHECK(farthest > 0.6 * ds.skin);  // the plain test would have rebuilt at 0.5 skin
-    CHECK(e.neighbors().rebuilds() - built > 3);
+    CHECK(e.neighbors().rebuilds() - built >= 2);  // several of the list's lifetimes
   }
 }

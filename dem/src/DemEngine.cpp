@@ -110,7 +110,7 @@ DemEngine::DemEngine(const EngineState& st, const DemSettings& settings)
   if (origin_.size() != p_.size() || (bodies_ && bodyOrigin_.size() != bodies_->size()))
     throw DemError("engine state: the sphere or body numbering has the wrong length");
   checkTimeStep();
-  list_.restore(p_, st.pairs, st.listX0, st.listY0, st.listZ0, st.listRebuilds, st.listDrift);
+  list_.restore(p_, st.pairs, st.listX0, st.listY0, st.listZ0, st.listRebuilds, st.listFrame);
   listBuiltStep_ = st.listBuiltStep;
   time_ = st.time;
   maxOverlapSeen_ = st.maxOverlapSeen;
@@ -133,7 +133,7 @@ EngineState DemEngine::state() const {
   st.listY0 = list_.referenceY();
   st.listZ0 = list_.referenceZ();
   st.listRebuilds = list_.rebuilds();
-  st.listDrift = list_.drift();
+  st.listFrame = list_.frame();
   st.listBuiltStep = listBuiltStep_;
   st.wallXi = wallXi_;
   st.bodies = bodies_;

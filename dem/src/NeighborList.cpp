@@ -14,17 +14,21 @@ NeighborList::NeighborList(const Box& box, double skin) : box_(box), skin_(skin)
 bool NeighborList::needsBuild(const Particles& p, std::size_t begin, std::size_t end, double elapsed) const {
   if (x0_.size() != p.size()) return true;
   const ListDisplacementTest t{p.x.data(), p.y.data(), p.z.data(), x0_.data(), y0_.data(), z0_.data(), p.invMass.data(),
-                               box_.Lx, box_.Ly, box_.Lz, drift_[0] * elapsed, drift_[1] * elapsed, drift_[2] * elapsed,
-                               bandLo_, bandHi_, skin_};
+                               box_.Lx, box_.Ly, box_.Lz, frame_[0] * elapsed, frame_[1] * elapsed, frame_[2] * elapsed,
+                               frame_[3] * elapsed, rMaxMoving_, bandLo_, bandHi_, skin_};
   return listMayMissPairs(t, begin, end);
 }
 
-void NeighborList::findFixedBand(const Particles& p) {
+void NeighborList::findReach(const Particles& p) {
   // A moving sphere touches a fixed one only within r_i + r_k < 2 r_max of its height.
   double rmax = 0.0, lo = 1e300, hi = -1e300;
+  rMaxMoving_ = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     rmax = std::max(rmax, p.radius[i]);
-    if (!p.fixed(i)) continue;
+    if (!p.fixed(i)) {
+      rMaxMoving_ = std::max(rMaxMoving_, p.radius[i]);
+      continue;
+    }
     lo = std::min(lo, p.z[i]);
     hi = std::max(hi, p.z[i]);
   }
@@ -227,18 +231,30 @@ void NeighborList::finishBuild(const Particles& p, int team) {
   x0_ = p.x;
   y0_ = p.y;
   z0_ = p.z;
-  double vlo[3] = {1e300, 1e300, 1e300}, vhi[3] = {-1e300, -1e300, -1e300};
+  // The frame: vx = vx0 + shear z by least squares over the moving spheres (the shear of a chute
+  // flow), vy and vz their midranges. (A NaN velocity makes the frame NaN, which the test reads as
+  // a rebuild at every step; the kick's check stops the run.)
+  double n = 0.0, sz = 0.0, szz = 0.0, su = 0.0, szu = 0.0, vlo[2] = {1e300, 1e300}, vhi[2] = {-1e300, -1e300};
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.fixed(i)) continue;
-    const double v[3] = {p.vx[i], p.vy[i], p.vz[i]};
-    for (int k = 0; k < 3; ++k) {
-      vlo[k] = std::min(vlo[k], v[k]);
-      vhi[k] = std::max(vhi[k], v[k]);
-    }
+    n += 1.0;
+    sz += p.z[i];
+    su += p.vx[i];
+    vlo[0] = std::min(vlo[0], p.vy[i]); vhi[0] = std::max(vhi[0], p.vy[i]);
+    vlo[1] = std::min(vlo[1], p.vz[i]); vhi[1] = std::max(vhi[1], p.vz[i]);
   }
-  // (a NaN velocity is left out by min and max; the kick's check stops the run)
-  for (int k = 0; k < 3; ++k) drift_[static_cast<std::size_t>(k)] = vlo[k] <= vhi[k] ? 0.5 * (vlo[k] + vhi[k]) : 0.0;
-  findFixedBand(p);
+  frame_ = {0.0, 0.0, 0.0, 0.0};
+  if (n > 0.0) {
+    const double zm = sz / n, um = su / n;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.fixed(i)) continue;
+      szz += (p.z[i] - zm) * (p.z[i] - zm);
+      szu += (p.z[i] - zm) * (p.vx[i] - um);
+    }
+    const double shear = szz > 0.0 ? szu / szz : 0.0;
+    frame_ = {um - shear * zm, shear, 0.5 * (vlo[0] + vhi[0]), 0.5 * (vlo[1] + vhi[1])};
+  }
+  findReach(p);
   indexBySphere(p.size());
   ++rebuilds_;
 }
@@ -263,13 +279,13 @@ void NeighborList::indexBySphere(std::size_t n) {
 }
 
 void NeighborList::restore(const Particles& p, std::vector<Pair> pairs, std::vector<double> x0, std::vector<double> y0,
-                           std::vector<double> z0, long rebuilds, const std::array<double, 3>& drift) {
+                           std::vector<double> z0, long rebuilds, const std::array<double, 4>& frame) {
   pairs_ = std::move(pairs);
   x0_ = std::move(x0);
   y0_ = std::move(y0);
   z0_ = std::move(z0);
-  drift_ = drift;
-  findFixedBand(p);
+  frame_ = frame;
+  findReach(p);
   indexBySphere(x0_.size());
   rebuilds_ = rebuilds;
 }

@@ -229,7 +229,7 @@ void writeEngineState(Hdf5Writer& h5, const dem::EngineState& st, const std::str
   h5.dataset(root + "/list/x0", st.listX0);
   h5.dataset(root + "/list/y0", st.listY0);
   h5.dataset(root + "/list/z0", st.listZ0);
-  h5.dataset(root + "/list/drift", std::vector<double>(st.listDrift.begin(), st.listDrift.end()));
+  h5.dataset(root + "/list/frame", std::vector<double>(st.listFrame.begin(), st.listFrame.end()));
   h5.dataset(root + "/list/built_step", std::vector<double>{static_cast<double>(st.listBuiltStep)});
   h5.dataset(root + "/wall_xi", flatten(st.wallXi), {st.wallXi.size(), 3});
   if (!st.origin.empty()) h5.dataset(root + "/particles/origin", std::vector<double>(st.origin.begin(), st.origin.end()));
@@ -403,13 +403,13 @@ dem::EngineState readEngineState(const Hdf5Reader& h5, const std::string& root) 
   st.steps = static_cast<long>(clock[2]);
   st.collisions = static_cast<long>(clock[3]);
   st.listRebuilds = static_cast<long>(clock[4]);
-  // The list test's frame (absent before 2026-12-25: no drift, the plain displacement test).
-  if (h5.exists(root + "/list/drift")) {
-    const auto drift = h5.dataset(root + "/list/drift");
+  // The list test's frame (absent before 2026-12-25: none, the plain displacement test).
+  if (h5.exists(root + "/list/frame")) {
+    const auto frame = h5.dataset(root + "/list/frame");
     const auto built = h5.exists(root + "/list/built_step") ? h5.dataset(root + "/list/built_step") : std::vector<double>();
-    if (drift.size() != 3 || !finite(drift.data(), 3) || built.size() != 1 || !(built[0] >= 0.0 && built[0] <= clock[2] && built[0] == std::floor(built[0])))
-      throw InputError(file.string() + ": the Verlet list's drift or build step is damaged (3 finite velocities; a whole step, at most the engine's)");
-    st.listDrift = {drift[0], drift[1], drift[2]};
+    if (frame.size() != 4 || !finite(frame.data(), 4) || built.size() != 1 || !(built[0] >= 0.0 && built[0] <= clock[2] && built[0] == std::floor(built[0])))
+      throw InputError(file.string() + ": the Verlet list's frame or build step is damaged (4 finite values; a whole step, at most the engine's)");
+    st.listFrame = {frame[0], frame[1], frame[2], frame[3]};
     st.listBuiltStep = static_cast<long>(built[0]);
   } else {
     st.listBuiltStep = st.steps;

@@ -60,7 +60,7 @@ struct EngineState {
   std::vector<Pair> pairs;
   std::vector<double> listX0, listY0, listZ0;  ///< Verlet displacement reference
   long listRebuilds = 0;
-  std::array<double, 3> listDrift{};  ///< the list test's frame velocity (NeighborList::drift)
+  std::array<double, 4> listFrame{};  ///< the list test's frame velocity (NeighborList::frame)
   long listBuiltStep = 0;             ///< the step at which the list was built
   std::vector<std::array<double, 3>> wallXi;
   std::optional<Bodies> bodies;  ///< clump scenes only

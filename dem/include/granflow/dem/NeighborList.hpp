@@ -46,18 +46,21 @@ class NeighborList {
   /// Whether the list needs a build, from particles [begin, end) alone (threads check their
   /// ranges), `elapsed` tau after the last build: it was never built for p's count, or a pair may
   /// have come within reach that the list does not hold. Two moving spheres come a skin closer
-  /// only if one of them moved more than skin/2 in any frame that translates uniformly, so the
-  /// test measures each moving sphere's displacement from the frame that moves with the list's
-  /// drift (drift() times elapsed) against skin/2, and, for a moving sphere inside the band where
-  /// it could touch a fixed sphere (the base does not move), its plain displacement against the
-  /// whole skin. A chute flow sheared from u_b at the base to u_s at the surface then keeps its
-  /// list for skin / (u_s - u_b) instead of skin / (2 u_s). The engine then renumbers the spheres
+  /// only if their displacements differ by a skin, so the test measures each moving sphere's
+  /// displacement from a frame that moves with the flow (frame() times elapsed: a velocity
+  /// along x linear in the sphere's height at the build, constant across), against its share of
+  /// the skin (skin/2 less what the frame's shear may move two neighbours apart,
+  /// ListDisplacement.cpp); a moving sphere inside the band where it could touch a fixed sphere
+  /// (the base does not move) is held to a plain displacement of one skin. A chute flow, sheared
+  /// from u_b at the base to u_s at the surface, then keeps its list for several times the
+  /// skin / (2 u_s) of the plain skin/2 test. The engine then renumbers the spheres
   /// (SpatialOrder.hpp) and builds.
   bool needsBuild(const Particles& p, std::size_t begin, std::size_t end, double elapsed) const;
-  /// The velocity of the frame the test above moves with: the midrange of the moving spheres'
-  /// velocities at the last build, per direction (any velocity keeps the test exact; the midrange
-  /// balances the fastest against the slowest sphere).
-  const std::array<double, 3>& drift() const { return drift_; }
+  /// The velocity of the frame the test above moves with, (vx0 + shear z, vy, vz) at height z, as
+  /// {vx0, shear, vy, vz}: at the last build, vx fitted by least squares to the moving spheres'
+  /// heights, vy and vz the midranges of theirs (any frame keeps the test exact; these keep the
+  /// spheres' displacements from it small).
+  const std::array<double, 4>& frame() const { return frame_; }
   void build(const Particles& p) { buildInTeam(p, 0, 1); }
   /// The build shared by a team of threads: every thread of the team (an OpenMP parallel region
   /// of `team` threads) calls it with its index; it holds barriers, so all of them must. Each
@@ -72,9 +75,9 @@ class NeighborList {
   const std::vector<double>& referenceY() const { return y0_; }
   const std::vector<double>& referenceZ() const { return z0_; }
   /// Restores a list exactly as it was (pairs with histories, reference positions, count,
-  /// drift) for the particles p.
+  /// frame) for the particles p.
   void restore(const Particles& p, std::vector<Pair> pairs, std::vector<double> x0, std::vector<double> y0, std::vector<double> z0,
-               long rebuilds, const std::array<double, 3>& drift);
+               long rebuilds, const std::array<double, 4>& frame);
   double skin() const { return skin_; }
   /// The order of spheres [first, n) by the cells of the grid a build over p would use (z
   /// slowest, ties in their current order; [0, first) keep their places; order[k] is the current
@@ -127,8 +130,9 @@ class NeighborList {
   /// Joins the ranges' pairs into the list, resets the displacement reference and the index.
   void finishBuild(const Particles& p, int team);
   void indexBySphere(std::size_t spheres);
-  /// The z band within which a moving sphere can touch a fixed one (fixed spheres do not move).
-  void findFixedBand(const Particles& p);
+  /// The largest moving radius, and the z band within which a moving sphere can touch a fixed
+  /// one (fixed spheres do not move).
+  void findReach(const Particles& p);
   Box box_;
   double skin_;
   CellGrid grid_;
@@ -136,7 +140,8 @@ class NeighborList {
   std::vector<std::size_t> split_;         ///< search t covers spheres [split_[t], split_[t + 1])
   std::vector<Pair> pairs_;
   std::vector<double> x0_, y0_, z0_;
-  std::array<double, 3> drift_{};
+  std::array<double, 4> frame_{};
+  double rMaxMoving_ = 0.0;
   double bandLo_ = 1e300, bandHi_ = -1e300;  ///< empty without fixed spheres
   std::vector<std::uint32_t> firstAsI_, firstAsJ_, asJ_;
   long rebuilds_ = 0;
