@@ -43,6 +43,17 @@ DemEngine slider(double v0, bool lockRotation, double dt = 6.26e-5) {
   return e;
 }
 
+// A chute's box with the common soft contact (k_n = k_t = 2e5, Silbert et al. 2001) at its dt,
+// for tests that need a flowing pile quickly.
+DemSettings softChuteSettings(const Chute& c) {
+  DemSettings ds;
+  ds.box = c.box;
+  ds.contact.kn = ds.contact.kt = 2e5;
+  ds.dt = 1.2e-4;
+  ds.lossBelowZ = -1.6;
+  return ds;
+}
+
 }  // namespace
 
 TEST_CASE("Normal binary impact has e = 0.56", "[dem][contact]") {
@@ -368,11 +379,7 @@ TEST_CASE("A rained pile settles at theta = 0 and comes to rest on the base", "[
   s.W = 5.0;
   s.H = 4.0;
   Chute c = buildChute(s);
-  DemSettings ds;
-  ds.box = c.box;
-  ds.contact.kn = ds.contact.kt = 2e5;  // the common soft choice (Silbert et al. 2001) for speed
-  ds.dt = 1.2e-4;
-  ds.lossBelowZ = -1.6;
+  DemSettings ds = softChuteSettings(c);
   DemEngine e(c.particles, ds);
   const std::size_t flowing = c.flowing();
   double ke = 1e9;
@@ -580,11 +587,7 @@ TEST_CASE("The list's test moves with the flow: a uniform drift or a simple shea
     cs.W = 4.0;
     cs.H = 3.0;
     Chute c = buildChute(cs);
-    DemSettings ds;
-    ds.box = c.box;
-    ds.contact.kn = ds.contact.kt = 2e5;
-    ds.dt = 1.2e-4;
-    ds.lossBelowZ = -1.6;
+    DemSettings ds = softChuteSettings(c);
     ds.renumberSpheres = true;
     DemEngine e(c.particles, ds);
     e.run(static_cast<long>(6.0 / ds.dt));  // rain onto the base
