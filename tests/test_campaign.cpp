@@ -38,7 +38,7 @@ checkpoint_interval_tau = 0.5
 preset = "smoke"
 
 [hstop]
-theta_low_deg = 12.0  # stops at every seed tried (1-8; 14 deg flowed for one seed in eight)
+theta_low_deg = 8.0  # stops at every seed tried (1-8, build 2026-12-25; at 10 and 12 deg one seed in eight creeps on at Fr 0.05 through the smoke window)
 theta_high_deg = 34.0
 resolution_deg = 5.0
 
