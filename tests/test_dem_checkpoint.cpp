@@ -271,6 +271,8 @@ TEST_CASE("A checkpoint with a damaged field is refused by name before it touche
       {"/engine/clock", 0, nan, "the engine clock is damaged"},
       {"/engine/clock", 0, -3.0, "the engine clock is damaged"},
       {"/engine/clock", 2, 1.5, "the engine clock is damaged"},
+      {"/engine/list/frame", 1, nan, "the Verlet list's frame or build step is damaged"},
+      {"/engine/list/built_step", 0, 1e15, "the Verlet list's frame or build step is damaged"},
       // The renumbering (the smoke preset renumbers by position): the base keeps its place, so
       // origin[1] = 1 and writing 0 there repeats origin[0].
       {"/engine/particles/origin", 1, 0.0, "the numbering particles/origin is not a permutation"},
