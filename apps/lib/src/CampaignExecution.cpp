@@ -204,12 +204,15 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
     o.reason = e.what();
     log << "failed: " << e.what() << "\n";
   }
-  writeOutcome(dir, o);
+  // The marker goes before the outcome is written: a process killed between the two leaves a run
+  // with its checkpoints and no outcome, which the next `campaign run` resumes to the same
+  // outcome; the other order could leave a finished run marked running (seen in the SIGKILL test).
   std::error_code ec;
+  fs::remove(dir / "running", ec);
+  writeOutcome(dir, o);
   // Finished: its result files are what is kept; a run that was not steady by max_tau keeps its
   // checkpoints, so that `--extend` can continue it.
   if (o.result != "not_steady") fs::remove_all(dir / "checkpoints", ec);
-  fs::remove(dir / "running", ec);
   return o;
 }
 
