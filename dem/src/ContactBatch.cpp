@@ -58,7 +58,8 @@ void evaluateContactLanes(ContactLanes& b, int blocks, const ContactConstants& c
 }
 
 ContactBatch::ContactBatch(const Particles& p, const Box& box, const ContactLaw& law, double dt)
-    : P_(p), Lx_(box.Lx), Ly_(box.Ly), Lz_(box.Lz), c_(law, dt) {}
+    : P_(p), Lx_(box.Lx), Ly_(box.Ly), Lz_(box.Lz), invLx_(box.Lx > 0.0 ? 1.0 / box.Lx : 0.0),
+      invLy_(box.Ly > 0.0 ? 1.0 / box.Ly : 0.0), invLz_(box.Lz > 0.0 ? 1.0 / box.Lz : 0.0), c_(law, dt) {}
 
 // The separations of pairs[idx[0 .. n)] and the batch's bits, before any pair is compacted: a
 // pass whose stores do not depend on a pair's result, so that the loads of successive pairs (the
@@ -75,18 +76,13 @@ ContactBatch::ScreenBits ContactBatch::screen(const Pair* pairs, const std::uint
   const double* __restrict z = P_.z.data();
   const double* __restrict radius = P_.radius.data();
   std::uint64_t touches = 0, was = 0, crossing = 0;
-  const double Lx = Lx_, Ly = Ly_, Lz = Lz_;
-  const double iLx = Lx > 0.0 ? 1.0 / Lx : 0.0, iLy = Ly > 0.0 ? 1.0 / Ly : 0.0, iLz = Lz > 0.0 ? 1.0 / Lz : 0.0;
+  const double Lx = Lx_, Ly = Ly_, Lz = Lz_, iLx = invLx_, iLy = invLy_, iLz = invLz_;
   for (int m = 0; m < n; ++m) {
     const Pair& pr = pairs[idx[m]];
     const std::uint32_t i = pr.i, j = pr.j;
-    // Minimum image by rounding (d - L rint(d / L), 1/L = 0 for an open direction): for a list
-    // pair, |d| < 1.5 L, this is Box::wrap's value (d - L exactly rounded, or d) except at
-    // exactly half the box, far out of reach; three operations per axis instead of wrapSelect's
-    // six (+1.5-3 % on the yardsticks, 2026-12-25).
-    const double rx = x[j] - x[i], ry = y[j] - y[i], rz = z[j] - z[i];
-    const double dx = rx - Lx * std::nearbyint(rx * iLx), dy = ry - Ly * std::nearbyint(ry * iLy);
-    const double dz = WrapZ ? rz - Lz * std::nearbyint(rz * iLz) : rz;
+    // (minimum image by rounding: +1.5-3 % on the yardsticks against wrapSelect, 2026-12-25)
+    const double dx = Box::wrapRound(x[j] - x[i], Lx, iLx), dy = Box::wrapRound(y[j] - y[i], Ly, iLy);
+    const double dz = WrapZ ? Box::wrapRound(z[j] - z[i], Lz, iLz) : z[j] - z[i];
     const double dist2 = dx * dx + dy * dy + dz * dz;
     const double rsum = radius[i] + radius[j];
     sdx_[m] = dx; sdy_[m] = dy; sdz_[m] = dz; sd2_[m] = dist2;

@@ -95,7 +95,7 @@ class ContactBatch {
   template <bool WrapZ, bool MayCross>
   ScreenBits screen(const Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit);
   const Particles& P_;
-  double Lx_, Ly_, Lz_;
+  double Lx_, Ly_, Lz_, invLx_, invLy_, invLz_;  ///< periodic lengths and their inverses (0: open)
   alignas(32) double sdx_[kBatchPairs], sdy_[kBatchPairs], sdz_[kBatchPairs], sd2_[kBatchPairs];
   ContactConstants c_;
   ContactLanes lanes_;

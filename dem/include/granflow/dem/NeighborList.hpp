@@ -30,6 +30,11 @@ struct Box {
     d = d > h ? d - L : d;
     return d < -h ? d + L : d;
   }
+  /// wrap() by rounding, d - L rint(d / L), given invL = 1/L (0 for an open direction): three
+  /// operations instead of wrapSelect's six, for the contact screen (compiled without errno and
+  /// trap semantics, rint is one instruction). For |d| < 1.5 L this is wrap()'s value (d - L
+  /// exactly rounded, or d) except at exactly half the box, far out of any pair's reach.
+  [[gnu::always_inline]] static double wrapRound(double d, double L, double invL) { return d - L * std::nearbyint(d * invL); }
 };
 
 struct Pair {
