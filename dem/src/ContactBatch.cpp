@@ -61,7 +61,7 @@ ContactBatch::ContactBatch(const Particles& p, const Box& box, const ContactLaw&
     : P_(p), Lx_(box.Lx), Ly_(box.Ly), Lz_(box.Lz), invLx_(box.Lx > 0.0 ? 1.0 / box.Lx : 0.0),
       invLy_(box.Ly > 0.0 ? 1.0 / box.Ly : 0.0), invLz_(box.Lz > 0.0 ? 1.0 / box.Lz : 0.0), c_(law, dt) {}
 
-// The separations of pairs[idx[0 .. n)] and the batch's bits, before any pair is compacted: a
+// The separations of the span's pairs and the batch's bits, before any pair is compacted: a
 // pass whose stores do not depend on a pair's result, so that the loads of successive pairs (the
 // pair, then both spheres) overlap. (Measured: this scalar pass beats one with four pairs per AVX2
 // register, 1.94 against 1.70e7 sphere-steps/s at the h_stop state, whether the spheres were
@@ -69,8 +69,8 @@ ContactBatch::ContactBatch(const Particles& p, const Box& box, const ContactLaw&
 // Compiled for the two common cases apart: a box not periodic in z (the chute's) skips that
 // axis's image selects, and a batch whose pairs cannot cross (jLimit past every sphere: one part,
 // or the slots) skips the crossing test; either way the values are those of the general case.
-template <bool WrapZ, bool MayCross>
-ContactBatch::ScreenBits ContactBatch::screen(const Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit) {
+template <bool WrapZ, bool MayCross, bool Listed>
+ContactBatch::ScreenBits ContactBatch::screen(const Pair* pairs, PairSpan span, int n, std::uint32_t jLimit) {
   const double* __restrict x = P_.x.data();
   const double* __restrict y = P_.y.data();
   const double* __restrict z = P_.z.data();
@@ -78,7 +78,7 @@ ContactBatch::ScreenBits ContactBatch::screen(const Pair* pairs, const std::uint
   std::uint64_t touches = 0, was = 0, crossing = 0;
   const double Lx = Lx_, Ly = Ly_, Lz = Lz_, iLx = invLx_, iLy = invLy_, iLz = invLz_;
   for (int m = 0; m < n; ++m) {
-    const Pair& pr = pairs[idx[m]];
+    const Pair& pr = pairs[Listed ? span.idx[m] : span.first + static_cast<std::uint32_t>(m)];
     const std::uint32_t i = pr.i, j = pr.j;
     // (minimum image by rounding: +1.5-3 % on the yardsticks against wrapSelect, 2026-12-25)
     const double dx = Box::wrapRound(x[j] - x[i], Lx, iLx), dy = Box::wrapRound(y[j] - y[i], Ly, iLy);
@@ -93,13 +93,16 @@ ContactBatch::ScreenBits ContactBatch::screen(const Pair* pairs, const std::uint
   return {touches & ~crossing, was, crossing};
 }
 
-ContactBatch::ScreenBits ContactBatch::screenBatch(const Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit) {
+ContactBatch::ScreenBits ContactBatch::screenBatch(const Pair* pairs, PairSpan span, int n, std::uint32_t jLimit) {
   const bool wrapZ = Lz_ > 0.0, mayCross = jLimit < P_.size();
-  if (wrapZ) return mayCross ? screen<true, true>(pairs, idx, n, jLimit) : screen<true, false>(pairs, idx, n, jLimit);
-  return mayCross ? screen<false, true>(pairs, idx, n, jLimit) : screen<false, false>(pairs, idx, n, jLimit);
+  const auto with = [&]<bool Listed>() {
+    if (wrapZ) return mayCross ? screen<true, true, Listed>(pairs, span, n, jLimit) : screen<true, false, Listed>(pairs, span, n, jLimit);
+    return mayCross ? screen<false, true, Listed>(pairs, span, n, jLimit) : screen<false, false, Listed>(pairs, span, n, jLimit);
+  };
+  return span.idx != nullptr ? with.template operator()<true>() : with.template operator()<false>();
 }
 
-int ContactBatch::run(Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit, double* slots, bool toSlots,
+int ContactBatch::run(Pair* pairs, PairSpan span, int n, std::uint32_t jLimit, double* slots, bool toSlots,
                       PairHit* hits, double& overlap, long& started) {
   constexpr int W = kContactLanes;
   ContactLanes& b = lanes_;
@@ -108,11 +111,12 @@ int ContactBatch::run(Pair* pairs, const std::uint32_t* idx, int n, std::uint32_
   const double* __restrict radius = P_.radius.data();
   // 1. The screen; then, by its bits, the pairs whose contact began or ended (a few per batch)
   // and the pairs in contact, each taking the next elements of the lanes' arrays.
-  const ScreenBits bits = screenBatch(pairs, idx, n, jLimit);
+  const ScreenBits bits = screenBatch(pairs, span, n, jLimit);
+  const auto pairAt = [&](int m) { return span.idx != nullptr ? span.idx[m] : span.first + static_cast<std::uint32_t>(m); };
   const std::uint64_t changed = (bits.touches ^ bits.was) & ~bits.crossing;
   started += std::popcount(bits.touches & ~bits.was);
   for (std::uint64_t r = changed; r != 0; r &= r - 1) {
-    Pair& pr = pairs[idx[std::countr_zero(r)]];
+    Pair& pr = pairs[pairAt(std::countr_zero(r))];
     pr.touching = !pr.touching;
     // A contact that ended releases its spring (a pair out of contact holds a zero spring).
     if (!pr.touching) pr.xi = {0.0, 0.0, 0.0};
@@ -121,7 +125,7 @@ int ContactBatch::run(Pair* pairs, const std::uint32_t* idx, int n, std::uint32_
   for (std::uint64_t r = bits.touches; r != 0; r &= r - 1) {
     const int m = std::countr_zero(r);
     b.dx[ne] = sdx_[m]; b.dy[ne] = sdy_[m]; b.dz[ne] = sdz_[m]; b.dist2[ne] = sd2_[m];
-    evaluated_[ne] = idx[m];
+    evaluated_[ne] = pairAt(m);
     ++ne;
   }
   const auto out = [&](int e) {
@@ -135,7 +139,7 @@ int ContactBatch::run(Pair* pairs, const std::uint32_t* idx, int n, std::uint32_
     int e = 0;
     for (std::uint64_t r = bits.touches | (bits.crossing & bits.was); r != 0; r &= r - 1) {
       const int m = std::countr_zero(r);
-      const std::uint32_t k = idx[m];
+      const std::uint32_t k = pairAt(m);
       if ((bits.crossing >> m) & 1u) hits[nh++] = {k, 1, slots + kForceValues * static_cast<std::size_t>(k)};
       else hits[nh++] = out(e++);
     }

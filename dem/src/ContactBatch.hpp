@@ -69,18 +69,25 @@ struct PairHit {
   const double* force;  ///< kForceValues values
 };
 
+/// The pairs of a batch: pairs[idx[m]], or pairs[first + m] when idx is null (a part's own run
+/// of the list, which then reads no index).
+struct PairSpan {
+  const std::uint32_t* idx;
+  std::uint32_t first;
+};
+
 class ContactBatch {
  public:
   ContactBatch(const Particles& p, const Box& box, const ContactLaw& law, double dt);
 
-  /// Screens and evaluates pairs[idx[0 .. n)] (n <= kBatchPairs, in pair order). A pair with
+  /// Screens and evaluates the n pairs of `span` (n <= kBatchPairs, in pair order). A pair with
   /// j >= jLimit is not evaluated (a crossing pair, evaluated before): if it touched, its force
   /// is read from its slot `slots + kForceValues * k`. Any other pair out of contact has its spring
   /// released; in contact, it gets its new spring and its force, written to its slot when
   /// `toSlots`, else left in this batch's lanes (read through the hits before the next run). Fills hits[0 ..) with the pairs in contact in order
   /// and returns their count; raises overlap (delta over the smaller diameter) and counts the
   /// contacts that started.
-  int run(Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit, double* slots, bool toSlots,
+  int run(Pair* pairs, PairSpan span, int n, std::uint32_t jLimit, double* slots, bool toSlots,
           PairHit* hits, double& overlap, long& started);
 
  private:
@@ -90,10 +97,10 @@ class ContactBatch {
     std::uint64_t was;       ///< in contact at the last evaluation
     std::uint64_t crossing;  ///< j >= jLimit: evaluated before
   };
-  /// The separations of pairs[idx[0 .. n)] into sdx_ .. sd2_, and the batch's bits.
-  ScreenBits screenBatch(const Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit);
-  template <bool WrapZ, bool MayCross>
-  ScreenBits screen(const Pair* pairs, const std::uint32_t* idx, int n, std::uint32_t jLimit);
+  /// The separations of the span's pairs into sdx_ .. sd2_, and the batch's bits.
+  ScreenBits screenBatch(const Pair* pairs, PairSpan span, int n, std::uint32_t jLimit);
+  template <bool WrapZ, bool MayCross, bool Listed>
+  ScreenBits screen(const Pair* pairs, PairSpan span, int n, std::uint32_t jLimit);
   const Particles& P_;
   double Lx_, Ly_, Lz_, invLx_, invLy_, invLz_;  ///< periodic lengths and their inverses (0: open)
   alignas(32) double sdx_[kBatchPairs], sdy_[kBatchPairs], sdz_[kBatchPairs], sd2_[kBatchPairs];

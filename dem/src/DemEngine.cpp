@@ -330,7 +330,7 @@ void DemEngine::crossingForces(std::size_t b, std::size_t e, double& overlap, lo
   PairHit hits[kBatchPairs];
   for (std::size_t c = b; c < e; c += kBatchPairs) {
     const int n = static_cast<int>(std::min<std::size_t>(kBatchPairs, e - c));
-    batch.run(list_.pairs().data(), &crossing_[c], n, kNoLimit, pairForce_.data(), true, hits, overlap, started);
+    batch.run(list_.pairs().data(), {&crossing_[c], 0}, n, kNoLimit, pairForce_.data(), true, hits, overlap, started);
   }
 }
 
@@ -386,12 +386,10 @@ void DemEngine::ownedForces(int t, double& overlap, long& started) {
   // contact are added in pair order, i's and j's (a crossing pair's j is another part's).
   ContactBatch batch(p_, settings_.box, settings_.contact, settings_.dt);
   PairHit hits[kBatchPairs];
-  std::uint32_t idx[kBatchPairs];
   const std::uint32_t kEnd = firstAsI[end];
   for (std::uint32_t k0 = firstAsI[begin]; k0 < kEnd; k0 += kBatchPairs) {
     const int n = static_cast<int>(std::min<std::uint32_t>(kBatchPairs, kEnd - k0));
-    for (int m = 0; m < n; ++m) idx[m] = k0 + static_cast<std::uint32_t>(m);
-    const int nh = batch.run(pairs.data(), idx, n, end, pairForce_.data(), false, hits, overlap, started);
+    const int nh = batch.run(pairs.data(), {nullptr, k0}, n, end, pairForce_.data(), false, hits, overlap, started);
     for (int h = 0; h < nh; ++h) {
       const Pair& pr = pairs[hits[h].pair];
       const std::size_t i = pr.i, j = pr.j;
@@ -427,14 +425,12 @@ void DemEngine::slotForces(bool parallel, double& overlap, long& started) {
   {
     ContactBatch batch(p_, settings_.box, settings_.contact, settings_.dt);
     PairHit hits[kBatchPairs];
-    std::uint32_t idx[kBatchPairs];
     const long batches = (npl + kBatchPairs - 1) / kBatchPairs;
 #pragma omp for schedule(static) reduction(max : overlap) reduction(+ : started)
     for (long c = 0; c < batches; ++c) {
       const std::uint32_t k0 = static_cast<std::uint32_t>(c * kBatchPairs);
       const int len = static_cast<int>(std::min<long>(kBatchPairs, npl - c * kBatchPairs));
-      for (int m = 0; m < len; ++m) idx[m] = k0 + static_cast<std::uint32_t>(m);
-      batch.run(pairs.data(), idx, len, kNoLimit, pairForce_.data(), true, hits, overlap, started);
+      batch.run(pairs.data(), {nullptr, k0}, len, kNoLimit, pairForce_.data(), true, hits, overlap, started);
       for (int m = 0; m < len; ++m) touching_[k0 + static_cast<std::uint32_t>(m)] = pairs[k0 + static_cast<std::uint32_t>(m)].touching ? 1 : 0;
     }
 #pragma omp for schedule(static)
