@@ -621,3 +621,45 @@ TEST_CASE("The list's test moves with the flow: a uniform drift or a simple shea
     CHECK(e.neighbors().rebuilds() - built >= 2);  // several of the list's lifetimes
   }
 }
+
+TEST_CASE("The near lists change no bit: a chute flow screened through them equals one screened pair by pair", "[dem][neighbors][threads]") {
+  // A flow at 60 deg: spheres close the near skin's gaps every few steps, so pairs leave and join
+  // the near lists all the time; a pair missing from one while it touched would change the forces.
+  auto runWith = [](double nearSkin, int threads) {
+    omp_set_num_threads(threads);
+    ChuteSpec cs;
+    cs.L = 6.0;
+    cs.W = 4.0;
+    cs.H = 3.0;
+    Chute c = buildChute(cs);
+    DemSettings ds = softChuteSettings(c);
+    ds.renumberSpheres = true;
+    ds.nearSkin = nearSkin;
+    ds.parallelPairThreshold = 0;
+    DemEngine e(c.particles, ds);
+    e.run(static_cast<long>(3.0 / ds.dt));  // rain onto the base
+    e.setGravity(tiltedGravity(60.0));
+    e.run(static_cast<long>(1.5 / ds.dt));  // flowing
+    return std::make_tuple(e.particles(), e.collisions(), e.nearListBuilds(), e.neighbors().rebuilds());
+  };
+  const int saved = omp_get_max_threads();
+  const auto [all, nAll, nearAll, listAll] = runWith(0.0, 1);
+  const auto [near1, n1, builds1, list1] = runWith(0.02, 1);
+  const auto [near2, n2, builds2, list2] = runWith(0.02, 2);
+  omp_set_num_threads(saved);
+  INFO("list builds " << list1 << ", near builds " << builds1 << " (1 thread), " << builds2 << " (2 threads)");
+  CHECK(nearAll == 0);
+  CHECK(builds1 > 3 * list1);  // the near lists turned over many times within each list
+  CHECK(builds2 > 3 * list2);
+  CHECK(nAll > 0);
+  CHECK(n1 == nAll);
+  CHECK(n2 == nAll);
+  CHECK(near1.x == all.x);
+  CHECK(near1.vz == all.vz);
+  CHECK(near1.wy == all.wy);
+  CHECK(near1.fx == all.fx);
+  CHECK(near1.tz == all.tz);
+  CHECK(near2.x == all.x);
+  CHECK(near2.fz == all.fz);
+  CHECK(near2.ty == all.ty);
+}

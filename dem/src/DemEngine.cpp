@@ -1,6 +1,7 @@
 #include "granflow/dem/DemEngine.hpp"
 
 #include "ContactBatch.hpp"
+#include "NearPairs.hpp"
 #include "TeamSync.hpp"
 #include "granflow/dem/PartBalance.hpp"
 #include "SphereKicks.hpp"
@@ -279,6 +280,8 @@ bool DemEngine::partitionStale(int parts) const {
          (parts > 1 && pairForce_.size() != kContactSlot * list_.pairs().size());
 }
 
+long DemEngine::nearListBuilds() const { return near_ ? near_->builds() : 0; }
+
 void DemEngine::partitionSpheres(int parts) {
   const auto& pairs = list_.pairs();
   const auto& firstAsI = list_.firstAsI();
@@ -319,6 +322,8 @@ void DemEngine::partitionSpheres(int parts) {
   if (parts > 1) pairForce_.resize(kContactSlot * np);
   if (!gate_) gate_ = std::make_unique<PartGate>();
   gate_->resize(parts);
+  if (!near_) near_ = std::make_unique<NearPairs>();
+  near_->reset(parts, n);
   partitionGeneration_ = list_.generation();
 }
 
@@ -358,7 +363,7 @@ void DemEngine::waitForEarlierParts(int me, int team, std::uint32_t round, int s
 // pair's read from its slot. The list is sorted by i (and j > i), so every pair in which a sphere
 // is the j comes before its own run: the operations on each sum are those of one thread, in the
 // same order, hence bit-identical results for any number of parts.
-void DemEngine::ownedForces(int t, double& overlap, long& started) {
+void DemEngine::ownedForces(int t, long step, double& overlap, long& started) {
   const auto& g = settings_.gravity;
   auto& pairs = list_.pairs();
   const auto& firstAsI = list_.firstAsI();
@@ -386,10 +391,16 @@ void DemEngine::ownedForces(int t, double& overlap, long& started) {
   // contact are added in pair order, i's and j's (a crossing pair's j is another part's).
   ContactBatch batch(p_, settings_.box, settings_.contact, settings_.dt);
   PairHit hits[kBatchPairs];
-  const std::uint32_t kEnd = firstAsI[end];
-  for (std::uint32_t k0 = firstAsI[begin]; k0 < kEnd; k0 += kBatchPairs) {
+  // Either every pair of the part (in runs of the list) or its near pairs (NearPairs.hpp).
+  const std::vector<std::uint32_t>* near =
+      settings_.nearSkin > 0.0
+          ? &near_->pairsOf(t, list_, p_, settings_.box, begin, end, step, settings_.dt, settings_.nearSkin)
+          : nullptr;
+  const std::uint32_t k0First = near ? 0 : firstAsI[begin], kEnd = near ? static_cast<std::uint32_t>(near->size()) : firstAsI[end];
+  for (std::uint32_t k0 = k0First; k0 < kEnd; k0 += kBatchPairs) {
     const int n = static_cast<int>(std::min<std::uint32_t>(kBatchPairs, kEnd - k0));
-    const int nh = batch.run(pairs.data(), {nullptr, k0}, n, end, pairForce_.data(), false, hits, overlap, started);
+    const PairSpan span = near ? PairSpan{near->data() + k0, 0} : PairSpan{nullptr, k0};
+    const int nh = batch.run(pairs.data(), span, n, end, pairForce_.data(), false, hits, overlap, started);
     for (int h = 0; h < nh; ++h) {
       const Pair& pr = pairs[hits[h].pair];
       const std::size_t i = pr.i, j = pr.j;
@@ -468,7 +479,7 @@ void DemEngine::computeForces() {
     slotForces(forceParts() > 1, overlap, started);
   } else {
     if (partitionStale(1)) partitionSpheres(1);
-    ownedForces(0, overlap, started);
+    ownedForces(0, steps_, overlap, started);
   }
   maxOverlapSeen_ = overlap;
   collisions_ += started;
@@ -617,7 +628,7 @@ long DemEngine::stepInTeam(long steps) {
       t0 = cycleStamp();
       for (int t = me; t < parts; t += team) {
         const std::size_t b = owned_[static_cast<std::size_t>(t)], e = owned_[static_cast<std::size_t>(t) + 1];
-        ownedForces(t, ov, st);
+        ownedForces(t, steps_ + s, ov, st);
         wallForces(b, e, ov);
         if (!bodies_) failed = kickCheck(b, e) || failed;
       }

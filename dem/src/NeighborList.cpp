@@ -13,9 +13,14 @@ NeighborList::NeighborList(const Box& box, double skin) : box_(box), skin_(skin)
 
 bool NeighborList::needsBuild(const Particles& p, std::size_t begin, std::size_t end, double elapsed) const {
   if (x0_.size() != p.size()) return true;
-  const ListDisplacementTest t{p.x.data(), p.y.data(), p.z.data(), x0_.data(), y0_.data(), z0_.data(), p.invMass.data(),
+  return mayHaveClosed(p, x0_.data(), y0_.data(), z0_.data(), begin, end, elapsed, skin_);
+}
+
+bool NeighborList::mayHaveClosed(const Particles& p, const double* x0, const double* y0, const double* z0, std::size_t begin,
+                                 std::size_t end, double elapsed, double skin) const {
+  const ListDisplacementTest t{p.x.data(), p.y.data(), p.z.data(), x0, y0, z0, p.invMass.data(),
                                box_.Lx, box_.Ly, box_.Lz, frame_[0] * elapsed, frame_[1] * elapsed, frame_[2] * elapsed,
-                               frame_[3] * elapsed, rMaxMoving_, bandLo_, bandHi_, skin_};
+                               frame_[3] * elapsed, rMaxMoving_, bandLo_, bandHi_, skin};
   return listMayMissPairs(t, begin, end);
 }
 

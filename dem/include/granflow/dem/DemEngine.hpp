@@ -34,6 +34,10 @@ struct DemSettings {
   std::array<double, 3> gravity{0.0, 0.0, -1.0};  ///< g (sin theta, 0, -cos theta) on a slope
   double dt = 6.26e-5;                              ///< tau
   double skin = 0.1;                                ///< d
+  /// The near lists' skin (NearPairs.hpp: each step screens only the list's pairs that were this
+  /// close at their part's last near build); 0 screens every pair of the list. The results are
+  /// the same bits either way.
+  double nearSkin = 0.01;  ///< d
   std::optional<FlatWall> wall;
   double maxOverlap = 0.05;  ///< of the smaller diameter: beyond it the run stops
   /// The step runs on OpenMP threads only above this many pairs (one parallel region per step,
@@ -73,6 +77,7 @@ struct EngineState {
 
 class PartGate;
 class PartBalance;
+class NearPairs;
 class SpinBarrier;
 
 class DemEngine {
@@ -152,6 +157,8 @@ class DemEngine {
   static constexpr std::size_t kContactSlot = 6;
   const std::vector<double>& contactForces() const { return pairForce_; }
   const Box& box() const { return settings_.box; }
+  /// Builds of the parts' near lists so far (DemSettings::nearSkin; not part of the state).
+  long nearListBuilds() const;
   const DemSettings& settings() const { return settings_; }
   /// Locks rotation of particle i (tests, and users who want frictional sliders).
   void lockRotation(std::size_t i) { p_.invInertia[i] = 0.0; }
@@ -179,7 +186,7 @@ class DemEngine {
   void waitForEarlierParts(int thread, int team, std::uint32_t round, int spins, SpinBarrier& barrier) const;
   void stepSpheres();
   long stepInTeam(long steps);
-  void ownedForces(int part, double& overlap, long& started);
+  void ownedForces(int part, long step, double& overlap, long& started);
   void slotForces(bool parallel, double& overlap, long& started);
   void check() const;
   void checkTimeStep();
@@ -207,7 +214,8 @@ class DemEngine {
   std::vector<std::uint32_t> owned_;
   std::vector<std::uint32_t> crossing_, crossingFirst_;
   std::unique_ptr<PartGate> gate_;  // a part's crossing slots written (TeamSync.hpp)
-  std::unique_ptr<PartBalance> balance_;  // the parts' shares of the cost, from their measured times
+  std::unique_ptr<PartBalance> balance_;
+  std::unique_ptr<NearPairs> near_;  // the pairs each part screens (valid for the partition)  // the parts' shares of the cost, from their measured times
   long partitionGeneration_ = -1;
   double time_ = 0.0, tcMin_ = 0.0, maxOverlapSeen_ = 0.0;
   long steps_ = 0, collisions_ = 0;

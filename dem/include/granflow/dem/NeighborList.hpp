@@ -61,6 +61,11 @@ class NeighborList {
   /// skin / (2 u_s) of the plain skin/2 test. The engine then renumbers the spheres
   /// (SpatialOrder.hpp) and builds.
   bool needsBuild(const Particles& p, std::size_t begin, std::size_t end, double elapsed) const;
+  /// The same test for another reference: whether a moving sphere of [begin, end) may have come
+  /// `skin` closer to a neighbour (a pair of the list) than it was at (x0, y0, z0)[i], `elapsed` tau
+  /// ago, measured from this list's frame (a frame of constant velocity serves any reference time).
+  bool mayHaveClosed(const Particles& p, const double* x0, const double* y0, const double* z0, std::size_t begin,
+                     std::size_t end, double elapsed, double skin) const;
   /// The velocity of the frame the test above moves with, (vx0 + shear z, vy, vz) at height z, as
   /// {vx0, shear, vy, vz}: at the last build, vx fitted by least squares to the moving spheres'
   /// heights, vy and vz the midranges of theirs (any frame keeps the test exact; these keep the
