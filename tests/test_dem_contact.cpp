@@ -545,6 +545,23 @@ TEST_CASE("A team given fewer threads than its parts (a nested region) runs the 
   CHECK(one.fz == nested.fz);
 }
 
+namespace {
+
+/// The flows of the list tests: a 6 x 4 d chute rained 3 d deep, soft contacts, the spheres
+/// renumbered at every list build.
+std::pair<Chute, DemSettings> smallRenumberedChute() {
+  ChuteSpec cs;
+  cs.L = 6.0;
+  cs.W = 4.0;
+  cs.H = 3.0;
+  Chute c = buildChute(cs);
+  DemSettings ds = softChuteSettings(c);
+  ds.renumberSpheres = true;
+  return {std::move(c), ds};
+}
+
+}  // namespace
+
 TEST_CASE("The list's test moves with the flow: a uniform drift or a simple shear keeps the list, a sheared chute flow keeps every contact in it", "[dem][neighbors]") {
   SECTION("a gas drifting as one keeps its first list over many skins") {
     Particles p;
@@ -582,13 +599,7 @@ TEST_CASE("The list's test moves with the flow: a uniform drift or a simple shea
     CHECK(e.neighbors().rebuilds() == 2);
   }
   SECTION("a chute flow at 60 deg: every touching pair is in the list, though spheres move past skin/2") {
-    ChuteSpec cs;
-    cs.L = 6.0;
-    cs.W = 4.0;
-    cs.H = 3.0;
-    Chute c = buildChute(cs);
-    DemSettings ds = softChuteSettings(c);
-    ds.renumberSpheres = true;
+    const auto [c, ds] = smallRenumberedChute();
     DemEngine e(c.particles, ds);
     e.run(static_cast<long>(6.0 / ds.dt));  // rain onto the base
     e.setGravity(tiltedGravity(60.0));
@@ -627,13 +638,7 @@ TEST_CASE("The near lists change no bit: a chute flow screened through them equa
   // the near lists all the time; a pair missing from one while it touched would change the forces.
   auto runWith = [](double nearSkin, int threads) {
     omp_set_num_threads(threads);
-    ChuteSpec cs;
-    cs.L = 6.0;
-    cs.W = 4.0;
-    cs.H = 3.0;
-    Chute c = buildChute(cs);
-    DemSettings ds = softChuteSettings(c);
-    ds.renumberSpheres = true;
+    auto [c, ds] = smallRenumberedChute();
     ds.nearSkin = nearSkin;
     ds.parallelPairThreshold = 0;
     DemEngine e(c.particles, ds);

@@ -214,8 +214,8 @@ class DemEngine {
   std::vector<std::uint32_t> owned_;
   std::vector<std::uint32_t> crossing_, crossingFirst_;
   std::unique_ptr<PartGate> gate_;  // a part's crossing slots written (TeamSync.hpp)
-  std::unique_ptr<PartBalance> balance_;
-  std::unique_ptr<NearPairs> near_;  // the pairs each part screens (valid for the partition)  // the parts' shares of the cost, from their measured times
+  std::unique_ptr<PartBalance> balance_;  // the parts' shares of the cost, from their measured times
+  std::unique_ptr<NearPairs> near_;       // the pairs each part screens (valid for the partition)
   long partitionGeneration_ = -1;
   double time_ = 0.0, tcMin_ = 0.0, maxOverlapSeen_ = 0.0;
   long steps_ = 0, collisions_ = 0;
