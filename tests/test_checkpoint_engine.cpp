@@ -75,7 +75,7 @@ TEST_CASE("granflow bench dem --from times a checkpoint's state, and unusable st
   REQUIRE(b.status == 0);
   CHECK_THAT(b.output, Catch::Contains("dem run: flow at 26 deg"));
   const app::CsvTable t = app::readCsv(d / "bench" / "bench_dem.csv", {"AR", "H", "threads", "atoms", "atom_steps_per_s", "wall_s_per_tau", "u"},
-                                       {"bodies", "best_atom_steps_per_s", "steps_per_list_build", "lammps_atom_steps_per_s", "lammps_best_atom_steps_per_s",
+                                       {"bodies", "best_atom_steps_per_s", "steps_per_list_build", "steps_per_near_build", "lammps_atom_steps_per_s", "lammps_best_atom_steps_per_s",
                                         "ratio_to_lammps"});
   REQUIRE(t.rows.size() == 2);
   auto at = [&t](std::size_t row, const char* name) { return t.rows[row][static_cast<std::size_t>(t.column(name))]; };
@@ -84,6 +84,9 @@ TEST_CASE("granflow bench dem --from times a checkpoint's state, and unusable st
     CHECK(at(k, "atom_steps_per_s") > 1e4);
     CHECK(at(k, "u") > 0.05);  // the layer flows at 26 deg after the 60 deg phase
     CHECK(at(k, "steps_per_list_build") > 10.0);  // the list is kept between builds
+    // a near list lives shorter than the list (a skin of 0.01 d against the list's)
+    CHECK(at(k, "steps_per_near_build") > 1.0);
+    CHECK(at(k, "steps_per_near_build") < at(k, "steps_per_list_build"));
   }
   bool noted = false;
   for (const auto& c : t.comments) noted = noted || c.find("state: " + newest.string()) == 0;

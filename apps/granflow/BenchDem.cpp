@@ -46,6 +46,9 @@ struct DemBenchRow {
   std::size_t atoms = 0;
   double rate = 0.0, bestRate = 0.0, wallPerTau = 0.0, u = 0.0;
   double stepsPerListBuild = 0.0;  ///< over this row's repeats (inf: no build)
+  /// Timed steps per build of one part's near list (the force loop runs one part per thread of
+  /// the row; inf: none, or near lists off).
+  double stepsPerNearBuild = 0.0;
   /// The same state run by LAMMPS on as many MPI ranks as this row's threads (--lammps; more
   /// than one rank needs `mpirun`); 0: not run.
   double lammpsRate = 0.0, lammpsBest = 0.0;
@@ -201,17 +204,18 @@ std::vector<DemBenchRow> benchEngine(dem::DemEngine& e, const dem::Chute& chute,
   std::vector<std::vector<double>> walls(counts);
   std::vector<std::vector<double>> lammpsRates(counts), ratios(counts);
   std::vector<double> speeds(counts, 0.0);
-  std::vector<long> builds(counts, 0);
+  std::vector<long> builds(counts, 0), nearBuilds(counts, 0);
   const double work = static_cast<double>(e.particles().size()) * static_cast<double>(timedSteps);
   for (int r = 0; r < repeats; ++r) {
     for (int threads = 1; threads <= maxThreads; ++threads) {
       omp_set_num_threads(threads);
       e.setParallelPairThreshold(threads == 1 ? std::numeric_limits<long>::max() : 0);
       const auto start = std::chrono::steady_clock::now();
-      const long builtBefore = e.neighbors().rebuilds();
+      const long builtBefore = e.neighbors().rebuilds(), nearBefore = e.nearListBuilds();
       e.run(timedSteps);
       const double wall = seconds(start);
       builds[static_cast<std::size_t>(threads - 1)] += e.neighbors().rebuilds() - builtBefore;
+      nearBuilds[static_cast<std::size_t>(threads - 1)] += e.nearListBuilds() - nearBefore;
       walls[static_cast<std::size_t>(threads - 1)].push_back(wall);
       speeds[static_cast<std::size_t>(threads - 1)] += dem::meanVelocity(chute, e) / repeats;
       const std::size_t c = static_cast<std::size_t>(threads - 1);
@@ -238,7 +242,10 @@ std::vector<DemBenchRow> benchEngine(dem::DemEngine& e, const dem::Chute& chute,
     row.wallPerTau = w[w.size() / 2] / (static_cast<double>(timedSteps) * dt);
     row.u = speeds[static_cast<std::size_t>(threads - 1)];  // mean over its repeats
     const long nb = builds[static_cast<std::size_t>(threads - 1)];
-    row.stepsPerListBuild = nb > 0 ? static_cast<double>(timedSteps) * repeats / static_cast<double>(nb) : std::numeric_limits<double>::infinity();
+    const double steps = static_cast<double>(timedSteps) * repeats;
+    row.stepsPerListBuild = nb > 0 ? steps / static_cast<double>(nb) : std::numeric_limits<double>::infinity();
+    const long nn = nearBuilds[static_cast<std::size_t>(threads - 1)];
+    row.stepsPerNearBuild = nn > 0 ? steps * threads / static_cast<double>(nn) : std::numeric_limits<double>::infinity();
     std::vector<double>& lr = lammpsRates[static_cast<std::size_t>(threads - 1)];
     std::vector<double>& ratio = ratios[static_cast<std::size_t>(threads - 1)];
     if (!lr.empty()) {
@@ -283,7 +290,7 @@ DemExtremeRow extremeChute(const BenchBed& b, double tau) {
 void printRowHeader(bool lammps) {
   std::cout << std::left << std::setw(6) << "AR" << std::setw(8) << "H (d)" << std::setw(9) << "threads" << std::setw(9) << "bodies"
             << std::setw(10) << "spheres" << std::setw(15) << "sphere-steps/s" << std::setw(13) << "best" << std::setw(15)
-            << "body-steps/s" << std::setw(15) << "wall s per tau" << std::setw(19) << "mean u (sqrt(gd))" << std::setw(17) << "steps per list"
+            << "body-steps/s" << std::setw(15) << "wall s per tau" << std::setw(19) << "mean u (sqrt(gd))" << std::setw(17) << "steps per list" << std::setw(17) << "per near list"
             << (lammps ? "LAMMPS same state, as many MPI ranks as threads: sphere-steps/s, best, ours/LAMMPS (median of the paired repeats)" : "") << std::endl;
 }
 
@@ -291,7 +298,8 @@ void printRow(const DemBenchRow& r) {
   const double bodyRate = r.rate * static_cast<double>(r.bodies) / static_cast<double>(r.atoms);
   std::cout << std::setw(6) << r.ar << std::setw(8) << r.H << std::setw(9) << r.threads << std::setw(9) << r.bodies << std::setw(10)
             << r.atoms << std::setw(15) << r.rate << std::setw(13) << r.bestRate << std::setw(15) << bodyRate
-            << std::setw(15) << r.wallPerTau << std::setw(19) << r.u << std::setw(17) << r.stepsPerListBuild;
+            << std::setw(15) << r.wallPerTau << std::setw(19) << r.u << std::setw(17) << r.stepsPerListBuild
+            << std::setw(17) << r.stepsPerNearBuild;
   if (r.lammpsRate > 0.0) std::cout << r.lammpsRate << ", " << r.lammpsBest << ", " << r.pairedRatio;
   std::cout << std::endl;
 }
@@ -381,16 +389,17 @@ int runBenchDem(const std::string& out, bool quick, const std::string& part, boo
   }
   app::OutputStage stage(out);
   app::CsvWriter csv({"AR", "H", "threads", "bodies", "atoms", "atom_steps_per_s", "best_atom_steps_per_s", "wall_s_per_tau", "u",
-                      "steps_per_list_build", "lammps_atom_steps_per_s", "lammps_best_atom_steps_per_s", "ratio_to_lammps"});
+                      "steps_per_list_build", "steps_per_near_build", "lammps_atom_steps_per_s", "lammps_best_atom_steps_per_s", "ratio_to_lammps"});
   record.write(csv);
   if (!stateNote.empty()) csv.comment(stateNote);
   csv.comment("atoms: every sphere, base and rods' sub-spheres included; bodies: flowing spheres or rods; steps_per_list_build: "
-              "timed steps per Verlet list build over the row's repeats (inf: none)");
+              "timed steps per Verlet list build over the row's repeats (inf: none); steps_per_near_build: timed steps per build of one "
+              "part's near list (one part per thread; inf: none or near lists off)");
   csv.comment("lammps_*: LAMMPS (gran/hooke/history; rods rigid/small) on the same state and as many MPI ranks as the row's threads, "
               "each run right after that row's repeat (--lammps; 0: not run, e.g. 2 ranks without mpirun); ratio_to_lammps: median over the repeats of ours / the LAMMPS run after it; decks in lammps_*.in and lammps_*.data");
   for (const auto& r : rows)
     csv.row({r.ar, r.H, static_cast<double>(r.threads), static_cast<double>(r.bodies), static_cast<double>(r.atoms), r.rate, r.bestRate,
-             r.wallPerTau, r.u, r.stepsPerListBuild, r.lammpsRate, r.lammpsBest, r.pairedRatio});
+             r.wallPerTau, r.u, r.stepsPerListBuild, r.stepsPerNearBuild, r.lammpsRate, r.lammpsBest, r.pairedRatio});
   if (!rows.empty()) stage.writeText("bench_dem.csv", csv.str());
   for (const auto& [name, deck] : decks) {
     stage.writeText(name + ".in", deck.input);

@@ -182,8 +182,16 @@ void DemEngine::renumber() {
 // Steps are counted from the list's build to the step under way (steps_ of them done before it).
 double DemEngine::sinceListBuild(long step) const { return static_cast<double>(step - listBuiltStep_) * settings_.dt; }
 
+// Whether the list needs a build, from part t's spheres [b, e) at step `step`, after their
+// drift; the part's near test rides in the same pass over them when the partition is current.
+bool DemEngine::partMoved(int t, int parts, std::size_t b, std::size_t e, long step) {
+  if (settings_.nearSkin > 0.0 && !partitionStale(parts))
+    return near_->listNeedsBuild(t, list_, p_, b, e, step, settings_.dt, settings_.nearSkin, sinceListBuild(step));
+  return list_.needsBuild(p_, b, e, sinceListBuild(step));
+}
+
 void DemEngine::updateList() {
-  if (!list_.needsBuild(p_, 0, p_.size(), sinceListBuild(steps_))) return;
+  if (!partMoved(0, 1, 0, p_.size(), steps_)) return;
   renumber();
   list_.build(p_);
   listBuiltStep_ = steps_;
@@ -569,7 +577,7 @@ long DemEngine::stepInTeam(long steps) {
   // A thread whose spheres moved beyond the skin sets the step's flag; two flags taking turns,
   // each cleared a step before its next use (after the barrier every thread's read of it precedes).
   std::atomic<bool> rebuildFlag[2] = {false, false};
-  const std::size_t n = p_.size(), nb = bodies_ ? bodies_->size() : 0;
+  const std::size_t nb = bodies_ ? bodies_->size() : 0;
   const auto firstBody = [nb, parts](int t) { return nb * static_cast<std::size_t>(t) / static_cast<std::size_t>(parts); };
   long done = 0;
   double overlap = 0.0;
@@ -594,13 +602,15 @@ long DemEngine::stepInTeam(long steps) {
       if (bodies_) {
         for (int t = me; t < parts; t += team) driftBodies(firstBody(t), firstBody(t + 1));
         barrier.wait();  // every sphere placed
-        const std::size_t m = static_cast<std::size_t>(me), k = static_cast<std::size_t>(team);
-        moved = list_.needsBuild(p_, n * m / k, n * (m + 1) / k, sinceListBuild(steps_ + s));
+        for (int t = me; t < parts; t += team) {
+          const std::size_t b = owned_[static_cast<std::size_t>(t)], e = owned_[static_cast<std::size_t>(t) + 1];
+          moved = moved || partMoved(t, parts, b, e, steps_ + s);
+        }
       } else {
         for (int t = me; t < parts; t += team) {
           const std::size_t b = owned_[static_cast<std::size_t>(t)], e = owned_[static_cast<std::size_t>(t) + 1];
           kickDrift(b, e);
-          moved = moved || list_.needsBuild(p_, b, e, sinceListBuild(steps_ + s));
+          moved = moved || partMoved(t, parts, b, e, steps_ + s);
         }
         busy += cycleStamp() - t0;
       }

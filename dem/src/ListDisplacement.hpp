@@ -25,4 +25,14 @@ struct ListDisplacementTest {
 /// band, displaced by more than the skin itself.
 bool listMayMissPairs(const ListDisplacementTest& t, std::size_t b, std::size_t e);
 
+struct DisplacementVerdicts {
+  bool first, second;
+};
+
+/// listMayMissPairs for two tests of the same spheres that differ only in their references, the
+/// frame's displacement since them (ax, Uy, Uz) and the skin (the list's and a near list's,
+/// NearPairs.hpp), in one pass: each sphere's position and mass are read once.
+DisplacementVerdicts twoReferencesMayMiss(const ListDisplacementTest& first, const ListDisplacementTest& second, std::size_t b,
+                                          std::size_t e);
+
 }  // namespace granflow::dem

@@ -7,7 +7,10 @@ namespace granflow::dem {
 void NearPairs::reset(int parts, std::size_t spheres) {
   // (never shrunk: a part's build count outlives a partition into fewer parts)
   parts_.resize(std::max(parts_.size(), static_cast<std::size_t>(parts)));
-  for (Part& pt : parts_) pt.valid = false;
+  for (Part& pt : parts_) {
+    pt.valid = false;
+    pt.testedStep = -1;
+  }
   x0_.resize(spheres);
   y0_.resize(spheres);
   z0_.resize(spheres);
@@ -23,8 +26,19 @@ const std::vector<std::uint32_t>& NearPairs::pairsOf(int part, const NeighborLis
                                                      std::size_t b, std::size_t e, long step, double dt, double skin) {
   Part& pt = parts_[static_cast<std::size_t>(part)];
   const double elapsed = static_cast<double>(step - pt.builtStep) * dt;
-  if (!pt.valid || list.mayHaveClosed(p, x0_.data(), y0_.data(), z0_.data(), b, e, elapsed, skin)) build(part, list, p, box, b, e, step, skin);
+  const bool closed = pt.testedStep == step ? pt.closed : list.mayHaveClosed(p, x0_.data(), y0_.data(), z0_.data(), b, e, elapsed, skin);
+  if (!pt.valid || closed) build(part, list, p, box, b, e, step, skin);
   return pt.pairs;
+}
+
+bool NearPairs::listNeedsBuild(int part, const NeighborList& list, const Particles& p, std::size_t b, std::size_t e, long step,
+                               double dt, double skin, double sinceList) {
+  Part& pt = parts_[static_cast<std::size_t>(part)];
+  if (!pt.valid) return list.needsBuild(p, b, e, sinceList);  // (the near list is built anyway)
+  const double elapsed = static_cast<double>(step - pt.builtStep) * dt;
+  const bool rebuild = list.needsBuild(p, b, e, sinceList, {x0_.data(), y0_.data(), z0_.data(), elapsed, skin}, pt.closed);
+  pt.testedStep = step;
+  return rebuild;
 }
 
 void NearPairs::build(int part, const NeighborList& list, const Particles& p, const Box& box, std::size_t b, std::size_t e,

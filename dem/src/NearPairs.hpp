@@ -28,6 +28,12 @@ class NearPairs {
   /// order), and the part's own pairs whose gap was below the skin at the build.
   const std::vector<std::uint32_t>& pairsOf(int part, const NeighborList& list, const Particles& p, const Box& box,
                                             std::size_t b, std::size_t e, long step, double dt, double skin);
+  /// The list's test over part `part`'s spheres [b, e) at step `step`, after their drift
+  /// (NeighborList::needsBuild, `sinceList` tau after the list's build), with the part's own near
+  /// test in the same pass: returns the list's verdict and keeps the near one for this step's
+  /// pairsOf, which then need not test again.
+  bool listNeedsBuild(int part, const NeighborList& list, const Particles& p, std::size_t b, std::size_t e, long step, double dt,
+                      double skin, double sinceList);
   long builds() const;
 
  private:
@@ -36,6 +42,8 @@ class NearPairs {
   struct Part {
     std::vector<std::uint32_t> pairs;
     long builtStep = 0;
+    long testedStep = -1;  ///< the step whose near test listNeedsBuild made; its verdict:
+    bool closed = false;
     long builds = 0;
     bool valid = false;
   };

@@ -16,12 +16,26 @@ bool NeighborList::needsBuild(const Particles& p, std::size_t begin, std::size_t
   return mayHaveClosed(p, x0_.data(), y0_.data(), z0_.data(), begin, end, elapsed, skin_);
 }
 
+ListDisplacementTest NeighborList::displacementTest(const Particles& p, const double* x0, const double* y0, const double* z0,
+                                                   double elapsed, double skin) const {
+  return {p.x.data(), p.y.data(), p.z.data(), x0, y0, z0, p.invMass.data(), box_.Lx, box_.Ly, box_.Lz,
+          frame_[0] * elapsed, frame_[1] * elapsed, frame_[2] * elapsed, frame_[3] * elapsed,
+          rMaxMoving_, bandLo_, bandHi_, skin};
+}
+
 bool NeighborList::mayHaveClosed(const Particles& p, const double* x0, const double* y0, const double* z0, std::size_t begin,
                                  std::size_t end, double elapsed, double skin) const {
-  const ListDisplacementTest t{p.x.data(), p.y.data(), p.z.data(), x0, y0, z0, p.invMass.data(),
-                               box_.Lx, box_.Ly, box_.Lz, frame_[0] * elapsed, frame_[1] * elapsed, frame_[2] * elapsed,
-                               frame_[3] * elapsed, rMaxMoving_, bandLo_, bandHi_, skin};
-  return listMayMissPairs(t, begin, end);
+  return listMayMissPairs(displacementTest(p, x0, y0, z0, elapsed, skin), begin, end);
+}
+
+bool NeighborList::needsBuild(const Particles& p, std::size_t begin, std::size_t end, double elapsed, const Reference& other,
+                              bool& closed) const {
+  if (x0_.size() != p.size()) return closed = true;
+  const DisplacementVerdicts v =
+      twoReferencesMayMiss(displacementTest(p, x0_.data(), y0_.data(), z0_.data(), elapsed, skin_),
+                           displacementTest(p, other.x0, other.y0, other.z0, other.elapsed, other.skin), begin, end);
+  closed = v.second;
+  return v.first;
 }
 
 void NeighborList::findReach(const Particles& p) {

@@ -167,6 +167,9 @@ class DemEngine {
   void computeForces();
   /// The list rebuilt when a sphere moved beyond half the skin, after the renumbering.
   void updateList();
+  /// The list's test over part t (of `parts`), spheres [b, e), at step `step`, with the part's
+  /// near test in the same pass.
+  bool partMoved(int t, int parts, std::size_t b, std::size_t e, long step);
   /// The same rebuild by a team of threads (every thread of the region calls it; the
   /// renumbering is one thread's, the build the team's).
   void rebuildListInTeam(int me, int team);

@@ -37,6 +37,8 @@ struct Box {
   [[gnu::always_inline]] static double wrapRound(double d, double L, double invL) { return d - L * std::nearbyint(d * invL); }
 };
 
+struct ListDisplacementTest;  // ListDisplacement.hpp (the engine's own)
+
 struct Pair {
   std::uint32_t i, j;          ///< i < j
   double mEff = 0.0;           ///< 1 / (1/m_i + 1/m_j), set when the list is built
@@ -66,6 +68,15 @@ class NeighborList {
   /// ago, measured from this list's frame (a frame of constant velocity serves any reference time).
   bool mayHaveClosed(const Particles& p, const double* x0, const double* y0, const double* z0, std::size_t begin,
                      std::size_t end, double elapsed, double skin) const;
+  /// Another reference for the test: positions, the time since them and a skin.
+  struct Reference {
+    const double *x0, *y0, *z0;
+    double elapsed, skin;
+  };
+  /// needsBuild and mayHaveClosed(other) in one pass over [begin, end) (the engine's near lists
+  /// test at every step too): returns needsBuild's verdict and sets `closed` to the other's.
+  bool needsBuild(const Particles& p, std::size_t begin, std::size_t end, double elapsed, const Reference& other,
+                  bool& closed) const;
   /// The velocity of the frame the test above moves with, (vx0 + shear z, vy, vz) at height z, as
   /// {vx0, shear, vy, vz}: at the last build, vx fitted by least squares to the moving spheres'
   /// heights, vy and vz the midranges of theirs (any frame keeps the test exact; these keep the
@@ -112,6 +123,9 @@ class NeighborList {
   long generation() const { return generation_; }
 
  private:
+  /// The displacement test (ListDisplacement.hpp) from reference (x0, y0, z0), `elapsed` tau ago.
+  ListDisplacementTest displacementTest(const Particles& p, const double* x0, const double* y0, const double* z0, double elapsed,
+                                        double skin) const;
   /// A sphere as the neighbour search reads it, copied in cell order (each neighbour cell is one
   /// contiguous run of memory).
   struct Candidate {
