@@ -56,35 +56,11 @@ inline double excessOf(const Limits& q, double dx, double dy, double dz, double 
   return nearFixed && plain > shifted ? plain : shifted;
 }
 
-}  // namespace
-
 // One vector pass with the largest excess as a reduction, not a branch per sphere, since the
-// list is kept far more often than rebuilt.
-bool listMayMissPairs(const ListDisplacementTest& t, std::size_t b, std::size_t e) {
-  const double* __restrict x = t.x;
-  const double* __restrict y = t.y;
-  const double* __restrict z = t.z;
-  const double* __restrict x0 = t.x0;
-  const double* __restrict y0 = t.y0;
-  const double* __restrict z0 = t.z0;
-  const double* __restrict invMass = t.invMass;
-  const Period P = periodOf(t);
-  const Limits q = limitsOf(t);
-  if (!q.possible) return true;
-  double largest = -1.0;
-#pragma omp simd reduction(max : largest)
-  for (std::size_t i = b; i < e; ++i) {
-    const double dx = P.wrap(x[i] - x0[i], 0), dy = P.wrap(y[i] - y0[i], 1), dz = P.wrap(z[i] - z0[i], 2);
-    double excess = excessOf(q, dx, dy, dz, z0[i], z[i]);
-    excess = invMass[i] > 0.0 ? excess : -1.0;
-    largest = excess > largest ? excess : largest;
-  }
-  return largest > 0.0;
-}
-
-// The same pass with two references: the positions, masses and the rest are read once.
-DisplacementVerdicts twoReferencesMayMiss(const ListDisplacementTest& a, const ListDisplacementTest& c, std::size_t b,
-                                          std::size_t e) {
+// list is kept far more often than rebuilt; with `Two`, the second test's reference too (each
+// position and mass read once).
+template <bool Two>
+DisplacementVerdicts largestExcesses(const ListDisplacementTest& a, const ListDisplacementTest& c, std::size_t b, std::size_t e) {
   const double* __restrict x = a.x;
   const double* __restrict y = a.y;
   const double* __restrict z = a.z;
@@ -97,7 +73,6 @@ DisplacementVerdicts twoReferencesMayMiss(const ListDisplacementTest& a, const L
   const double* __restrict invMass = a.invMass;
   const Period P = periodOf(a);
   const Limits qa = limitsOf(a), qc = limitsOf(c);
-  if (!qa.possible || !qc.possible) return {!qa.possible || listMayMissPairs(a, b, e), !qc.possible || listMayMissPairs(c, b, e)};
   double largestA = -1.0, largestC = -1.0;
 #pragma omp simd reduction(max : largestA, largestC)
   for (std::size_t i = b; i < e; ++i) {
@@ -106,11 +81,24 @@ DisplacementVerdicts twoReferencesMayMiss(const ListDisplacementTest& a, const L
     double excess = excessOf(qa, P.wrap(xi - ax0[i], 0), P.wrap(yi - ay0[i], 1), P.wrap(zi - az0[i], 2), az0[i], zi);
     excess = moving ? excess : -1.0;
     largestA = excess > largestA ? excess : largestA;
-    excess = excessOf(qc, P.wrap(xi - cx0[i], 0), P.wrap(yi - cy0[i], 1), P.wrap(zi - cz0[i], 2), cz0[i], zi);
-    excess = moving ? excess : -1.0;
-    largestC = excess > largestC ? excess : largestC;
+    if constexpr (Two) {
+      excess = excessOf(qc, P.wrap(xi - cx0[i], 0), P.wrap(yi - cy0[i], 1), P.wrap(zi - cz0[i], 2), cz0[i], zi);
+      excess = moving ? excess : -1.0;
+      largestC = excess > largestC ? excess : largestC;
+    }
   }
-  return {largestA > 0.0, largestC > 0.0};
+  return {largestA > 0.0 || !qa.possible, Two && (largestC > 0.0 || !qc.possible)};
+}
+
+}  // namespace
+
+bool listMayMissPairs(const ListDisplacementTest& t, std::size_t b, std::size_t e) {
+  return largestExcesses<false>(t, t, b, e).first;
+}
+
+DisplacementVerdicts twoReferencesMayMiss(const ListDisplacementTest& first, const ListDisplacementTest& second, std::size_t b,
+                                          std::size_t e) {
+  return largestExcesses<true>(first, second, b, e);
 }
 
 }  // namespace granflow::dem
