@@ -263,6 +263,13 @@ TEST_CASE("Spheres are placed from their bodies in blocks: mixed shapes, long ro
     b.vx[body] = u(rng) - 0.5; b.vy[body] = u(rng) - 0.5; b.vz[body] = u(rng) - 0.5;
     b.L[body] = {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
   }
+  // Rods take their own frames and placement along the axis; spheres off the axis the general ones.
+  const bool general = GENERATE(false, true);
+  if (general) {
+    b.offset[0][1] = 0.05;
+    b.offset[7][2] = -0.03;
+  }
+  REQUIRE(b.areRods() == !general);
   b.placeSpheres(0, b.size(), p, L, L);
   for (std::size_t c = 0; c < b.size(); ++c) {
     const Vector3 w = angularVelocity(b.q[c], b.L[c], b.inertia[c]);
@@ -293,4 +300,20 @@ TEST_CASE("Spheres are placed from their bodies in blocks: mixed shapes, long ro
   CHECK(q.vy == p.vy);
   CHECK(q.vz == p.vz);
   CHECK(q.wx == p.wx);
+  // The forces gathered along the rods' axes are those gathered by minimum-image lever arms.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.fx[i] = u(rng) - 0.5; p.fy[i] = u(rng) - 0.5; p.fz[i] = u(rng) - 0.5;
+    p.tx[i] = u(rng) - 0.5; p.ty[i] = u(rng) - 0.5; p.tz[i] = u(rng) - 0.5;
+  }
+  if (!general) {
+    Bodies byAxis = b;
+    b.gatherForces(0, b.size(), p, L, L);
+    byAxis.gatherRodForces(0, b.size(), p);
+    for (std::size_t c = 0; c < b.size(); ++c) {
+      INFO("body " << c);
+      CHECK(std::fabs(byAxis.fx[c] - b.fx[c]) + std::fabs(byAxis.fy[c] - b.fy[c]) + std::fabs(byAxis.fz[c] - b.fz[c]) < 1e-12);
+      for (std::size_t k = 0; k < 3; ++k) CHECK(byAxis.torque[c][k] == Approx(b.torque[c][k]).margin(1e-12));
+      CHECK(std::fabs(b.torque[c][0]) + std::fabs(b.torque[c][1]) + std::fabs(b.torque[c][2]) > 0.1);
+    }
+  }
 }

@@ -1,8 +1,10 @@
 // Rod-like clumps (docs/physics.md §2): the P rule, the union's volume, mass and inertia against
 // an independent Monte Carlo integration, C_x (paper Eq. 8); the NO_SQUISH rotation of a
-// torque-free symmetric top against the analytic precession.
+// torque-free symmetric top against the analytic precession; the exact symmetric-top rotation
+// the engine gives rods against the analytic motion, against NO_SQUISH as dt -> 0, lane by lane.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <utility>
@@ -106,6 +108,120 @@ TEST_CASE("A torque-free symmetric top precesses as the analytic solution (NO_SQ
   const Vector3 axis = rotateToSpace(q, {1.0, 0.0, 0.0});
   INFO("precession angle " << a << " rad after " << steps << " steps");
   for (int i = 0; i < 3; ++i) CHECK(axis[static_cast<std::size_t>(i)] == Approx(expect[static_cast<std::size_t>(i)]).margin(1e-5));
+}
+
+namespace {
+// The analytic torque-free symmetric top (body x the axis): q(t) = (cos A, sin A n) q0 (cos B,
+// sin B, 0, 0), A = |L| t / (2 I_perp) about n = L / |L|, B = (L . e)(1 / I_axial - 1 / I_perp) t / 2.
+Quaternion symmetricTop(const Quaternion& q0, const Vector3& L, const Vector3& inertia, double t) {
+  const double Lmag = std::sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]);
+  const Vector3 e = rotateToSpace(q0, {1.0, 0.0, 0.0});
+  const double A = 0.5 * Lmag * t / inertia[1], B = 0.5 * (L[0] * e[0] + L[1] * e[1] + L[2] * e[2]) * (1.0 / inertia[0] - 1.0 / inertia[1]) * t;
+  const auto mul = [](const Quaternion& a, const Quaternion& b) {
+    return Quaternion{a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3], a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+                      a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1], a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
+  };
+  const double s = std::sin(A) / Lmag;
+  return mul(mul({std::cos(A), s * L[0], s * L[1], s * L[2]}, q0), {std::cos(B), std::sin(B), 0.0, 0.0});
+}
+// |q - r| up to the sign (q and -q are one orientation).
+double orientationDistance(const Quaternion& q, const Quaternion& r) {
+  double plus = 0.0, minus = 0.0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    plus += (q[i] - r[i]) * (q[i] - r[i]);
+    minus += (q[i] + r[i]) * (q[i] + r[i]);
+  }
+  return std::sqrt(std::min(plus, minus));
+}
+}  // namespace
+
+TEST_CASE("The exact symmetric-top rotation follows the analytic motion, keeps L and the energy, and is NO_SQUISH's limit", "[dem][clump][rotation]") {
+  const RodShape rod = makeRodShape(3.0);
+  const Vector3 inertia{rod.inertiaAxial, rod.inertiaPerp, rod.inertiaPerp};
+  const double h = std::sqrt(0.5);
+  const Quaternion q0{h, 0.0, 0.5, 0.5};
+  const Vector3 L{rod.inertiaAxial * 3.0, rod.inertiaPerp * 0.7, -rod.inertiaPerp * 0.4};  // spin and tumble
+  const auto energy = [&](const Quaternion& q) {
+    const Vector3 w = angularVelocity(q, L, inertia);
+    return 0.5 * (w[0] * L[0] + w[1] * L[1] + w[2] * L[2]);
+  };
+  SECTION("100 000 steps of 1e-3 against the analytic motion (axis and spin about it)") {
+    Quaternion q = q0;
+    const double dt = 1e-3;
+    const long steps = 100000;
+    for (long k = 0; k < steps; ++k) symmetricFreeRotation(q, L, inertia, dt);
+    const Quaternion exact = symmetricTop(q0, L, inertia, dt * steps);
+    INFO("precession " << 0.5 * std::sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]) * dt * steps / inertia[1] << " rad (half angle)");
+    // Round-off of 1e5 steps only (NO_SQUISH is off by ~1e-6 here: the next section).
+    CHECK(orientationDistance(q, exact) < 1e-10);
+    CHECK(std::fabs(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] - 1.0) < 1e-14);
+    CHECK(energy(q) == Approx(energy(q0)).epsilon(1e-12));
+  }
+  SECTION("NO_SQUISH converges to it at second order in dt") {
+    // Ten time units at dt and dt / 2: NO_SQUISH's error against the exact rotation falls by
+    // four, while the exact rotation itself does not depend on the step.
+    const double t = 10.0;
+    double error[2];
+    for (int r = 0; r < 2; ++r) {
+      const double dt = r == 0 ? 2e-2 : 1e-2;
+      const long steps = std::lround(t / dt);
+      Quaternion qs = q0, qe = q0;
+      Vector3 Ls = L;
+      for (long k = 0; k < steps; ++k) {
+        freeRotation(qs, Ls, inertia, dt);
+        symmetricFreeRotation(qe, L, inertia, dt);
+      }
+      CHECK(orientationDistance(qe, symmetricTop(q0, L, inertia, t)) < 1e-12);
+      error[r] = orientationDistance(qs, qe);
+    }
+    INFO("NO_SQUISH's error at dt = 0.02 and 0.01: " << error[0] << ", " << error[1]);
+    CHECK(error[0] > 1e-6);
+    CHECK(error[0] / error[1] == Approx(4.0).epsilon(0.05));
+  }
+}
+
+TEST_CASE("The exact symmetric-top rotation gives each body its own bits whatever its lane", "[dem][clump][rotation]") {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  const RodShape shapes[] = {makeRodShape(1.5), makeRodShape(3.0), makeRodShape(1.0)};
+  std::array<Quaternion, kRotationLanes> q0;
+  std::array<Vector3, kRotationLanes> L0, inertia;
+  for (int j = 0; j < kRotationLanes; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    Quaternion q{u(rng), u(rng), u(rng), u(rng)};
+    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (double& c : q) c /= n;
+    q0[k] = q;
+    const RodShape& s = shapes[k % 3];
+    inertia[k] = {s.inertiaAxial, s.inertiaPerp, s.inertiaPerp};
+    // Lane 5 turns by ~0.1 rad a step, past the series' range (the libm branch).
+    const double scale = j == 5 ? 150.0 : 0.05;
+    L0[k] = {scale * u(rng), scale * u(rng), scale * u(rng)};
+  }
+  const auto halfAngle = [&](std::size_t k) {  // of the precession in one step
+    return 0.5 * 1e-3 * std::sqrt(L0[k][0] * L0[k][0] + L0[k][1] * L0[k][1] + L0[k][2] * L0[k][2]) / inertia[k][1];
+  };
+  CHECK(halfAngle(5) > 0.02);
+  CHECK(halfAngle(4) < 0.02);
+  const double dt = 1e-3;
+  RotationBlock B;
+  for (int j = 0; j < kRotationLanes; ++j) {
+    const auto k = static_cast<std::size_t>(kRotationLanes - 1 - j);  // lanes reversed
+    B.set(j, q0[k], L0[k], inertia[k]);
+  }
+  symmetricFreeRotation(B, dt);
+  for (int j = 0; j < kRotationLanes; ++j) {
+    const auto k = static_cast<std::size_t>(kRotationLanes - 1 - j);
+    INFO("body " << k << " in lane " << j);
+    Quaternion alone = q0[k];
+    symmetricFreeRotation(alone, L0[k], inertia[k], dt);
+    Quaternion q;
+    Vector3 L;
+    B.get(j, q, L);
+    CHECK(std::memcmp(&q, &alone, sizeof q) == 0);
+    CHECK(std::memcmp(&L, &L0[k], sizeof L) == 0);  // untouched
+    CHECK(orientationDistance(q, symmetricTop(q0[k], L0[k], inertia[k], dt)) < 1e-14);
+  }
 }
 
 TEST_CASE("The block free rotation gives each body its own bits whatever its lane and neighbours", "[dem][clump]") {

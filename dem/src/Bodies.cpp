@@ -42,6 +42,14 @@ std::size_t Bodies::add(Particles& p, const RodShape& shape, const Vector3& c, c
   return b;
 }
 
+bool Bodies::areRods() const {
+  for (std::size_t b = 0; b < size(); ++b)
+    if (!(inertia[b][0] > 0.0 && inertia[b][1] > 0.0 && inertia[b][1] == inertia[b][2])) return false;
+  for (const Vector3& o : offset)
+    if (o[1] != 0.0 || o[2] != 0.0) return false;
+  return true;
+}
+
 void Bodies::loadRotationBlock(std::size_t b, int lanes, RotationBlock& B) const {
   for (int j = 0; j < kRotationLanes; ++j) {
     const std::size_t k = b + static_cast<std::size_t>(std::min(j, lanes - 1));
@@ -91,7 +99,77 @@ void placeLanes(const BodyFrameBlock& F, const PlacementInput& in, int n, double
   }
 }
 
+/// The rods' version: sphere k of each lane from its axial offset alone.
+struct RodPlacementInput {
+  alignas(32) double centre[6][W];
+  alignas(32) double s[kSpheresPerPass][W];
+};
+
+void placeRodLanes(const RodFrameBlock& F, const RodPlacementInput& in, int n, double Lx, double Ly, PlacementOutput& out) {
+  for (int k = 0; k < n; ++k) {
+#pragma omp simd
+    for (int j = 0; j < W; ++j) {
+      const double s = in.s[k][j];
+      double px = in.centre[0][j] + s * F.e[0][j], py = in.centre[1][j] + s * F.e[1][j];
+      px = Lx > 0.0 ? (px >= Lx ? px - Lx : px < 0.0 ? px + Lx : px) : px;
+      py = Ly > 0.0 ? (py >= Ly ? py - Ly : py < 0.0 ? py + Ly : py) : py;
+      out.v[0][k][j] = px;
+      out.v[1][k][j] = py;
+      out.v[2][k][j] = in.centre[2][j] + s * F.e[2][j];
+      out.v[3][k][j] = in.centre[3][j] + s * F.we[0][j];
+      out.v[4][k][j] = in.centre[4][j] + s * F.we[1][j];
+      out.v[5][k][j] = in.centre[5][j] + s * F.we[2][j];
+    }
+  }
+}
+
 }  // namespace
+
+void Bodies::placeRodBlock(std::size_t b, int lanes, const RodFrameBlock& F, Particles& p, double Lx, double Ly) const {
+  RodPlacementInput in;
+  PlacementOutput out;
+  const auto body = [&](int j) { return b + static_cast<std::size_t>(std::min(j, lanes - 1)); };
+  for (int j = 0; j < W; ++j) {
+    const std::size_t c = body(j);
+    in.centre[0][j] = x[c]; in.centre[1][j] = y[c]; in.centre[2][j] = z[c];
+    in.centre[3][j] = vx[c]; in.centre[4][j] = vy[c]; in.centre[5][j] = vz[c];
+  }
+  std::uint32_t most = 0;
+  for (int j = 0; j < lanes; ++j) most = std::max(most, count[b + static_cast<std::size_t>(j)]);
+  for (std::uint32_t k0 = 0; k0 < most; k0 += kSpheresPerPass) {
+    const int n = static_cast<int>(std::min<std::uint32_t>(kSpheresPerPass, most - k0));
+    for (int j = 0; j < W; ++j) {
+      const std::size_t c = body(j);
+      for (int k = 0; k < n; ++k) {
+        const std::uint32_t kk = std::min(k0 + static_cast<std::uint32_t>(k), count[c] - 1);
+        in.s[k][j] = offset[first[c] + kk - firstParticle][0];
+      }
+    }
+    placeRodLanes(F, in, n, Lx, Ly, out);
+    for (int j = 0; j < lanes; ++j) {
+      const std::size_t c = b + static_cast<std::size_t>(j);
+      const std::uint32_t m = std::min<std::uint32_t>(count[c] - std::min(count[c], k0), static_cast<std::uint32_t>(n));
+      for (std::uint32_t k = 0; k < m; ++k) {
+        const std::size_t i = first[c] + k0 + k;
+        p.x[i] = out.v[0][k][j]; p.y[i] = out.v[1][k][j]; p.z[i] = out.v[2][k][j];
+        p.vx[i] = out.v[3][k][j]; p.vy[i] = out.v[4][k][j]; p.vz[i] = out.v[5][k][j];
+        p.wx[i] = F.w[0][j]; p.wy[i] = F.w[1][j]; p.wz[i] = F.w[2][j];
+      }
+    }
+  }
+}
+
+void Bodies::placeFromBlock(std::size_t b, int lanes, const RotationBlock& B, bool rods, Particles& p, double Lx, double Ly) const {
+  if (rods) {
+    RodFrameBlock frames;
+    rodFrames(B, frames);
+    placeRodBlock(b, lanes, frames, p, Lx, Ly);
+  } else {
+    BodyFrameBlock frames;
+    bodyFrames(B, frames);
+    placeBlock(b, lanes, frames, p, Lx, Ly);
+  }
+}
 
 void Bodies::placeBlock(std::size_t b, int lanes, const BodyFrameBlock& F, Particles& p, double Lx, double Ly) const {
   PlacementInput in;
@@ -149,17 +227,34 @@ void Bodies::gatherForces(std::size_t b0, std::size_t b1, const Particles& p, do
   }
 }
 
+void Bodies::gatherRodForces(std::size_t b0, std::size_t b1, const Particles& p) {
+  for (std::size_t b = b0; b < b1; ++b) {
+    const double w = q[b][0], qx = q[b][1], qy = q[b][2], qz = q[b][3];
+    const double ex = 1.0 - 2.0 * (qy * qy + qz * qz), ey = 2.0 * (qx * qy + w * qz), ez = 2.0 * (qx * qz - w * qy);
+    double F0 = 0.0, F1 = 0.0, F2 = 0.0, S0 = 0.0, S1 = 0.0, S2 = 0.0, T0 = 0.0, T1 = 0.0, T2 = 0.0;
+    const std::size_t i0 = first[b], i1 = i0 + count[b];
+    for (std::size_t i = i0; i < i1; ++i) {
+      const double s = offset[i - firstParticle][0];
+      const double fxi = p.fx[i], fyi = p.fy[i], fzi = p.fz[i];
+      F0 += fxi; F1 += fyi; F2 += fzi;
+      S0 += s * fxi; S1 += s * fyi; S2 += s * fzi;
+      T0 += p.tx[i]; T1 += p.ty[i]; T2 += p.tz[i];
+    }
+    fx[b] = F0; fy[b] = F1; fz[b] = F2;
+    torque[b] = {ey * S2 - ez * S1 + T0, ez * S0 - ex * S2 + T1, ex * S1 - ey * S0 + T2};
+  }
+}
+
 // One rotation matrix per body serves the angular velocity and every sphere's offset; both are
 // formed for a block of bodies at a time in vector registers (a per-body scalar version took 15 %
 // of an AR 1.5 rod step: perf, 2026-12-25).
 void Bodies::placeSpheres(std::size_t b0, std::size_t b1, Particles& p, double Lx, double Ly) const {
+  const bool rods = areRods();
   RotationBlock block;
-  BodyFrameBlock frames;
   for (std::size_t b = b0; b < b1; b += kRotationLanes) {
     const int lanes = static_cast<int>(std::min<std::size_t>(kRotationLanes, b1 - b));
     loadRotationBlock(b, lanes, block);
-    bodyFrames(block, frames);
-    placeBlock(b, lanes, frames, p, Lx, Ly);
+    placeFromBlock(b, lanes, block, rods, p, Lx, Ly);
   }
 }
 

@@ -92,6 +92,7 @@ DemEngine::DemEngine(Particles particles, Bodies bodies, const DemSettings& sett
     if (!p_.fixed(i) && (p_.body.size() != p_.size() || p_.body[i] < 0))
       throw DemError("clump engine: moving particle " + std::to_string(i) + " belongs to no body (free spheres and clumps do not mix yet)");
   checkTimeStep();
+  rods_ = bodies_->areRods();
   bodies_->placeSpheres(0, bodies_->size(), p_, settings_.box.Lx, settings_.box.Ly);
   renumber();
   list_.build(p_);
@@ -111,6 +112,7 @@ DemEngine::DemEngine(const EngineState& st, const DemSettings& settings)
   if (origin_.size() != p_.size() || (bodies_ && bodyOrigin_.size() != bodies_->size()))
     throw DemError("engine state: the sphere or body numbering has the wrong length");
   checkTimeStep();
+  rods_ = bodies_ && bodies_->areRods();
   list_.restore(p_, st.pairs, st.listX0, st.listY0, st.listZ0, st.listRebuilds, st.listFrame);
   listBuiltStep_ = st.listBuiltStep;
   time_ = st.time;
@@ -673,11 +675,12 @@ long DemEngine::stepInTeam(long steps) {
   return done;
 }
 
-// Clumps: velocity Verlet for the centres of mass, NO_SQUISH for the orientations (half kicks of
-// the space-frame angular momentum by the torque around a free rotation), the spheres placed
-// from their bodies before the force evaluation and their forces gathered back after it.
+// Clumps: velocity Verlet for the centres of mass; for the orientations, half kicks of the
+// space-frame angular momentum by the torque around a free rotation, exact for rods
+// (symmetricFreeRotation) and NO_SQUISH for other bodies; the spheres placed from their bodies
+// before the force evaluation and their forces gathered back after it.
 // Bodies [b0, b1): the first half kick, the drift (kept in the periodic box), the free rotation
-// (NO_SQUISH) and their spheres placed. Each body is independent of the others.
+// and their spheres placed. Each body is independent of the others.
 void DemEngine::driftBodies(std::size_t b0, std::size_t b1) {
   Bodies& B = *bodies_;
   const double dt = settings_.dt, h = 0.5 * dt;
@@ -694,14 +697,18 @@ void DemEngine::driftBodies(std::size_t b0, std::size_t b1) {
   // body in the spare lanes, whose results are dropped): every lane computes as one body would.
   // Then their spheres placed from the block's new orientations (Bodies::placeSpheres' steps).
   RotationBlock block;
-  BodyFrameBlock frames;
   for (std::size_t b = b0; b < b1; b += kRotationLanes) {
     const int lanes = static_cast<int>(std::min<std::size_t>(kRotationLanes, b1 - b));
     B.loadRotationBlock(b, lanes, block);
-    freeRotation(block, dt);
-    for (int j = 0; j < lanes; ++j) block.get(j, B.q[b + static_cast<std::size_t>(j)], B.L[b + static_cast<std::size_t>(j)]);
-    bodyFrames(block, frames);
-    B.placeBlock(b, lanes, frames, p_, Lx, Ly);
+    if (rods_) {
+      symmetricFreeRotation(block, dt);  // exact, and L unchanged
+      for (int j = 0; j < lanes; ++j)
+        for (int i = 0; i < 4; ++i) B.q[b + static_cast<std::size_t>(j)][static_cast<std::size_t>(i)] = block.q[i][j];
+    } else {
+      freeRotation(block, dt);
+      for (int j = 0; j < lanes; ++j) block.get(j, B.q[b + static_cast<std::size_t>(j)], B.L[b + static_cast<std::size_t>(j)]);
+    }
+    B.placeFromBlock(b, lanes, block, rods_, p_, Lx, Ly);
   }
 }
 
@@ -735,7 +742,10 @@ void DemEngine::stepBodies() {
 }
 
 void DemEngine::gatherToBodies(std::size_t b0, std::size_t b1) {
-  bodies_->gatherForces(b0, b1, p_, settings_.box.Lx, settings_.box.Ly);
+  if (rods_)
+    bodies_->gatherRodForces(b0, b1, p_);
+  else
+    bodies_->gatherForces(b0, b1, p_, settings_.box.Lx, settings_.box.Ly);
 }
 
 void DemEngine::check() const {

@@ -19,6 +19,20 @@ Quaternion conj(const Quaternion& a) { return {a[0], -a[1], -a[2], -a[3]}; }
 constexpr int W = kRotationLanes;
 using Lanes = double[W];
 
+// sin(x) / x and cos(x) from x^2 by their Taylor series to x^6 and x^8: a step turns a body by
+// |w| dt ~ 1e-3 rad or less, where these are exact to round-off (next terms below 1e-22 relative
+// for |x| < kSeriesLimit) and several times cheaper than libm, which took a fifth of a rod step.
+// Larger angles are redone with libm by the callers.
+constexpr double kSeriesLimit = 0.02;
+inline double sinOverX(double x2) {
+  constexpr double k6 = 1.0 / 6.0, k20 = 1.0 / 20.0, k42 = 1.0 / 42.0;
+  return 1.0 - x2 * k6 * (1.0 - x2 * k20 * (1.0 - x2 * k42));
+}
+inline double cosine(double x2) {
+  constexpr double k12 = 1.0 / 12.0, k30 = 1.0 / 30.0, k56 = 1.0 / 56.0;
+  return 1.0 - 0.5 * x2 * (1.0 - x2 * k12 * (1.0 - x2 * k30 * (1.0 - x2 * k56)));
+}
+
 // Exact free rotation about body axis k for time dt, all lanes: P_k q = q * e_k gives the
 // sub-rotation's angle dt (p . P_k q) / (4 I_k) and (p, q) <- cos (p, q) + sin (P_k p, P_k q).
 // c4 = 1 / (4 I_k) per lane (0 for a zero moment), formed once per step: a division here would
@@ -36,17 +50,12 @@ void rotateAbout(Lanes* p, Lanes* q, const Lanes& c4, double dt) {
     double dot = 0.0;
     for (int i = 0; i < 4; ++i) dot += p[i][j] * (sgn[r][i] * q[src[r][i]][j]);
     x[j] = dt * (dot * c4[j]);
-    // sin and cos by their Taylor series to x^7 and x^8: a step turns a body by |w| dt ~ 1e-3
-    // rad or less, where this is exact to round-off (next terms below 1e-22 relative for |x| <
-    // 0.02) and several times cheaper than libm, which took a fifth of a rod step. Larger
-    // angles are redone with libm below.
-    constexpr double k6 = 1.0 / 6.0, k20 = 1.0 / 20.0, k42 = 1.0 / 42.0, k12 = 1.0 / 12.0, k30 = 1.0 / 30.0, k56 = 1.0 / 56.0;
     const double x2 = x[j] * x[j];
-    s[j] = x[j] * (1.0 - x2 * k6 * (1.0 - x2 * k20 * (1.0 - x2 * k42)));
-    c[j] = 1.0 - 0.5 * x2 * (1.0 - x2 * k12 * (1.0 - x2 * k30 * (1.0 - x2 * k56)));
+    s[j] = x[j] * sinOverX(x2);
+    c[j] = cosine(x2);
   }
   for (int j = 0; j < W; ++j)
-    if (!(std::fabs(x[j]) < 0.02)) {
+    if (!(std::fabs(x[j]) < kSeriesLimit)) {
       s[j] = std::sin(x[j]);
       c[j] = std::cos(x[j]);
     }
@@ -123,6 +132,76 @@ void freeRotation(RotationBlock& B, double dt) {
     B.L[0][j] = -cw * x + cx * w - cy * z + cz * y;
     B.L[1][j] = -cw * y + cx * z + cy * w - cz * x;
     B.L[2][j] = -cw * z - cx * y + cy * x + cz * w;
+  }
+}
+
+void symmetricFreeRotation(RotationBlock& B, double dt) {
+  // a: the precession's half angle (its square) and the factor of L in its quaternion's vector
+  // part, sin a / |L| = (dt / (2 I_perp)) sin(a) / a; b: the spin's half angle.
+  alignas(32) Lanes a2, va, ca, b, sb, cb, hp;
+#pragma omp simd
+  for (int j = 0; j < W; ++j) {
+    const double w = B.q[0][j], x = B.q[1][j], y = B.q[2][j], z = B.q[3][j];
+    const double Lx = B.L[0][j], Ly = B.L[1][j], Lz = B.L[2][j];
+    const double iA = 1.0 / B.inertia[0][j], iP = 1.0 / B.inertia[1][j];
+    const double ex = 1.0 - 2.0 * (y * y + z * z), ey = 2.0 * (x * y + w * z), ez = 2.0 * (x * z - w * y);
+    hp[j] = 0.5 * dt * iP;
+    a2[j] = hp[j] * hp[j] * (Lx * Lx + Ly * Ly + Lz * Lz);
+    b[j] = 0.5 * dt * (Lx * ex + Ly * ey + Lz * ez) * (iA - iP);
+    va[j] = hp[j] * sinOverX(a2[j]);
+    ca[j] = cosine(a2[j]);
+    const double b2 = b[j] * b[j];
+    sb[j] = b[j] * sinOverX(b2);
+    cb[j] = cosine(b2);
+  }
+  for (int j = 0; j < W; ++j) {
+    if (!(a2[j] < kSeriesLimit * kSeriesLimit)) {
+      const double a = std::sqrt(a2[j]);
+      va[j] = hp[j] * (std::sin(a) / a);
+      ca[j] = std::cos(a);
+    }
+    if (!(std::fabs(b[j]) < kSeriesLimit)) {
+      sb[j] = std::sin(b[j]);
+      cb[j] = std::cos(b[j]);
+    }
+  }
+#pragma omp simd
+  for (int j = 0; j < W; ++j) {
+    const double w = B.q[0][j], x = B.q[1][j], y = B.q[2][j], z = B.q[3][j];
+    // r = q (cos b, sin b, 0, 0): the spin about the body axis.
+    const double rw = w * cb[j] - x * sb[j], rx = x * cb[j] + w * sb[j], ry = y * cb[j] + z * sb[j], rz = z * cb[j] - y * sb[j];
+    // (cos a, va L) r: the precession about L in space.
+    const double a0 = ca[j], a1 = va[j] * B.L[0][j], a2l = va[j] * B.L[1][j], a3 = va[j] * B.L[2][j];
+    const double nw = a0 * rw - a1 * rx - a2l * ry - a3 * rz, nx = a0 * rx + a1 * rw + a2l * rz - a3 * ry,
+                 ny = a0 * ry - a1 * rz + a2l * rw + a3 * rx, nz = a0 * rz + a1 * ry - a2l * rx + a3 * rw;
+    // Renormalise against round-off drift only (both factors are unit to round-off).
+    const double n = std::sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
+    B.q[0][j] = nw / n;
+    B.q[1][j] = nx / n;
+    B.q[2][j] = ny / n;
+    B.q[3][j] = nz / n;
+  }
+}
+
+void symmetricFreeRotation(Quaternion& q, const Vector3& L, const Vector3& inertia, double dt) {
+  RotationBlock B;
+  for (int j = 0; j < W; ++j) B.set(j, q, L, inertia);
+  symmetricFreeRotation(B, dt);
+  Vector3 unchanged;
+  B.get(0, q, unchanged);
+}
+
+void rodFrames(const RotationBlock& B, RodFrameBlock& F) {
+#pragma omp simd
+  for (int j = 0; j < W; ++j) {
+    const double w = B.q[0][j], x = B.q[1][j], y = B.q[2][j], z = B.q[3][j];
+    const double Lx = B.L[0][j], Ly = B.L[1][j], Lz = B.L[2][j];
+    const double iA = 1.0 / B.inertia[0][j], iP = 1.0 / B.inertia[1][j];
+    const double ex = 1.0 - 2.0 * (y * y + z * z), ey = 2.0 * (x * y + w * z), ez = 2.0 * (x * z - w * y);
+    const double k = (Lx * ex + Ly * ey + Lz * ez) * (iA - iP);
+    F.e[0][j] = ex; F.e[1][j] = ey; F.e[2][j] = ez;
+    F.w[0][j] = iP * Lx + k * ex; F.w[1][j] = iP * Ly + k * ey; F.w[2][j] = iP * Lz + k * ez;
+    F.we[0][j] = iP * (Ly * ez - Lz * ey); F.we[1][j] = iP * (Lz * ex - Lx * ez); F.we[2][j] = iP * (Lx * ey - Ly * ex);
   }
 }
 

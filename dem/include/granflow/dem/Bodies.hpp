@@ -31,18 +31,30 @@ struct Bodies {
 
   /// Adds a rod of `shape` at centre c with orientation q; its spheres are appended to p.
   std::size_t add(Particles& p, const RodShape& shape, const Vector3& c, const Quaternion& q);
+  /// True if every body is an axisymmetric rod on its body x axis (offsets (s, 0, 0), positive
+  /// moments with inertia[1] == inertia[2]), as RodShape makes them: then the engine rotates them
+  /// exactly (symmetricFreeRotation) and places and gathers their spheres along the axis.
+  bool areRods() const;
   /// Positions and velocities of the spheres of bodies [b0, b1) from their states (periodic
   /// lengths Lx, Ly; 0 = open), kRotationLanes bodies at a time (loadRotationBlock, bodyFrames,
   /// placeBlock): every path that places spheres goes through these, so they get the same bits.
   void placeSpheres(std::size_t b0, std::size_t b1, Particles& p, double Lx, double Ly) const;
+  /// The spheres of the block B of bodies [b, b + lanes) placed from its orientations and
+  /// momenta: the rods' frames and placement if `rods` (areRods()), else the general ones.
+  void placeFromBlock(std::size_t b, int lanes, const RotationBlock& B, bool rods, Particles& p, double Lx, double Ly) const;
   /// Bodies [b, b + lanes) into the lanes of B (lanes <= kRotationLanes); the spare lanes repeat
   /// the last body (their results are dropped).
   void loadRotationBlock(std::size_t b, int lanes, RotationBlock& B) const;
   /// The total force and the torque about the centre of mass of bodies [b0, b1) from their
   /// spheres' forces and torques (each body's spheres summed in order).
   void gatherForces(std::size_t b0, std::size_t b1, const Particles& p, double Lx, double Ly);
+  /// The same for rods (areRods()): the lever arm of a sphere at axial offset s is s e, so the
+  /// torque is e x (sum of s f) plus the spheres' torques (no periodic images to resolve).
+  void gatherRodForces(std::size_t b0, std::size_t b1, const Particles& p);
   /// The spheres of bodies [b, b + lanes) placed from their frames F (lane j: body b + j).
   void placeBlock(std::size_t b, int lanes, const BodyFrameBlock& F, Particles& p, double Lx, double Ly) const;
+  /// The same for rods (areRods()) from their axes: a sphere at axial offset s is at c + s e.
+  void placeRodBlock(std::size_t b, int lanes, const RodFrameBlock& F, Particles& p, double Lx, double Ly) const;
 };
 
 }  // namespace granflow::dem

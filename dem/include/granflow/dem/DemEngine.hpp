@@ -206,6 +206,7 @@ class DemEngine {
   NeighborList list_;
   std::vector<std::array<double, 3>> wallXi_;
   std::optional<Bodies> bodies_;
+  bool rods_ = false;  // bodies_->areRods(): exact symmetric rotation, spheres placed on the axis
   std::vector<std::uint32_t> origin_, bodyOrigin_;
   std::size_t fixedLead_ = 0;  // the leading fixed spheres (the base), never renumbered
   std::vector<double> pairForce_;  // kContactSlot per pair: force on j, then n x F_t

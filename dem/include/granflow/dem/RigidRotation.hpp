@@ -63,6 +63,30 @@ struct RotationBlock {
 /// lane nor on the other lanes, and a run's bits not on how bodies fall into blocks.
 void freeRotation(RotationBlock& block, double dt);
 
+/// The exact torque-free rotation of axisymmetric bodies about body x (inertia[1] == inertia[2]
+/// and all moments positive in every lane: the rods of RodShape), for time dt. The space-frame
+/// L is constant and the motion is a precession about L at |L| / I_perp composed with a spin
+/// about the body axis at (L . e)(1 / I_axial - 1 / I_perp), e the axis in space:
+///   q(t + dt) = (cos a, sin a L / |L|) q(t) (cos b, sin b, 0, 0),
+///   a = |L| dt / (2 I_perp), b = (L . e) (1 / I_axial - 1 / I_perp) dt / 2,
+/// formed from |L|^2 (no square root, no division by |L|) with series sines and cosines, so it
+/// costs a third of NO_SQUISH's five sub-rotations and has no splitting error; L is not touched.
+/// Each lane gets exactly the operations of one body, as freeRotation.
+void symmetricFreeRotation(RotationBlock& block, double dt);
+/// The same for one body (a block with the body in every lane).
+void symmetricFreeRotation(Quaternion& q, const Vector3& L, const Vector3& inertia, double dt);
+
+/// What placing the spheres of an axisymmetric rod needs (spheres on body x, inertia[1] ==
+/// inertia[2]): its axis e = R e_x in space, its angular velocity w = L / I_perp + (1 / I_axial
+/// - 1 / I_perp)(L . e) e and w x e = (L x e) / I_perp (a sphere at c + s e moves at v + s w x e).
+struct RodFrameBlock {
+  alignas(32) double e[3][kRotationLanes];
+  alignas(32) double w[3][kRotationLanes];
+  alignas(32) double we[3][kRotationLanes];
+};
+/// The rod frames of every lane of B (each lane exactly the operations of one body).
+void rodFrames(const RotationBlock& B, RodFrameBlock& F);
+
 /// Each lane's rotation matrix (row-major: R[3 r + c][lane]) and space-frame angular velocity
 /// w = R diag(1/I) R^T L (zero about an axis of zero moment): what placing a body's spheres
 /// needs, for a block of bodies at a time in vector registers.
