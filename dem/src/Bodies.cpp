@@ -99,62 +99,26 @@ void placeLanes(const BodyFrameBlock& F, const PlacementInput& in, int n, double
   }
 }
 
-/// The rods' version: sphere k of each lane from its axial offset alone.
-struct RodPlacementInput {
-  alignas(32) double centre[6][W];
-  alignas(32) double s[kSpheresPerPass][W];
-};
-
-void placeRodLanes(const RodFrameBlock& F, const RodPlacementInput& in, int n, double Lx, double Ly, PlacementOutput& out) {
-  for (int k = 0; k < n; ++k) {
-#pragma omp simd
-    for (int j = 0; j < W; ++j) {
-      const double s = in.s[k][j];
-      double px = in.centre[0][j] + s * F.e[0][j], py = in.centre[1][j] + s * F.e[1][j];
-      px = Lx > 0.0 ? (px >= Lx ? px - Lx : px < 0.0 ? px + Lx : px) : px;
-      py = Ly > 0.0 ? (py >= Ly ? py - Ly : py < 0.0 ? py + Ly : py) : py;
-      out.v[0][k][j] = px;
-      out.v[1][k][j] = py;
-      out.v[2][k][j] = in.centre[2][j] + s * F.e[2][j];
-      out.v[3][k][j] = in.centre[3][j] + s * F.we[0][j];
-      out.v[4][k][j] = in.centre[4][j] + s * F.we[1][j];
-      out.v[5][k][j] = in.centre[5][j] + s * F.we[2][j];
-    }
-  }
-}
-
 }  // namespace
 
+// A rod's sphere is 6 multiply-adds from its body's frame: scalar code straight into the sphere
+// arrays beats staging the lanes through blocks (the general placement's way), whose copies
+// cost more than this arithmetic (perf, AR 1.5 paper box, 2026-12-25).
 void Bodies::placeRodBlock(std::size_t b, int lanes, const RodFrameBlock& F, Particles& p, double Lx, double Ly) const {
-  RodPlacementInput in;
-  PlacementOutput out;
-  const auto body = [&](int j) { return b + static_cast<std::size_t>(std::min(j, lanes - 1)); };
-  for (int j = 0; j < W; ++j) {
-    const std::size_t c = body(j);
-    in.centre[0][j] = x[c]; in.centre[1][j] = y[c]; in.centre[2][j] = z[c];
-    in.centre[3][j] = vx[c]; in.centre[4][j] = vy[c]; in.centre[5][j] = vz[c];
-  }
-  std::uint32_t most = 0;
-  for (int j = 0; j < lanes; ++j) most = std::max(most, count[b + static_cast<std::size_t>(j)]);
-  for (std::uint32_t k0 = 0; k0 < most; k0 += kSpheresPerPass) {
-    const int n = static_cast<int>(std::min<std::uint32_t>(kSpheresPerPass, most - k0));
-    for (int j = 0; j < W; ++j) {
-      const std::size_t c = body(j);
-      for (int k = 0; k < n; ++k) {
-        const std::uint32_t kk = std::min(k0 + static_cast<std::uint32_t>(k), count[c] - 1);
-        in.s[k][j] = offset[first[c] + kk - firstParticle][0];
-      }
-    }
-    placeRodLanes(F, in, n, Lx, Ly, out);
-    for (int j = 0; j < lanes; ++j) {
-      const std::size_t c = b + static_cast<std::size_t>(j);
-      const std::uint32_t m = std::min<std::uint32_t>(count[c] - std::min(count[c], k0), static_cast<std::uint32_t>(n));
-      for (std::uint32_t k = 0; k < m; ++k) {
-        const std::size_t i = first[c] + k0 + k;
-        p.x[i] = out.v[0][k][j]; p.y[i] = out.v[1][k][j]; p.z[i] = out.v[2][k][j];
-        p.vx[i] = out.v[3][k][j]; p.vy[i] = out.v[4][k][j]; p.vz[i] = out.v[5][k][j];
-        p.wx[i] = F.w[0][j]; p.wy[i] = F.w[1][j]; p.wz[i] = F.w[2][j];
-      }
+  for (int j = 0; j < lanes; ++j) {
+    const std::size_t c = b + static_cast<std::size_t>(j);
+    const double cx = x[c], cy = y[c], cz = z[c], cvx = vx[c], cvy = vy[c], cvz = vz[c];
+    const double e0 = F.e[0][j], e1 = F.e[1][j], e2 = F.e[2][j], u0 = F.we[0][j], u1 = F.we[1][j], u2 = F.we[2][j];
+    const double w0 = F.w[0][j], w1 = F.w[1][j], w2 = F.w[2][j];
+    const std::size_t i1 = first[c] + count[c];
+    for (std::size_t i = first[c]; i < i1; ++i) {
+      const double s = offset[i - firstParticle][0];
+      double px = cx + s * e0, py = cy + s * e1;
+      px = Lx > 0.0 ? (px >= Lx ? px - Lx : px < 0.0 ? px + Lx : px) : px;
+      py = Ly > 0.0 ? (py >= Ly ? py - Ly : py < 0.0 ? py + Ly : py) : py;
+      p.x[i] = px; p.y[i] = py; p.z[i] = cz + s * e2;
+      p.vx[i] = cvx + s * u0; p.vy[i] = cvy + s * u1; p.vz[i] = cvz + s * u2;
+      p.wx[i] = w0; p.wy[i] = w1; p.wz[i] = w2;
     }
   }
 }
