@@ -33,6 +33,14 @@ inline double cosine(double x2) {
   return 1.0 - 0.5 * x2 * (1.0 - x2 * k12 * (1.0 - x2 * k30 * (1.0 - x2 * k56)));
 }
 
+// A symmetric top's 1 / I_perp and 1 / I_axial - 1 / I_perp with one division (divisions were
+// half the cost of its rotation).
+inline void inverseMoments(double axial, double perp, double& iP, double& dI) {
+  const double r = 1.0 / (axial * perp);
+  iP = axial * r;
+  dI = (perp - axial) * r;
+}
+
 // Exact free rotation about body axis k for time dt, all lanes: P_k q = q * e_k gives the
 // sub-rotation's angle dt (p . P_k q) / (4 I_k) and (p, q) <- cos (p, q) + sin (P_k p, P_k q).
 // c4 = 1 / (4 I_k) per lane (0 for a zero moment), formed once per step: a division here would
@@ -143,11 +151,12 @@ void symmetricFreeRotation(RotationBlock& B, double dt) {
   for (int j = 0; j < W; ++j) {
     const double w = B.q[0][j], x = B.q[1][j], y = B.q[2][j], z = B.q[3][j];
     const double Lx = B.L[0][j], Ly = B.L[1][j], Lz = B.L[2][j];
-    const double iA = 1.0 / B.inertia[0][j], iP = 1.0 / B.inertia[1][j];
+    double iP, dI;
+    inverseMoments(B.inertia[0][j], B.inertia[1][j], iP, dI);
     const double ex = 1.0 - 2.0 * (y * y + z * z), ey = 2.0 * (x * y + w * z), ez = 2.0 * (x * z - w * y);
     hp[j] = 0.5 * dt * iP;
     a2[j] = hp[j] * hp[j] * (Lx * Lx + Ly * Ly + Lz * Lz);
-    b[j] = 0.5 * dt * (Lx * ex + Ly * ey + Lz * ez) * (iA - iP);
+    b[j] = 0.5 * dt * (Lx * ex + Ly * ey + Lz * ez) * dI;
     va[j] = hp[j] * sinOverX(a2[j]);
     ca[j] = cosine(a2[j]);
     const double b2 = b[j] * b[j];
@@ -174,12 +183,13 @@ void symmetricFreeRotation(RotationBlock& B, double dt) {
     const double a0 = ca[j], a1 = va[j] * B.L[0][j], a2l = va[j] * B.L[1][j], a3 = va[j] * B.L[2][j];
     const double nw = a0 * rw - a1 * rx - a2l * ry - a3 * rz, nx = a0 * rx + a1 * rw + a2l * rz - a3 * ry,
                  ny = a0 * ry - a1 * rz + a2l * rw + a3 * rx, nz = a0 * rz + a1 * ry - a2l * rx + a3 * rw;
-    // Renormalise against round-off drift only (both factors are unit to round-off).
-    const double n = std::sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
-    B.q[0][j] = nw / n;
-    B.q[1][j] = nx / n;
-    B.q[2][j] = ny / n;
-    B.q[3][j] = nz / n;
+    // Renormalise against round-off drift only (both factors are unit to round-off): with
+    // |q|^2 = 1 + eps, 1 / |q| = 1.5 - 0.5 |q|^2 to O(eps^2), and each step squares what is left.
+    const double f = 1.5 - 0.5 * (nw * nw + nx * nx + ny * ny + nz * nz);
+    B.q[0][j] = nw * f;
+    B.q[1][j] = nx * f;
+    B.q[2][j] = ny * f;
+    B.q[3][j] = nz * f;
   }
 }
 
@@ -196,9 +206,10 @@ void rodFrames(const RotationBlock& B, RodFrameBlock& F) {
   for (int j = 0; j < W; ++j) {
     const double w = B.q[0][j], x = B.q[1][j], y = B.q[2][j], z = B.q[3][j];
     const double Lx = B.L[0][j], Ly = B.L[1][j], Lz = B.L[2][j];
-    const double iA = 1.0 / B.inertia[0][j], iP = 1.0 / B.inertia[1][j];
+    double iP, dI;
+    inverseMoments(B.inertia[0][j], B.inertia[1][j], iP, dI);
     const double ex = 1.0 - 2.0 * (y * y + z * z), ey = 2.0 * (x * y + w * z), ez = 2.0 * (x * z - w * y);
-    const double k = (Lx * ex + Ly * ey + Lz * ez) * (iA - iP);
+    const double k = (Lx * ex + Ly * ey + Lz * ez) * dI;
     F.e[0][j] = ex; F.e[1][j] = ey; F.e[2][j] = ez;
     F.w[0][j] = iP * Lx + k * ex; F.w[1][j] = iP * Ly + k * ey; F.w[2][j] = iP * Lz + k * ez;
     F.we[0][j] = iP * (Ly * ez - Lz * ey); F.we[1][j] = iP * (Lz * ex - Lx * ez); F.we[2][j] = iP * (Lx * ey - Ly * ex);
