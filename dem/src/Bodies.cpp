@@ -193,8 +193,8 @@ void Bodies::gatherForces(std::size_t b0, std::size_t b1, const Particles& p, do
 
 void Bodies::gatherRodForces(std::size_t b0, std::size_t b1, const Particles& p) {
   for (std::size_t b = b0; b < b1; ++b) {
-    const double w = q[b][0], qx = q[b][1], qy = q[b][2], qz = q[b][3];
-    const double ex = 1.0 - 2.0 * (qy * qy + qz * qz), ey = 2.0 * (qx * qy + w * qz), ez = 2.0 * (qx * qz - w * qy);
+    const Vector3 e = bodyAxis(q[b]);
+    const double ex = e[0], ey = e[1], ez = e[2];
     double F0 = 0.0, F1 = 0.0, F2 = 0.0, S0 = 0.0, S1 = 0.0, S2 = 0.0, T0 = 0.0, T1 = 0.0, T2 = 0.0;
     const std::size_t i0 = first[b], i1 = i0 + count[b];
     for (std::size_t i = i0; i < i1; ++i) {

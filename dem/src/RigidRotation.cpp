@@ -41,6 +41,22 @@ inline void inverseMoments(double axial, double perp, double& iP, double& dI) {
   dI = (perp - axial) * r;
 }
 
+// What the symmetric top's rotation and frames share for lane j: 1 / I_perp, 1 / I_axial -
+// 1 / I_perp, the axis e and L . e.
+struct TopLane {
+  double iP, dI, ex, ey, ez, Le;
+};
+inline TopLane topLane(const RotationBlock& B, int j) {
+  TopLane t;
+  inverseMoments(B.inertia[0][j], B.inertia[1][j], t.iP, t.dI);
+  const Vector3 e = bodyAxis({B.q[0][j], B.q[1][j], B.q[2][j], B.q[3][j]});
+  t.ex = e[0];
+  t.ey = e[1];
+  t.ez = e[2];
+  t.Le = B.L[0][j] * t.ex + B.L[1][j] * t.ey + B.L[2][j] * t.ez;
+  return t;
+}
+
 // Exact free rotation about body axis k for time dt, all lanes: P_k q = q * e_k gives the
 // sub-rotation's angle dt (p . P_k q) / (4 I_k) and (p, q) <- cos (p, q) + sin (P_k p, P_k q).
 // c4 = 1 / (4 I_k) per lane (0 for a zero moment), formed once per step: a division here would
@@ -149,14 +165,11 @@ void symmetricFreeRotation(RotationBlock& B, double dt) {
   alignas(32) Lanes a2, va, ca, b, sb, cb, hp;
 #pragma omp simd
   for (int j = 0; j < W; ++j) {
-    const double w = B.q[0][j], x = B.q[1][j], y = B.q[2][j], z = B.q[3][j];
+    const TopLane t = topLane(B, j);
     const double Lx = B.L[0][j], Ly = B.L[1][j], Lz = B.L[2][j];
-    double iP, dI;
-    inverseMoments(B.inertia[0][j], B.inertia[1][j], iP, dI);
-    const double ex = 1.0 - 2.0 * (y * y + z * z), ey = 2.0 * (x * y + w * z), ez = 2.0 * (x * z - w * y);
-    hp[j] = 0.5 * dt * iP;
+    hp[j] = 0.5 * dt * t.iP;
     a2[j] = hp[j] * hp[j] * (Lx * Lx + Ly * Ly + Lz * Lz);
-    b[j] = 0.5 * dt * (Lx * ex + Ly * ey + Lz * ez) * dI;
+    b[j] = 0.5 * dt * t.Le * t.dI;
     va[j] = hp[j] * sinOverX(a2[j]);
     ca[j] = cosine(a2[j]);
     const double b2 = b[j] * b[j];
@@ -204,12 +217,9 @@ void symmetricFreeRotation(Quaternion& q, const Vector3& L, const Vector3& inert
 void rodFrames(const RotationBlock& B, RodFrameBlock& F) {
 #pragma omp simd
   for (int j = 0; j < W; ++j) {
-    const double w = B.q[0][j], x = B.q[1][j], y = B.q[2][j], z = B.q[3][j];
+    const TopLane t = topLane(B, j);
     const double Lx = B.L[0][j], Ly = B.L[1][j], Lz = B.L[2][j];
-    double iP, dI;
-    inverseMoments(B.inertia[0][j], B.inertia[1][j], iP, dI);
-    const double ex = 1.0 - 2.0 * (y * y + z * z), ey = 2.0 * (x * y + w * z), ez = 2.0 * (x * z - w * y);
-    const double k = (Lx * ex + Ly * ey + Lz * ez) * dI;
+    const double iP = t.iP, ex = t.ex, ey = t.ey, ez = t.ez, k = t.Le * t.dI;
     F.e[0][j] = ex; F.e[1][j] = ey; F.e[2][j] = ez;
     F.w[0][j] = iP * Lx + k * ex; F.w[1][j] = iP * Ly + k * ey; F.w[2][j] = iP * Lz + k * ez;
     F.we[0][j] = iP * (Ly * ez - Lz * ey); F.we[1][j] = iP * (Lz * ex - Lx * ez); F.we[2][j] = iP * (Lx * ey - Ly * ex);

@@ -26,6 +26,11 @@ inline Vector3 applyTransposed(const RotationMatrix& R, const Vector3& v) {
           R[0][2] * v[0] + R[1][2] * v[1] + R[2][2] * v[2]};
 }
 
+/// The body x axis in space, R e_x (a rod's axis): the first column of rotationMatrix(q).
+inline Vector3 bodyAxis(const Quaternion& q) {
+  return {1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]), 2.0 * (q[1] * q[2] + q[0] * q[3]), 2.0 * (q[1] * q[3] - q[0] * q[2])};
+}
+
 /// Body-frame vector b rotated to the space frame by q.
 Vector3 rotateToSpace(const Quaternion& q, const Vector3& b);
 /// Space-frame vector v in the body frame of q.
