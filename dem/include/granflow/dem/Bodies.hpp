@@ -2,7 +2,8 @@
 // Rigid clumps of spheres (rods, docs/physics.md §2) as a structure of arrays. Each body owns a
 // contiguous range of sub-spheres in Particles; contacts are computed between sub-spheres
 // (history keyed by sub-sphere pair, no intra-body pairs) and gathered to the body, which is
-// integrated by velocity Verlet (translation) and NO_SQUISH (rotation, RigidRotation.hpp).
+// integrated by velocity Verlet (translation) and, for the rotation (RigidRotation.hpp), the
+// exact symmetric top for rods and NO_SQUISH for any other body.
 // A scene of spheres has no Bodies at all: the engine's sphere path carries no orientation and
 // no body maps.
 #include <cstddef>
@@ -36,8 +37,8 @@ struct Bodies {
   /// exactly (symmetricFreeRotation) and places and gathers their spheres along the axis.
   bool areRods() const;
   /// Positions and velocities of the spheres of bodies [b0, b1) from their states (periodic
-  /// lengths Lx, Ly; 0 = open), kRotationLanes bodies at a time (loadRotationBlock, bodyFrames,
-  /// placeBlock): every path that places spheres goes through these, so they get the same bits.
+  /// lengths Lx, Ly; 0 = open), kRotationLanes bodies at a time (loadRotationBlock,
+  /// placeFromBlock): every path that places spheres goes through these, so they get the same bits.
   void placeSpheres(std::size_t b0, std::size_t b1, Particles& p, double Lx, double Ly) const;
   /// The spheres of the block B of bodies [b, b + lanes) placed from its orientations and
   /// momenta: the rods' frames and placement if `rods` (areRods()), else the general ones.

@@ -1,5 +1,6 @@
 #pragma once
-// Free rigid-body rotation by the NO_SQUISH splitting (Miller, Eleftheriou, Pattnaik, Ndirango,
+// Free rigid-body rotation: exact for an axisymmetric body (symmetricFreeRotation, the engine's
+// rods), and for any body by the NO_SQUISH splitting (Miller, Eleftheriou, Pattnaik, Ndirango,
 // Newns & Martyna 2002, J. Chem. Phys. 116, 8649): the rotor Hamiltonian is split into
 // rotations about the body's principal axes, applied as R3(dt/2) R2(dt/2) R1(dt) R2(dt/2)
 // R3(dt/2) to the unit quaternion q and its conjugate momentum p = 2 q (0, L_body). Each
