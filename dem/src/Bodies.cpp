@@ -86,11 +86,8 @@ void placeLanes(const BodyFrameBlock& F, const PlacementInput& in, int n, double
       const double r1 = F.R[3][j] * o0 + F.R[4][j] * o1 + F.R[5][j] * o2;
       const double r2 = F.R[6][j] * o0 + F.R[7][j] * o1 + F.R[8][j] * o2;
       const double w0 = F.w[0][j], w1 = F.w[1][j], w2 = F.w[2][j];
-      double px = in.centre[0][j] + r0, py = in.centre[1][j] + r1;
-      px = Lx > 0.0 ? (px >= Lx ? px - Lx : px < 0.0 ? px + Lx : px) : px;
-      py = Ly > 0.0 ? (py >= Ly ? py - Ly : py < 0.0 ? py + Ly : py) : py;
-      out.v[0][k][j] = px;
-      out.v[1][k][j] = py;
+      out.v[0][k][j] = Box::intoBox(in.centre[0][j] + r0, Lx);
+      out.v[1][k][j] = Box::intoBox(in.centre[1][j] + r1, Ly);
       out.v[2][k][j] = in.centre[2][j] + r2;
       out.v[3][k][j] = in.centre[3][j] + w1 * r2 - w2 * r1;
       out.v[4][k][j] = in.centre[4][j] + w2 * r0 - w0 * r2;
@@ -113,10 +110,7 @@ void Bodies::placeRodBlock(std::size_t b, int lanes, const RodFrameBlock& F, Par
     const std::size_t i1 = first[c] + count[c];
     for (std::size_t i = first[c]; i < i1; ++i) {
       const double s = offset[i - firstParticle][0];
-      double px = cx + s * e0, py = cy + s * e1;
-      px = Lx > 0.0 ? (px >= Lx ? px - Lx : px < 0.0 ? px + Lx : px) : px;
-      py = Ly > 0.0 ? (py >= Ly ? py - Ly : py < 0.0 ? py + Ly : py) : py;
-      p.x[i] = px; p.y[i] = py; p.z[i] = cz + s * e2;
+      p.x[i] = Box::intoBox(cx + s * e0, Lx); p.y[i] = Box::intoBox(cy + s * e1, Ly); p.z[i] = cz + s * e2;
       p.vx[i] = cvx + s * u0; p.vy[i] = cvy + s * u1; p.vz[i] = cvz + s * u2;
       p.wx[i] = w0; p.wy[i] = w1; p.wz[i] = w2;
     }

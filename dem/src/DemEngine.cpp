@@ -690,8 +690,8 @@ void DemEngine::driftBodies(std::size_t b0, std::size_t b1) {
     B.vx[b] += h * B.fx[b] * im; B.vy[b] += h * B.fy[b] * im; B.vz[b] += h * B.fz[b] * im;
     for (int k = 0; k < 3; ++k) B.L[b][static_cast<std::size_t>(k)] += h * B.torque[b][static_cast<std::size_t>(k)];
     B.x[b] += dt * B.vx[b]; B.y[b] += dt * B.vy[b]; B.z[b] += dt * B.vz[b];
-    if (Lx > 0.0) B.x[b] = B.x[b] >= Lx ? B.x[b] - Lx : B.x[b] < 0.0 ? B.x[b] + Lx : B.x[b];
-    if (Ly > 0.0) B.y[b] = B.y[b] >= Ly ? B.y[b] - Ly : B.y[b] < 0.0 ? B.y[b] + Ly : B.y[b];
+    B.x[b] = Box::intoBox(B.x[b], Lx);
+    B.y[b] = Box::intoBox(B.y[b], Ly);
   }
   // The free rotations kRotationLanes bodies at a time (a short last block repeats its last
   // body in the spare lanes, whose results are dropped): every lane computes as one body would.
@@ -700,14 +700,11 @@ void DemEngine::driftBodies(std::size_t b0, std::size_t b1) {
   for (std::size_t b = b0; b < b1; b += kRotationLanes) {
     const int lanes = static_cast<int>(std::min<std::size_t>(kRotationLanes, b1 - b));
     B.loadRotationBlock(b, lanes, block);
-    if (rods_) {
-      symmetricFreeRotation(block, dt);  // exact, and L unchanged
-      for (int j = 0; j < lanes; ++j)
-        for (int i = 0; i < 4; ++i) B.q[b + static_cast<std::size_t>(j)][static_cast<std::size_t>(i)] = block.q[i][j];
-    } else {
+    if (rods_)
+      symmetricFreeRotation(block, dt);  // exact; L comes back unchanged
+    else
       freeRotation(block, dt);
-      for (int j = 0; j < lanes; ++j) block.get(j, B.q[b + static_cast<std::size_t>(j)], B.L[b + static_cast<std::size_t>(j)]);
-    }
+    for (int j = 0; j < lanes; ++j) block.get(j, B.q[b + static_cast<std::size_t>(j)], B.L[b + static_cast<std::size_t>(j)]);
     B.placeFromBlock(b, lanes, block, rods_, p_, Lx, Ly);
   }
 }

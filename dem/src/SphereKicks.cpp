@@ -1,16 +1,10 @@
 #include "SphereKicks.hpp"
 
+#include "granflow/dem/NeighborList.hpp"
+
 #include <cmath>
 
 namespace granflow::dem {
-
-namespace {
-// Into [0, L) by one shift, as selects; for L = 0 (not periodic) both leave v as it is.
-[[gnu::always_inline]] inline double into(double v, double L) {
-  v = v >= L ? v - L : v;
-  return v < 0.0 ? v + L : v;
-}
-}  // namespace
 
 // Each pass declares its own restrict pointers: sharing them through a struct of pointers and a
 // member half kick (ef52480) kept the loops vectorised but cost 5-7 % of a steady-flow step.
@@ -40,9 +34,9 @@ void kickDrift(Particles& p, std::size_t b, std::size_t e, double dt, double Lx,
     const double im = invMass[i], ii = invInertia[i];
     vx[i] += h * fx[i] * im; vy[i] += h * fy[i] * im; vz[i] += h * fz[i] * im;
     wx[i] += h * tx[i] * ii; wy[i] += h * ty[i] * ii; wz[i] += h * tz[i] * ii;
-    x[i] = into(x[i] + dt * vx[i], Px);
-    y[i] = into(y[i] + dt * vy[i], Py);
-    z[i] = into(z[i] + dt * vz[i], Pz);
+    x[i] = Box::intoBox(x[i] + dt * vx[i], Px);
+    y[i] = Box::intoBox(y[i] + dt * vy[i], Py);
+    z[i] = Box::intoBox(z[i] + dt * vz[i], Pz);
   }
 }
 

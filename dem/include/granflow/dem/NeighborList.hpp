@@ -30,6 +30,12 @@ struct Box {
     d = d > h ? d - L : d;
     return d < -h ? d + L : d;
   }
+  /// A position into [0, L) by one shift (a particle moves far less than L in a step), as
+  /// selects; L = 0 (not periodic) leaves v as it is.
+  [[gnu::always_inline]] static double intoBox(double v, double L) {
+    v = v >= L ? v - L : v;
+    return v < 0.0 ? v + L : v;
+  }
   /// wrap() by rounding, d - L rint(d / L), given invL = 1/L (0 for an open direction): three
   /// operations instead of wrapSelect's six, for the contact screen (compiled without errno and
   /// trap semantics, rint is one instruction). For |d| < 1.5 L this is wrap()'s value (d - L
