@@ -3,6 +3,7 @@ add_library(granflow_dem
   src/BlockAverage.cpp
   src/ContactBatch.cpp
   src/Bodies.cpp
+  src/BodyKicks.cpp
   src/Chute.cpp
   src/ChuteProtocols.cpp
   src/ChuteRun.cpp
@@ -31,4 +32,4 @@ set(GRANFLOW_DEM_ARCH "auto" CACHE STRING "-march for the DEM engine: auto, base
 granflow_target_arch(granflow_dem "${GRANFLOW_DEM_ARCH}" fast)
 # The rigid rotation runs across bodies in vector registers (RigidRotation.cpp): without errno
 # and trap semantics a square root vectorises (neither changes a result's bits).
-set_source_files_properties(src/RigidRotation.cpp src/Bodies.cpp src/ContactBatch.cpp src/SphereKicks.cpp src/ListDisplacement.cpp src/NearPairs.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+set_source_files_properties(src/RigidRotation.cpp src/Bodies.cpp src/ContactBatch.cpp src/SphereKicks.cpp src/BodyKicks.cpp src/ListDisplacement.cpp src/NearPairs.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

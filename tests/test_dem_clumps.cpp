@@ -308,7 +308,8 @@ TEST_CASE("Spheres are placed from their bodies in blocks: mixed shapes, long ro
   if (!general) {
     Bodies byAxis = b;
     b.gatherForces(0, b.size(), p, L, L);
-    byAxis.gatherRodForces(0, b.size(), p);
+    REQUIRE(b.uniformCount() == 0);  // mixed shapes: the general loop
+    byAxis.gatherRodForces(0, b.size(), p, b.uniformCount());
     for (std::size_t c = 0; c < b.size(); ++c) {
       INFO("body " << c);
       CHECK(std::fabs(byAxis.fx[c] - b.fx[c]) + std::fabs(byAxis.fy[c] - b.fy[c]) + std::fabs(byAxis.fz[c] - b.fz[c]) < 1e-12);
@@ -316,4 +317,72 @@ TEST_CASE("Spheres are placed from their bodies in blocks: mixed shapes, long ro
       CHECK(std::fabs(b.torque[c][0]) + std::fabs(b.torque[c][1]) + std::fabs(b.torque[c][2]) > 0.1);
     }
   }
+}
+
+TEST_CASE("Rods of one shape are placed and gathered in vector lanes: each body's rigid motion, the same bits for any range", "[dem][clump][rotation]") {
+  // 2, 3 and 5 spheres per rod (AR 1.5, 2, 3), 37 bodies (blocks with spare lanes, a scalar
+  // remainder), some near the periodic edges.
+  const double ar = GENERATE(1.5, 2.0, 3.0);
+  const RodShape shape = makeRodShape(ar);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Particles p;
+  Bodies b;
+  for (int k = 0; k < 37; ++k) {
+    Quaternion q{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
+    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (double& c : q) c /= n;
+    const double L = 7.0, x = k % 4 == 0 ? L - 0.2 : L * u(rng), y = k % 5 == 0 ? 0.1 : L * u(rng);
+    const std::size_t body = b.add(p, shape, {x, y, 3.0 * u(rng)}, q);
+    b.vx[body] = u(rng) - 0.5; b.vy[body] = u(rng) - 0.5; b.vz[body] = u(rng) - 0.5;
+    b.L[body] = {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
+  }
+  REQUIRE(b.uniformCount() == static_cast<std::uint32_t>(shape.spheres));
+  REQUIRE(b.areRods());
+  const double L = 7.0;
+  b.placeSpheres(0, b.size(), p, L, L);
+  for (std::size_t c = 0; c < b.size(); ++c) {
+    const Vector3 w = angularVelocity(b.q[c], b.L[c], b.inertia[c]);
+    for (std::uint32_t k = 0; k < b.count[c]; ++k) {
+      const std::size_t i = b.first[c] + k;
+      const Vector3 r = rotateToSpace(b.q[c], b.offset[i - b.firstParticle]);
+      INFO("body " << c << ", sphere " << k);
+      CHECK(std::fabs(Box::wrap(p.x[i] - (b.x[c] + r[0]), L)) < 1e-12);
+      CHECK(std::fabs(Box::wrap(p.y[i] - (b.y[c] + r[1]), L)) < 1e-12);
+      CHECK((p.x[i] >= 0.0 && p.x[i] < L && p.y[i] >= 0.0 && p.y[i] < L));
+      CHECK(std::fabs(p.z[i] - (b.z[c] + r[2])) < 1e-12);
+      CHECK(std::fabs(p.vx[i] - (b.vx[c] + w[1] * r[2] - w[2] * r[1])) < 1e-12);
+      CHECK(std::fabs(p.vy[i] - (b.vy[c] + w[2] * r[0] - w[0] * r[2])) < 1e-12);
+      CHECK(std::fabs(p.vz[i] - (b.vz[c] + w[0] * r[1] - w[1] * r[0])) < 1e-12);
+      CHECK(std::fabs(p.wx[i] - w[0]) + std::fabs(p.wy[i] - w[1]) + std::fabs(p.wz[i] - w[2]) < 1e-12);
+    }
+  }
+  Particles placed = p;
+  for (std::size_t b0 = 0; b0 < b.size(); b0 += 5) b.placeSpheres(b0, std::min<std::size_t>(b0 + 5, b.size()), placed, L, L);
+  CHECK(placed.x == p.x);
+  CHECK(placed.y == p.y);
+  CHECK(placed.z == p.z);
+  CHECK(placed.vx == p.vx);
+  CHECK(placed.vz == p.vz);
+  CHECK(placed.wy == p.wy);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.fx[i] = u(rng) - 0.5; p.fy[i] = u(rng) - 0.5; p.fz[i] = u(rng) - 0.5;
+    p.tx[i] = u(rng) - 0.5; p.ty[i] = u(rng) - 0.5; p.tz[i] = u(rng) - 0.5;
+  }
+  Bodies general = b, lanes = b, ranges = b;
+  general.gatherRodForces(0, b.size(), p, 0);
+  lanes.gatherRodForces(0, b.size(), p, b.uniformCount());
+  // the threads' ranges: every body once, at another place in its block
+  for (std::size_t b0 = 0; b0 < b.size(); b0 += 7) ranges.gatherRodForces(b0, std::min<std::size_t>(b0 + 7, b.size()), p, b.uniformCount());
+  CHECK(lanes.fx == general.fx);
+  CHECK(lanes.fy == general.fy);
+  CHECK(lanes.fz == general.fz);
+  CHECK(lanes.torque == general.torque);
+  CHECK(ranges.fx == general.fx);
+  CHECK(ranges.torque == general.torque);
+  CHECK(std::fabs(general.torque[3][0]) + std::fabs(general.torque[3][1]) + std::fabs(general.torque[3][2]) > 0.1);
+  // A body whose spheres are not where the layout says is not uniform.
+  Bodies moved = b;
+  std::swap(moved.first[0], moved.first[1]);
+  CHECK(moved.uniformCount() == 0);
 }

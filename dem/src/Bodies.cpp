@@ -1,5 +1,6 @@
 #include "granflow/dem/Bodies.hpp"
 
+#include "MulAdd.hpp"
 #include "granflow/dem/NeighborList.hpp"
 
 #include <algorithm>
@@ -101,7 +102,58 @@ void placeLanes(const BodyFrameBlock& F, const PlacementInput& in, int n, double
 // A rod's sphere is 6 multiply-adds from its body's frame: scalar code straight into the sphere
 // arrays beats staging the lanes through blocks (the general placement's way), whose copies
 // cost more than this arithmetic (perf, AR 1.5 paper box, 2026-12-25).
+namespace {
+
+// A block of rods of C spheres each, stored one after another from body b's first sphere: the
+// scalar loop's operations for every sphere, vectorised across the block's bodies.
+template <int C>
+void placeUniformRodBlock(const Bodies& B, std::size_t b, int lanes, const RodFrameBlock& F, Particles& p, double Lx, double Ly) {
+  const std::size_t i0 = B.first[b];
+  double* __restrict px = p.x.data() + i0;
+  double* __restrict py = p.y.data() + i0;
+  double* __restrict pz = p.z.data() + i0;
+  double* __restrict pvx = p.vx.data() + i0;
+  double* __restrict pvy = p.vy.data() + i0;
+  double* __restrict pvz = p.vz.data() + i0;
+  double* __restrict pwx = p.wx.data() + i0;
+  double* __restrict pwy = p.wy.data() + i0;
+  double* __restrict pwz = p.wz.data() + i0;
+  const double* __restrict off = B.offset.data()->data() + 3 * (i0 - B.firstParticle);
+  const double* __restrict x = B.x.data() + b;
+  const double* __restrict y = B.y.data() + b;
+  const double* __restrict z = B.z.data() + b;
+  const double* __restrict vx = B.vx.data() + b;
+  const double* __restrict vy = B.vy.data() + b;
+  const double* __restrict vz = B.vz.data() + b;
+#pragma omp simd
+  for (int j = 0; j < lanes; ++j) {
+    const double e0 = F.e[0][j], e1 = F.e[1][j], e2 = F.e[2][j], u0 = F.we[0][j], u1 = F.we[1][j], u2 = F.we[2][j];
+    for (int k = 0; k < C; ++k) {
+      const int i = C * j + k;
+      const double s = off[3 * i];
+      px[i] = Box::intoBox(x[j] + s * e0, Lx); py[i] = Box::intoBox(y[j] + s * e1, Ly); pz[i] = z[j] + s * e2;
+      pvx[i] = vx[j] + s * u0; pvy[i] = vy[j] + s * u1; pvz[i] = vz[j] + s * u2;
+      pwx[i] = F.w[0][j]; pwy[i] = F.w[1][j]; pwz[i] = F.w[2][j];
+    }
+  }
+}
+
+}  // namespace
+
 void Bodies::placeRodBlock(std::size_t b, int lanes, const RodFrameBlock& F, Particles& p, double Lx, double Ly) const {
+  // Rods of one shape, stored in order (the chute's, kept by the renumbering): vector code.
+  const std::uint32_t n = count[b];
+  bool uniform = true;
+  for (int j = 1; j < lanes; ++j) uniform &= count[b + static_cast<std::size_t>(j)] == n && first[b + static_cast<std::size_t>(j)] == first[b] + static_cast<std::uint32_t>(j) * n;
+  if (uniform) {
+    switch (n) {
+      case 2: return placeUniformRodBlock<2>(*this, b, lanes, F, p, Lx, Ly);
+      case 3: return placeUniformRodBlock<3>(*this, b, lanes, F, p, Lx, Ly);
+      case 4: return placeUniformRodBlock<4>(*this, b, lanes, F, p, Lx, Ly);
+      case 5: return placeUniformRodBlock<5>(*this, b, lanes, F, p, Lx, Ly);
+      default: break;
+    }
+  }
   for (int j = 0; j < lanes; ++j) {
     const std::size_t c = b + static_cast<std::size_t>(j);
     const double cx = x[c], cy = y[c], cz = z[c], cvx = vx[c], cvy = vy[c], cvz = vz[c];
@@ -185,21 +237,88 @@ void Bodies::gatherForces(std::size_t b0, std::size_t b1, const Particles& p, do
   }
 }
 
-void Bodies::gatherRodForces(std::size_t b0, std::size_t b1, const Particles& p) {
+namespace {
+
+// One rod's force and torque about its centre from its spheres (axial offset s, force, torque),
+// every product written as mulAdd so that a vector lane and the scalar loop give the same bits.
+struct SphereLoad {
+  double s, fx, fy, fz, tx, ty, tz;
+};
+struct RodAxisSums {
+  double F0, F1, F2, T0, T1, T2;
+};
+template <int C, class Load>  // C < 0: count spheres (the general loop)
+[[gnu::always_inline]] inline RodAxisSums rodAxisSums(double qw, double qx, double qy, double qz, Load&& load, int count = C) {
+  // bodyAxis(q)
+  const double ex = mulAdd(-2.0, mulAdd(qy, qy, qz * qz), 1.0), ey = 2.0 * mulAdd(qx, qy, qw * qz),
+               ez = 2.0 * mulAdd(qx, qz, -(qw * qy));
+  double F0 = 0.0, F1 = 0.0, F2 = 0.0, S0 = 0.0, S1 = 0.0, S2 = 0.0, T0 = 0.0, T1 = 0.0, T2 = 0.0;
+  for (int k = 0; k < (C > 0 ? C : count); ++k) {
+    const SphereLoad a = load(k);
+    F0 += a.fx; F1 += a.fy; F2 += a.fz;
+    S0 = mulAdd(a.s, a.fx, S0); S1 = mulAdd(a.s, a.fy, S1); S2 = mulAdd(a.s, a.fz, S2);
+    T0 += a.tx; T1 += a.ty; T2 += a.tz;
+  }
+  // torque = e x (sum of s f) + sum of t
+  return {F0, F1, F2, mulAdd(ey, S2, mulAdd(-ez, S1, T0)), mulAdd(ez, S0, mulAdd(-ex, S2, T1)), mulAdd(ex, S1, mulAdd(-ey, S0, T2))};
+}
+
+// Rods of C spheres each, body b's at firstParticle + b C (Bodies::uniformCount()): the same
+// sums as the general loop below, in the same order, vectorised across bodies (the per-body loop
+// of unknown length kept GCC scalar; it was 9.6 % of an AR 1.5 rod step, perf 2026-12-25).
+template <int C>
+void gatherUniformRods(Bodies& B, std::size_t b0, std::size_t b1, const Particles& p) {
+  const std::size_t f0 = B.firstParticle;
+  const double* __restrict pfx = p.fx.data() + f0;
+  const double* __restrict pfy = p.fy.data() + f0;
+  const double* __restrict pfz = p.fz.data() + f0;
+  const double* __restrict ptx = p.tx.data() + f0;
+  const double* __restrict pty = p.ty.data() + f0;
+  const double* __restrict ptz = p.tz.data() + f0;
+  const double* __restrict off = B.offset.data()->data();  // (s, 0, 0) per sphere
+  const double* __restrict q = B.q.data()->data();
+  double* __restrict fx = B.fx.data();
+  double* __restrict fy = B.fy.data();
+  double* __restrict fz = B.fz.data();
+  double* __restrict torque = B.torque.data()->data();
+#pragma omp simd
   for (std::size_t b = b0; b < b1; ++b) {
-    const Vector3 e = bodyAxis(q[b]);
-    const double ex = e[0], ey = e[1], ez = e[2];
-    double F0 = 0.0, F1 = 0.0, F2 = 0.0, S0 = 0.0, S1 = 0.0, S2 = 0.0, T0 = 0.0, T1 = 0.0, T2 = 0.0;
-    const std::size_t i0 = first[b], i1 = i0 + count[b];
-    for (std::size_t i = i0; i < i1; ++i) {
-      const double s = offset[i - firstParticle][0];
-      const double fxi = p.fx[i], fyi = p.fy[i], fzi = p.fz[i];
-      F0 += fxi; F1 += fyi; F2 += fzi;
-      S0 += s * fxi; S1 += s * fyi; S2 += s * fzi;
-      T0 += p.tx[i]; T1 += p.ty[i]; T2 += p.tz[i];
-    }
-    fx[b] = F0; fy[b] = F1; fz[b] = F2;
-    torque[b] = {ey * S2 - ez * S1 + T0, ez * S0 - ex * S2 + T1, ex * S1 - ey * S0 + T2};
+    const double qw = q[4 * b], qx = q[4 * b + 1], qy = q[4 * b + 2], qz = q[4 * b + 3];
+    const RodAxisSums r = rodAxisSums<C>(qw, qx, qy, qz, [&](int k) {
+      const std::size_t i = C * b + static_cast<std::size_t>(k);
+      return SphereLoad{off[3 * i], pfx[i], pfy[i], pfz[i], ptx[i], pty[i], ptz[i]};
+    });
+    fx[b] = r.F0; fy[b] = r.F1; fz[b] = r.F2;
+    torque[3 * b] = r.T0; torque[3 * b + 1] = r.T1; torque[3 * b + 2] = r.T2;
+  }
+}
+
+}  // namespace
+
+std::uint32_t Bodies::uniformCount() const {
+  if (size() == 0) return 0;
+  const std::uint32_t c = count[0];
+  for (std::size_t b = 0; b < size(); ++b)
+    if (count[b] != c || first[b] != firstParticle + b * c) return 0;
+  return c;
+}
+
+void Bodies::gatherRodForces(std::size_t b0, std::size_t b1, const Particles& p, std::uint32_t uniform) {
+  switch (uniform) {
+    case 2: return gatherUniformRods<2>(*this, b0, b1, p);
+    case 3: return gatherUniformRods<3>(*this, b0, b1, p);
+    case 4: return gatherUniformRods<4>(*this, b0, b1, p);
+    case 5: return gatherUniformRods<5>(*this, b0, b1, p);
+    default: break;
+  }
+  for (std::size_t b = b0; b < b1; ++b) {
+    const Quaternion& qb = q[b];
+    const RodAxisSums r = rodAxisSums<-1>(qb[0], qb[1], qb[2], qb[3], [&](int k) {
+      const std::size_t i = first[b] + static_cast<std::size_t>(k);
+      return SphereLoad{offset[i - firstParticle][0], p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i]};
+    }, static_cast<int>(count[b]));
+    fx[b] = r.F0; fy[b] = r.F1; fz[b] = r.F2;
+    torque[b] = {r.T0, r.T1, r.T2};
   }
 }
 

@@ -1,5 +1,6 @@
 #include "granflow/dem/DemEngine.hpp"
 
+#include "BodyKicks.hpp"
 #include "ContactBatch.hpp"
 #include "NearPairs.hpp"
 #include "TeamSync.hpp"
@@ -93,6 +94,7 @@ DemEngine::DemEngine(Particles particles, Bodies bodies, const DemSettings& sett
       throw DemError("clump engine: moving particle " + std::to_string(i) + " belongs to no body (free spheres and clumps do not mix yet)");
   checkTimeStep();
   rods_ = bodies_->areRods();
+  rodCount_ = bodies_->uniformCount();
   bodies_->placeSpheres(0, bodies_->size(), p_, settings_.box.Lx, settings_.box.Ly);
   renumber();
   list_.build(p_);
@@ -113,6 +115,7 @@ DemEngine::DemEngine(const EngineState& st, const DemSettings& settings)
     throw DemError("engine state: the sphere or body numbering has the wrong length");
   checkTimeStep();
   rods_ = bodies_ && bodies_->areRods();
+  rodCount_ = bodies_ ? bodies_->uniformCount() : 0;
   list_.restore(p_, st.pairs, st.listX0, st.listY0, st.listZ0, st.listRebuilds, st.listFrame);
   listBuiltStep_ = st.listBuiltStep;
   time_ = st.time;
@@ -683,16 +686,9 @@ long DemEngine::stepInTeam(long steps) {
 // and their spheres placed. Each body is independent of the others.
 void DemEngine::driftBodies(std::size_t b0, std::size_t b1) {
   Bodies& B = *bodies_;
-  const double dt = settings_.dt, h = 0.5 * dt;
+  const double dt = settings_.dt;
   const double Lx = settings_.box.Lx, Ly = settings_.box.Ly;
-  for (std::size_t b = b0; b < b1; ++b) {
-    const double im = B.invMass[b];
-    B.vx[b] += h * B.fx[b] * im; B.vy[b] += h * B.fy[b] * im; B.vz[b] += h * B.fz[b] * im;
-    for (int k = 0; k < 3; ++k) B.L[b][static_cast<std::size_t>(k)] += h * B.torque[b][static_cast<std::size_t>(k)];
-    B.x[b] += dt * B.vx[b]; B.y[b] += dt * B.vy[b]; B.z[b] += dt * B.vz[b];
-    B.x[b] = Box::intoBox(B.x[b], Lx);
-    B.y[b] = Box::intoBox(B.y[b], Ly);
-  }
+  kickDriftBodies(B, b0, b1, dt, Lx, Ly);
   // The free rotations kRotationLanes bodies at a time (a short last block repeats its last
   // body in the spare lanes, whose results are dropped): every lane computes as one body would.
   // Then their spheres placed from the block's new orientations (Bodies::placeSpheres' steps).
@@ -712,18 +708,8 @@ void DemEngine::driftBodies(std::size_t b0, std::size_t b1) {
 // Bodies [b0, b1): their spheres' forces gathered, the second half kick and the loss and
 // finiteness checks; true if one failed.
 bool DemEngine::kickBodies(std::size_t b0, std::size_t b1) {
-  Bodies& B = *bodies_;
-  const double h = 0.5 * settings_.dt;
   gatherToBodies(b0, b1);
-  bool bad = false;
-  for (std::size_t b = b0; b < b1; ++b) {
-    const double im = B.invMass[b];
-    B.vx[b] += h * B.fx[b] * im; B.vy[b] += h * B.fy[b] * im; B.vz[b] += h * B.fz[b] * im;
-    for (int k = 0; k < 3; ++k) B.L[b][static_cast<std::size_t>(k)] += h * B.torque[b][static_cast<std::size_t>(k)];
-    const double probe = B.x[b] + B.z[b] + B.vx[b] + B.vz[b] + B.L[b][1];
-    bad |= B.z[b] < settings_.lossBelowZ || !(std::fabs(probe) < 1e300);
-  }
-  return bad;
+  return kickCheckBodies(*bodies_, b0, b1, settings_.dt, settings_.lossBelowZ);
 }
 
 void DemEngine::stepBodies() {
@@ -740,7 +726,7 @@ void DemEngine::stepBodies() {
 
 void DemEngine::gatherToBodies(std::size_t b0, std::size_t b1) {
   if (rods_)
-    bodies_->gatherRodForces(b0, b1, p_);
+    bodies_->gatherRodForces(b0, b1, p_, rodCount_);
   else
     bodies_->gatherForces(b0, b1, p_, settings_.box.Lx, settings_.box.Ly);
 }
