@@ -100,3 +100,18 @@ TEST_CASE("h_stop prediction errors follow the covariance", "[hstop]") {
   const HstopCurve c(20.0, 36.0, 1.5, cov);
   CHECK(c.hstopStdError(25.0) == Approx(c.hstop(25.0) * 0.1 / 1.5).epsilon(1e-10));
 }
+
+TEST_CASE("h_stop fit of thin layers whose curve does not yet bend flags theta1 instead of failing", "[hstop][fit]") {
+  // A smoke-size AR 1.5 set: theta_stop still falls steeply at the thickest layer, so the best
+  // fit drives theta1 to 0; the fit used to step so far that theta1 became exactly 0 and the
+  // curve refused it (760 of 3000 such random sets threw; a smoke campaign ended with no fit).
+  const std::vector<HstopPoint> pts{{1.5, 1.5, 33.29, 0.13}, {1.5, 3.0, 32.04, 0.39}, {1.5, 5.0, 31.43, 0.18}, {1.5, 9.0, 28.14, 0.16}};
+  const HstopFit fit = HstopCurve::fit(pts);
+  REQUIRE(fit.parameters.size() == 3);
+  CHECK_FALSE(fit.parameters[0].constrained);
+  CHECK_THAT(fit.parameters[0].note, Catch::Contains("runs to 0 deg"));
+  CHECK(fit.curve.theta1Deg() > 0.0);
+  CHECK(fit.curve.theta1Deg() < 28.14);
+  // In the measured range the curve still follows the points to about their error bars.
+  for (const auto& p : pts) CHECK(fit.curve.thetaStopDeg(p.H) == Approx(p.thetaStopDeg).margin(4.0 * p.thetaStopErr + 0.3));
+}

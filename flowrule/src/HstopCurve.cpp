@@ -19,11 +19,17 @@ double logit(double y) { return std::log(y / (1.0 - y)); }
 // The fit runs in unconstrained variables (a, b, c):
 //   theta1 = thetaMin * s(a),  theta2 = thetaMax + (90 - thetaMax) * s(b),  A = exp(c),
 // so every trial keeps 0 < theta1 < min theta_stop <= max theta_stop < theta2 < 90, A > 0.
+// In floating point the logistic reaches 1 past u ~ 37 and 0 past u ~ -745, and exp() 0 or inf:
+// a fit running to a bound (which fit() flags as unconstrained) would then leave the open
+// interval and the curve would refuse its own fit (seen on a smoke-size AR 1.5 set under the
+// sanitizers' build, theta1 = 0), so the mapped values are kept strictly inside.
+constexpr double kInside = 1e-12;
+double inside(double s) { return std::clamp(s, kInside, 1.0 - kInside); }
 struct Mapping {
   double thetaMin, thetaMax;
   Eigen::Vector3d natural(const Eigen::Vector3d& u) const {
-    return {thetaMin * logistic(u[0]), thetaMax + (90.0 - thetaMax) * logistic(u[1]),
-            std::exp(u[2])};
+    return {thetaMin * inside(logistic(u[0])), thetaMax + (90.0 - thetaMax) * inside(logistic(u[1])),
+            std::exp(std::clamp(u[2], -700.0, 700.0))};
   }
   Eigen::Vector3d unconstrained(const Eigen::Vector3d& q) const {
     return {logit(q[0] / thetaMin), logit((q[1] - thetaMax) / (90.0 - thetaMax)), std::log(q[2])};
