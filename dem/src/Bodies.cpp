@@ -99,13 +99,11 @@ void placeLanes(const BodyFrameBlock& F, const PlacementInput& in, int n, double
 
 }  // namespace
 
-// A rod's sphere is 6 multiply-adds from its body's frame: scalar code straight into the sphere
-// arrays beats staging the lanes through blocks (the general placement's way), whose copies
-// cost more than this arithmetic (perf, AR 1.5 paper box, 2026-12-25).
 namespace {
 
 // A block of rods of C spheres each, stored one after another from body b's first sphere: the
-// scalar loop's operations for every sphere, vectorised across the block's bodies.
+// scalar loop's operations for every sphere with C known at compile time (GCC keeps the stride-C
+// stores scalar, but the unrolled loop measured +1.7 % on the AR 1.5 paper box, 2026-12-25).
 template <int C>
 void placeUniformRodBlock(const Bodies& B, std::size_t b, int lanes, const RodFrameBlock& F, Particles& p, double Lx, double Ly) {
   const std::size_t i0 = B.first[b];
@@ -140,8 +138,11 @@ void placeUniformRodBlock(const Bodies& B, std::size_t b, int lanes, const RodFr
 
 }  // namespace
 
+// A rod's sphere is 6 multiply-adds from its body's frame: scalar code straight into the sphere
+// arrays beats staging the lanes through blocks (the general placement's way), whose copies
+// cost more than this arithmetic (perf, AR 1.5 paper box, 2026-12-25).
 void Bodies::placeRodBlock(std::size_t b, int lanes, const RodFrameBlock& F, Particles& p, double Lx, double Ly) const {
-  // Rods of one shape, stored in order (the chute's, kept by the renumbering): vector code.
+  // Rods of one shape, stored in order (the chute's, kept by the renumbering).
   const std::uint32_t n = count[b];
   bool uniform = true;
   for (int j = 1; j < lanes; ++j) uniform &= count[b + static_cast<std::size_t>(j)] == n && first[b + static_cast<std::size_t>(j)] == first[b] + static_cast<std::uint32_t>(j) * n;
