@@ -53,7 +53,10 @@ if(GRANFLOW_HAVE_MPI AND GRANFLOW_MPIRUN_EXECUTABLE)
 endif()
 add_dependencies(granflow_tests granflow)
 include(Catch)
-catch_discover_tests(granflow_tests)
+# libgomp's threads spin while they wait; on a machine where another process holds a core (a CI
+# host shared with other jobs, a campaign beside the suite) a 2-D shallow test then ran 70 s
+# instead of 1.3 s. Passive waits cost ~5 % on idle cores (README › In two dimensions).
+catch_discover_tests(granflow_tests PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
 # ctest splits discovered names at ';' (a CMake list separator), and the halves match no
 # test case, so such a test would silently never run: refuse the name instead.
 add_test(NAME "test case names contain no semicolon"
