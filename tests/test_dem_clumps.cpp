@@ -7,6 +7,7 @@
 #include <numbers>
 #include <random>
 #include <set>
+#include <vector>
 
 #include "granflow/dem/Chute.hpp"
 #include "granflow/dem/DemEngine.hpp"
@@ -55,6 +56,57 @@ DemSettings smokeSettings(const Chute& c) {
   s.dt = 6.26e-5 * std::sqrt(7.5e5 / 2e4);
   s.lossBelowZ = -1.6;
   return s;
+}
+
+// n rods of the given shapes (body k: shapes[(7 k) % count]) in a periodic square of side L at
+// random orientations, velocities and angular momenta, some near the periodic edges.
+void addRandomRods(Bodies& b, Particles& p, const std::vector<RodShape>& shapes, int n, double L, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < n; ++k) {
+    Quaternion q{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
+    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (double& c : q) c /= norm;
+    const double x = k % 4 == 0 ? L - 0.2 : L * u(rng), y = k % 5 == 0 ? 0.1 : L * u(rng);
+    const std::size_t body = b.add(p, shapes[static_cast<std::size_t>(k * 7) % shapes.size()], {x, y, 3.0 * u(rng)}, q);
+    b.vx[body] = u(rng) - 0.5; b.vy[body] = u(rng) - 0.5; b.vz[body] = u(rng) - 0.5;
+    b.L[body] = {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
+  }
+}
+
+// Every sphere of p where its body's rigid motion puts it, inside the periodic square of side L,
+// and with the same bits when the bodies are placed in ranges of 5 (other blocks and lanes, as
+// the threads' ranges place them).
+void checkRigidPlacement(const Bodies& b, const Particles& p, double L) {
+  for (std::size_t c = 0; c < b.size(); ++c) {
+    const Vector3 w = angularVelocity(b.q[c], b.L[c], b.inertia[c]);
+    for (std::uint32_t k = 0; k < b.count[c]; ++k) {
+      const std::size_t i = b.first[c] + k;
+      const Vector3 r = rotateToSpace(b.q[c], b.offset[i - b.firstParticle]);
+      INFO("body " << c << ", sphere " << k);
+      CHECK(std::fabs(Box::wrap(p.x[i] - (b.x[c] + r[0]), L)) < 1e-12);
+      CHECK(std::fabs(Box::wrap(p.y[i] - (b.y[c] + r[1]), L)) < 1e-12);
+      CHECK(p.x[i] >= 0.0);
+      CHECK(p.x[i] < L);
+      CHECK(p.y[i] >= 0.0);
+      CHECK(p.y[i] < L);
+      CHECK(std::fabs(p.z[i] - (b.z[c] + r[2])) < 1e-12);
+      CHECK(std::fabs(p.vx[i] - (b.vx[c] + w[1] * r[2] - w[2] * r[1])) < 1e-12);
+      CHECK(std::fabs(p.vy[i] - (b.vy[c] + w[2] * r[0] - w[0] * r[2])) < 1e-12);
+      CHECK(std::fabs(p.vz[i] - (b.vz[c] + w[0] * r[1] - w[1] * r[0])) < 1e-12);
+      CHECK(std::fabs(p.wx[i] - w[0]) + std::fabs(p.wy[i] - w[1]) + std::fabs(p.wz[i] - w[2]) < 1e-12);
+    }
+  }
+  Particles q = p;
+  for (std::size_t b0 = 0; b0 < b.size(); b0 += 5) b.placeSpheres(b0, std::min<std::size_t>(b0 + 5, b.size()), q, L, L);
+  CHECK(q.x == p.x);
+  CHECK(q.y == p.y);
+  CHECK(q.z == p.z);
+  CHECK(q.vx == p.vx);
+  CHECK(q.vy == p.vy);
+  CHECK(q.vz == p.vz);
+  CHECK(q.wx == p.wx);
+  CHECK(q.wy == p.wy);
+  CHECK(q.wz == p.wz);
 }
 
 }  // namespace
@@ -249,20 +301,12 @@ TEST_CASE("Spheres are placed from their bodies in blocks: mixed shapes, long ro
   // with spare lanes), random orientations and angular momenta, some near the periodic edges.
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const RodShape shapes[] = {makeRodShape(1.5), makeRodShape(3.0), makeRodShape(6.0)};
+  const std::vector<RodShape> shapes{makeRodShape(1.5), makeRodShape(3.0), makeRodShape(6.0)};
   REQUIRE(shapes[2].spheres > 8);
   const double L = 7.0;
   Particles p;
   Bodies b;
-  for (int k = 0; k < 37; ++k) {
-    Quaternion q{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
-    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    for (double& c : q) c /= n;
-    const double x = k % 4 == 0 ? L - 0.2 : L * u(rng), y = k % 5 == 0 ? 0.1 : L * u(rng);
-    const std::size_t body = b.add(p, shapes[(k * 7) % 3], {x, y, 3.0 * u(rng)}, q);
-    b.vx[body] = u(rng) - 0.5; b.vy[body] = u(rng) - 0.5; b.vz[body] = u(rng) - 0.5;
-    b.L[body] = {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
-  }
+  addRandomRods(b, p, shapes, 37, L, rng);
   // Rods take their own frames and placement along the axis; spheres off the axis the general ones.
   const bool general = GENERATE(false, true);
   if (general) {
@@ -271,35 +315,7 @@ TEST_CASE("Spheres are placed from their bodies in blocks: mixed shapes, long ro
   }
   REQUIRE(b.areRods() == !general);
   b.placeSpheres(0, b.size(), p, L, L);
-  for (std::size_t c = 0; c < b.size(); ++c) {
-    const Vector3 w = angularVelocity(b.q[c], b.L[c], b.inertia[c]);
-    for (std::uint32_t k = 0; k < b.count[c]; ++k) {
-      const std::size_t i = b.first[c] + k;
-      const Vector3 r = rotateToSpace(b.q[c], b.offset[i - b.firstParticle]);
-      INFO("body " << c << ", sphere " << k);
-      CHECK(std::fabs(Box::wrap(p.x[i] - (b.x[c] + r[0]), L)) < 1e-12);
-      CHECK(std::fabs(Box::wrap(p.y[i] - (b.y[c] + r[1]), L)) < 1e-12);
-      CHECK(p.x[i] >= 0.0);
-      CHECK(p.x[i] < L);
-      CHECK(p.y[i] >= 0.0);
-      CHECK(p.y[i] < L);
-      CHECK(std::fabs(p.z[i] - (b.z[c] + r[2])) < 1e-12);
-      CHECK(std::fabs(p.vx[i] - (b.vx[c] + w[1] * r[2] - w[2] * r[1])) < 1e-12);
-      CHECK(std::fabs(p.vy[i] - (b.vy[c] + w[2] * r[0] - w[0] * r[2])) < 1e-12);
-      CHECK(std::fabs(p.vz[i] - (b.vz[c] + w[0] * r[1] - w[1] * r[0])) < 1e-12);
-      CHECK(std::fabs(p.wx[i] - w[0]) + std::fabs(p.wy[i] - w[1]) + std::fabs(p.wz[i] - w[2]) < 1e-12);
-    }
-  }
-  // A body's spheres have the same bits whichever block and lane place it (the threads' ranges).
-  Particles q = p;
-  for (std::size_t b0 = 0; b0 < b.size(); b0 += 5) b.placeSpheres(b0, std::min<std::size_t>(b0 + 5, b.size()), q, L, L);
-  CHECK(q.x == p.x);
-  CHECK(q.y == p.y);
-  CHECK(q.z == p.z);
-  CHECK(q.vx == p.vx);
-  CHECK(q.vy == p.vy);
-  CHECK(q.vz == p.vz);
-  CHECK(q.wx == p.wx);
+  checkRigidPlacement(b, p, L);
   // The forces gathered along the rods' axes are those gathered by minimum-image lever arms.
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.fx[i] = u(rng) - 0.5; p.fy[i] = u(rng) - 0.5; p.fz[i] = u(rng) - 0.5;
@@ -308,8 +324,8 @@ TEST_CASE("Spheres are placed from their bodies in blocks: mixed shapes, long ro
   if (!general) {
     Bodies byAxis = b;
     b.gatherForces(0, b.size(), p, L, L);
-    REQUIRE(b.uniformCount() == 0);  // mixed shapes: the general loop
-    byAxis.gatherRodForces(0, b.size(), p, b.uniformCount());
+    REQUIRE(b.uniformCount(0, b.size()) == 0);  // mixed shapes: the general loop
+    byAxis.gatherRodForces(0, b.size(), p, b.uniformCount(0, b.size()));
     for (std::size_t c = 0; c < b.size(); ++c) {
       INFO("body " << c);
       CHECK(std::fabs(byAxis.fx[c] - b.fx[c]) + std::fabs(byAxis.fy[c] - b.fy[c]) + std::fabs(byAxis.fz[c] - b.fz[c]) < 1e-12);
@@ -326,54 +342,23 @@ TEST_CASE("Rods of one shape are placed and gathered in vector lanes: each body'
   const RodShape shape = makeRodShape(ar);
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double L = 7.0;
   Particles p;
   Bodies b;
-  for (int k = 0; k < 37; ++k) {
-    Quaternion q{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
-    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    for (double& c : q) c /= n;
-    const double L = 7.0, x = k % 4 == 0 ? L - 0.2 : L * u(rng), y = k % 5 == 0 ? 0.1 : L * u(rng);
-    const std::size_t body = b.add(p, shape, {x, y, 3.0 * u(rng)}, q);
-    b.vx[body] = u(rng) - 0.5; b.vy[body] = u(rng) - 0.5; b.vz[body] = u(rng) - 0.5;
-    b.L[body] = {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
-  }
-  REQUIRE(b.uniformCount() == static_cast<std::uint32_t>(shape.spheres));
+  addRandomRods(b, p, {shape}, 37, L, rng);
+  REQUIRE(b.uniformCount(0, b.size()) == static_cast<std::uint32_t>(shape.spheres));
   REQUIRE(b.areRods());
-  const double L = 7.0;
   b.placeSpheres(0, b.size(), p, L, L);
-  for (std::size_t c = 0; c < b.size(); ++c) {
-    const Vector3 w = angularVelocity(b.q[c], b.L[c], b.inertia[c]);
-    for (std::uint32_t k = 0; k < b.count[c]; ++k) {
-      const std::size_t i = b.first[c] + k;
-      const Vector3 r = rotateToSpace(b.q[c], b.offset[i - b.firstParticle]);
-      INFO("body " << c << ", sphere " << k);
-      CHECK(std::fabs(Box::wrap(p.x[i] - (b.x[c] + r[0]), L)) < 1e-12);
-      CHECK(std::fabs(Box::wrap(p.y[i] - (b.y[c] + r[1]), L)) < 1e-12);
-      CHECK((p.x[i] >= 0.0 && p.x[i] < L && p.y[i] >= 0.0 && p.y[i] < L));
-      CHECK(std::fabs(p.z[i] - (b.z[c] + r[2])) < 1e-12);
-      CHECK(std::fabs(p.vx[i] - (b.vx[c] + w[1] * r[2] - w[2] * r[1])) < 1e-12);
-      CHECK(std::fabs(p.vy[i] - (b.vy[c] + w[2] * r[0] - w[0] * r[2])) < 1e-12);
-      CHECK(std::fabs(p.vz[i] - (b.vz[c] + w[0] * r[1] - w[1] * r[0])) < 1e-12);
-      CHECK(std::fabs(p.wx[i] - w[0]) + std::fabs(p.wy[i] - w[1]) + std::fabs(p.wz[i] - w[2]) < 1e-12);
-    }
-  }
-  Particles placed = p;
-  for (std::size_t b0 = 0; b0 < b.size(); b0 += 5) b.placeSpheres(b0, std::min<std::size_t>(b0 + 5, b.size()), placed, L, L);
-  CHECK(placed.x == p.x);
-  CHECK(placed.y == p.y);
-  CHECK(placed.z == p.z);
-  CHECK(placed.vx == p.vx);
-  CHECK(placed.vz == p.vz);
-  CHECK(placed.wy == p.wy);
+  checkRigidPlacement(b, p, L);
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.fx[i] = u(rng) - 0.5; p.fy[i] = u(rng) - 0.5; p.fz[i] = u(rng) - 0.5;
     p.tx[i] = u(rng) - 0.5; p.ty[i] = u(rng) - 0.5; p.tz[i] = u(rng) - 0.5;
   }
   Bodies general = b, lanes = b, ranges = b;
   general.gatherRodForces(0, b.size(), p, 0);
-  lanes.gatherRodForces(0, b.size(), p, b.uniformCount());
+  lanes.gatherRodForces(0, b.size(), p, b.uniformCount(0, b.size()));
   // the threads' ranges: every body once, at another place in its block
-  for (std::size_t b0 = 0; b0 < b.size(); b0 += 7) ranges.gatherRodForces(b0, std::min<std::size_t>(b0 + 7, b.size()), p, b.uniformCount());
+  for (std::size_t b0 = 0; b0 < b.size(); b0 += 7) ranges.gatherRodForces(b0, std::min<std::size_t>(b0 + 7, b.size()), p, b.uniformCount(0, b.size()));
   CHECK(lanes.fx == general.fx);
   CHECK(lanes.fy == general.fy);
   CHECK(lanes.fz == general.fz);
@@ -384,5 +369,5 @@ TEST_CASE("Rods of one shape are placed and gathered in vector lanes: each body'
   // A body whose spheres are not where the layout says is not uniform.
   Bodies moved = b;
   std::swap(moved.first[0], moved.first[1]);
-  CHECK(moved.uniformCount() == 0);
+  CHECK(moved.uniformCount(0, moved.size()) == 0);
 }

@@ -143,17 +143,12 @@ void placeUniformRodBlock(const Bodies& B, std::size_t b, int lanes, const RodFr
 // cost more than this arithmetic (perf, AR 1.5 paper box, 2026-12-25).
 void Bodies::placeRodBlock(std::size_t b, int lanes, const RodFrameBlock& F, Particles& p, double Lx, double Ly) const {
   // Rods of one shape, stored in order (the chute's, kept by the renumbering).
-  const std::uint32_t n = count[b];
-  bool uniform = true;
-  for (int j = 1; j < lanes; ++j) uniform &= count[b + static_cast<std::size_t>(j)] == n && first[b + static_cast<std::size_t>(j)] == first[b] + static_cast<std::uint32_t>(j) * n;
-  if (uniform) {
-    switch (n) {
-      case 2: return placeUniformRodBlock<2>(*this, b, lanes, F, p, Lx, Ly);
-      case 3: return placeUniformRodBlock<3>(*this, b, lanes, F, p, Lx, Ly);
-      case 4: return placeUniformRodBlock<4>(*this, b, lanes, F, p, Lx, Ly);
-      case 5: return placeUniformRodBlock<5>(*this, b, lanes, F, p, Lx, Ly);
-      default: break;
-    }
+  switch (uniformCount(b, b + static_cast<std::size_t>(lanes))) {
+    case 2: return placeUniformRodBlock<2>(*this, b, lanes, F, p, Lx, Ly);
+    case 3: return placeUniformRodBlock<3>(*this, b, lanes, F, p, Lx, Ly);
+    case 4: return placeUniformRodBlock<4>(*this, b, lanes, F, p, Lx, Ly);
+    case 5: return placeUniformRodBlock<5>(*this, b, lanes, F, p, Lx, Ly);
+    default: break;
   }
   for (int j = 0; j < lanes; ++j) {
     const std::size_t c = b + static_cast<std::size_t>(j);
@@ -264,19 +259,20 @@ template <int C, class Load>  // C < 0: count spheres (the general loop)
   return {F0, F1, F2, mulAdd(ey, S2, mulAdd(-ez, S1, T0)), mulAdd(ez, S0, mulAdd(-ex, S2, T1)), mulAdd(ex, S1, mulAdd(-ey, S0, T2))};
 }
 
-// Rods of C spheres each, body b's at firstParticle + b C (Bodies::uniformCount()): the same
-// sums as the general loop below, in the same order, vectorised across bodies (the per-body loop
-// of unknown length kept GCC scalar; it was 9.6 % of an AR 1.5 rod step, perf 2026-12-25).
+// Rods of C spheres each, stored one after another from body b0's first sphere
+// (Bodies::uniformCount()): the same sums as the general loop below, in the same order,
+// vectorised across bodies (the per-body loop of unknown length kept GCC scalar; it was 9.6 % of
+// an AR 1.5 rod step, perf 2026-12-25).
 template <int C>
 void gatherUniformRods(Bodies& B, std::size_t b0, std::size_t b1, const Particles& p) {
-  const std::size_t f0 = B.firstParticle;
-  const double* __restrict pfx = p.fx.data() + f0;
-  const double* __restrict pfy = p.fy.data() + f0;
-  const double* __restrict pfz = p.fz.data() + f0;
-  const double* __restrict ptx = p.tx.data() + f0;
-  const double* __restrict pty = p.ty.data() + f0;
-  const double* __restrict ptz = p.tz.data() + f0;
-  const double* __restrict off = B.offset.data()->data();  // (s, 0, 0) per sphere
+  const std::size_t i0 = B.first[b0];
+  const double* __restrict pfx = p.fx.data() + i0;
+  const double* __restrict pfy = p.fy.data() + i0;
+  const double* __restrict pfz = p.fz.data() + i0;
+  const double* __restrict ptx = p.tx.data() + i0;
+  const double* __restrict pty = p.ty.data() + i0;
+  const double* __restrict ptz = p.tz.data() + i0;
+  const double* __restrict off = B.offset.data()->data() + 3 * (i0 - B.firstParticle);  // (s, 0, 0) per sphere
   const double* __restrict q = B.q.data()->data();
   double* __restrict fx = B.fx.data();
   double* __restrict fy = B.fy.data();
@@ -286,7 +282,7 @@ void gatherUniformRods(Bodies& B, std::size_t b0, std::size_t b1, const Particle
   for (std::size_t b = b0; b < b1; ++b) {
     const double qw = q[4 * b], qx = q[4 * b + 1], qy = q[4 * b + 2], qz = q[4 * b + 3];
     const RodAxisSums r = rodAxisSums<C>(qw, qx, qy, qz, [&](int k) {
-      const std::size_t i = C * b + static_cast<std::size_t>(k);
+      const std::size_t i = C * (b - b0) + static_cast<std::size_t>(k);
       return SphereLoad{off[3 * i], pfx[i], pfy[i], pfz[i], ptx[i], pty[i], ptz[i]};
     });
     fx[b] = r.F0; fy[b] = r.F1; fz[b] = r.F2;
@@ -296,11 +292,11 @@ void gatherUniformRods(Bodies& B, std::size_t b0, std::size_t b1, const Particle
 
 }  // namespace
 
-std::uint32_t Bodies::uniformCount() const {
-  if (size() == 0) return 0;
-  const std::uint32_t c = count[0];
-  for (std::size_t b = 0; b < size(); ++b)
-    if (count[b] != c || first[b] != firstParticle + b * c) return 0;
+std::uint32_t Bodies::uniformCount(std::size_t b0, std::size_t b1) const {
+  if (b0 >= b1) return 0;
+  const std::uint32_t c = count[b0];
+  for (std::size_t b = b0; b < b1; ++b)
+    if (count[b] != c || first[b] != first[b0] + (b - b0) * c) return 0;
   return c;
 }
 

@@ -94,7 +94,7 @@ DemEngine::DemEngine(Particles particles, Bodies bodies, const DemSettings& sett
       throw DemError("clump engine: moving particle " + std::to_string(i) + " belongs to no body (free spheres and clumps do not mix yet)");
   checkTimeStep();
   rods_ = bodies_->areRods();
-  rodCount_ = bodies_->uniformCount();
+  rodCount_ = bodies_->uniformCount(0, bodies_->size());
   bodies_->placeSpheres(0, bodies_->size(), p_, settings_.box.Lx, settings_.box.Ly);
   renumber();
   list_.build(p_);
@@ -115,7 +115,7 @@ DemEngine::DemEngine(const EngineState& st, const DemSettings& settings)
     throw DemError("engine state: the sphere or body numbering has the wrong length");
   checkTimeStep();
   rods_ = bodies_ && bodies_->areRods();
-  rodCount_ = bodies_ ? bodies_->uniformCount() : 0;
+  rodCount_ = bodies_ ? bodies_->uniformCount(0, bodies_->size()) : 0;
   list_.restore(p_, st.pairs, st.listX0, st.listY0, st.listZ0, st.listRebuilds, st.listFrame);
   listBuiltStep_ = st.listBuiltStep;
   time_ = st.time;

@@ -51,12 +51,13 @@ struct Bodies {
   void gatherForces(std::size_t b0, std::size_t b1, const Particles& p, double Lx, double Ly);
   /// The same for rods (areRods()): the lever arm of a sphere at axial offset s is s e, so the
   /// torque is e x (sum of s f) plus the spheres' torques (no periodic images to resolve).
-  /// `uniform` is uniformCount() (0: any layout); for 2 to 5 spheres per rod the bodies are then
-  /// summed in vector lanes, with the same bits.
+  /// `uniform` is uniformCount() of a range holding [b0, b1) (0: any layout); for 2 to 5 spheres
+  /// per rod the bodies are then summed in vector lanes, with the same bits.
   void gatherRodForces(std::size_t b0, std::size_t b1, const Particles& p, std::uint32_t uniform);
-  /// C if every body has C spheres, body b's at firstParticle + b C (rods of one shape, as the
-  /// chute makes them and the renumbering keeps them), else 0.
-  std::uint32_t uniformCount() const;
+  /// C if every body of [b0, b1) has C spheres, stored one after another from body b0's first
+  /// (rods of one shape, as the chute makes them and the renumbering keeps them), else 0; the
+  /// placement asks it of each block, the engine of all its bodies once.
+  std::uint32_t uniformCount(std::size_t b0, std::size_t b1) const;
   /// The spheres of bodies [b, b + lanes) placed from their frames F (lane j: body b + j).
   void placeBlock(std::size_t b, int lanes, const BodyFrameBlock& F, Particles& p, double Lx, double Ly) const;
   /// The same for rods (areRods()) from their axes: a sphere at axial offset s is at c + s e.

@@ -207,7 +207,7 @@ class DemEngine {
   std::vector<std::array<double, 3>> wallXi_;
   std::optional<Bodies> bodies_;
   bool rods_ = false;  // bodies_->areRods(): exact symmetric rotation, spheres placed on the axis
-  std::uint32_t rodCount_ = 0;  // bodies_->uniformCount(): spheres per rod when all rods are alike, else 0
+  std::uint32_t rodCount_ = 0;  // bodies_->uniformCount(0, size): spheres per rod when all rods are alike, else 0
   std::vector<std::uint32_t> origin_, bodyOrigin_;
   std::size_t fixedLead_ = 0;  // the leading fixed spheres (the base), never renumbered
   std::vector<double> pairForce_;  // kContactSlot per pair: force on j, then n x F_t
