@@ -65,7 +65,8 @@ std::string replaceAll(std::string s, const std::string& from, const std::string
 }
 
 // Attributes that record how and when a file was made, not what it holds.
-const std::set<std::string> kProvenance = {"command", "wall_time_s", "created", "wall_time_all_processes_s", "resumed_from"};
+const std::set<std::string> kProvenance = {"command",   "wall_time_s", "created", "wall_time_all_processes_s", "thread_time_all_processes_s",
+                                           "threads",   "resumed_from"};
 
 // Everything an HDF5 file holds but its provenance, as text (paths under `root` made relative).
 std::string h5Content(const fs::path& file, const std::vector<std::string>& roots) {
@@ -241,16 +242,28 @@ TEST_CASE("A micro campaign gives the same results serially, on 2 jobs, after SI
   requireSameRuns(serial, parallel);
   CHECK(dataRows(serial / "steady.csv") == dataRows(parallel / "steady.csv"));
 
-  // SIGKILL at growing times until a run of the command finishes: the same results, each run once.
+  // SIGKILL at growing times until a run of the command finishes: the same results, each run
+  // once, though every other process runs with 2 threads per run (a change of threads_per_run
+  // is the scheduler's, not another campaign).
   int kills = 0;
   for (double t = 0.3;; t *= 1.6) {
-    const auto k = runGranflowKilledAfter(campaign("run", scene, killed), t);
+    const auto k = runGranflowKilledAfter(campaign("run", scene, killed, kills % 2 ? " --set campaign.threads_per_run=2" : ""), t);
     if (k.status == 0) break;
+    INFO(k.output);
+    REQUIRE(k.status != 2);  // not refused
     ++kills;
     REQUIRE(t < 200.0);
   }
   CHECK(kills >= 2);
   requireSameRuns(serial, killed);
+  for (const auto& run : fs::directory_iterator(killed / "runs")) {
+    // CPU cost: wall time x threads, process by process (1 or 2 threads here).
+    const auto o = app::readOutcome(run.path());
+    REQUIRE(o);
+    CHECK(o->threadSeconds >= o->wallSeconds * (1.0 - 1e-9));
+    CHECK(o->threadSeconds <= o->wallSeconds * (2.0 + 1e-9));
+    CHECK_THAT(slurp(run.path() / "outcome.toml"), Catch::Contains("thread_s = "));
+  }
   CHECK(dataRows(serial / "steady.csv") == dataRows(killed / "steady.csv"));
   CHECK(dataRows(serial / "hstop.csv") == dataRows(killed / "hstop.csv"));
 

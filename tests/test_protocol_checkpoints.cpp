@@ -6,6 +6,9 @@
 // starts one from a `granflow dem` or `hstop` checkpoint of the same chute and refuses another.
 #include <catch2/catch.hpp>
 #include <iostream>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "Hdf5Damage.hpp"
 #include "TestSupport.hpp"
@@ -379,4 +382,30 @@ TEST_CASE("A steady run that stopped is still stopped, with the same series, whe
   REQUIRE(again.status == 0);
   CHECK_THAT(again.output, Catch::Contains("the flow stopped"));
   CHECK(dataRows(d / "s" / "steady_timeseries.csv") == before);
+}
+
+TEST_CASE("A checkpoint's CPU cost counts each process at its own thread count, an older one at its record's threads", "[checkpoint]") {
+  // Written before thread_s was recorded, by a 1-thread process (its record says so).
+  const fs::path old = fs::path(GRANFLOW_SOURCE_DIR) /
+                       "docs/validation/campaign_ar1/runs/steady_ar1.00_theta25.00_H20.00_seed1_warm/final/checkpoint_30366838.h5";
+  const app::SteadyCheckpoint c = app::readSteadyCheckpoint(old);
+  REQUIRE(c.progress.wallSeconds > 3000.0);
+  CHECK(c.threadSeconds == c.progress.wallSeconds);
+
+  // This process takes the run over on 2 threads and runs 100 s of wall time.
+#ifdef _OPENMP
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(2);
+#endif
+  app::RunRecord record("test", c.scene);
+  record.continueCost(c.progress.wallSeconds, c.threadSeconds);
+  dem::SteadyProgress p = c.progress;
+  p.wallSeconds += 100.0;
+  TempDir d;
+  const app::SteadyCheckpoint back = app::readSteadyCheckpoint(app::writeSteadyCheckpoint(d / "ckpt", c.state, p, record, ""));
+  CHECK(back.threadSeconds == Approx(c.threadSeconds + 100.0 * app::threadCount()).epsilon(1e-12));
+#ifdef _OPENMP
+  CHECK(app::threadCount() == 2);
+  omp_set_num_threads(saved);
+#endif
 }

@@ -241,6 +241,8 @@ std::optional<RunOutcome> readOutcome(const fs::path& dir) {
     o.steps = t["steps"].value_or(0.0);
     o.spheres = t["spheres"].value_or(0.0);
     o.threads = static_cast<int>(t["threads"].value_or(1LL));
+    // Outcomes written before thread_s was recorded: their runs kept one thread count.
+    o.threadSeconds = t["thread_s"].value_or(o.wallSeconds * o.threads);
     if (o.status != "done" && o.status != "failed") return std::nullopt;
     return o;
   } catch (const toml::parse_error&) {
@@ -258,7 +260,7 @@ PlanRates planRates(const CampaignPlan& plan) {
       const auto o = readOutcome(runDir(plan, r));
       if (!o || o->wallSeconds <= 0.0 || o->steps <= 0.0) continue;
       sphereSteps[r.rods] += o->sphereSteps();
-      threadSeconds[r.rods] += o->wallSeconds * o->threads;
+      threadSeconds[r.rods] += o->threadSeconds;
       ++finished[r.rods];
     }
   for (const bool rods : {false, true}) {
@@ -347,8 +349,13 @@ int runCampaign(const CampaignPlan& plan, const CampaignOptions& options, std::o
   std::ostream& out = log.out();
   std::ostream& err = log.err();
   const fs::path recorded = plan.dir / "campaign.toml";
-  const bool longer = fs::exists(recorded) && differsOnlyByLongerMaxTau(readText(recorded), plan.resolvedToml);
-  if (fs::exists(recorded) && readText(recorded) != plan.resolvedToml && !(options.extend && longer))
+  // The threads of each run are the scheduler's to choose: results do not depend on them
+  // (bit for bit, tests/test_dem_contact.cpp), so a campaign resumes on other threads_per_run
+  // (a batch job given more cores per task) and each run's CPU cost counts every process at its own.
+  const std::string before = fs::exists(recorded) ? resolvedWithout(readText(recorded), "campaign", "threads_per_run") : std::string();
+  const std::string now = resolvedWithout(plan.resolvedToml, "campaign", "threads_per_run");
+  const bool longer = fs::exists(recorded) && differsOnlyByLongerMaxTau(before, now);
+  if (fs::exists(recorded) && before != now && !(options.extend && longer))
     throw InputError(recorded.string() + ": this directory holds a campaign of another scene (or other --set values); "
                      "run it with the scene that started it, or choose another [output] dir" +
                      (longer ? std::string(" (to continue the runs that were not steady with this longer max_tau, add --extend)") : ""));

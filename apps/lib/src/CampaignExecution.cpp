@@ -49,7 +49,7 @@ void writeOutcome(const fs::path& dir, const RunOutcome& o) {
   std::ostringstream s;
   s << std::setprecision(12) << "# granflow campaign: this run has finished (" << utcTimestamp() << ", granflow " << codeVersion() << ")\n"
     << "status = " << quoted(o.status) << "\nresult = " << quoted(o.result) << "\nreason = " << quoted(o.reason)
-    << "\nwall_s = " << o.wallSeconds << "\nsteps = " << o.steps << "\nspheres = " << o.spheres << "\nthreads = " << o.threads
+    << "\nwall_s = " << o.wallSeconds << "\nthread_s = " << o.threadSeconds << "\nsteps = " << o.steps << "\nspheres = " << o.spheres << "\nthreads = " << o.threads
     << "\ncpu_hours = " << o.cpuHours() << "\n";
   writeFileAtomic(dir / "outcome.toml", s.str());
 }
@@ -162,6 +162,7 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
       const HstopRunSummary s = runHstopScene(scene, resume, io);
       o.result = "bracketed";
       o.wallSeconds = s.result.wallSeconds;
+      o.threadSeconds = s.threadSeconds;
       o.steps = static_cast<double>(s.costSteps);
     } else {
       SteadyRunOptions so;
@@ -184,6 +185,7 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
       const SteadyRunSummary s = runSteadyScene(scene, so, io);
       o.result = steadyStatusName(s.result.status);
       o.wallSeconds = s.result.wallSeconds;
+      o.threadSeconds = s.threadSeconds;
       o.steps = static_cast<double>(s.costSteps);
     }
     o.status = o.result == "steady" || o.result == "bracketed" ? "done" : "failed";

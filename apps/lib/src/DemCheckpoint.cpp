@@ -254,6 +254,18 @@ double runAttribute(const Hdf5Reader& h5, const std::string& name) {
   return v;
 }
 
+double runThreadSeconds(const Hdf5Reader& h5, double wallSeconds) {
+  if (!h5.hasAttribute("/run", "thread_s")) {
+    // Written before thread_s: its processes ran on the threads its record names.
+    const double threads = h5.hasAttribute("/", "threads") ? h5.realAttribute("/", "threads") : 1.0;
+    if (!(threads >= 1.0 && threads <= 1e6)) throw InputError(h5.file().string() + ": 'threads' is not a thread count");
+    return wallSeconds * threads;
+  }
+  const double v = runAttribute(h5, "thread_s");
+  if (v < 0.0) throw InputError(h5.file().string() + ": the run's progress 'thread_s' is negative");
+  return v;
+}
+
 long runCount(const Hdf5Reader& h5, const std::string& name, double lo, double hi) {
   const double v = runAttribute(h5, name);
   if (v != std::floor(v) || v < lo || v > hi)

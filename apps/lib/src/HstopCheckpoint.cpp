@@ -43,7 +43,8 @@ fs::path writeHstopCheckpoint(const fs::path& dir, const dem::SettledBed& bed, c
                             {"step_in_phase", static_cast<double>(p.stepInPhase)},
                             {"trial_theta_deg", p.thetaDeg},
                             {"trial_t0_tau", p.t0},
-                            {"wall_s", p.wallSeconds}});
+                            {"wall_s", p.wallSeconds},
+                            {"thread_s", record.threadSeconds(p.wallSeconds)}});
     std::vector<double> trials;
     for (const auto& t : p.trials)
       trials.insert(trials.end(), {t.thetaDeg, t.flowing ? 1.0 : 0.0, t.stillDecelerating ? 1.0 : 0.0, t.kePerParticle, t.uWindow, t.u, t.h, t.tau,
@@ -76,6 +77,7 @@ HstopCheckpoint readHstopCheckpoint(const fs::path& file) {
   p.thetaDeg = runAttribute(h5, "trial_theta_deg");
   p.t0 = runAttribute(h5, "trial_t0_tau");
   p.wallSeconds = runAttribute(h5, "wall_s");
+  c.threadSeconds = runThreadSeconds(h5, p.wallSeconds);
   const auto trials = h5.dataset("/run/trials");
   if (trials.size() % kTrialColumns != 0) throw InputError(file.string() + ": trials of the wrong shape");
   for (std::size_t k = 0; k < trials.size(); k += kTrialColumns) {

@@ -27,7 +27,7 @@ const std::vector<std::string>& hstopSections() {
 HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) {
   std::ostream& out = io.out;
   const dem::ProgressHook progressHook = interruptible(io.progress);
-  const RunRecord record(io.command, scene.resolvedToml());
+  RunRecord record(io.command, scene.resolvedToml());
   const DemCost cost = estimateDemCost(scene, DemProtocol::Hstop);  // refuses a chute too big to build
   const dem::Chute chute = dem::buildChute(chuteSpecFromScene(scene));
   const dem::DemSettings settings = checkedSettings(scene, chute);
@@ -57,6 +57,7 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
       bed = std::move(ckpt.bed);
       progress = std::move(ckpt.progress);
       underway = std::move(ckpt.underway);
+      record.continueCost(progress.wallSeconds, ckpt.threadSeconds);
       out << "resuming from " << ckpt.file.string() << ": " << progress.trials.size() << " trials done"
           << (progress.underway ? ", trial at " + std::to_string(progress.thetaDeg) + " deg under way" : std::string()) << "\n";
     } else {
@@ -83,6 +84,7 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
     throw InputError(std::string("hstop run stopped: ") + e.what());
   }
   summary.costSteps = r.steps + std::llround(bed.tau / settings.dt);
+  summary.threadSeconds = record.threadSeconds(r.wallSeconds);
   for (const auto& t : r.trials)
     out << "  theta = " << std::setw(7) << t.thetaDeg << " deg: "
         << (t.flowing ? (t.stillDecelerating ? "flowing (still decelerating at observe_tau)" : "flowing")
@@ -103,7 +105,7 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
                         : "the layer stops at the high end of the bracket: raise theta_high_deg");
   }
   out << "theta_stop = " << r.thetaStopDeg << " +- " << r.thetaStopErr << " deg at H = " << r.H << " d (" << r.trials.size()
-      << " trials, " << r.steps << " steps, " << r.wallSeconds << " s" << (resume ? " with the processes before the resume" : "") << ")\n";
+      << " trials, " << r.steps << " steps, " << r.wallSeconds << " s, " << summary.threadSeconds / 3600.0 << " CPU-h" << (resume ? " with the processes before the resume" : "") << ")\n";
 
   const flowrule::HstopPoint point{scene.real("chute", "ar"), r.H, r.thetaStopDeg, r.thetaStopErr};
   OutputStage stage(scene.text("output", "dir"));
@@ -124,6 +126,7 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
     h5.attribute("/", "particles", static_cast<double>(chute.flowing()));
     h5.attribute("/", "settling_tau", bed.tau);
     h5.attribute("/", "wall_time_all_processes_s", r.wallSeconds);
+    h5.attribute("/", "thread_time_all_processes_s", summary.threadSeconds);
     writeHstopTable(h5, {point});
     auto column = [&](const char* name, auto get) {
       std::vector<double> v;

@@ -38,6 +38,15 @@ double RunRecord::wallSeconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
+void RunRecord::continueCost(double runWallSeconds, double threadSecondsBefore) {
+  runWallBefore_ = runWallSeconds;
+  threadSecondsBefore_ = threadSecondsBefore;
+}
+
+double RunRecord::threadSeconds(double runWallSeconds) const {
+  return threadSecondsBefore_ + (runWallSeconds - runWallBefore_) * threadCount();
+}
+
 std::map<std::string, std::string> RunRecord::fields() const {
   std::ostringstream wall;
   wall << wallSeconds();

@@ -27,6 +27,7 @@ fs::path writeSteadyCheckpoint(const fs::path& dir, const dem::EngineState& st, 
                             {"first_at_theta", static_cast<double>(p.firstAtTheta)},
                             {"first_averaged", static_cast<double>(p.firstAveraged)},
                             {"wall_s", p.wallSeconds},
+                            {"thread_s", record.threadSeconds(p.wallSeconds)},
                             {"wall_at_steady_s", p.wallAtSteady},
                             {"next_error_mark", static_cast<double>(p.nextErrorMark)},
                             {"observations", static_cast<double>(p.observations)},
@@ -70,6 +71,7 @@ SteadyCheckpoint readSteadyCheckpoint(const fs::path& file) {
   p.firstAtTheta = static_cast<std::size_t>(runCount(h5, "first_at_theta", 0, 1e15));
   p.firstAveraged = static_cast<std::size_t>(runCount(h5, "first_averaged", 0, 1e15));
   p.wallSeconds = runAttribute(h5, "wall_s");
+  c.threadSeconds = runThreadSeconds(h5, p.wallSeconds);
   p.wallAtSteady = runAttribute(h5, "wall_at_steady_s");
   p.nextErrorMark = static_cast<int>(runCount(h5, "next_error_mark", 0, 1000));
   p.observations = runCount(h5, "observations", 0, 1e17);

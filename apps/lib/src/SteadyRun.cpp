@@ -123,7 +123,7 @@ void requireSameChute(const CheckpointFile& c, const dem::Chute& chute) {
 SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, const RunIo& io) {
   const dem::ProgressHook progressHook = interruptible(io.progress);
   std::ostream& out = io.out;
-  const RunRecord record(io.command, scene.resolvedToml());
+  RunRecord record(io.command, scene.resolvedToml());
   const DemCost cost = estimateDemCost(scene, DemProtocol::Steady, !o.from.empty());  // refuses a chute too big to build
   const dem::Chute chute = dem::buildChute(chuteSpecFromScene(scene));
   dem::DemSettings settings = checkedSettings(scene, chute);
@@ -151,6 +151,7 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
       progress = std::move(ckpt.progress);
       summary.warmStart = ckpt.warmStart;
       resumedFrom = ckpt.file.string();
+      record.continueCost(progress.wallSeconds, ckpt.threadSeconds);
       settings.gravity = dem::steadyGravity(spec, progress);
       engine = std::make_unique<dem::DemEngine>(ckpt.state, settings);
       out << "resuming from " << resumedFrom << ": t = " << engine->time() << " tau, step " << engine->steps() << "\n";
@@ -205,8 +206,9 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
   }
   const dem::SteadyResult& r = summary.result;
   summary.costSteps = r.steps + progress.settleSteps;
+  summary.threadSeconds = record.threadSeconds(r.wallSeconds);
   report(out, r, spec);
-  out << "cost: " << r.steps << " steps, " << r.wallSeconds << " s wall";
+  out << "cost: " << r.steps << " steps, " << r.wallSeconds << " s wall, " << summary.threadSeconds / 3600.0 << " CPU-h";
   if (!resumedFrom.empty()) out << " (with the processes before the resume; this one " << record.wallSeconds() << " s)";
   out << "\n";
 
@@ -237,6 +239,7 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
     h5.attribute("/", "H_d", settledH);
     h5.attribute("/", "t_steady_tau", r.tSteady);
     h5.attribute("/", "wall_time_all_processes_s", r.wallSeconds);
+    h5.attribute("/", "thread_time_all_processes_s", summary.threadSeconds);
     h5.attribute("/", "warm_start_from", summary.warmStart);
     h5.attribute("/", "resumed_from", resumedFrom);
     h5.attribute("/", "average_start_tau", r.averageStart);

@@ -28,12 +28,13 @@ struct RunOutcome {
   std::string status;   ///< "done" or "failed"
   std::string result;   ///< steady: steady, stopped, not_steady; hstop: bracketed; failed: error
   std::string reason;   ///< why it failed, or "" when done
-  double wallSeconds = 0.0;  ///< all processes of the run
-  double steps = 0.0;        ///< engine steps
-  int threads = 1;
+  double wallSeconds = 0.0;    ///< all processes of the run
+  double threadSeconds = 0.0;  ///< wall time x threads, process by process (threads may change on resume)
+  double steps = 0.0;          ///< engine steps
+  int threads = 1;             ///< of the process that finished it
   double sphereSteps() const;
   double spheres = 0.0;
-  double cpuHours() const { return wallSeconds * threads / 3600.0; }
+  double cpuHours() const { return threadSeconds / 3600.0; }
 };
 
 std::optional<RunOutcome> readOutcome(const std::filesystem::path& runDir);

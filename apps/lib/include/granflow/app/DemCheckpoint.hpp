@@ -78,6 +78,9 @@ std::filesystem::path writeCheckpointFile(const std::filesystem::path& dir, long
 void writeRunAttributes(Hdf5Writer& h5, const std::vector<std::pair<std::string, double>>& values);
 /// One of them; InputError naming the file when it is missing or not finite.
 double runAttribute(const Hdf5Reader& h5, const std::string& name);
+/// The run's thread-seconds so far ('thread_s'). Checkpoints written before granflow recorded
+/// it (2026-12-25) give wall_s x the threads their record names (a campaign could not change them).
+double runThreadSeconds(const Hdf5Reader& h5, double wallSeconds);
 /// The same, required to be a whole number in [lo, hi].
 long runCount(const Hdf5Reader& h5, const std::string& name, double lo, double hi);
 

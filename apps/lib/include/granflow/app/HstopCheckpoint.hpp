@@ -21,6 +21,7 @@ struct HstopCheckpoint {
   dem::SettledBed bed;
   dem::HstopProgress progress;
   std::optional<dem::EngineState> underway;  ///< the engine of the trial under way, if one is
+  double threadSeconds = 0.0;  ///< the run's CPU cost so far: wall x threads over its processes
 };
 
 /// Writes dir/checkpoint_<steps>.h5 atomically (steps: of all trials so far) and keeps the newest `keep`.

@@ -19,6 +19,7 @@ struct HstopRunSummary {
   dem::HstopResult result;
   std::size_t particles = 0;
   long costSteps = 0;  ///< engine steps this run paid for: the trials' and the pluviation's
+  double threadSeconds = 0.0;  ///< its CPU cost: wall time x threads, summed over its processes
 };
 
 /// Runs it and writes its outputs. Throws InputError for bad input, for a run the engine

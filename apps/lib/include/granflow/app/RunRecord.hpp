@@ -18,7 +18,15 @@ class Hdf5Writer;
 class RunRecord {
  public:
   RunRecord(std::string command, std::string sceneToml);
+  /// Wall time of this process since the record was made.
   double wallSeconds() const;
+  /// A resumed run: its wall time (all processes) and thread-seconds when this process took it
+  /// over. A campaign may resume a run with another threads_per_run, so its CPU cost is summed
+  /// process by process, each at its own thread count.
+  void continueCost(double runWallSeconds, double threadSecondsBefore);
+  /// Thread-seconds (wall time x threads, summed over the run's processes) when the run's wall
+  /// time (all processes) is `runWallSeconds`.
+  double threadSeconds(double runWallSeconds) const;
   /// Attributes on `object` (e.g. "/"): command, scene, code_version, threads, wall_time_s, created.
   void write(Hdf5Writer& h5, const std::string& object) const;
   /// The same as text fields (for GeoTIFF tags and other key-value metadata).
@@ -33,6 +41,7 @@ class RunRecord {
  private:
   std::string command_, scene_, created_;
   std::chrono::steady_clock::time_point start_;
+  double runWallBefore_ = 0.0, threadSecondsBefore_ = 0.0;
 };
 
 }  // namespace granflow::app

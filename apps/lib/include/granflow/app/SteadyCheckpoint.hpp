@@ -22,6 +22,7 @@ struct SteadyCheckpoint {
   std::string warmStart;  ///< the checkpoint the run was warm-started from ("" for a fresh run)
   dem::EngineState state;
   dem::SteadyProgress progress;
+  double threadSeconds = 0.0;  ///< the run's CPU cost so far: wall x threads over its processes
 };
 
 /// Writes dir/checkpoint_<steps>.h5 atomically and removes all but the newest `keep`.

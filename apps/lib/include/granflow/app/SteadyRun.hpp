@@ -35,6 +35,7 @@ struct SteadyRunSummary {
   double settledH = 0.0;
   std::size_t particles = 0;
   long costSteps = 0;     ///< engine steps this run paid for: the protocol's and its pluviation's
+  double threadSeconds = 0.0;  ///< its CPU cost: wall time x threads, summed over its processes
   std::string warmStart;  ///< the checkpoint it started from ("" for a fresh start)
 };
 
