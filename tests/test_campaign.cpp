@@ -199,6 +199,28 @@ steady_thickness_d = [5.0]
     CHECK(r.spheres == (r.ar > 1.0 ? 2 * r.particles : r.particles));  // AR 1.5 rods have 2 spheres
   }
 
+  // CPU-hours are thread-hours at a rate per thread: the same on 1 and 2 threads per run, whose
+  // runs then take half the wall time (the plan's two chains on 2 jobs).
+  const auto planText = [&](const char* threads) {
+    std::ostringstream o;
+    app::printPlan(app::planCampaign(scene, {"output.dir=" + (d / "o").string(), "campaign.replicas=2",
+                                             std::string("campaign.threads_per_run=") + threads}),
+                   2, o);
+    return o.str();
+  };
+  const auto hours = [](const std::string& text, const std::string& before) {
+    const auto at = text.find(before);
+    REQUIRE(at != std::string::npos);
+    std::size_t used = 0;
+    const double v = std::stod(text.substr(at + before.size()), &used);
+    const std::string unit = text.substr(at + before.size() + used, 4);
+    return unit.rfind(" h", 0) == 0 ? v : unit.rfind(" min", 0) == 0 ? v / 60.0 : v / 3600.0;
+  };
+  const std::string one = planText("1"), two = planText("2");
+  CHECK(hours(one, "estimated cost: ") == Approx(hours(two, "estimated cost: ")).epsilon(1e-9));
+  CHECK(hours(two, "wall time with 2 jobs of 2 threads: ") ==
+        Approx(0.5 * hours(one, "wall time with 2 jobs of 1 thread: ")).epsilon(0.01));
+
   // Bad plans name the key.
   auto fails = [&](const std::string& extra, const std::vector<std::string>& sets, const std::string& what) {
     const auto bad = d.write("bad.toml", std::string(kMicro) + extra);

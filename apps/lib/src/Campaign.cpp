@@ -57,7 +57,7 @@ std::string readText(const fs::path& p) {
 // The campaign's lock: flock on <dir>/campaign.lock, released by the kernel when the process dies.
 class CampaignLock {
  public:
-  CampaignLock(const fs::path& dir, int jobs) {
+  CampaignLock(const fs::path& dir, int jobs, int threads) {
     const fs::path file = dir / "campaign.lock";
     fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ < 0) throw InputError(file.string() + ": cannot open the campaign lock");
@@ -66,7 +66,8 @@ class CampaignLock {
       throw InputError(dir.string() + ": another granflow campaign process is running in this directory (" + readText(file) +
                        "); wait for it, or stop it and run again");
     }
-    const std::string text = "pid " + std::to_string(::getpid()) + ", " + std::to_string(jobs) + " jobs, since " + utcTimestamp();
+    const std::string text = "pid " + std::to_string(::getpid()) + ", " + std::to_string(jobs) + " jobs of " + std::to_string(threads) +
+                             " threads, since " + utcTimestamp();
     if (::ftruncate(fd_, 0) != 0 || ::write(fd_, text.data(), text.size()) < 0) { /* the lock holds; the note is optional */ }
   }
   ~CampaignLock() {
@@ -90,7 +91,8 @@ std::optional<std::string> campaignRunning(const fs::path& dir) {
   return readText(file);
 }
 
-// One thread's hours for `steps` of the run (its expected or its longest).
+// CPU-hours (thread-hours) of `steps` of the run (its expected or its longest) at a rate per
+// thread; its wall time on threads_per_run threads is that over the threads.
 double cpuHours(const CampaignRun& r, double steps, const PlanRates& rates) {
   return steps * static_cast<double>(r.spheres) / rates.of(r.rods) / 3600.0;
 }
@@ -108,7 +110,7 @@ std::string planCsv(const CampaignPlan& plan) {
   for (const auto& r : plan.runs)
     csv << std::setprecision(10) << r.id << "," << kindName(r.kind) << "," << r.ar << "," << (r.kind == RunKind::Steady ? r.thetaDeg : 0.0)
         << "," << r.H << "," << r.seed << "," << r.parent << "," << r.particles << "," << r.spheres << "," << r.dt << ","
-        << r.estimatedSteps << "," << r.maximumSteps << "," << cpuHours(r, r.estimatedSteps, rates) * plan.threadsPerRun << "\n";
+        << r.estimatedSteps << "," << r.maximumSteps << "," << cpuHours(r, r.estimatedSteps, rates) << "\n";
   return csv.str();
 }
 
@@ -175,13 +177,13 @@ std::string formatHours(double h) {
 }
 
 // Greedy list schedule of the runs' estimated wall times onto `jobs` workers, parents first.
-double scheduledWallHours(const std::vector<const CampaignRun*>& runs, const PlanRates& rates, int jobs) {
+double scheduledWallHours(const std::vector<const CampaignRun*>& runs, const PlanRates& rates, int jobs, int threadsPerRun) {
   std::vector<double> workers(static_cast<std::size_t>(std::max(1, jobs)), 0.0);
   std::map<std::string, double> end;
   for (const CampaignRun* r : runs) {
     auto w = std::min_element(workers.begin(), workers.end());
     const double start = std::max(*w, r->parent.empty() || !end.count(r->parent) ? 0.0 : end[r->parent]);
-    *w = start + cpuHours(*r, r->estimatedSteps, rates);
+    *w = start + cpuHours(*r, r->estimatedSteps, rates) / threadsPerRun;
     end[r->id] = *w;
   }
   return *std::max_element(workers.begin(), workers.end());
@@ -289,16 +291,16 @@ void printPlan(const CampaignPlan& plan, int jobs, std::ostream& out) {
   double cpu = 0.0, cpuMax = 0.0;
   std::vector<const CampaignRun*> all;
   for (const auto& r : plan.runs) {
-    const double h = cpuHours(r, r.estimatedSteps, rates) * plan.threadsPerRun;
+    const double h = cpuHours(r, r.estimatedSteps, rates);
     cpu += h;
-    cpuMax += cpuHours(r, r.maximumSteps, rates) * plan.threadsPerRun;
+    cpuMax += cpuHours(r, r.maximumSteps, rates);
     out << std::left << std::setw(44) << r.id << std::setw(10) << r.particles << std::setw(9) << r.spheres << std::setw(12)
         << std::setprecision(3) << r.estimatedSteps << std::setw(12) << h << (r.parent.empty() ? "-" : r.parent) << "\n";
     all.push_back(&r);
   }
   out << std::setprecision(3) << "estimated cost: " << cpu << " CPU-hours (at most " << cpuMax << " if every run takes its longest protocol)"
       << "; wall time with " << jobs << " job" << (jobs > 1 ? "s" : "") << " of " << plan.threadsPerRun << " thread"
-      << (plan.threadsPerRun > 1 ? "s" : "") << ": " << formatHours(scheduledWallHours(all, rates, jobs)) << "\n"
+      << (plan.threadsPerRun > 1 ? "s" : "") << ": " << formatHours(scheduledWallHours(all, rates, jobs, plan.threadsPerRun)) << "\n"
       << "rates: spheres " << rates.spheres << " sphere-steps/s per thread (" << rates.spheresSource << "), rods " << rates.rods << " ("
       << rates.rodsSource << ")\n";
 }
@@ -343,7 +345,7 @@ int runCampaign(const CampaignPlan& plan, const CampaignOptions& options, std::o
   ReleaseRanks stopRanks{world};
   const int workers = options.jobs * (world ? world->size() : 1);
   fs::create_directories(plan.dir);
-  const CampaignLock lock(plan.dir, workers);
+  const CampaignLock lock(plan.dir, workers, plan.threadsPerRun);
   // The campaign's own log, <dir>/log.txt: this report (each run's progress is in its own log).
   CommandLog log(terminalOut, terminalErr);
   std::ostream& out = log.out();
@@ -483,13 +485,18 @@ void printStatus(const fs::path& dir, std::ostream& out) {
     const double scale = estimatedDone > 0.0 && spent > 0.0 ? spent / estimatedDone : 1.0;
     out << "left: " << formatHours(remaining * scale) << " of CPU time"
         << (estimatedDone > 0.0 ? " (the plan's estimate scaled by what the finished runs cost)" : " (the plan's estimate)");
-    // The running process's jobs (its lock note: "pid P, J jobs, since ..."): an ETA.
-    int jobs = 0;
+    // The running process's jobs and threads (its lock note: "pid P, J jobs of T threads, since
+    // ..."; "J jobs, since" before granflow recorded the threads): an ETA.
+    int jobs = 0, threads = 1;
     if (running) {
       const auto comma = running->find(", ");
       if (comma != std::string::npos) jobs = std::atoi(running->c_str() + comma + 2);
+      const auto of = running->find(" jobs of ");
+      if (of != std::string::npos) threads = std::max(1, std::atoi(running->c_str() + of + 9));
     }
-    if (jobs > 0) out << "; ETA about " << formatHours(remaining * scale / jobs) << " at its " << jobs << " job(s)";
+    if (jobs > 0)
+      out << "; ETA about " << formatHours(remaining * scale / (jobs * threads)) << " at its " << jobs << " job(s) of " << threads
+          << " thread(s)";
     out << "\n";
   }
 }
