@@ -263,6 +263,14 @@ TEST_CASE("A micro campaign gives the same results serially, on 2 jobs, after SI
   REQUIRE(b.status == 0);
   requireSameRuns(serial, parallel);
   CHECK(dataRows(serial / "steady.csv") == dataRows(parallel / "steady.csv"));
+  // On 2 jobs the run left alone at the tail (or beside a worker waiting for the chain's parent)
+  // takes the idle worker's core, and gives the same results.
+  int lent = 0;
+  for (const auto& run : fs::directory_iterator(parallel / "runs")) {
+    lent += slurp(run.path() / "log.txt").find("threads: 2 (cores of idle workers)") != std::string::npos;
+    CHECK(slurp(serial / "runs" / run.path().filename() / "log.txt").find("threads: ") == std::string::npos);
+  }
+  CHECK(lent >= 1);
 
   // SIGKILL at growing times until a run of the command finishes: the same results, each run
   // once, though every other process runs with 2 threads per run (a change of threads_per_run

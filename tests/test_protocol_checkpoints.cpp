@@ -6,9 +6,8 @@
 // starts one from a `granflow dem` or `hstop` checkpoint of the same chute and refuses another.
 #include <catch2/catch.hpp>
 #include <iostream>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include <chrono>
+#include <thread>
 
 #include "Hdf5Damage.hpp"
 #include "TestSupport.hpp"
@@ -392,20 +391,23 @@ TEST_CASE("A checkpoint's CPU cost counts each process at its own thread count, 
   REQUIRE(c.progress.wallSeconds > 3000.0);
   CHECK(c.threadSeconds == c.progress.wallSeconds);
 
-  // This process takes the run over on 2 threads and runs 100 s of wall time.
-#ifdef _OPENMP
-  const int saved = omp_get_max_threads();
-  omp_set_num_threads(2);
-#endif
+  // This process takes the run over, 0.2 s on 1 thread, then 0.3 s on 2 (as a campaign lends a
+  // run an idle worker's core): 0.8 thread-seconds on top of the earlier processes'.
+  const int saved = app::threadCount();
+  app::setThreadCount(1);
   app::RunRecord record("test", c.scene);
-  record.continueCost(c.progress.wallSeconds, c.threadSeconds);
-  dem::SteadyProgress p = c.progress;
-  p.wallSeconds += 100.0;
+  record.continueCost(c.threadSeconds);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  app::setThreadCount(2);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   TempDir d;
-  const app::SteadyCheckpoint back = app::readSteadyCheckpoint(app::writeSteadyCheckpoint(d / "ckpt", c.state, p, record, ""));
-  CHECK(back.threadSeconds == Approx(c.threadSeconds + 100.0 * app::threadCount()).epsilon(1e-12));
+  const app::SteadyCheckpoint back = app::readSteadyCheckpoint(app::writeSteadyCheckpoint(d / "ckpt", c.state, c.progress, record, ""));
+  const double mine = back.threadSeconds - c.threadSeconds;
 #ifdef _OPENMP
-  CHECK(app::threadCount() == 2);
-  omp_set_num_threads(saved);
+  CHECK(mine >= 0.8);
+  CHECK(mine < 0.8 + 2 * 0.2);  // (sleeps oversleep a little; 2 threads x 0.2 s of slack)
+#else
+  CHECK(mine >= 0.5);  // one thread whatever is asked
 #endif
+  app::setThreadCount(saved);
 }

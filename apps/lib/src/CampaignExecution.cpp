@@ -24,10 +24,6 @@
 #include "granflow/app/SteadyRun.hpp"
 #include "granflow/app/Version.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 namespace granflow::app::detail {
 namespace {
 
@@ -134,7 +130,7 @@ std::string startLine(const CampaignPlan& plan, const CampaignRun& r, const std:
 
 }  // namespace
 
-RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const CampaignOptions& options) {
+RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const CampaignOptions& options, CoreShare* cores) {
   const fs::path dir = runDir(plan, run);
   fs::create_directories(dir);
   removeStaleTemporaries(dir);  // of a process killed in the middle of a write of this run
@@ -148,11 +144,29 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
   log << std::unitbuf;  // a batch user reads it while the run goes on
   log << "== " << utcTimestamp() << " granflow " << codeVersion() << ": campaign run " << run.id << " of " << plan.sceneFile.string() << "\n";
   const bool resume = !checkpointsNewestFirst(dir / "checkpoints").empty();
-#ifdef _OPENMP
-  omp_set_num_threads(plan.threadsPerRun);
-#endif
-  // A line in the log every progressInterval() of wall time (30 s): phase, time, rate, ETA, u, h, KE.
-  const auto progress = phaseProgress("", log, false);
+  // The started/ended pair around the whole run, whatever way it leaves.
+  struct Busy {
+    CoreShare* cores;
+    explicit Busy(CoreShare* c) : cores(c) {
+      if (cores) cores->started();
+    }
+    ~Busy() {
+      if (cores) cores->ended();
+    }
+  } busy(cores);
+  setThreadCount(cores ? cores->threadsPerRun() : plan.threadsPerRun);
+  if (cores && threadCount() != plan.threadsPerRun) log << utcTimestamp() << " threads: " << threadCount() << " (cores of idle workers)\n";
+  // A line in the log every progressInterval() of wall time (30 s): phase, time, rate, ETA, u, h, KE;
+  // before it, the thread count the workers' cores now give this run.
+  dem::ProgressHook progress = phaseProgress("", log, false);
+  if (cores)
+    progress = [cores, &log, &plan, inner = std::move(progress)](const dem::PhaseReport& r) {
+      if (const int n = cores->threadsPerRun(); n != threadCount()) {
+        setThreadCount(n);
+        log << utcTimestamp() << " threads: " << n << (n > plan.threadsPerRun ? " (cores of idle workers)" : " (every worker busy again)") << "\n";
+      }
+      inner(r);
+    };
   const RunIo io{log, log, progress, "granflow campaign run " + plan.sceneFile.string() + " (run " + run.id + ")", {}};
   RunOutcome o;
   o.threads = plan.threadsPerRun;
@@ -221,6 +235,7 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
 void executeRuns(const CampaignPlan& plan, const std::vector<const CampaignRun*>& pending, const std::map<std::string, bool>& finished,
                  const CampaignOptions& options, std::ostream& out) {
   Scheduler sched;
+  CoreShare cores(options.jobs, plan.threadsPerRun);
   sched.out = &out;
   sched.pending = pending;
   sched.finished = finished;
@@ -228,7 +243,7 @@ void executeRuns(const CampaignPlan& plan, const std::vector<const CampaignRun*>
   auto worker = [&] {
     while (const CampaignRun* r = sched.take()) {
       sched.say(startLine(plan, *r, ""));
-      const RunOutcome o = executeRun(plan, *r, options);
+      const RunOutcome o = executeRun(plan, *r, options, &cores);
       sched.finish(*r);
       sched.say(finishLine(sched, *r, o.status == "interrupted" ? std::nullopt : std::optional<RunOutcome>(o), ""));
       pruneFinalStates(plan);
@@ -311,6 +326,7 @@ void serveRuns(const CampaignPlan& plan, const CampaignOptions& options) {
   const MpiWorld& world = *options.world;
   world.send(0, kReady, 0);
   // The link thread (this one) queues what rank 0 sends; options.jobs workers run it.
+  CoreShare cores(options.jobs, plan.threadsPerRun);
   std::mutex mutex;
   std::condition_variable changed;
   std::vector<int> queue, done;
@@ -325,7 +341,7 @@ void serveRuns(const CampaignPlan& plan, const CampaignOptions& options) {
         index = queue.front();
         queue.erase(queue.begin());
       }
-      executeRun(plan, plan.runs[static_cast<std::size_t>(index)], options);
+      executeRun(plan, plan.runs[static_cast<std::size_t>(index)], options, &cores);
       std::lock_guard<std::mutex> lock(mutex);
       done.push_back(index);
     }

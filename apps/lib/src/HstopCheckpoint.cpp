@@ -44,7 +44,7 @@ fs::path writeHstopCheckpoint(const fs::path& dir, const dem::SettledBed& bed, c
                             {"trial_theta_deg", p.thetaDeg},
                             {"trial_t0_tau", p.t0},
                             {"wall_s", p.wallSeconds},
-                            {"thread_s", record.threadSeconds(p.wallSeconds)}});
+                            {"thread_s", record.threadSeconds()}});
     std::vector<double> trials;
     for (const auto& t : p.trials)
       trials.insert(trials.end(), {t.thetaDeg, t.flowing ? 1.0 : 0.0, t.stillDecelerating ? 1.0 : 0.0, t.kePerParticle, t.uWindow, t.u, t.h, t.tau,

@@ -57,7 +57,7 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
       bed = std::move(ckpt.bed);
       progress = std::move(ckpt.progress);
       underway = std::move(ckpt.underway);
-      record.continueCost(progress.wallSeconds, ckpt.threadSeconds);
+      record.continueCost(ckpt.threadSeconds);
       out << "resuming from " << ckpt.file.string() << ": " << progress.trials.size() << " trials done"
           << (progress.underway ? ", trial at " + std::to_string(progress.thetaDeg) + " deg under way" : std::string()) << "\n";
     } else {
@@ -84,7 +84,7 @@ HstopRunSummary runHstopScene(const Scene& scene, bool resume, const RunIo& io) 
     throw InputError(std::string("hstop run stopped: ") + e.what());
   }
   summary.costSteps = r.steps + std::llround(bed.tau / settings.dt);
-  summary.threadSeconds = record.threadSeconds(r.wallSeconds);
+  summary.threadSeconds = record.threadSeconds();
   for (const auto& t : r.trials)
     out << "  theta = " << std::setw(7) << t.thetaDeg << " deg: "
         << (t.flowing ? (t.stillDecelerating ? "flowing (still decelerating at observe_tau)" : "flowing")

@@ -24,6 +24,44 @@ int threadCount() {
 #endif
 }
 
+namespace {
+
+// This thread's integral of wall time x OpenMP threads, and the count it is at.
+struct ThreadClock {
+  bool started = false;
+  int threads = 1;
+  double accumulated = 0.0;
+  std::chrono::steady_clock::time_point since;
+  double now() {
+    const auto t = std::chrono::steady_clock::now();
+    const int current = threadCount();
+    if (!started) {
+      started = true;
+      threads = current;
+      since = t;
+    }
+    accumulated += std::chrono::duration<double>(t - since).count() * threads;
+    since = t;
+    threads = current;
+    return accumulated;
+  }
+};
+thread_local ThreadClock clock_;
+
+}  // namespace
+
+void setThreadCount(int threads) {
+  clock_.now();  // the time so far at the old count
+#ifdef _OPENMP
+  omp_set_num_threads(threads);
+#else
+  (void)threads;
+#endif
+  clock_.now();
+}
+
+double threadTimeOfThisThread() { return clock_.now(); }
+
 std::string utcTimestamp() {
   const std::time_t now = std::time(nullptr);
   char buf[64];
@@ -32,20 +70,16 @@ std::string utcTimestamp() {
 }
 
 RunRecord::RunRecord(std::string command, std::string sceneToml)
-    : command_(std::move(command)), scene_(std::move(sceneToml)), created_(utcTimestamp()), start_(std::chrono::steady_clock::now()) {}
+    : command_(std::move(command)), scene_(std::move(sceneToml)), created_(utcTimestamp()), start_(std::chrono::steady_clock::now()),
+      threadTimeAtStart_(threadTimeOfThisThread()) {}
 
 double RunRecord::wallSeconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
-void RunRecord::continueCost(double runWallSeconds, double threadSecondsBefore) {
-  runWallBefore_ = runWallSeconds;
-  threadSecondsBefore_ = threadSecondsBefore;
-}
+void RunRecord::continueCost(double threadSecondsBefore) { threadSecondsBefore_ = threadSecondsBefore; }
 
-double RunRecord::threadSeconds(double runWallSeconds) const {
-  return threadSecondsBefore_ + (runWallSeconds - runWallBefore_) * threadCount();
-}
+double RunRecord::threadSeconds() const { return threadSecondsBefore_ + threadTimeOfThisThread() - threadTimeAtStart_; }
 
 std::map<std::string, std::string> RunRecord::fields() const {
   std::ostringstream wall;

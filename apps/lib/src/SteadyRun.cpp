@@ -151,7 +151,7 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
       progress = std::move(ckpt.progress);
       summary.warmStart = ckpt.warmStart;
       resumedFrom = ckpt.file.string();
-      record.continueCost(progress.wallSeconds, ckpt.threadSeconds);
+      record.continueCost(ckpt.threadSeconds);
       settings.gravity = dem::steadyGravity(spec, progress);
       engine = std::make_unique<dem::DemEngine>(ckpt.state, settings);
       out << "resuming from " << resumedFrom << ": t = " << engine->time() << " tau, step " << engine->steps() << "\n";
@@ -206,7 +206,7 @@ SteadyRunSummary runSteadyScene(const Scene& scene, const SteadyRunOptions& o, c
   }
   const dem::SteadyResult& r = summary.result;
   summary.costSteps = r.steps + progress.settleSteps;
-  summary.threadSeconds = record.threadSeconds(r.wallSeconds);
+  summary.threadSeconds = record.threadSeconds();
   report(out, r, spec);
   out << "cost: " << r.steps << " steps, " << r.wallSeconds << " s wall, " << summary.threadSeconds / 3600.0 << " CPU-h";
   if (!resumedFrom.empty()) out << " (with the processes before the resume; this one " << record.wallSeconds() << " s)";

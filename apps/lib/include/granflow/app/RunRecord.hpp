@@ -9,6 +9,13 @@ namespace granflow::app {
 
 /// OpenMP threads a parallel region would use now (1 without OpenMP).
 int threadCount();
+/// Sets the OpenMP threads of the parallel regions this thread opens from now on (a campaign
+/// worker's run takes the cores of idle workers), keeping count in threadTimeOfThisThread().
+void setThreadCount(int threads);
+/// Thread-seconds of this thread so far: its wall time times its OpenMP thread count,
+/// integrated from its first call (a count changed other than by setThreadCount counts from when
+/// this sees it).
+double threadTimeOfThisThread();
 /// The current time in UTC, ISO 8601 ("2026-12-16T15:46:21Z"), as every output records it.
 std::string utcTimestamp();
 
@@ -20,13 +27,14 @@ class RunRecord {
   RunRecord(std::string command, std::string sceneToml);
   /// Wall time of this process since the record was made.
   double wallSeconds() const;
-  /// A resumed run: its wall time (all processes) and thread-seconds when this process took it
-  /// over. A campaign may resume a run with another threads_per_run, so its CPU cost is summed
-  /// process by process, each at its own thread count.
-  void continueCost(double runWallSeconds, double threadSecondsBefore);
-  /// Thread-seconds (wall time x threads, summed over the run's processes) when the run's wall
-  /// time (all processes) is `runWallSeconds`.
-  double threadSeconds(double runWallSeconds) const;
+  /// A resumed run: the thread-seconds of the processes before this one. A run's thread count
+  /// may change on resume (another threads_per_run) and while it runs (a campaign lends it idle
+  /// workers' cores), so its CPU cost is integrated, not wall time x one count.
+  void continueCost(double threadSecondsBefore);
+  /// The run's CPU cost so far in thread-seconds: the processes before this one, and this one's
+  /// wall time since the record was made times its thread count (threadTimeOfThisThread). Call
+  /// it from the thread that made the record.
+  double threadSeconds() const;
   /// Attributes on `object` (e.g. "/"): command, scene, code_version, threads, wall_time_s, created.
   void write(Hdf5Writer& h5, const std::string& object) const;
   /// The same as text fields (for GeoTIFF tags and other key-value metadata).
@@ -41,7 +49,8 @@ class RunRecord {
  private:
   std::string command_, scene_, created_;
   std::chrono::steady_clock::time_point start_;
-  double runWallBefore_ = 0.0, threadSecondsBefore_ = 0.0;
+  double threadSecondsBefore_ = 0.0;
+  double threadTimeAtStart_ = 0.0;  ///< threadTimeOfThisThread() when the record was made
 };
 
 }  // namespace granflow::app
