@@ -287,11 +287,13 @@ TEST_CASE("A micro campaign gives the same results serially, on 2 jobs, after SI
   CHECK(kills >= 2);
   requireSameRuns(serial, killed);
   for (const auto& run : fs::directory_iterator(killed / "runs")) {
-    // CPU cost: wall time x threads, process by process (1 or 2 threads here).
+    // CPU cost: wall time x threads, process by process (1 or 2 threads here). A process's
+    // thread time also counts its start (the scene, the checkpoint read), which the protocol's
+    // wall time does not: a little slack for it on top of 2 x wall.
     const auto o = app::readOutcome(run.path());
     REQUIRE(o);
     CHECK(o->threadSeconds >= o->wallSeconds * (1.0 - 1e-9));
-    CHECK(o->threadSeconds <= o->wallSeconds * (2.0 + 1e-9));
+    CHECK(o->threadSeconds <= o->wallSeconds * 2.0 * 1.05 + 0.1 * kills);
     CHECK_THAT(slurp(run.path() / "outcome.toml"), Catch::Contains("thread_s = "));
   }
   CHECK(dataRows(serial / "steady.csv") == dataRows(killed / "steady.csv"));
