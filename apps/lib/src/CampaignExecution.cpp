@@ -154,17 +154,24 @@ RunOutcome executeRun(const CampaignPlan& plan, const CampaignRun& run, const Ca
       if (cores) cores->ended();
     }
   } busy(cores);
-  setThreadCount(cores ? cores->threadsPerRun() : plan.threadsPerRun);
-  if (cores && threadCount() != plan.threadsPerRun) log << utcTimestamp() << " threads: " << threadCount() << " (cores of idle workers)\n";
+  // The run's threads: threads_per_run, or what the workers' cores give it now (a line in its log
+  // at each change from threads_per_run on).
+  int runThreads = plan.threadsPerRun;
+  setThreadCount(runThreads);
+  const auto takeShare = [cores, &log, &plan, &runThreads] {
+    const int n = cores ? cores->threadsPerRun() : plan.threadsPerRun;
+    if (n == runThreads) return;
+    runThreads = n;
+    setThreadCount(n);
+    log << utcTimestamp() << " threads: " << n << (n > plan.threadsPerRun ? " (cores of idle workers)" : " (every worker busy again)") << "\n";
+  };
+  takeShare();
   // A line in the log every progressInterval() of wall time (30 s): phase, time, rate, ETA, u, h, KE;
-  // before it, the thread count the workers' cores now give this run.
+  // before it, the run takes its share of the cores.
   dem::ProgressHook progress = phaseProgress("", log, false);
   if (cores)
-    progress = [cores, &log, &plan, inner = std::move(progress)](const dem::PhaseReport& r) {
-      if (const int n = cores->threadsPerRun(); n != threadCount()) {
-        setThreadCount(n);
-        log << utcTimestamp() << " threads: " << n << (n > plan.threadsPerRun ? " (cores of idle workers)" : " (every worker busy again)") << "\n";
-      }
+    progress = [&takeShare, inner = std::move(progress)](const dem::PhaseReport& r) {
+      takeShare();
       inner(r);
     };
   const RunIo io{log, log, progress, "granflow campaign run " + plan.sceneFile.string() + " (run " + run.id + ")", {}};

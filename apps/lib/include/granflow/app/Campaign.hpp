@@ -31,7 +31,7 @@ struct RunOutcome {
   double wallSeconds = 0.0;    ///< all processes of the run
   double threadSeconds = 0.0;  ///< wall time x threads, process by process (threads may change on resume)
   double steps = 0.0;          ///< engine steps
-  int threads = 1;             ///< of the process that finished it
+  int threads = 1;             ///< threads_per_run of the process that finished it (lent cores aside: threadSeconds counts them)
   double sphereSteps() const;
   double spheres = 0.0;
   double cpuHours() const { return threadSeconds / 3600.0; }
